@@ -1,0 +1,49 @@
+cmake_minimum_required(VERSION 3.25)
+# C is enabled because Cyclone DDS's idlc emits C (designated initializers g++ rejects).
+project(explorb-rt VERSION 0.1.0 LANGUAGES C CXX
+        DESCRIPTION "Active visual SLAM exploration (ExplORB-SLAM) as a real-time onboard executable")
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_C_STANDARD 11)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
+endif()
+
+option(EXPLORB_WERROR "Treat warnings as errors (CI builds)" OFF)
+option(EXPLORB_BUILD_TESTS "Build the tests" ON)
+option(EXPLORB_BUILD_BENCHMARKS "Build the explorb-bench-* benchmarks" ON)
+set(EXPLORB_SANITIZER "" CACHE STRING "Sanitizer build: '', 'address' (ASan+UBSan) or 'thread' (TSan)")
+
+# Programs land in bin/ of the build tree, so `build/bin/explorb` and `build/bin/explorb-bench-*`.
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+
+# One interface target carries the project's warning and sanitizer flags; every component links it.
+add_library(explorb_warnings INTERFACE)
+target_compile_options(explorb_warnings INTERFACE
+  -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor -Wcast-align -Woverloaded-virtual
+  -Wnull-dereference -Wdouble-promotion -Wformat=2 -Wimplicit-fallthrough
+  $<$<BOOL:${EXPLORB_WERROR}>:-Werror>)
+if(EXPLORB_SANITIZER STREQUAL "address")
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+elseif(EXPLORB_SANITIZER STREQUAL "thread")
+  add_compile_options(-fsanitize=thread -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=thread)
+elseif(NOT EXPLORB_SANITIZER STREQUAL "")
+  message(FATAL_ERROR "EXPLORB_SANITIZER must be '', 'address' or 'thread', got '${EXPLORB_SANITIZER}'")
+endif()
+
+find_package(Threads REQUIRED)
+
+add_subdirectory(realtime)
+add_subdirectory(drivers)
+add_subdirectory(firmware_app)
+add_subdirectory(sim_bridge)
+
+if(EXPLORB_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,1 @@
+# drivers/: can/ (issue 5), dds/ (issue 3), sensors/ (issue 4). Nothing is built here yet.

@@ -1,0 +1,25 @@
+# firmware_app/: the onboard executable `explorb` and its components.
+find_package(yaml-cpp REQUIRED)
+
+# Configuration: options and their YAML loader with validation.
+add_library(explorb_config STATIC config/Options.cpp config/ConfigLoader.cpp)
+target_include_directories(explorb_config PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(explorb_config PRIVATE yaml-cpp explorb_warnings)
+
+# Tasks: thin glue scheduled by realtime/.
+add_library(explorb_tasks STATIC tasks/DemoPipeline.cpp)
+target_link_libraries(explorb_tasks PUBLIC explorb_rt_queues explorb_rt_sched PRIVATE explorb_warnings)
+
+# Topology: the task table and the wiring.
+add_library(explorb_topology STATIC topology/Deployment.cpp)
+target_link_libraries(explorb_topology PUBLIC explorb_tasks explorb_config explorb_rt_sched
+                      explorb_rt_startup PRIVATE explorb_warnings)
+
+# App: command line and reports of the binary (a library so tests reach them).
+add_library(explorb_app STATIC app/CommandLine.cpp app/Report.cpp)
+target_link_libraries(explorb_app PUBLIC explorb_topology PRIVATE explorb_warnings)
+
+configure_file(app/Version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/firmware_app/app/Version.hpp @ONLY)
+add_executable(explorb app/Main.cpp)
+target_include_directories(explorb PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
+target_link_libraries(explorb PRIVATE explorb_app explorb_warnings)

@@ -1,0 +1,82 @@
+#include "firmware_app/app/Report.hpp"
+
+#include <cmath>
+#include <cstdio>
+
+namespace explorb::app {
+namespace {
+
+std::string ms(rt::Nanos t) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.3f", rt::toMillis(t));
+  return buf;
+}
+
+void step(std::ostream& os, const rt::StepResult& r, const char* indent) {
+  os << indent << (r.ok ? "[ ok ] " : "[warn] ") << r.step << ": " << r.message << "\n";
+}
+
+}  // namespace
+
+void printStartup(std::ostream& os, const Deployment& d) {
+  os << "start-up:\n";
+  for (const auto& r : d.processSteps()) step(os, r, "  ");
+  for (const auto& w : d.scheduler().workerReports()) {
+    os << "  " << w.worker << ":\n";
+    for (const auto& r : w.steps) step(os, r, "    ");
+  }
+}
+
+void printTiming(std::ostream& os, const rt::Scheduler& s) {
+  char line[256];
+  std::snprintf(line, sizeof line, "%-16s %-14s %8s %9s %9s %9s %9s %9s %7s %7s %7s %10s %10s\n", "task",
+                "worker", "runs", "budget", "last", "mean", "p50", "p99", "max", "over", "missed",
+                "skipped", "jit p99");
+  os << "timing (ms; over = runs over budget, missed = deadline misses, jit = start - release):\n" << line;
+  for (std::size_t i = 0; i < s.taskCount(); ++i) {
+    const rt::TaskSpec& t = s.task(i);
+    const rt::TaskStatsSnapshot st = s.stats(i).snapshot();
+    std::snprintf(line, sizeof line,
+                  "%-16.*s %-14.*s %8llu %9s %9s %9s %9s %9s %7s %7llu %7llu %10llu %10s\n",
+                  static_cast<int>(t.name.size()), t.name.data(), static_cast<int>(t.worker.size()),
+                  t.worker.data(), static_cast<unsigned long long>(st.runs), ms(t.budget).c_str(),
+                  ms(st.lastExec).c_str(), ms(st.meanExec).c_str(), ms(st.p50Exec).c_str(),
+                  ms(st.p99Exec).c_str(), ms(st.maxExec).c_str(),
+                  static_cast<unsigned long long>(st.budgetOverruns),
+                  static_cast<unsigned long long>(st.deadlineMisses),
+                  static_cast<unsigned long long>(st.skippedReleases), ms(st.p99AbsJitter).c_str());
+    os << line;
+  }
+}
+
+std::vector<Check> selfChecks(const Deployment& d, double durationS) {
+  std::vector<Check> out;
+  const rt::Scheduler& s = d.scheduler();
+  for (std::size_t i = 0; i < s.taskCount(); ++i) {
+    const rt::TaskSpec& t = s.task(i);
+    if (t.trigger != rt::Trigger::Periodic) continue;
+    // Releases at t0, t0 + T, ...: floor(duration / T) + 1, less what the skip policy dropped.
+    const auto expected = static_cast<long long>(std::floor(durationS / rt::toSeconds(t.period))) + 1;
+    const rt::TaskStatsSnapshot st = s.stats(i).snapshot();
+    const auto served = static_cast<long long>(st.runs + st.skippedReleases);
+    const long long slack = 2 + expected / 50;  // start/stop edges and a loaded machine
+    out.push_back({std::string(t.name) + " released " + std::to_string(served) + " times (expected " +
+                       std::to_string(expected) + " +- " + std::to_string(slack) + ")",
+                   std::llabs(served - expected) <= slack});
+  }
+  const auto produced = d.producer().produced();
+  const auto dropped = d.producer().dropped();
+  const auto consumed = d.consumer().consumed();
+  out.push_back({"demo pipeline: produced " + std::to_string(produced) + " = consumed " +
+                     std::to_string(consumed) + " + dropped " + std::to_string(dropped),
+                 produced == consumed + dropped && consumed > 0});
+  out.push_back({"demo pipeline: " + std::to_string(d.consumer().corrupt()) + " corrupt, " +
+                     std::to_string(d.consumer().outOfOrder()) + " out of order",
+                 d.consumer().corrupt() == 0 && d.consumer().outOfOrder() == 0});
+  out.push_back({"payload pool: " + std::to_string(d.payloadPool().available()) + " of " +
+                     std::to_string(d.payloadPool().size()) + " returned",
+                 d.payloadPool().available() == d.payloadPool().size()});
+  return out;
+}
+
+}  // namespace explorb::app

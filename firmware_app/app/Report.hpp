@@ -1,0 +1,21 @@
+#pragma once
+// Human-readable start-up and timing reports, and the self-check's verdict.
+#include <ostream>
+#include <string>
+#include <vector>
+
+#include "firmware_app/topology/Deployment.hpp"
+
+namespace explorb::app {
+
+struct Check {
+  std::string what;
+  bool ok;
+};
+
+void printStartup(std::ostream& os, const Deployment& d);
+void printTiming(std::ostream& os, const rt::Scheduler& s);
+// The self-check's functional checks after a run of `durationS` seconds (workers stopped).
+std::vector<Check> selfChecks(const Deployment& d, double durationS);
+
+}  // namespace explorb::app

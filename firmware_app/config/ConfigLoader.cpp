@@ -1,0 +1,150 @@
+#include "firmware_app/config/ConfigLoader.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <cmath>
+#include <fstream>
+#include <functional>
+#include <sstream>
+#include <string_view>
+#include <vector>
+
+namespace explorb::app {
+namespace {
+
+enum class Kind { Bool, Integer, Number };
+
+// One configuration entry: where it lives, what it accepts, and where it goes.
+struct Entry {
+  std::string_view section;
+  std::string_view key;
+  Kind kind;
+  double min;
+  double max;
+  std::string_view unit;
+  std::function<void(Options&, double)> set;  // bools arrive as 0/1
+};
+
+const std::vector<Entry>& schema() {
+  static const std::vector<Entry> entries = {
+      {"run", "duration_s", Kind::Number, 0.0, 86400.0, "s",
+       [](Options& o, double v) { o.run.durationS = v; }},
+      {"realtime", "lock_memory", Kind::Bool, 0, 1, "",
+       [](Options& o, double v) { o.realtime.lockMemory = v != 0.0; }},
+      {"realtime", "prefault_heap_mib", Kind::Integer, 0, 4096, "MiB",
+       [](Options& o, double v) { o.realtime.prefaultHeapMiB = static_cast<std::uint32_t>(v); }},
+      {"realtime", "sched_fifo", Kind::Bool, 0, 1, "",
+       [](Options& o, double v) { o.realtime.schedFifo = v != 0.0; }},
+      {"realtime", "cpu_affinity", Kind::Bool, 0, 1, "",
+       [](Options& o, double v) { o.realtime.cpuAffinity = v != 0.0; }},
+      {"demo", "payload_kib", Kind::Integer, 1, 16384, "KiB",
+       [](Options& o, double v) { o.demo.payloadKiB = static_cast<std::uint32_t>(v); }},
+  };
+  return entries;
+}
+
+std::string expected(const Entry& e) {
+  std::ostringstream os;
+  switch (e.kind) {
+    case Kind::Bool: return "true or false";
+    case Kind::Integer: os << "an integer in " << e.min << ".." << e.max; break;
+    case Kind::Number: os << "a number in " << e.min << ".." << e.max; break;
+  }
+  if (!e.unit.empty()) os << " (" << e.unit << ")";
+  return os.str();
+}
+
+std::string known(std::string_view section) {
+  std::string out;
+  for (const Entry& e : schema()) {
+    if (section.empty()) {
+      if (out.find(std::string(e.section)) == std::string::npos) out += (out.empty() ? "" : ", ") + std::string(e.section);
+    } else if (e.section == section) {
+      out += (out.empty() ? "" : ", ") + std::string(e.key);
+    }
+  }
+  return out;
+}
+
+std::string describe(const YAML::Node& n) {
+  if (n.IsScalar()) return "\"" + n.Scalar() + "\"";
+  if (n.IsSequence()) return "a list";
+  if (n.IsMap()) return "a mapping";
+  return "nothing";
+}
+
+// Converts one scalar per the entry's kind; an error text when it does not fit.
+std::variant<double, std::string> convert(const Entry& e, const YAML::Node& n) {
+  const std::string bad = "expected " + expected(e) + ", got " + describe(n);
+  if (!n.IsScalar()) return bad;
+  const std::string& s = n.Scalar();
+  if (e.kind == Kind::Bool) {
+    if (s == "true") return 1.0;
+    if (s == "false") return 0.0;
+    return bad;
+  }
+  if (s == "true" || s == "false") return bad;
+  double v = 0;
+  try {
+    v = n.as<double>();
+  } catch (const YAML::Exception&) {
+    return bad;
+  }
+  if (!std::isfinite(v) || v < e.min || v > e.max) return bad;
+  if (e.kind == Kind::Integer && v != std::floor(v)) return bad;
+  return v;
+}
+
+}  // namespace
+
+std::variant<Options, ConfigError> parseConfig(const std::string& text, const std::string& origin) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(text);
+  } catch (const YAML::ParserException& ex) {
+    return ConfigError{origin + ": not valid YAML at line " + std::to_string(ex.mark.line + 1) +
+                       ", column " + std::to_string(ex.mark.column + 1) + ": " + ex.msg};
+  }
+  Options options;
+  if (root.IsNull()) return options;  // an empty file: all defaults
+  if (!root.IsMap()) {
+    return ConfigError{origin + ": expected a mapping of sections (" + known("") + "), got " + describe(root)};
+  }
+  for (const auto& section : root) {
+    const std::string name = section.first.as<std::string>();
+    if (known(name).empty()) {
+      return ConfigError{origin + ": unknown section '" + name + "'; expected one of: " + known("")};
+    }
+    if (!section.second.IsMap()) {
+      return ConfigError{origin + ": " + name + ": expected a mapping of keys (" + known(name) +
+                         "), got " + describe(section.second)};
+    }
+    for (const auto& item : section.second) {
+      const std::string key = item.first.as<std::string>();
+      const Entry* entry = nullptr;
+      for (const Entry& e : schema()) {
+        if (e.section == name && e.key == key) entry = &e;
+      }
+      if (entry == nullptr) {
+        return ConfigError{origin + ": unknown key '" + name + "." + key + "'; " + name +
+                           " accepts: " + known(name)};
+      }
+      const auto value = convert(*entry, item.second);
+      if (const auto* err = std::get_if<std::string>(&value)) {
+        return ConfigError{origin + ": " + name + "." + key + ": " + *err};
+      }
+      entry->set(options, std::get<double>(value));
+    }
+  }
+  return options;
+}
+
+std::variant<Options, ConfigError> loadConfigFile(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) return ConfigError{path + ": cannot open the configuration file (expected a readable YAML file)"};
+  std::stringstream text;
+  text << in.rdbuf();
+  return parseConfig(text.str(), path);
+}
+
+}  // namespace explorb::app

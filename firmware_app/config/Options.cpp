@@ -1,0 +1,15 @@
+#include "firmware_app/config/Options.hpp"
+
+namespace explorb::app {
+
+void Options::print(std::ostream& os) const {
+  auto b = [](bool v) { return v ? "true" : "false"; };
+  os << "run:\n  duration_s: " << run.durationS << "\n"
+     << "realtime:\n  lock_memory: " << b(realtime.lockMemory)
+     << "\n  prefault_heap_mib: " << realtime.prefaultHeapMiB
+     << "\n  sched_fifo: " << b(realtime.schedFifo)
+     << "\n  cpu_affinity: " << b(realtime.cpuAffinity) << "\n"
+     << "demo:\n  payload_kib: " << demo.payloadKiB << "\n";
+}
+
+}  // namespace explorb::app

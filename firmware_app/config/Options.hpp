@@ -1,0 +1,32 @@
+#pragma once
+// The onboard binary's options: plain structs with defaults (basalt's habit), filled from a YAML
+// file by loadConfig(). Every entry is documented in config/explorb.yaml.
+#include <cstdint>
+#include <ostream>
+
+namespace explorb::app {
+
+struct RunOptions {
+  double durationS{3.0};  // run.duration_s: how long --self-check runs (s); 0 with no --self-check = until Ctrl-C
+};
+
+struct RealtimeOptions {
+  bool lockMemory{true};            // realtime.lock_memory: mlockall at start-up
+  std::uint32_t prefaultHeapMiB{64};  // realtime.prefault_heap_mib: heap touched at start-up
+  bool schedFifo{true};             // realtime.sched_fifo: use the task table's SCHED_FIFO priorities
+  bool cpuAffinity{true};           // realtime.cpu_affinity: use the task table's CPU pinning
+};
+
+struct DemoOptions {
+  std::uint32_t payloadKiB{64};  // demo.payload_kib: size of each demo pipeline payload
+};
+
+struct Options {
+  RunOptions run;
+  RealtimeOptions realtime;
+  DemoOptions demo;
+
+  void print(std::ostream& os) const;
+};
+
+}  // namespace explorb::app

@@ -1,0 +1,64 @@
+#pragma once
+// The composition root's wiring (F Prime's topology): builds the scheduler from the task table,
+// allocates every pool and queue, creates the tasks and joins them. Components never wire
+// themselves; this is the one place that knows who talks to whom.
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "firmware_app/config/Options.hpp"
+#include "firmware_app/tasks/DemoPipeline.hpp"
+#include "firmware_app/tasks/HeartbeatTask.hpp"
+#include "firmware_app/topology/TaskTable.hpp"
+#include "realtime/queues/MpmcQueue.hpp"
+#include "realtime/sched/Scheduler.hpp"
+#include "realtime/startup/Startup.hpp"
+
+namespace explorb::app {
+
+// A budget overrun, reported from the worker thread without blocking.
+struct OverrunEvent {
+  const rt::TaskSpec* task{nullptr};
+  rt::Nanos exec{0};
+};
+
+class Deployment {
+ public:
+  explicit Deployment(const Options& options);
+  ~Deployment() { stop(); }  // workers stop before the tasks and pools they use are destroyed
+  Deployment(const Deployment&) = delete;
+  Deployment& operator=(const Deployment&) = delete;
+
+  // Process start-up steps, then the workers. Returns an error text, empty on success.
+  [[nodiscard]] std::string start();
+  void stop() noexcept;
+
+  [[nodiscard]] const rt::Scheduler& scheduler() const noexcept { return *scheduler_; }
+  [[nodiscard]] const std::vector<rt::StepResult>& processSteps() const noexcept { return processSteps_; }
+  [[nodiscard]] const HeartbeatTask& heartbeat() const noexcept { return heartbeat_; }
+  [[nodiscard]] const DemoProducerTask& producer() const noexcept { return *producer_; }
+  [[nodiscard]] const DemoConsumerTask& consumer() const noexcept { return *consumer_; }
+  [[nodiscard]] const DemoPool& payloadPool() const noexcept { return *pool_; }
+  // Overrun events not yet collected (main thread).
+  bool nextOverrun(OverrunEvent& out) noexcept { return overruns_.try_pop(out); }
+  [[nodiscard]] std::uint64_t overrunsLost() const noexcept { return overrunsLost_.load(std::memory_order_relaxed); }
+
+ private:
+  static void onOverrun(void* self, const rt::TaskSpec& task, rt::Nanos exec) noexcept;
+
+  Options options_;
+  std::array<rt::WorkerSpec, std::size(table::kWorkers)> workers_{};
+  std::vector<rt::StepResult> processSteps_;
+  std::unique_ptr<rt::Scheduler> scheduler_;
+  std::unique_ptr<DemoPool> pool_;
+  std::unique_ptr<DemoQueue> samples_;
+  HeartbeatTask heartbeat_;
+  std::unique_ptr<DemoProducerTask> producer_;
+  std::unique_ptr<DemoConsumerTask> consumer_;
+  rt::MpmcQueue<OverrunEvent> overruns_{64};
+  std::atomic<std::uint64_t> overrunsLost_{0};
+};
+
+}  // namespace explorb::app

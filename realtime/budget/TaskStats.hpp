@@ -1,0 +1,65 @@
+#pragma once
+// Per-task timing record (PX4's perf counters, F Prime's rate-group slip counters): execution time
+// (count, last, mean, p50, p99, max), budget overruns, deadline misses, skipped releases and start
+// jitter, all in storage fixed at construction.
+//
+// Written by exactly one thread (the worker that runs the task); readable by any thread at any time
+// without locks. snapshot() uses a sequence counter so the scalar fields it returns belong to the
+// same run; the percentiles come from histograms and are within 6.25 % (see Histogram).
+#include <atomic>
+#include <cstdint>
+
+#include "realtime/budget/Histogram.hpp"
+#include "realtime/time/Time.hpp"
+
+namespace explorb::rt {
+
+struct TaskStatsSnapshot {
+  std::uint64_t runs{0};
+  Nanos lastExec{0};
+  Nanos meanExec{0};
+  Nanos p50Exec{0};
+  Nanos p99Exec{0};
+  Nanos maxExec{0};
+  std::uint64_t budgetOverruns{0};   // runs whose execution time exceeded the budget
+  std::uint64_t deadlineMisses{0};   // periodic runs that ended after their deadline
+  std::uint64_t skippedReleases{0};  // periodic releases dropped by the skip overrun policy
+  Nanos lastJitter{0};               // start - release (periodic) or start - trigger (data)
+  Nanos minJitter{0};
+  Nanos maxJitter{0};
+  Nanos p99AbsJitter{0};
+  bool consistent{true};             // false if the writer kept racing the reader (fields may mix runs)
+};
+
+class TaskStats {
+ public:
+  // Writer side: one completed run.
+  void recordRun(Nanos exec, Nanos jitter, bool overBudget, bool missedDeadline) noexcept;
+  void recordSkipped(std::uint64_t releases) noexcept;
+
+  // Reader side.
+  [[nodiscard]] TaskStatsSnapshot snapshot() const noexcept;
+  [[nodiscard]] std::uint64_t runs() const noexcept { return runs_.load(std::memory_order_relaxed); }
+
+ private:
+  template <typename T>
+  static void bump(std::atomic<T>& a, T by) noexcept {
+    a.store(a.load(std::memory_order_relaxed) + by, std::memory_order_relaxed);
+  }
+
+  std::atomic<std::uint32_t> seq_{0};  // odd while a write is in progress
+  std::atomic<std::uint64_t> runs_{0};
+  std::atomic<Nanos> lastExec_{0};
+  std::atomic<Nanos> sumExec_{0};
+  std::atomic<Nanos> maxExec_{0};
+  std::atomic<std::uint64_t> budgetOverruns_{0};
+  std::atomic<std::uint64_t> deadlineMisses_{0};
+  std::atomic<std::uint64_t> skippedReleases_{0};
+  std::atomic<Nanos> lastJitter_{0};
+  std::atomic<Nanos> minJitter_{0};
+  std::atomic<Nanos> maxJitter_{0};
+  Histogram exec_;
+  Histogram absJitter_;
+};
+
+}  // namespace explorb::rt

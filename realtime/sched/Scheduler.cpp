@@ -1,0 +1,199 @@
+#include "realtime/sched/Scheduler.hpp"
+
+#include <sys/syscall.h>
+#include <unistd.h>
+
+#include <cstring>
+#include <thread>
+
+namespace explorb::rt {
+
+Scheduler::Scheduler(std::span<const WorkerSpec> workers, std::span<const TaskSpec> tasks,
+                     Clock& trigger)
+    : workers_(workers), tasks_(tasks), trigger_(trigger) {
+  if (workers.empty()) errors_.push_back("the task table declares no workers");
+  if (workers.size() > kMaxWorkers) {
+    errors_.push_back("the task table declares " + std::to_string(workers.size()) +
+                      " workers; at most " + std::to_string(kMaxWorkers) + " are supported");
+  }
+  if (tasks.size() > kMaxTasks) {
+    errors_.push_back("the task table declares " + std::to_string(tasks.size()) +
+                      " tasks; at most " + std::to_string(kMaxTasks) + " are supported");
+  }
+  if (!errors_.empty()) return;
+
+  for (std::size_t w = 0; w < workers.size(); ++w) {
+    for (std::size_t v = 0; v < w; ++v) {
+      if (workers[v].name == workers[w].name) {
+        errors_.push_back("worker '" + std::string(workers[w].name) + "' is declared twice");
+      }
+    }
+    if (workers[w].priority < 0 || workers[w].priority > 99) {
+      errors_.push_back("worker '" + std::string(workers[w].name) + "': priority " +
+                        std::to_string(workers[w].priority) + " is outside 0..99");
+    }
+    queues_.push_back(std::make_unique<WorkQueue>(trigger, MonotonicClock::instance()));
+    workerState_[w].spec = &workers[w];
+    workerState_[w].queue = queues_.back().get();
+    workerState_[w].go = &go_;
+    queues_.back()->setWakeEvent(&workerState_[w].wake);
+  }
+
+  stats_ = std::make_unique<TaskStats[]>(tasks.size());
+  std::array<int, kMaxWorkers> perWorker{};
+  for (std::size_t t = 0; t < tasks.size(); ++t) {
+    const TaskSpec& spec = tasks[t];
+    const std::string name(spec.name);
+    for (std::size_t u = 0; u < t; ++u) {
+      if (tasks[u].name == spec.name) errors_.push_back("task '" + name + "' is declared twice");
+    }
+    taskWorker_[t] = -1;
+    for (std::size_t w = 0; w < workers.size(); ++w) {
+      if (workers[w].name == spec.worker) taskWorker_[t] = static_cast<int>(w);
+    }
+    if (taskWorker_[t] < 0) {
+      errors_.push_back("task '" + name + "' runs on worker '" + std::string(spec.worker) +
+                        "', which the table does not declare");
+      continue;
+    }
+    // Slots are assigned in table order, exactly as start() adds the tasks to their queues.
+    const int slot = perWorker[static_cast<std::size_t>(taskWorker_[t])]++;
+    if (slot >= static_cast<int>(WorkQueue::kMaxTasks)) {
+      errors_.push_back("worker '" + std::string(spec.worker) + "' has more than " +
+                        std::to_string(WorkQueue::kMaxTasks) + " tasks");
+    }
+    taskSlot_[t] = slot;
+    if (spec.trigger == Trigger::Periodic && spec.period <= 0) {
+      errors_.push_back("periodic task '" + name + "' needs a period > 0");
+    }
+    if (spec.trigger == Trigger::Data && spec.period != 0) {
+      errors_.push_back("data-triggered task '" + name + "' must have period 0");
+    }
+    if (spec.budget < 0) errors_.push_back("task '" + name + "' has a negative budget");
+  }
+}
+
+Scheduler::~Scheduler() { stop(); }
+
+std::optional<std::size_t> Scheduler::taskIndex(std::string_view name) const noexcept {
+  for (std::size_t t = 0; t < tasks_.size(); ++t) {
+    if (tasks_[t].name == name) return t;
+  }
+  return std::nullopt;
+}
+
+bool Scheduler::bind(std::string_view task, Runnable& body) {
+  const auto t = taskIndex(task);
+  if (!t || started_) return false;
+  bodies_[*t] = &body;
+  return true;
+}
+
+void Scheduler::setOverrunHook(OverrunHook hook) noexcept {
+  for (auto& q : queues_) q->setOverrunHook(hook);
+}
+
+TaskNotifier Scheduler::notifier(std::string_view task) noexcept {
+  const auto t = taskIndex(task);
+  if (!t || !errors_.empty() || tasks_[*t].trigger != Trigger::Data) return {};
+  return TaskNotifier(queues_[static_cast<std::size_t>(taskWorker_[*t])].get(), taskSlot_[*t]);
+}
+
+pid_t Scheduler::workerThreadId(std::size_t i) const noexcept {
+  return workerState_[i].tid.load(std::memory_order_acquire);
+}
+
+std::vector<Scheduler::WorkerReport> Scheduler::workerReports() const {
+  std::vector<WorkerReport> out;
+  for (std::size_t w = 0; w < workers_.size(); ++w) {
+    const Worker& worker = workerState_[w];
+    if (worker.ready.load(std::memory_order_acquire)) out.push_back({worker.spec->name, worker.steps});
+  }
+  return out;
+}
+
+void Scheduler::wakeAll(void* self) noexcept {
+  auto* s = static_cast<Scheduler*>(self);
+  for (std::size_t w = 0; w < s->workers_.size(); ++w) s->workerState_[w].wake.notify();
+}
+
+std::string Scheduler::start() {
+  if (started_) return "the scheduler is already started";
+  if (!errors_.empty()) return "task table: " + errors_.front();
+  for (std::size_t t = 0; t < tasks_.size(); ++t) {
+    if (bodies_[t] == nullptr) return "task '" + std::string(tasks_[t].name) + "' has no body bound";
+  }
+  for (std::size_t t = 0; t < tasks_.size(); ++t) {
+    queues_[static_cast<std::size_t>(taskWorker_[t])]->add(tasks_[t], *bodies_[t], stats_[t]);
+  }
+  // A simulation clock wakes every worker when it advances (ROS use_sim_time).
+  if (!trigger_.addWakeHook(&Scheduler::wakeAll, this)) return "the trigger clock's wake-hook table is full";
+
+  for (std::size_t w = 0; w < workers_.size(); ++w) {
+    Worker& worker = workerState_[w];
+    pthread_attr_t attr;
+    pthread_attr_init(&attr);
+    pthread_attr_setstacksize(&attr, worker.spec->stackBytes);
+    const int err = pthread_create(&worker.thread, &attr, &Scheduler::threadMain, &worker);
+    pthread_attr_destroy(&attr);
+    if (err != 0) {
+      stop();
+      return "could not create worker thread '" + std::string(worker.spec->name) +
+             "': " + std::strerror(err);
+    }
+    worker.running = true;
+    // Thread names are limited to 15 characters.
+    std::string shortName(worker.spec->name.substr(0, 15));
+    pthread_setname_np(worker.thread, shortName.c_str());
+  }
+  for (std::size_t w = 0; w < workers_.size(); ++w) {
+    while (!workerState_[w].ready.load(std::memory_order_acquire)) std::this_thread::yield();
+  }
+  // Every worker is ready: release the first periods together, a millisecond from now.
+  const Nanos t0 = trigger_.now() + kNanosPerMilli;
+  for (auto& q : queues_) q->start(t0);
+  go_.store(true, std::memory_order_release);
+  for (std::size_t w = 0; w < workers_.size(); ++w) workerState_[w].wake.notify();
+  started_ = true;
+  return {};
+}
+
+void Scheduler::stop() noexcept {
+  for (auto& q : queues_) q->requestStop();
+  go_.store(true, std::memory_order_release);  // a worker still waiting to go sees the stop
+  for (std::size_t w = 0; w < workers_.size() && w < kMaxWorkers; ++w) {
+    Worker& worker = workerState_[w];
+    if (!worker.running) continue;
+    worker.wake.notify();
+    pthread_join(worker.thread, nullptr);
+    worker.running = false;
+  }
+}
+
+void* Scheduler::threadMain(void* arg) noexcept {
+  auto& worker = *static_cast<Worker*>(arg);
+  worker.tid.store(static_cast<pid_t>(syscall(SYS_gettid)), std::memory_order_release);
+  try {
+    worker.steps.push_back(setRealtimePriority(worker.spec->priority));
+    worker.steps.push_back(setCpuAffinity(worker.spec->cpu));
+    // Touch most of the stack now so that no run page-faults on it; leave room for this frame.
+    worker.steps.push_back(prefaultStack(worker.spec->stackBytes / 2));
+  } catch (...) {
+    // Reports are start-up conveniences; running on without them beats dying.
+  }
+  worker.ready.store(true, std::memory_order_release);
+  while (!worker.go->load(std::memory_order_acquire)) worker.wake.waitUntil(kNever);
+
+  WorkQueue& queue = *worker.queue;
+  const bool monotonic = queue.triggerClock().isMonotonic();
+  while (!queue.stopRequested()) {
+    const Nanos next = queue.dispatch();
+    if (queue.stopRequested()) break;
+    // On the monotonic clock, sleep to the absolute deadline. On a simulation clock the deadline
+    // is in sim time: the clock's wake hook wakes us on every advance; the timeout is a safety net.
+    worker.wake.waitUntil(monotonic ? next : monotonicNow() + 50 * kNanosPerMilli);
+  }
+  return nullptr;
+}
+
+}  // namespace explorb::rt

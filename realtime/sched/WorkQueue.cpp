@@ -1,0 +1,92 @@
+#include "realtime/sched/WorkQueue.hpp"
+
+#include <algorithm>
+
+namespace explorb::rt {
+
+int WorkQueue::add(const TaskSpec& spec, Runnable& body, TaskStats& stats) {
+  if (count_ == kMaxTasks) return -1;
+  const std::size_t slot = count_++;
+  Entry& e = entries_[slot];
+  e.spec = &spec;
+  e.body = &body;
+  e.stats = &stats;
+  // Keep order_ sorted by priority, highest first; equal priorities keep declaration order.
+  std::size_t pos = slot;
+  while (pos > 0 && entries_[order_[pos - 1]].spec->priority < spec.priority) {
+    order_[pos] = order_[pos - 1];
+    --pos;
+  }
+  order_[pos] = slot;
+  return static_cast<int>(slot);
+}
+
+void WorkQueue::start(Nanos t0) noexcept {
+  for (std::size_t i = 0; i < count_; ++i) {
+    Entry& e = entries_[i];
+    e.nextRelease = e.spec->trigger == Trigger::Periodic ? t0 : kNever;
+  }
+}
+
+bool WorkQueue::ready(const Entry& e, Nanos now) const noexcept {
+  if (e.spec->trigger == Trigger::Data) {
+    return e.pendingSince.load(std::memory_order_acquire) != kNever;
+  }
+  return e.nextRelease <= now;
+}
+
+Nanos WorkQueue::dispatch() noexcept {
+  while (!stopRequested()) {
+    const Nanos now = trigger_.now();
+    Entry* next = nullptr;
+    for (std::size_t i = 0; i < count_ && next == nullptr; ++i) {
+      Entry& e = entries_[order_[i]];
+      if (ready(e, now)) next = &e;
+    }
+    if (next == nullptr) break;
+    run(*next, now);
+  }
+  Nanos earliest = kNever;
+  for (std::size_t i = 0; i < count_; ++i) earliest = std::min(earliest, entries_[i].nextRelease);
+  return earliest;
+}
+
+void WorkQueue::run(Entry& e, Nanos now) noexcept {
+  const TaskSpec& spec = *e.spec;
+  Nanos release = 0;
+  if (spec.trigger == Trigger::Periodic) {
+    release = e.nextRelease;
+    if (now - release >= spec.period) {  // started a period or more late: skip, never catch up
+      const Nanos skipped = (now - release) / spec.period;
+      release += skipped * spec.period;
+      e.stats->recordSkipped(static_cast<std::uint64_t>(skipped));
+    }
+    e.nextRelease = release + spec.period;
+  } else {
+    release = e.pendingSince.exchange(kNever, std::memory_order_acq_rel);
+  }
+
+  const Nanos begin = budget_.now();
+  e.body->run(TaskContext{now, release});
+  const Nanos exec = budget_.now() - begin;
+
+  const bool overBudget = spec.budget > 0 && exec > spec.budget;
+  const bool missed = spec.trigger == Trigger::Periodic && trigger_.now() > release + spec.period;
+  e.stats->recordRun(exec, now - release, overBudget, missed);
+  if (overBudget && hook_.fn != nullptr) hook_.fn(hook_.context, spec, exec);
+}
+
+void WorkQueue::notify(int slot) noexcept {
+  Entry& e = entries_[static_cast<std::size_t>(slot)];
+  Nanos expected = kNever;
+  // Keep the time of the first unserved notify (for the trigger-to-start latency).
+  e.pendingSince.compare_exchange_strong(expected, trigger_.now(), std::memory_order_acq_rel);
+  if (wake_ != nullptr) wake_->notify();
+}
+
+void WorkQueue::requestStop() noexcept {
+  stop_.store(true, std::memory_order_release);
+  if (wake_ != nullptr) wake_->notify();
+}
+
+}  // namespace explorb::rt

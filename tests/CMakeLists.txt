@@ -1,0 +1,8 @@
+find_package(GTest REQUIRED)
+add_subdirectory(support)
+add_subdirectory(unit)
+add_subdirectory(integration)
+add_subdirectory(timing)
+if(EXPLORB_BUILD_BENCHMARKS)
+  add_subdirectory(benchmark)
+endif()

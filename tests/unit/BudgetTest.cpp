@@ -1,0 +1,112 @@
+// Budget accounting: the histogram's error bound, and TaskStats' counters and snapshots.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <random>
+#include <thread>
+#include <vector>
+
+#include "realtime/budget/Histogram.hpp"
+#include "realtime/budget/TaskStats.hpp"
+
+namespace explorb::rt {
+namespace {
+
+TEST(Histogram, BucketsTileTheRangeWithBoundedWidth) {
+  std::mt19937_64 rng(1);
+  for (int i = 0; i < 100000; ++i) {
+    const Nanos v = static_cast<Nanos>(rng() >> (21 + rng() % 43));  // 0 .. 2^43 - 1: the covered range
+    const std::size_t b = Histogram::bucketOf(v);
+    ASSERT_LT(b, Histogram::kBuckets);
+    ASSERT_LE(Histogram::lowerBound(b), v);
+    ASSERT_GT(Histogram::lowerBound(b) + Histogram::width(b), v);
+    if (v >= 16) {
+      ASSERT_LE(static_cast<double>(Histogram::width(b)) / static_cast<double>(v), 1.0 / 16);
+    }
+  }
+  EXPECT_EQ(Histogram::bucketOf(-5), 0u);
+  EXPECT_EQ(Histogram::bucketOf(Nanos{1} << 50), Histogram::kBuckets - 1) << "larger values clamp";
+  EXPECT_EQ(Histogram::lowerBound(Histogram::kBuckets - 1) + Histogram::width(Histogram::kBuckets - 1),
+            Nanos{1} << 43);
+}
+
+TEST(Histogram, QuantilesWithinTheStatedError) {
+  std::mt19937_64 rng(2);
+  std::lognormal_distribution<double> dist(13.0, 1.0);  // ~0.4 ms median, long tail
+  Histogram h;
+  std::vector<Nanos> values;
+  for (int i = 0; i < 20000; ++i) {
+    values.push_back(static_cast<Nanos>(dist(rng)));
+    h.record(values.back());
+  }
+  std::sort(values.begin(), values.end());
+  for (double q : {0.5, 0.9, 0.99, 0.999}) {
+    const auto exact = static_cast<double>(values[static_cast<std::size_t>(q * 20000) - 1]);
+    EXPECT_NEAR(static_cast<double>(h.quantile(q)), exact, exact * 0.0625) << "q = " << q;
+  }
+  EXPECT_EQ(h.total(), 20000u);
+  h.reset();
+  EXPECT_EQ(h.quantile(0.5), 0);
+}
+
+TEST(TaskStats, CountsRunsOverrunsMissesAndJitter) {
+  TaskStats s;
+  s.recordRun(1000, 50, false, false);
+  s.recordRun(3000, -20, true, false);
+  s.recordRun(2000, 400, false, true);
+  s.recordSkipped(4);
+  const TaskStatsSnapshot snap = s.snapshot();
+  EXPECT_EQ(snap.runs, 3u);
+  EXPECT_EQ(snap.lastExec, 2000);
+  EXPECT_EQ(snap.meanExec, 2000);
+  EXPECT_EQ(snap.maxExec, 3000);
+  EXPECT_EQ(snap.budgetOverruns, 1u);
+  EXPECT_EQ(snap.deadlineMisses, 1u);
+  EXPECT_EQ(snap.skippedReleases, 4u);
+  EXPECT_EQ(snap.lastJitter, 400);
+  EXPECT_EQ(snap.minJitter, -20);
+  EXPECT_EQ(snap.maxJitter, 400);
+  EXPECT_LE(snap.p99Exec, snap.maxExec);
+  EXPECT_NEAR(static_cast<double>(snap.p50Exec), 2000, 2000 * 0.0625);
+  EXPECT_NEAR(static_cast<double>(snap.p99AbsJitter), 400, 400 * 0.0625);
+}
+
+TEST(TaskStats, EmptySnapshotIsZero) {
+  const TaskStatsSnapshot snap = TaskStats{}.snapshot();
+  EXPECT_EQ(snap.runs, 0u);
+  EXPECT_EQ(snap.meanExec, 0);
+  EXPECT_EQ(snap.p99Exec, 0);
+}
+
+// A reader on another thread always sees a consistent record: with exec = jitter = run number,
+// the mean can never exceed the maximum, and the last value is the maximum.
+TEST(TaskStats, ConcurrentReaderSeesConsistentSnapshots) {
+  TaskStats s;
+  constexpr int kRuns = 100000;
+  std::atomic<bool> done{false};
+  std::thread writer([&] {
+    for (int i = 1; i <= kRuns; ++i) s.recordRun(i, i, false, false);
+    done = true;
+  });
+  std::uint64_t lastRuns = 0;
+  std::uint64_t consistentReads = 0;
+  bool finished = false;
+  do {
+    finished = done.load();
+    const TaskStatsSnapshot snap = s.snapshot();
+    ASSERT_GE(snap.runs, lastRuns);
+    lastRuns = snap.runs;
+    if (snap.runs == 0 || !snap.consistent) continue;
+    ++consistentReads;
+    ASSERT_EQ(snap.lastExec, static_cast<Nanos>(snap.runs));
+    ASSERT_EQ(snap.maxExec, static_cast<Nanos>(snap.runs));
+    ASSERT_LE(snap.meanExec, snap.maxExec);
+  } while (!finished);
+  writer.join();
+  EXPECT_GT(consistentReads, 0u);
+  EXPECT_TRUE(s.snapshot().consistent);
+  EXPECT_EQ(s.snapshot().runs, static_cast<std::uint64_t>(kRuns));
+}
+
+}  // namespace
+}  // namespace explorb::rt

@@ -1,0 +1,25 @@
+# Unit tests: one executable per component, label "unit". Every executable links the allocation
+# counter, so any test may prove that a path allocates nothing.
+function(explorb_unit_test name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES} $<TARGET_OBJECTS:explorb_test_alloc_counter>)
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
+  target_compile_definitions(${name} PRIVATE EXPLORB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest_main explorb_warnings)
+  add_test(NAME ${name} COMMAND ${name})
+  set_tests_properties(${name} PROPERTIES LABELS "unit;${ARG_LABEL}" TIMEOUT 120)
+endfunction()
+
+# realtime/ (also run under TSan and ASan+UBSan: see toolchain/test.sh)
+explorb_unit_test(unit_rt_spsc_queue SOURCES SpscQueueTest.cpp LIBS explorb_rt_queues)
+explorb_unit_test(unit_rt_mpmc_queue SOURCES MpmcQueueTest.cpp LIBS explorb_rt_queues)
+explorb_unit_test(unit_rt_mailbox SOURCES MailboxTest.cpp LIBS explorb_rt_queues)
+explorb_unit_test(unit_rt_object_pool SOURCES ObjectPoolTest.cpp LIBS explorb_rt_queues)
+explorb_unit_test(unit_rt_budget SOURCES BudgetTest.cpp LIBS explorb_rt_budget)
+explorb_unit_test(unit_rt_work_queue SOURCES WorkQueueTest.cpp LIBS explorb_rt_sched)
+explorb_unit_test(unit_rt_wake_event SOURCES WakeEventTest.cpp LIBS explorb_rt_sched)
+explorb_unit_test(unit_rt_scheduler SOURCES SchedulerTest.cpp LIBS explorb_rt_sched explorb_rt_queues)
+
+# firmware_app/
+explorb_unit_test(unit_app_config SOURCES ConfigTest.cpp LIBS explorb_config explorb_app)
+explorb_unit_test(unit_app_deployment SOURCES DeploymentTest.cpp LIBS explorb_app)

@@ -1,0 +1,119 @@
+// Configuration and command-line errors: each names the entry and what was expected.
+#include <gtest/gtest.h>
+
+#include <variant>
+
+#include "firmware_app/app/CommandLine.hpp"
+#include "firmware_app/config/ConfigLoader.hpp"
+
+namespace explorb::app {
+namespace {
+
+std::string errorOf(const std::string& yaml) {
+  const auto r = parseConfig(yaml, "test.yaml");
+  const auto* e = std::get_if<ConfigError>(&r);
+  return e == nullptr ? std::string("<no error>") : e->message;
+}
+
+Options optionsOf(const std::string& yaml) {
+  const auto r = parseConfig(yaml, "test.yaml");
+  EXPECT_TRUE(std::holds_alternative<Options>(r)) << errorOf(yaml);
+  return std::holds_alternative<Options>(r) ? std::get<Options>(r) : Options{};
+}
+
+TEST(Config, EmptyFileGivesDefaults) {
+  const Options o = optionsOf("");
+  EXPECT_DOUBLE_EQ(o.run.durationS, 3.0);
+  EXPECT_TRUE(o.realtime.lockMemory);
+  EXPECT_EQ(o.demo.payloadKiB, 64u);
+}
+
+TEST(Config, ReadsEveryEntry) {
+  const Options o = optionsOf(
+      "run: {duration_s: 1.5}\n"
+      "realtime: {lock_memory: false, prefault_heap_mib: 0, sched_fifo: false, cpu_affinity: false}\n"
+      "demo: {payload_kib: 4}\n");
+  EXPECT_DOUBLE_EQ(o.run.durationS, 1.5);
+  EXPECT_FALSE(o.realtime.lockMemory);
+  EXPECT_EQ(o.realtime.prefaultHeapMiB, 0u);
+  EXPECT_FALSE(o.realtime.schedFifo);
+  EXPECT_FALSE(o.realtime.cpuAffinity);
+  EXPECT_EQ(o.demo.payloadKiB, 4u);
+}
+
+TEST(Config, ShippedFileIsValidAndHoldsTheDefaults) {
+  const auto r = loadConfigFile(std::string(EXPLORB_SOURCE_DIR) + "/firmware_app/config/explorb.yaml");
+  ASSERT_TRUE(std::holds_alternative<Options>(r));
+  const Options& o = std::get<Options>(r);
+  const Options d;
+  EXPECT_DOUBLE_EQ(o.run.durationS, d.run.durationS);
+  EXPECT_EQ(o.realtime.prefaultHeapMiB, d.realtime.prefaultHeapMiB);
+  EXPECT_EQ(o.demo.payloadKiB, d.demo.payloadKiB);
+}
+
+TEST(Config, UnknownSectionAndKeyAreNamedWithTheAlternatives) {
+  EXPECT_EQ(errorOf("rum: {duration_s: 1}\n"),
+            "test.yaml: unknown section 'rum'; expected one of: run, realtime, demo");
+  EXPECT_EQ(errorOf("realtime: {lock_memroy: true}\n"),
+            "test.yaml: unknown key 'realtime.lock_memroy'; realtime accepts: lock_memory, "
+            "prefault_heap_mib, sched_fifo, cpu_affinity");
+}
+
+TEST(Config, WrongTypesAreNamed) {
+  EXPECT_EQ(errorOf("run: {duration_s: soon}\n"),
+            "test.yaml: run.duration_s: expected a number in 0..86400 (s), got \"soon\"");
+  EXPECT_EQ(errorOf("realtime: {lock_memory: 1}\n"),
+            "test.yaml: realtime.lock_memory: expected true or false, got \"1\"");
+  EXPECT_EQ(errorOf("run: {duration_s: true}\n"),
+            "test.yaml: run.duration_s: expected a number in 0..86400 (s), got \"true\"");
+  EXPECT_EQ(errorOf("demo: {payload_kib: [1, 2]}\n"),
+            "test.yaml: demo.payload_kib: expected an integer in 1..16384 (KiB), got a list");
+  EXPECT_EQ(errorOf("run: 5\n"),
+            "test.yaml: run: expected a mapping of keys (duration_s), got \"5\"");
+  EXPECT_EQ(errorOf("- a\n- b\n"),
+            "test.yaml: expected a mapping of sections (run, realtime, demo), got a list");
+}
+
+TEST(Config, OutOfRangeAndNonIntegerAreNamed) {
+  EXPECT_EQ(errorOf("realtime: {prefault_heap_mib: 5000}\n"),
+            "test.yaml: realtime.prefault_heap_mib: expected an integer in 0..4096 (MiB), got \"5000\"");
+  EXPECT_EQ(errorOf("demo: {payload_kib: 2.5}\n"),
+            "test.yaml: demo.payload_kib: expected an integer in 1..16384 (KiB), got \"2.5\"");
+  EXPECT_EQ(errorOf("run: {duration_s: -1}\n"),
+            "test.yaml: run.duration_s: expected a number in 0..86400 (s), got \"-1\"");
+  EXPECT_EQ(errorOf("run: {duration_s: .nan}\n"),
+            "test.yaml: run.duration_s: expected a number in 0..86400 (s), got \".nan\"");
+}
+
+TEST(Config, BrokenYamlNamesTheLine) {
+  const std::string e = errorOf("run:\n  duration_s: [1\n");
+  EXPECT_EQ(e.rfind("test.yaml: not valid YAML at line ", 0), 0u) << e;
+}
+
+TEST(Config, MissingFileIsNamed) {
+  const auto r = loadConfigFile("/nonexistent/explorb.yaml");
+  ASSERT_TRUE(std::holds_alternative<ConfigError>(r));
+  EXPECT_EQ(std::get<ConfigError>(r).message,
+            "/nonexistent/explorb.yaml: cannot open the configuration file (expected a readable YAML file)");
+}
+
+TEST(CommandLine, ParsesAndRejects) {
+  const auto ok = parseCommandLine({"--config", "x.yaml", "--self-check", "--duration", "2.5"});
+  ASSERT_TRUE(std::holds_alternative<CommandLine>(ok));
+  const CommandLine& cl = std::get<CommandLine>(ok);
+  EXPECT_EQ(cl.configPath, "x.yaml");
+  EXPECT_TRUE(cl.selfCheck);
+  EXPECT_DOUBLE_EQ(*cl.durationS, 2.5);
+
+  auto error = [](std::vector<std::string> args) {
+    const auto r = parseCommandLine(args);
+    return std::holds_alternative<UsageError>(r) ? std::get<UsageError>(r).message : "<no error>";
+  };
+  EXPECT_EQ(error({"--frobnicate"}), "unknown argument \"--frobnicate\" (see --help)");
+  EXPECT_EQ(error({"--config"}), "--config needs a FILE argument");
+  EXPECT_EQ(error({"--duration", "abc"}), "--duration: expected a number of seconds in 0..86400, got \"abc\"");
+  EXPECT_EQ(error({"--duration", "-3"}), "--duration: expected a number of seconds in 0..86400, got \"-3\"");
+}
+
+}  // namespace
+}  // namespace explorb::app
