@@ -37,6 +37,8 @@ const std::vector<Entry>& schema() {
        [](Options& o, double v) { o.realtime.schedFifo = v != 0.0; }},
       {"realtime", "cpu_affinity", Kind::Bool, 0, 1, "",
        [](Options& o, double v) { o.realtime.cpuAffinity = v != 0.0; }},
+      {"realtime", "cpu_latency_qos", Kind::Bool, 0, 1, "",
+       [](Options& o, double v) { o.realtime.cpuLatencyQos = v != 0.0; }},
       {"demo", "payload_kib", Kind::Integer, 1, 16384, "KiB",
        [](Options& o, double v) { o.demo.payloadKiB = static_cast<std::uint32_t>(v); }},
   };

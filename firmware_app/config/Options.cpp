@@ -8,7 +8,8 @@ void Options::print(std::ostream& os) const {
      << "realtime:\n  lock_memory: " << b(realtime.lockMemory)
      << "\n  prefault_heap_mib: " << realtime.prefaultHeapMiB
      << "\n  sched_fifo: " << b(realtime.schedFifo)
-     << "\n  cpu_affinity: " << b(realtime.cpuAffinity) << "\n"
+     << "\n  cpu_affinity: " << b(realtime.cpuAffinity)
+     << "\n  cpu_latency_qos: " << b(realtime.cpuLatencyQos) << "\n"
      << "demo:\n  payload_kib: " << demo.payloadKiB << "\n";
 }
 

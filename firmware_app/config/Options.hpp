@@ -15,6 +15,7 @@ struct RealtimeOptions {
   std::uint32_t prefaultHeapMiB{64};  // realtime.prefault_heap_mib: heap touched at start-up
   bool schedFifo{true};             // realtime.sched_fifo: use the task table's SCHED_FIFO priorities
   bool cpuAffinity{true};           // realtime.cpu_affinity: use the task table's CPU pinning
+  bool cpuLatencyQos{true};         // realtime.cpu_latency_qos: hold /dev/cpu_dma_latency at 0
 };
 
 struct DemoOptions {

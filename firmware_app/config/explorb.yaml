@@ -7,5 +7,6 @@ realtime:
   prefault_heap_mib: 64    # heap touched at start-up so later allocations never page-fault, MiB (0..4096)
   sched_fifo: true         # give workers the task table's SCHED_FIFO priorities (warns if refused)
   cpu_affinity: true       # pin workers to the task table's CPUs (warns if refused)
+  cpu_latency_qos: true    # hold /dev/cpu_dma_latency at 0 us: no deep CPU idle states (warns if refused)
 demo:
   payload_kib: 64          # size of each payload of the demo pipeline, KiB (1..16384)

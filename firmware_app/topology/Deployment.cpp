@@ -24,8 +24,9 @@ std::string Deployment::start() {
     return "the task table lacks a task the deployment binds";
   }
   scheduler_->setOverrunHook({&Deployment::onOverrun, this});
-  processSteps_ = rt::setupProcess(
-      {options_.realtime.lockMemory, std::size_t{options_.realtime.prefaultHeapMiB} << 20});
+  processSteps_ = rt::setupProcess({options_.realtime.lockMemory,
+                                    std::size_t{options_.realtime.prefaultHeapMiB} << 20,
+                                    options_.realtime.cpuLatencyQos});
   return scheduler_->start();
 }
 

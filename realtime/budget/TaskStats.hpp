@@ -24,9 +24,10 @@ struct TaskStatsSnapshot {
   std::uint64_t budgetOverruns{0};   // runs whose execution time exceeded the budget
   std::uint64_t deadlineMisses{0};   // periodic runs that ended after their deadline
   std::uint64_t skippedReleases{0};  // periodic releases dropped by the skip overrun policy
-  Nanos lastJitter{0};               // start - release (periodic) or start - trigger (data)
+  Nanos lastJitter{0};               // start - due release (periodic) or start - trigger (data)
   Nanos minJitter{0};
   Nanos maxJitter{0};
+  Nanos p50AbsJitter{0};
   Nanos p99AbsJitter{0};
   bool consistent{true};             // false if the writer kept racing the reader (fields may mix runs)
 };
@@ -42,9 +43,22 @@ class TaskStats {
   [[nodiscard]] std::uint64_t runs() const noexcept { return runs_.load(std::memory_order_relaxed); }
 
  private:
+  // Sequence lock without fences (ThreadSanitizer does not model them): fields are stored with
+  // release, so the odd sequence value is visible before any of them, and loaded with acquire, so
+  // the reader's second sequence load cannot move before them. Both are plain moves on x86-64.
+  void beginWrite() noexcept;
+  void endWrite() noexcept;
+  template <typename T>
+  static void put(std::atomic<T>& a, T v) noexcept {
+    a.store(v, std::memory_order_release);
+  }
   template <typename T>
   static void bump(std::atomic<T>& a, T by) noexcept {
-    a.store(a.load(std::memory_order_relaxed) + by, std::memory_order_relaxed);
+    put(a, a.load(std::memory_order_relaxed) + by);
+  }
+  template <typename T>
+  static T get(const std::atomic<T>& a) noexcept {
+    return a.load(std::memory_order_acquire);
   }
 
   std::atomic<std::uint32_t> seq_{0};  // odd while a write is in progress

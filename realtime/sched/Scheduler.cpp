@@ -133,8 +133,8 @@ std::string Scheduler::start() {
     Worker& worker = workerState_[w];
     pthread_attr_t attr;
     pthread_attr_init(&attr);
-    pthread_attr_setstacksize(&attr, worker.spec->stackBytes);
-    const int err = pthread_create(&worker.thread, &attr, &Scheduler::threadMain, &worker);
+    int err = pthread_attr_setstacksize(&attr, worker.spec->stackBytes);
+    if (err == 0) err = pthread_create(&worker.thread, &attr, &Scheduler::threadMain, &worker);
     pthread_attr_destroy(&attr);
     if (err != 0) {
       stop();

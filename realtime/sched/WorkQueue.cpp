@@ -54,8 +54,10 @@ Nanos WorkQueue::dispatch() noexcept {
 void WorkQueue::run(Entry& e, Nanos now) noexcept {
   const TaskSpec& spec = *e.spec;
   Nanos release = 0;
+  Nanos lateness = 0;  // start - the release that was due (before any skip): the true wake-up delay
   if (spec.trigger == Trigger::Periodic) {
     release = e.nextRelease;
+    lateness = now - release;
     if (now - release >= spec.period) {  // started a period or more late: skip, never catch up
       const Nanos skipped = (now - release) / spec.period;
       release += skipped * spec.period;
@@ -64,6 +66,7 @@ void WorkQueue::run(Entry& e, Nanos now) noexcept {
     e.nextRelease = release + spec.period;
   } else {
     release = e.pendingSince.exchange(kNever, std::memory_order_acq_rel);
+    lateness = now - release;
   }
 
   const Nanos begin = budget_.now();
@@ -72,7 +75,7 @@ void WorkQueue::run(Entry& e, Nanos now) noexcept {
 
   const bool overBudget = spec.budget > 0 && exec > spec.budget;
   const bool missed = spec.trigger == Trigger::Periodic && trigger_.now() > release + spec.period;
-  e.stats->recordRun(exec, now - release, overBudget, missed);
+  e.stats->recordRun(exec, lateness, overBudget, missed);
   if (overBudget && hook_.fn != nullptr) hook_.fn(hook_.context, spec, exec);
 }
 

@@ -8,7 +8,8 @@
 // Overrun policy (periodic tasks): a run that ends after its deadline (release + period) counts a
 // deadline miss. A task that starts a whole period or more after its release skips to the latest
 // release not after now and counts the releases it skipped; it never runs several times back to
-// back to catch up.
+// back to catch up. Start jitter is always measured from the release that was due, so a skip
+// shows in the jitter figures too.
 #include <array>
 #include <atomic>
 #include <cstddef>

@@ -1,5 +1,6 @@
 #include "realtime/startup/Startup.hpp"
 
+#include <fcntl.h>
 #include <malloc.h>
 #include <pthread.h>
 #include <sched.h>
@@ -9,6 +10,7 @@
 
 #include <alloca.h>
 #include <cerrno>
+#include <cstdint>
 #include <cstdlib>
 #include <cstring>
 
@@ -65,6 +67,27 @@ StepResult prefaultHeap(std::size_t bytes) {
   return r;
 }
 
+// cyclictest's trick: while /dev/cpu_dma_latency is held open with 0 written to it, the kernel
+// keeps every CPU out of idle states with an exit latency, so a timer wake-up does not first wait
+// for a core (or, in a VM, a halted vCPU) to come back. Released when the process exits.
+StepResult holdCpuLatency() {
+  StepResult r{"PM QoS cpu_dma_latency 0 us", false, {}};
+  static int fd = -1;
+  if (fd < 0) fd = open("/dev/cpu_dma_latency", O_WRONLY | O_CLOEXEC);
+  if (fd < 0) {
+    r.message = "refused (" + errnoText(errno) + "): CPUs may sleep in deep idle states; wake-ups are later";
+    return r;
+  }
+  const std::int32_t zero = 0;
+  if (write(fd, &zero, sizeof zero) != static_cast<ssize_t>(sizeof zero)) {
+    r.message = "write refused (" + errnoText(errno) + "): CPUs may sleep in deep idle states";
+    return r;
+  }
+  r.ok = true;
+  r.message = "CPUs kept out of deep idle states while explorb runs";
+  return r;
+}
+
 }  // namespace
 
 std::vector<StepResult> setupProcess(const ProcessSetup& setup) {
@@ -76,6 +99,7 @@ std::vector<StepResult> setupProcess(const ProcessSetup& setup) {
     out.push_back({"mlockall", true, "skipped (realtime.lock_memory: false)"});
   }
   out.push_back(prefaultHeap(setup.prefaultHeapBytes));
+  if (setup.holdCpuLatency) out.push_back(holdCpuLatency());
   return out;
 }
 
@@ -128,6 +152,25 @@ StepResult setCpuAffinity(int cpu) {
 
 StepResult prefaultStack(std::size_t bytes) {
   StepResult r{"prefault stack " + std::to_string(bytes >> 10) + " KiB", true, "touched"};
+  // Never touch past the end of this thread's stack: glibc carves static TLS out of the same
+  // mapping (large under sanitizers), so the usable part is smaller than the requested size.
+  pthread_attr_t attr;
+  void* low = nullptr;
+  std::size_t size = 0;
+  if (pthread_getattr_np(pthread_self(), &attr) == 0) {
+    pthread_attr_getstack(&attr, &low, &size);
+    pthread_attr_destroy(&attr);
+    const char marker = 0;
+    const auto used = static_cast<std::size_t>(reinterpret_cast<std::uintptr_t>(&marker) -
+                                               reinterpret_cast<std::uintptr_t>(low));
+    constexpr std::size_t kMargin = 32 * 1024;  // this frame, the callees, signal delivery
+    const std::size_t usable = used > kMargin ? used - kMargin : 0;
+    if (bytes > usable) {
+      bytes = usable;
+      r.step = "prefault stack " + std::to_string(bytes >> 10) + " KiB";
+      r.message = "touched all the stack left below this frame";
+    }
+  }
   auto* stack = static_cast<volatile char*>(alloca(bytes));
   const long page = sysconf(_SC_PAGESIZE);
   for (std::size_t i = 0; i < bytes; i += static_cast<std::size_t>(page)) stack[i] = 0;

@@ -18,6 +18,7 @@ struct StepResult {
 struct ProcessSetup {
   bool lockMemory{true};
   std::size_t prefaultHeapBytes{64u << 20};
+  bool holdCpuLatency{true};  // PM QoS: keep CPUs out of deep idle states while the process runs
 };
 
 // Process-wide steps, run once on the main thread before the workers start.

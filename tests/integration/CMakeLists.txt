@@ -1,1 +1,34 @@
-# placeholder
+# Integration tests of real processes (label "integration"). At this stage: the onboard binary's
+# command line, configuration errors and start-up self-check.
+set(EXPECT ${CMAKE_CURRENT_SOURCE_DIR}/expect_run.cmake)
+set(SCRATCH ${CMAKE_CURRENT_BINARY_DIR}/scratch)
+file(MAKE_DIRECTORY ${SCRATCH})
+
+# explorb_cli_test(NAME EXIT REGEX ARGS... [INPUT "yaml text"])
+function(explorb_cli_test name exit regex)
+  cmake_parse_arguments(ARG "" "INPUT" "ARGS" ${ARGN})
+  list(JOIN ARG_ARGS "|" args)
+  set(defs "-DCMD=$<TARGET_FILE:explorb>|${args}" -DEXPECT_EXIT=${exit} "-DEXPECT_OUTPUT=${regex}")
+  if(DEFINED ARG_INPUT)
+    list(APPEND defs -DINPUT_FILE=${SCRATCH}/${name}.yaml "-DINPUT_TEXT=${ARG_INPUT}")
+  endif()
+  add_test(NAME ${name} COMMAND ${CMAKE_COMMAND} ${defs} -P ${EXPECT})
+  set_tests_properties(${name} PROPERTIES LABELS "integration" TIMEOUT 120)
+endfunction()
+
+explorb_cli_test(explorb_help 0 "usage: explorb \\[--config FILE\\]" ARGS --help)
+explorb_cli_test(explorb_version 0 "explorb ${PROJECT_VERSION}" ARGS --version)
+explorb_cli_test(explorb_unknown_flag 2 "unknown argument \"--bogus\"" ARGS --bogus)
+explorb_cli_test(explorb_missing_config 2 "/nonexistent.yaml: cannot open the configuration file"
+                 ARGS --config /nonexistent.yaml)
+explorb_cli_test(explorb_config_unknown_key 2
+                 "unknown key 'realtime.lock_memroy'.*nothing was started"
+                 ARGS --config ${SCRATCH}/explorb_config_unknown_key.yaml INPUT "realtime:\n  lock_memroy: true\n")
+explorb_cli_test(explorb_config_wrong_type 2
+                 "run.duration_s: expected a number in 0..86400 \\(s\\), got \"soon\""
+                 ARGS --config ${SCRATCH}/explorb_config_wrong_type.yaml INPUT "run:\n  duration_s: soon\n")
+explorb_cli_test(explorb_config_out_of_range 2
+                 "realtime.prefault_heap_mib: expected an integer in 0..4096 \\(MiB\\), got \"99999\""
+                 ARGS --config ${SCRATCH}/explorb_config_out_of_range.yaml INPUT "realtime:\n  prefault_heap_mib: 99999\n")
+explorb_cli_test(explorb_self_check 0 "self-check: PASS"
+                 ARGS --config ${PROJECT_SOURCE_DIR}/firmware_app/config/explorb.yaml --self-check --duration 1.5)

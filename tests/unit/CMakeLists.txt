@@ -1,13 +1,16 @@
 # Unit tests: one executable per component, label "unit". Every executable links the allocation
 # counter, so any test may prove that a path allocates nothing.
+# explorb_unit_tests builds them all (the sanitizer presets build only this).
+add_custom_target(explorb_unit_tests)
 function(explorb_unit_test name)
   cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES} $<TARGET_OBJECTS:explorb_test_alloc_counter>)
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
   target_compile_definitions(${name} PRIVATE EXPLORB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest_main explorb_warnings)
+  add_dependencies(explorb_unit_tests ${name})
   add_test(NAME ${name} COMMAND ${name})
-  set_tests_properties(${name} PROPERTIES LABELS "unit;${ARG_LABEL}" TIMEOUT 120)
+  set_tests_properties(${name} PROPERTIES LABELS "unit" TIMEOUT 120)
 endfunction()
 
 # realtime/ (also run under TSan and ASan+UBSan: see toolchain/test.sh)

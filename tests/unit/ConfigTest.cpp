@@ -31,13 +31,15 @@ TEST(Config, EmptyFileGivesDefaults) {
 TEST(Config, ReadsEveryEntry) {
   const Options o = optionsOf(
       "run: {duration_s: 1.5}\n"
-      "realtime: {lock_memory: false, prefault_heap_mib: 0, sched_fifo: false, cpu_affinity: false}\n"
+      "realtime: {lock_memory: false, prefault_heap_mib: 0, sched_fifo: false, cpu_affinity: false,"
+      " cpu_latency_qos: false}\n"
       "demo: {payload_kib: 4}\n");
   EXPECT_DOUBLE_EQ(o.run.durationS, 1.5);
   EXPECT_FALSE(o.realtime.lockMemory);
   EXPECT_EQ(o.realtime.prefaultHeapMiB, 0u);
   EXPECT_FALSE(o.realtime.schedFifo);
   EXPECT_FALSE(o.realtime.cpuAffinity);
+  EXPECT_FALSE(o.realtime.cpuLatencyQos);
   EXPECT_EQ(o.demo.payloadKiB, 4u);
 }
 
@@ -56,7 +58,7 @@ TEST(Config, UnknownSectionAndKeyAreNamedWithTheAlternatives) {
             "test.yaml: unknown section 'rum'; expected one of: run, realtime, demo");
   EXPECT_EQ(errorOf("realtime: {lock_memroy: true}\n"),
             "test.yaml: unknown key 'realtime.lock_memroy'; realtime accepts: lock_memory, "
-            "prefault_heap_mib, sched_fifo, cpu_affinity");
+            "prefault_heap_mib, sched_fifo, cpu_affinity, cpu_latency_qos");
 }
 
 TEST(Config, WrongTypesAreNamed) {

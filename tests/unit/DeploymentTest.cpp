@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <filesystem>
 #include <thread>
 
 #include "firmware_app/app/Report.hpp"
@@ -12,10 +13,18 @@
 namespace explorb::app {
 namespace {
 
+// Threads of this process, from /proc/self/task.
+std::size_t threadCount() {
+  std::size_t n = 0;
+  for ([[maybe_unused]] const auto& entry : std::filesystem::directory_iterator("/proc/self/task")) ++n;
+  return n;
+}
+
 Options quietOptions() {
   Options o;
   o.realtime.lockMemory = false;  // keep the test process light
   o.realtime.prefaultHeapMiB = 0;
+  o.realtime.cpuLatencyQos = false;
   o.demo.payloadKiB = 16;
   return o;
 }
@@ -26,16 +35,20 @@ TEST(Deployment, TaskTableIsConsistent) {
 }
 
 TEST(Deployment, PipelineIsIntactAndWorkersDoNotAllocate) {
+  const std::size_t threadsBefore = threadCount();
   Deployment d(quietOptions());
   ASSERT_EQ(d.start(), "");
   std::this_thread::sleep_for(std::chrono::milliseconds(100));
   const rt::Scheduler& s = d.scheduler();
+  const std::size_t threadsRunning = threadCount();
+  EXPECT_EQ(threadsRunning, threadsBefore + s.workerCount()) << "exactly the table's workers";
   std::vector<std::uint64_t> before;
   for (std::size_t w = 0; w < s.workerCount(); ++w) before.push_back(test::allocationsOfThread(s.workerThreadId(w)));
   std::this_thread::sleep_for(std::chrono::milliseconds(400));
   for (std::size_t w = 0; w < s.workerCount(); ++w) {
     EXPECT_EQ(test::allocationsOfThread(s.workerThreadId(w)), before[w]) << "worker " << s.worker(w).name;
   }
+  EXPECT_EQ(threadCount(), threadsRunning) << "no thread is created after start-up";
   d.stop();
   EXPECT_GT(d.consumer().consumed(), 20u);
   for (const Check& c : selfChecks(d, 0.5)) {

@@ -114,6 +114,7 @@ TEST_F(WorkQueueTest, OverrunCountsAMissAndSkipsToTheGridWithoutCatchingUp) {
   EXPECT_EQ(snap.deadlineMisses, 1u);
   EXPECT_EQ(snap.skippedReleases, 1u);
   EXPECT_EQ(snap.runs, 2u) << "one late run, not a burst of catch-up runs";
+  EXPECT_EQ(snap.lastJitter, 15 * kMs) << "jitter counts from the release that was due (10 ms)";
 }
 
 TEST_F(WorkQueueTest, BudgetOverrunIsCountedAndReportedThroughTheHook) {
