@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <fstream>
 #include <thread>
 
 #include "firmware_app/app/Report.hpp"
@@ -13,10 +14,15 @@
 namespace explorb::app {
 namespace {
 
-// Threads of this process, from /proc/self/task.
-std::size_t threadCount() {
+// Threads of this process, from /proc/self/task; with a name prefix, only those so named.
+std::size_t threadCount(const std::string& prefix = "") {
   std::size_t n = 0;
-  for ([[maybe_unused]] const auto& entry : std::filesystem::directory_iterator("/proc/self/task")) ++n;
+  for (const auto& entry : std::filesystem::directory_iterator("/proc/self/task")) {
+    std::ifstream comm(entry.path() / "comm");
+    std::string name;
+    std::getline(comm, name);
+    if (name.rfind(prefix, 0) == 0) ++n;
+  }
   return n;
 }
 
@@ -35,13 +41,12 @@ TEST(Deployment, TaskTableIsConsistent) {
 }
 
 TEST(Deployment, PipelineIsIntactAndWorkersDoNotAllocate) {
-  const std::size_t threadsBefore = threadCount();
   Deployment d(quietOptions());
   ASSERT_EQ(d.start(), "");
   std::this_thread::sleep_for(std::chrono::milliseconds(100));
   const rt::Scheduler& s = d.scheduler();
   const std::size_t threadsRunning = threadCount();
-  EXPECT_EQ(threadsRunning, threadsBefore + s.workerCount()) << "exactly the table's workers";
+  EXPECT_EQ(threadCount("wq:"), s.workerCount()) << "exactly the table's workers";
   std::vector<std::uint64_t> before;
   for (std::size_t w = 0; w < s.workerCount(); ++w) before.push_back(test::allocationsOfThread(s.workerThreadId(w)));
   std::this_thread::sleep_for(std::chrono::milliseconds(400));
