@@ -25,6 +25,9 @@ namespace explorb::rt {
 template <typename T>
 class SpscQueue {
   static_assert(std::is_nothrow_destructible_v<T>, "elements must be nothrow destructible");
+  // Slots start on a cache line, so a slot the consumer reads never shares a line with the slot
+  // the producer writes next unless elements are smaller than a line.
+  static constexpr std::size_t kStorageAlign = alignof(T) > kCacheLine ? alignof(T) : kCacheLine;
 
  public:
   explicit SpscQueue(std::size_t capacity)
@@ -36,7 +39,7 @@ class SpscQueue {
   ~SpscQueue() {  // no other thread may use the queue any more: destroy what is left in place
     const std::size_t end = write_.load(std::memory_order_acquire);
     for (std::size_t i = read_.load(std::memory_order_relaxed); i != end; i = increment(i)) slot(i)->~T();
-    ::operator delete(storage_, std::align_val_t{alignof(T)});
+    ::operator delete(storage_, std::align_val_t{kStorageAlign});
   }
 
   // Producer side.
@@ -94,7 +97,7 @@ class SpscQueue {
 
  private:
   static T* allocate(std::size_t n) {
-    return static_cast<T*>(::operator new(n * sizeof(T), std::align_val_t{alignof(T)}));
+    return static_cast<T*>(::operator new(n * sizeof(T), std::align_val_t{kStorageAlign}));
   }
   T* slot(std::size_t i) noexcept { return std::launder(storage_ + i); }
   std::size_t increment(std::size_t i) const noexcept { return i + 1 == slots_ ? 0 : i + 1; }

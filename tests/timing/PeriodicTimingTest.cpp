@@ -4,10 +4,12 @@
 //
 // Two tolerance profiles (EXPLORB_TIMING_PROFILE):
 //   noisy (default; the 2-core development and CI VMs): the host deschedules whole vCPUs, and even
-//     the bare peer wakes 10-150 ms late a few times per second (measured: p50 ~0.03-0.1 ms, p99
-//     10-120 ms). Asserted: never early; no drift (releases on the start + i*period grid); median
-//     start jitter <= 1 ms; late releases (skipped or past the deadline) <= 10 %; and the task's
-//     late fraction at most the peer's + 5 points (the scheduler adds no lateness of its own).
+//     the bare peer wakes 10-240 ms late (measured over 8 runs: lateness p50 0.03-0.05 ms, p99
+//     19-190 ms, 3-25 % of releases a period or more late, varying with the host's load). No
+//     absolute bound on late releases holds there, so asserted: never early; no drift (releases on
+//     the start + i*period grid); median start jitter <= 1 ms; and the task's late releases
+//     (skipped or past the deadline) at most the peer's + 5 points: the scheduler adds no
+//     lateness of its own.
 //   strict (a robot computer, PREEMPT_RT, SCHED_FIFO granted): zero deadline misses, zero skipped
 //     releases, max start jitter <= 1 ms.
 // Measured figures are printed and attached to the test result as properties.
@@ -116,7 +118,6 @@ TEST(PeriodicTiming, HundredHertzForFiveSeconds) {
     EXPECT_LE(st.maxJitter, kNanosPerMilli);
   } else {
     EXPECT_LE(st.p50AbsJitter, kNanosPerMilli);
-    EXPECT_LE(lateFraction, 0.10);
     EXPECT_LE(lateFraction, peer.lateFraction() + 0.05) << "the scheduler adds lateness of its own";
   }
 }
