@@ -32,3 +32,4 @@ explorb_cli_test(explorb_config_out_of_range 2
                  ARGS --config ${SCRATCH}/explorb_config_out_of_range.yaml INPUT "realtime:\n  prefault_heap_mib: 99999\n")
 explorb_cli_test(explorb_self_check 0 "self-check: PASS"
                  ARGS --config ${PROJECT_SOURCE_DIR}/firmware_app/config/explorb.yaml --self-check --duration 1.5)
+add_subdirectory(dds)

@@ -23,6 +23,10 @@ explorb_unit_test(unit_rt_work_queue SOURCES WorkQueueTest.cpp LIBS explorb_rt_s
 explorb_unit_test(unit_rt_wake_event SOURCES WakeEventTest.cpp LIBS explorb_rt_sched)
 explorb_unit_test(unit_rt_scheduler SOURCES SchedulerTest.cpp LIBS explorb_rt_sched explorb_rt_queues)
 
+# drivers/dds
+explorb_unit_test(unit_dds_validation SOURCES DdsValidationTest.cpp LIBS explorb_dds)
+explorb_unit_test(unit_dds_msg_idl SOURCES MsgIdlTest.cpp)
+
 # firmware_app/
 explorb_unit_test(unit_app_config SOURCES ConfigTest.cpp LIBS explorb_config explorb_app)
 explorb_unit_test(unit_app_deployment SOURCES DeploymentTest.cpp LIBS explorb_app)

@@ -1,0 +1,12 @@
+string name
+uint64 runs
+int64 budget_ns
+int64 last_ns
+int64 mean_ns
+int64 p50_ns
+int64 p99_ns
+int64 max_ns
+uint64 budget_overruns
+uint64 deadline_misses
+uint64 skipped_releases
+int64 jitter_p99_ns

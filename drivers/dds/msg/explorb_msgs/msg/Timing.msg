@@ -1,0 +1,3 @@
+# rt/explorb/timing, 1 Hz.
+std_msgs/Header header
+TaskTiming[] tasks

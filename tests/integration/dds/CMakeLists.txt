@@ -1,0 +1,22 @@
+# DDS between real processes on loopback (label "integration").
+add_executable(dds_probe DdsProbe.cpp ProbeStream.cpp)
+target_include_directories(dds_probe PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(dds_probe PRIVATE explorb_dds explorb_rt_time explorb_warnings)
+
+set(PAIR ${CMAKE_CURRENT_SOURCE_DIR}/run_pair.sh)
+set(PROBE $<TARGET_FILE:dds_probe>)
+# Each test has its own domain id, so tests never see each other's traffic.
+add_test(NAME dds_every_topic_between_processes
+         COMMAND ${PAIR} 0 -- ${PROBE} send --domain 101 --seconds 20 -- ${PROBE} expect --domain 101 --timeout 15)
+add_test(NAME dds_late_joiner_gets_latched_topics
+         COMMAND ${PAIR} 1.5 -- ${PROBE} send --domain 102 --latched-only --seconds 20
+                             -- ${PROBE} expect --domain 102 --latched-only --timeout 10)
+add_test(NAME dds_malformed_samples_rejected
+         COMMAND ${PAIR} 0 -- ${PROBE} send-malformed --domain 103 --seconds 20
+                           -- ${PROBE} expect-malformed --domain 103 --timeout 15)
+add_test(NAME dds_rgbd_stream_30hz
+         COMMAND ${PAIR} 0.3 -- ${PROBE} stream --domain 104 --seconds 6
+                             -- ${PROBE} receive-stream --domain 104 --seconds 6 --min-fraction 0.95)
+set_tests_properties(dds_every_topic_between_processes dds_late_joiner_gets_latched_topics
+                     dds_malformed_samples_rejected dds_rgbd_stream_30hz
+                     PROPERTIES LABELS integration TIMEOUT 120)

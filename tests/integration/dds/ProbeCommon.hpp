@@ -1,0 +1,54 @@
+#pragma once
+// Shared by the dds_probe modes.
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+#include <thread>
+#include <variant>
+
+#include "realtime/time/Clock.hpp"
+#include "drivers/dds/Topics.hpp"
+#include "tests/integration/dds/SampleFactory.hpp"
+
+namespace explorb::probe {
+
+using namespace explorb::dds;
+using explorb::test::Samples;
+
+struct Args {
+  std::string mode;
+  std::uint32_t domain{0};
+  double seconds{5};
+  double rate{30};
+  double minFraction{0.95};
+  bool latchedOnly{false};
+};
+
+[[noreturn]] inline void die(const std::string& why) {
+  std::fprintf(stderr, "dds_probe: %s\n", why.c_str());
+  std::exit(2);
+}
+
+template <typename T>
+T value(std::variant<T, Status>&& v) {
+  if (auto* s = std::get_if<Status>(&v)) die(s->message());
+  return std::move(std::get<T>(v));
+}
+
+inline QosProfile qosOf(std::string_view topic) {
+  for (const TopicSpec& t : kTopics) {
+    if (t.name == topic) return t.qos;
+  }
+  die("topic " + std::string(topic) + " is not in the topic table");
+}
+
+inline void sleepFor(double s) { std::this_thread::sleep_for(std::chrono::duration<double>(s)); }
+inline double elapsed(rt::Nanos since) { return rt::toSeconds(rt::monotonicNow() - since); }
+
+int sendMalformed(const Participant& p, const Args& a);
+int expectMalformed(const Participant& p, const Args& a);
+int stream(const Participant& p, const Args& a);
+int receiveStream(const Participant& p, const Args& a);
+
+}  // namespace explorb::probe
