@@ -1,1 +1,3 @@
-# sim_bridge/: explorb-sim and explorb-gs (issues 3 and 4). Nothing is built here yet.
+# sim_bridge/: off-board programs: the ground station (explorb-gs) and, later, the simulator.
+add_subdirectory(recording)
+add_subdirectory(gs)

@@ -3,6 +3,10 @@
 // each to its Cyclone topic descriptor.
 #include <dds/dds.h>
 
+#include <cstdint>
+#include <string>
+#include <string_view>
+
 #include "builtin_interfaces.h"
 #include "explorb_msgs.h"
 #include "geometry_msgs.h"
@@ -52,6 +56,11 @@ EXPLORB_DDS_TYPE(Timing, explorb_msgs_msg_dds__Timing__desc);
 EXPLORB_DDS_TYPE(Health, explorb_msgs_msg_dds__Health__desc);
 EXPLORB_DDS_TYPE(Command, explorb_msgs_msg_dds__Command__desc);
 #undef EXPLORB_DDS_TYPE
+
+// The descriptor of a DDS type name ("sensor_msgs::msg::dds_::Image_"), nullptr if not ours.
+[[nodiscard]] const dds_topic_descriptor_t* descriptorForType(std::string_view typeName) noexcept;
+// "sensor_msgs::msg::dds_::Image_" -> "sensor_msgs/msg/Image" (the ROS 2 / MCAP schema name).
+[[nodiscard]] std::string rosTypeName(std::string_view ddsTypeName);
 
 // Mission and tracking states, drive states and commands (the constants of the .msg files).
 enum class MissionState : std::uint8_t { Idle = 0, Exploring, Paused, Recovering, Returning, Done, Stopped, Fault };

@@ -30,3 +30,4 @@ explorb_unit_test(unit_dds_msg_idl SOURCES MsgIdlTest.cpp)
 # firmware_app/
 explorb_unit_test(unit_app_config SOURCES ConfigTest.cpp LIBS explorb_config explorb_app)
 explorb_unit_test(unit_app_deployment SOURCES DeploymentTest.cpp LIBS explorb_app)
+explorb_unit_test(unit_gs_mcap SOURCES McapTest.cpp LIBS explorb_mcap)
