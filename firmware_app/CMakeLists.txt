@@ -13,7 +13,7 @@ target_link_libraries(explorb_tasks PUBLIC explorb_rt_queues explorb_rt_sched PR
 # Topology: the task table and the wiring.
 add_library(explorb_topology STATIC topology/Deployment.cpp)
 target_link_libraries(explorb_topology PUBLIC explorb_tasks explorb_config explorb_rt_sched
-                      explorb_rt_startup PRIVATE explorb_warnings)
+                      explorb_rt_startup explorb_dds PRIVATE explorb_warnings)
 
 # App: command line and reports of the binary (a library so tests reach them).
 add_library(explorb_app STATIC app/CommandLine.cpp app/Report.cpp)

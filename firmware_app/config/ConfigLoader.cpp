@@ -12,7 +12,7 @@
 namespace explorb::app {
 namespace {
 
-enum class Kind { Bool, Integer, Number };
+enum class Kind { Bool, Integer, Number, Text };
 
 // One configuration entry: where it lives, what it accepts, and where it goes.
 struct Entry {
@@ -23,6 +23,7 @@ struct Entry {
   double max;
   std::string_view unit;
   std::function<void(Options&, double)> set;  // bools arrive as 0/1
+  std::function<void(Options&, const std::string&)> setText{};  // Kind::Text; max = longest length
 };
 
 const std::vector<Entry>& schema() {
@@ -39,6 +40,10 @@ const std::vector<Entry>& schema() {
        [](Options& o, double v) { o.realtime.cpuAffinity = v != 0.0; }},
       {"realtime", "cpu_latency_qos", Kind::Bool, 0, 1, "",
        [](Options& o, double v) { o.realtime.cpuLatencyQos = v != 0.0; }},
+      {"dds", "domain_id", Kind::Integer, 0, 232, "",
+       [](Options& o, double v) { o.dds.domainId = static_cast<std::uint32_t>(v); }},
+      {"dds", "deployment_xml", Kind::Text, 0, 65536, "characters", nullptr,
+       [](Options& o, const std::string& v) { o.dds.deploymentXml = v; }},
       {"demo", "payload_kib", Kind::Integer, 1, 16384, "KiB",
        [](Options& o, double v) { o.demo.payloadKiB = static_cast<std::uint32_t>(v); }},
   };
@@ -49,6 +54,7 @@ std::string expected(const Entry& e) {
   std::ostringstream os;
   switch (e.kind) {
     case Kind::Bool: return "true or false";
+    case Kind::Text: os << "a string of at most " << e.max << " characters"; return os.str();
     case Kind::Integer: os << "an integer in " << e.min << ".." << e.max; break;
     case Kind::Number: os << "a number in " << e.min << ".." << e.max; break;
   }
@@ -130,6 +136,14 @@ std::variant<Options, ConfigError> parseConfig(const std::string& text, const st
       if (entry == nullptr) {
         return ConfigError{origin + ": unknown key '" + name + "." + key + "'; " + name +
                            " accepts: " + known(name)};
+      }
+      if (entry->kind == Kind::Text) {
+        if (!item.second.IsScalar() || item.second.Scalar().size() > static_cast<std::size_t>(entry->max)) {
+          return ConfigError{origin + ": " + name + "." + key + ": expected " + expected(*entry) + ", got " +
+                             describe(item.second)};
+        }
+        entry->setText(options, item.second.Scalar());
+        continue;
       }
       const auto value = convert(*entry, item.second);
       if (const auto* err = std::get_if<std::string>(&value)) {

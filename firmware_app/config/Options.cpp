@@ -10,6 +10,7 @@ void Options::print(std::ostream& os) const {
      << "\n  sched_fifo: " << b(realtime.schedFifo)
      << "\n  cpu_affinity: " << b(realtime.cpuAffinity)
      << "\n  cpu_latency_qos: " << b(realtime.cpuLatencyQos) << "\n"
+     << "dds:\n  domain_id: " << dds.domainId << "\n  deployment_xml: \"" << dds.deploymentXml << "\"\n"
      << "demo:\n  payload_kib: " << demo.payloadKiB << "\n";
 }
 

@@ -3,6 +3,7 @@
 // file by loadConfig(). Every entry is documented in config/explorb.yaml.
 #include <cstdint>
 #include <ostream>
+#include <string>
 
 namespace explorb::app {
 
@@ -18,6 +19,12 @@ struct RealtimeOptions {
   bool cpuLatencyQos{true};         // realtime.cpu_latency_qos: hold /dev/cpu_dma_latency at 0
 };
 
+struct DdsOptions {
+  std::uint32_t domainId{0};   // dds.domain_id: DDS domain (0..232)
+  std::string deploymentXml;   // dds.deployment_xml: Cyclone XML fragment or file:// URI applied over the
+                               // embedded localhost-only configuration ("" = none; CYCLONEDDS_URI goes last)
+};
+
 struct DemoOptions {
   std::uint32_t payloadKiB{64};  // demo.payload_kib: size of each demo pipeline payload
 };
@@ -25,6 +32,7 @@ struct DemoOptions {
 struct Options {
   RunOptions run;
   RealtimeOptions realtime;
+  DdsOptions dds;
   DemoOptions demo;
 
   void print(std::ostream& os) const;

@@ -8,5 +8,9 @@ realtime:
   sched_fifo: true         # give workers the task table's SCHED_FIFO priorities (warns if refused)
   cpu_affinity: true       # pin workers to the task table's CPUs (warns if refused)
   cpu_latency_qos: true    # hold /dev/cpu_dma_latency at 0 us: no deep CPU idle states (warns if refused)
+dds:
+  domain_id: 0             # DDS domain, 0..232
+  deployment_xml: ""       # Cyclone XML fragment or file:// URI over the embedded localhost-only
+                           # configuration; CYCLONEDDS_URI, if set, is applied after it
 demo:
   payload_kib: 64          # size of each payload of the demo pipeline, KiB (1..16384)

@@ -1,5 +1,7 @@
 #include "firmware_app/topology/Deployment.hpp"
 
+#include <cstdlib>
+
 namespace explorb::app {
 
 Deployment::Deployment(const Options& options) : options_(options) {
@@ -27,7 +29,23 @@ std::string Deployment::start() {
   processSteps_ = rt::setupProcess({options_.realtime.lockMemory,
                                     std::size_t{options_.realtime.prefaultHeapMiB} << 20,
                                     options_.realtime.cpuLatencyQos});
+  processSteps_.push_back(startDds());
   return scheduler_->start();
+}
+
+rt::StepResult Deployment::startDds() {
+  rt::StepResult r{"DDS participant on domain " + std::to_string(options_.dds.domainId), false, {}};
+  auto created = dds::Participant::create({options_.dds.domainId, options_.dds.deploymentXml});
+  if (auto* s = std::get_if<dds::Status>(&created)) {
+    r.message = "refused: " + s->message() + "; no telemetry";
+    return r;
+  }
+  participant_.emplace(std::move(std::get<dds::Participant>(created)));
+  r.ok = true;
+  r.message = options_.dds.deploymentXml.empty() ? "embedded localhost-only configuration"
+                                                 : "embedded configuration + dds.deployment_xml";
+  if (std::getenv("CYCLONEDDS_URI") != nullptr) r.message += " + CYCLONEDDS_URI";
+  return r;
 }
 
 void Deployment::stop() noexcept {

@@ -5,6 +5,7 @@
 #include <array>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -14,6 +15,7 @@
 #include "firmware_app/topology/TaskTable.hpp"
 #include "realtime/queues/MpmcQueue.hpp"
 #include "realtime/sched/Scheduler.hpp"
+#include "drivers/dds/Participant.hpp"
 #include "realtime/startup/Startup.hpp"
 
 namespace explorb::app {
@@ -46,11 +48,13 @@ class Deployment {
   [[nodiscard]] std::uint64_t overrunsLost() const noexcept { return overrunsLost_.load(std::memory_order_relaxed); }
 
  private:
+  rt::StepResult startDds();
   static void onOverrun(void* self, const rt::TaskSpec& task, rt::Nanos exec) noexcept;
 
   Options options_;
   std::array<rt::WorkerSpec, std::size(table::kWorkers)> workers_{};
   std::vector<rt::StepResult> processSteps_;
+  std::optional<dds::Participant> participant_;  // telemetry and sensors will use it (later issues)
   std::unique_ptr<rt::Scheduler> scheduler_;
   std::unique_ptr<DemoPool> pool_;
   std::unique_ptr<DemoQueue> samples_;

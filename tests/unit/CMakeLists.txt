@@ -26,6 +26,7 @@ explorb_unit_test(unit_rt_scheduler SOURCES SchedulerTest.cpp LIBS explorb_rt_sc
 # drivers/dds
 explorb_unit_test(unit_dds_validation SOURCES DdsValidationTest.cpp LIBS explorb_dds)
 explorb_unit_test(unit_dds_msg_idl SOURCES MsgIdlTest.cpp)
+explorb_unit_test(unit_dds_participant SOURCES DdsParticipantTest.cpp LIBS explorb_dds)
 
 # firmware_app/
 explorb_unit_test(unit_app_config SOURCES ConfigTest.cpp LIBS explorb_config explorb_app)

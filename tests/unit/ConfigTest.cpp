@@ -33,7 +33,10 @@ TEST(Config, ReadsEveryEntry) {
       "run: {duration_s: 1.5}\n"
       "realtime: {lock_memory: false, prefault_heap_mib: 0, sched_fifo: false, cpu_affinity: false,"
       " cpu_latency_qos: false}\n"
+      "dds: {domain_id: 42, deployment_xml: '<CycloneDDS/>'}\n"
       "demo: {payload_kib: 4}\n");
+  EXPECT_EQ(o.dds.domainId, 42u);
+  EXPECT_EQ(o.dds.deploymentXml, "<CycloneDDS/>");
   EXPECT_DOUBLE_EQ(o.run.durationS, 1.5);
   EXPECT_FALSE(o.realtime.lockMemory);
   EXPECT_EQ(o.realtime.prefaultHeapMiB, 0u);
@@ -55,7 +58,7 @@ TEST(Config, ShippedFileIsValidAndHoldsTheDefaults) {
 
 TEST(Config, UnknownSectionAndKeyAreNamedWithTheAlternatives) {
   EXPECT_EQ(errorOf("rum: {duration_s: 1}\n"),
-            "test.yaml: unknown section 'rum'; expected one of: run, realtime, demo");
+            "test.yaml: unknown section 'rum'; expected one of: run, realtime, dds, demo");
   EXPECT_EQ(errorOf("realtime: {lock_memroy: true}\n"),
             "test.yaml: unknown key 'realtime.lock_memroy'; realtime accepts: lock_memory, "
             "prefault_heap_mib, sched_fifo, cpu_affinity, cpu_latency_qos");
@@ -73,7 +76,7 @@ TEST(Config, WrongTypesAreNamed) {
   EXPECT_EQ(errorOf("run: 5\n"),
             "test.yaml: run: expected a mapping of keys (duration_s), got \"5\"");
   EXPECT_EQ(errorOf("- a\n- b\n"),
-            "test.yaml: expected a mapping of sections (run, realtime, demo), got a list");
+            "test.yaml: expected a mapping of sections (run, realtime, dds, demo), got a list");
 }
 
 TEST(Config, OutOfRangeAndNonIntegerAreNamed) {
@@ -85,6 +88,12 @@ TEST(Config, OutOfRangeAndNonIntegerAreNamed) {
             "test.yaml: run.duration_s: expected a number in 0..86400 (s), got \"-1\"");
   EXPECT_EQ(errorOf("run: {duration_s: .nan}\n"),
             "test.yaml: run.duration_s: expected a number in 0..86400 (s), got \".nan\"");
+}
+
+TEST(Config, DdsEntriesAreChecked) {
+  EXPECT_EQ(errorOf("dds: {domain_id: 300}\n"), "test.yaml: dds.domain_id: expected an integer in 0..232, got \"300\"");
+  EXPECT_EQ(errorOf("dds: {deployment_xml: [a]}\n"),
+            "test.yaml: dds.deployment_xml: expected a string of at most 65536 characters, got a list");
 }
 
 TEST(Config, BrokenYamlNamesTheLine) {
