@@ -32,4 +32,18 @@ inline constexpr TopicSpec kTopics[] = {
     {"rt/explorb/command", "explorb_msgs::msg::dds_::Command_", "ground -> robot", QosProfile::Reliable, 0},
 };
 
+// The table's entry for a topic name, nullptr if the table has none.
+constexpr const TopicSpec* findTopic(std::string_view name) noexcept {
+  for (const TopicSpec& t : kTopics) {
+    if (t.name == name) return &t;
+  }
+  return nullptr;
+}
+
+// The table's QoS profile for a topic; the reliable profile for names the table does not have.
+constexpr QosProfile qosOf(std::string_view name) noexcept {
+  const TopicSpec* t = findTopic(name);
+  return t != nullptr ? t->qos : QosProfile::Reliable;
+}
+
 }  // namespace explorb::dds

@@ -21,13 +21,6 @@ std::uint64_t epochNowNs() {
       std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch()).count());
 }
 
-const dds::TopicSpec* specOf(const std::string& topic) {
-  for (const dds::TopicSpec& t : dds::kTopics) {
-    if (t.name == topic) return &t;
-  }
-  return nullptr;
-}
-
 }  // namespace
 
 RecordResult record(const dds::Participant& p, const std::string& path, double seconds, const std::atomic<bool>& stop) {
@@ -81,7 +74,7 @@ PlayResult play(const dds::Participant& p, const std::string& path, const PlayOp
   for (const auto& [id, channel] : in.channels()) {
     const auto meta = channel.metadata.find("dds_topic");
     const std::string topic = meta != channel.metadata.end() ? meta->second : "rt" + channel.topic;
-    const dds::TopicSpec* spec = specOf(topic);
+    const dds::TopicSpec* spec = dds::findTopic(topic);
     if (spec == nullptr || channel.messageEncoding != "cdr") {
       ++result.skippedChannels;
       continue;

@@ -14,12 +14,7 @@
 namespace explorb::gs {
 namespace {
 
-dds::QosProfile qosOf(std::string_view topic) {
-  for (const auto& t : dds::kTopics) {
-    if (t.name == topic) return t.qos;
-  }
-  return dds::QosProfile::Reliable;
-}
+using dds::qosOf;
 
 // What the snapshot draws, copied out of the DDS loans.
 struct Scene {

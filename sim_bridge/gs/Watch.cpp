@@ -35,14 +35,9 @@ struct Latest {
 
 template <typename T>
 dds::Reader<T> readerOf(const dds::Participant& p, std::string_view topic) {
-  for (const auto& t : dds::kTopics) {
-    if (t.name == topic) {
-      auto r = dds::Reader<T>::create(p, topic, t.qos);
-      if (auto* s = std::get_if<dds::Status>(&r)) throw std::runtime_error(s->message());
-      return std::move(std::get<dds::Reader<T>>(r));
-    }
-  }
-  throw std::runtime_error("topic not in the table");
+  auto r = dds::Reader<T>::create(p, topic, dds::qosOf(topic));
+  if (auto* s = std::get_if<dds::Status>(&r)) throw std::runtime_error(s->message());
+  return std::move(std::get<dds::Reader<T>>(r));
 }
 
 std::string formatState(const dds::State& m) {

@@ -36,12 +36,12 @@ struct Publisher {
 
 template <typename T, typename Make>
 Publisher publisher(const Participant& p, std::string_view topic, Samples& s, Make make) {
-  auto w = std::make_shared<Writer<T>>(value(Writer<T>::create(p, topic, qosOf(topic))));
+  auto w = std::make_shared<Writer<T>>(value(Writer<T>::create(p, topic, tableQos(topic))));
   return {[w, &s, make](std::int32_t k) {
             const T sample = make(s, k);
             if (const Status st = w->write(sample); !st.ok()) die(st.message());
           },
-          qosOf(topic) == QosProfile::Latched};
+          tableQos(topic) == QosProfile::Latched};
 }
 
 std::vector<Publisher> allPublishers(const Participant& p, Samples& s) {
@@ -72,9 +72,9 @@ struct Expectation {
 
 template <typename T>
 Expectation expectation(const Participant& p, std::string_view topic) {
-  auto r = std::make_shared<Reader<T>>(value(Reader<T>::create(p, topic, qosOf(topic))));
+  auto r = std::make_shared<Reader<T>>(value(Reader<T>::create(p, topic, tableQos(topic))));
   auto met = std::make_shared<bool>(false);
-  const bool latched = qosOf(topic) == QosProfile::Latched;
+  const bool latched = tableQos(topic) == QosProfile::Latched;
   std::string name(topic);
   return {name, latched,
           [r, met, latched, name] {

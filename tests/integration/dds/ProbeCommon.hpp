@@ -36,11 +36,11 @@ T value(std::variant<T, Status>&& v) {
   return std::move(std::get<T>(v));
 }
 
-inline QosProfile qosOf(std::string_view topic) {
-  for (const TopicSpec& t : kTopics) {
-    if (t.name == topic) return t.qos;
-  }
-  die("topic " + std::string(topic) + " is not in the topic table");
+// Like dds::qosOf, but a topic missing from the table is a test error.
+inline QosProfile tableQos(std::string_view topic) {
+  const TopicSpec* t = findTopic(topic);
+  if (t == nullptr) die("topic " + std::string(topic) + " is not in the topic table");
+  return t->qos;
 }
 
 inline void sleepFor(double s) { std::this_thread::sleep_for(std::chrono::duration<double>(s)); }

@@ -30,9 +30,9 @@ rt::Nanos toNanos(const Time& t) { return rt::Nanos{t.sec} * rt::kNanosPerSecond
 
 // Every second sample on each topic is malformed, cycling through the ways it can be.
 int sendMalformed(const Participant& p, const Args& a) {
-  auto images = value(Writer<Image>::create(p, "rt/camera/color/image_raw", qosOf("rt/camera/color/image_raw")));
-  auto scans = value(Writer<LaserScan>::create(p, "rt/scan", qosOf("rt/scan")));
-  auto poses = value(Writer<PoseStamped>::create(p, "rt/sim/ground_truth", qosOf("rt/sim/ground_truth")));
+  auto images = value(Writer<Image>::create(p, "rt/camera/color/image_raw", tableQos("rt/camera/color/image_raw")));
+  auto scans = value(Writer<LaserScan>::create(p, "rt/scan", tableQos("rt/scan")));
+  auto poses = value(Writer<PoseStamped>::create(p, "rt/sim/ground_truth", tableQos("rt/sim/ground_truth")));
   Samples s;
   const rt::Nanos start = rt::monotonicNow();
   for (std::int32_t k = 1; elapsed(start) < a.seconds; ++k) {
@@ -56,9 +56,9 @@ int sendMalformed(const Participant& p, const Args& a) {
 }
 
 int expectMalformed(const Participant& p, const Args& a) {
-  auto images = value(Reader<Image>::create(p, "rt/camera/color/image_raw", qosOf("rt/camera/color/image_raw")));
-  auto scans = value(Reader<LaserScan>::create(p, "rt/scan", qosOf("rt/scan")));
-  auto poses = value(Reader<PoseStamped>::create(p, "rt/sim/ground_truth", qosOf("rt/sim/ground_truth")));
+  auto images = value(Reader<Image>::create(p, "rt/camera/color/image_raw", tableQos("rt/camera/color/image_raw")));
+  auto scans = value(Reader<LaserScan>::create(p, "rt/scan", tableQos("rt/scan")));
+  auto poses = value(Reader<PoseStamped>::create(p, "rt/sim/ground_truth", tableQos("rt/sim/ground_truth")));
   std::set<std::string> imageReasons;
   std::uint64_t seenRejections = 0;
   bool allGood = true;
@@ -99,8 +99,8 @@ int expectMalformed(const Participant& p, const Args& a) {
 // 640x480 rgb8 + 16UC1 depth at `rate`, zero-copy from preallocated buffers; the frame number is
 // in the first bytes of the data and the send time (CLOCK_MONOTONIC) in the header stamp.
 int stream(const Participant& p, const Args& a) {
-  auto color = value(Writer<Image>::create(p, "rt/camera/color/image_raw", qosOf("rt/camera/color/image_raw")));
-  auto depth = value(Writer<Image>::create(p, "rt/camera/depth/image_raw", qosOf("rt/camera/depth/image_raw")));
+  auto color = value(Writer<Image>::create(p, "rt/camera/color/image_raw", tableQos("rt/camera/color/image_raw")));
+  auto depth = value(Writer<Image>::create(p, "rt/camera/depth/image_raw", tableQos("rt/camera/depth/image_raw")));
   std::vector<std::uint8_t> rgb(640 * 480 * 3, 90), mm(640 * 480 * 2, 7);
   const rt::Nanos period = static_cast<rt::Nanos>(1e9 / a.rate);
   const double cpu0 = cpuSeconds();
@@ -131,8 +131,8 @@ int stream(const Participant& p, const Args& a) {
 }
 
 int receiveStream(const Participant& p, const Args& a) {
-  auto color = value(Reader<Image>::create(p, "rt/camera/color/image_raw", qosOf("rt/camera/color/image_raw")));
-  auto depth = value(Reader<Image>::create(p, "rt/camera/depth/image_raw", qosOf("rt/camera/depth/image_raw")));
+  auto color = value(Reader<Image>::create(p, "rt/camera/color/image_raw", tableQos("rt/camera/color/image_raw")));
+  auto depth = value(Reader<Image>::create(p, "rt/camera/depth/image_raw", tableQos("rt/camera/depth/image_raw")));
   struct Stream {
     std::uint64_t first{UINT64_MAX}, last{0}, received{0};
     std::vector<rt::Nanos> latency;
