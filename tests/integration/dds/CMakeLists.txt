@@ -20,3 +20,12 @@ add_test(NAME dds_rgbd_stream_30hz
 set_tests_properties(dds_every_topic_between_processes dds_late_joiner_gets_latched_topics
                      dds_malformed_samples_rejected dds_rgbd_stream_30hz
                      PROPERTIES LABELS integration TIMEOUT 120)
+
+# The camera path: DDS -> CameraInput (wq:dds_io) -> mailbox -> a real-time task, no allocation there.
+add_executable(camera_input_check CameraInputCheck.cpp $<TARGET_OBJECTS:explorb_test_alloc_counter>)
+target_include_directories(camera_input_check PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(camera_input_check PRIVATE explorb_sensors explorb_rt_sched explorb_warnings)
+add_test(NAME dds_camera_input_to_realtime_task
+         COMMAND ${PAIR} 0.3 -- ${PROBE} stream --domain 105 --seconds 7
+                             -- $<TARGET_FILE:camera_input_check> --domain 105 --seconds 5)
+set_tests_properties(dds_camera_input_to_realtime_task PROPERTIES LABELS integration TIMEOUT 120)
