@@ -28,6 +28,9 @@ explorb_unit_test(unit_dds_validation SOURCES DdsValidationTest.cpp LIBS explorb
 explorb_unit_test(unit_dds_msg_idl SOURCES MsgIdlTest.cpp)
 explorb_unit_test(unit_dds_participant SOURCES DdsParticipantTest.cpp LIBS explorb_dds)
 
+# sim_bridge/
+explorb_unit_test(unit_sim_render SOURCES SimRenderTest.cpp LIBS explorb_sim_render)
+
 # firmware_app/
 explorb_unit_test(unit_app_config SOURCES ConfigTest.cpp LIBS explorb_config explorb_app)
 explorb_unit_test(unit_app_deployment SOURCES DeploymentTest.cpp LIBS explorb_app)

@@ -1,0 +1,52 @@
+#pragma once
+// One Embree 3 scene of a world's visual meshes (plus the ceiling plane the worlds lack), shared
+// by the emulated camera and lidar. Hits come back with what shading needs: the mesh, the
+// triangle, barycentrics and the geometric normal.
+#include <embree3/rtcore.h>
+
+#include <cstdint>
+#include <string>
+#include <variant>
+#include <vector>
+
+#include "sim_bridge/world/World.hpp"
+
+namespace explorb::sim {
+
+struct Hit {
+  bool valid{false};
+  float t{0};                  // distance along the (unit) ray, m
+  std::uint32_t mesh{0};       // index into the scene's meshes (World::visual, then the ceiling)
+  std::uint32_t triangle{0};
+  float u{0}, v{0};            // barycentrics of vertices 1 and 2
+  Vec3f normal;                // geometric normal, not normalised, not oriented
+};
+
+// Holds pointers into the World's meshes: the World must outlive the scene.
+class RayScene {
+ public:
+  // Builds the BVH. Error text when Embree refuses (device or geometry creation).
+  static std::variant<RayScene, std::string> build(const World& world);
+  RayScene(RayScene&& o) noexcept;
+  RayScene& operator=(RayScene&&) = delete;
+  RayScene(const RayScene&) = delete;
+  ~RayScene();
+
+  // A single ray (lidar). Direction must be unit length.
+  [[nodiscard]] Hit intersect(const Vec3f& origin, const Vec3f& dir, float tnear, float tfar) const;
+  // 16 rays at once (camera tiles); valid[i] = -1 for the rays to trace.
+  void intersect16(const int* valid, RTCRayHit16& rays) const;
+
+  // The meshes as the scene indexes them: the world's visual meshes, then the ceiling.
+  [[nodiscard]] const std::vector<const Mesh*>& meshes() const noexcept { return meshes_; }
+  [[nodiscard]] const Mesh& ceiling() const noexcept { return ceiling_; }
+
+ private:
+  RayScene() = default;
+  RTCDevice device_{nullptr};
+  RTCScene scene_{nullptr};
+  Mesh ceiling_;
+  std::vector<const Mesh*> meshes_;
+};
+
+}  // namespace explorb::sim
