@@ -49,7 +49,9 @@ Mesh ceilingOf(const World& w) {
 
 std::variant<RayScene, std::string> RayScene::build(const World& world) {
   RayScene s;
-  s.device_ = rtcNewDevice(nullptr);
+  // One thread: the simulator's budget is one core (the other is the robot's), builds stay
+  // deterministic, and no TBB worker threads run behind the sanitizers' backs.
+  s.device_ = rtcNewDevice("threads=1");
   if (s.device_ == nullptr) return std::string("Embree: cannot create a device (error ") + std::to_string(rtcGetDeviceError(nullptr)) + ")";
   s.scene_ = rtcNewScene(s.device_);
   rtcSetSceneBuildQuality(s.scene_, RTC_BUILD_QUALITY_HIGH);
