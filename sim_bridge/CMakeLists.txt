@@ -1,4 +1,6 @@
-# sim_bridge/: off-board programs: the ground station (explorb-gs) and, later, the simulator.
+# sim_bridge/: off-board programs: the simulator (explorb-sim) and the ground station (explorb-gs).
 add_subdirectory(recording)
 add_subdirectory(render)
+add_subdirectory(world)
+add_subdirectory(sim)
 add_subdirectory(gs)

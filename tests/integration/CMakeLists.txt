@@ -34,3 +34,4 @@ explorb_cli_test(explorb_self_check 0 "self-check: PASS"
                  ARGS --config ${PROJECT_SOURCE_DIR}/firmware_app/config/explorb.yaml --self-check --duration 1.5)
 add_subdirectory(dds)
 add_subdirectory(gs)
+add_subdirectory(sim)

@@ -30,8 +30,11 @@ explorb_unit_test(unit_dds_participant SOURCES DdsParticipantTest.cpp LIBS explo
 
 # sim_bridge/
 explorb_unit_test(unit_sim_render SOURCES SimRenderTest.cpp LIBS explorb_sim_render)
+find_package(OpenCV REQUIRED COMPONENTS features2d)
+explorb_unit_test(unit_sim_features SOURCES SimFeaturesTest.cpp LIBS explorb_sim_render explorb_sim_world opencv_features2d)
 
 # firmware_app/
 explorb_unit_test(unit_app_config SOURCES ConfigTest.cpp LIBS explorb_config explorb_app)
 explorb_unit_test(unit_app_deployment SOURCES DeploymentTest.cpp LIBS explorb_app)
 explorb_unit_test(unit_gs_mcap SOURCES McapTest.cpp LIBS explorb_mcap)
+explorb_unit_test(unit_sim_world SOURCES WorldLoaderTest.cpp LIBS explorb_sim_world)
