@@ -9,13 +9,9 @@
 #include <vector>
 
 #include "sim_bridge/render/RayScene.hpp"
+#include "sim_bridge/world/BasePose.hpp"
 
 namespace explorb::sim {
-
-// The robot base on the floor: position in the world (m) and heading (rad, counter-clockwise from +x).
-struct BasePose {
-  double x{0}, y{0}, yaw{0};
-};
 
 struct CameraModel {
   int width{640}, height{480};

@@ -30,6 +30,7 @@ explorb_unit_test(unit_dds_participant SOURCES DdsParticipantTest.cpp LIBS explo
 
 # sim_bridge/
 explorb_unit_test(unit_sim_render SOURCES SimRenderTest.cpp LIBS explorb_sim_render)
+explorb_unit_test(unit_sim_motion SOURCES SimMotionTest.cpp LIBS explorb_sim_motion explorb_sim_world)
 find_package(OpenCV REQUIRED COMPONENTS features2d)
 explorb_unit_test(unit_sim_features SOURCES SimFeaturesTest.cpp LIBS explorb_sim_render explorb_sim_world opencv_features2d)
 

@@ -1,0 +1,94 @@
+// Robot motion: limits, exact arcs, and collisions that stop the footprint outside the walls.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "sim_bridge/motion/DiffDrive.hpp"
+#include "sim_bridge/world/ProceduralWorld.hpp"
+
+namespace explorb::sim {
+namespace {
+
+Mesh box(float x0, float y0, float z0, float x1, float y1, float z1) {
+  Mesh m;
+  for (int i = 0; i < 8; ++i) m.vertices.push_back({i & 1 ? x1 : x0, i & 2 ? y1 : y0, i & 4 ? z1 : z0});
+  m.triangles = {{0, 1, 3}, {0, 3, 2}, {4, 6, 7}, {4, 7, 5}, {0, 4, 5}, {0, 5, 1},
+                 {2, 3, 7}, {2, 7, 6}, {0, 2, 6}, {0, 6, 4}, {1, 5, 7}, {1, 7, 3}};
+  return m;
+}
+
+World room() {  // inside x in [-3, 3], y in [-2, 2], and a floor slab that must not count
+  World w;
+  w.collision = {box(3.0F, -2.1F, 0, 3.1F, 2.1F, 2.5F), box(-3.1F, -2.1F, 0, -3.0F, 2.1F, 2.5F),
+                 box(-3.1F, 2.0F, 0, 3.1F, 2.1F, 2.5F), box(-3.1F, -2.1F, 0, 3.1F, -2.0F, 2.5F),
+                 box(-3.1F, -2.1F, -0.1F, 3.1F, 2.1F, 0.0F)};
+  w.minX = -3.1F;
+  w.maxX = 3.1F;
+  w.minY = -2.1F;
+  w.maxY = 2.1F;
+  return w;
+}
+
+TEST(SimMotion, DrivingAtAWallStopsWithTheFootprintOutside) {
+  const World w = room();
+  const Collider c(w);
+  EXPECT_GT(c.segments(), 0u);
+  EXPECT_FALSE(c.collides(0, 0, 0.15)) << "the floor slab is below the slicing heights";
+  DiffDrive d(c, {}, {0, 0, 0});
+  bool bumped = false;
+  for (int i = 0; i < 3000; ++i) {  // 30 s at 100 Hz: far more than the 2.85 m to the wall
+    d.step(0.2, 0, 0.01);
+    bumped = bumped || d.state().bumped;
+  }
+  EXPECT_TRUE(bumped);
+  EXPECT_EQ(d.state().v, 0.0);
+  EXPECT_LE(d.state().pose.x, 3.0 - 0.15) << "the footprint never enters the wall";
+  EXPECT_GE(d.state().pose.x, 3.0 - 0.15 - 0.003) << "it stops right at the wall, not short of it";
+  EXPECT_NEAR(d.state().pose.y, 0.0, 1e-9);
+}
+
+TEST(SimMotion, VelocityAndAccelerationLimits) {
+  const World w = room();
+  const Collider c(w);
+  DiffDrive d(c, {}, {0, 0, 0});
+  d.step(5.0, 5.0, 0.1);
+  EXPECT_NEAR(d.state().v, 0.07, 1e-12) << "0.7 m/s^2 for 0.1 s";
+  EXPECT_NEAR(d.state().w, 0.07, 1e-12);
+  for (int i = 0; i < 100; ++i) d.step(5.0, 5.0, 0.1);
+  EXPECT_NEAR(d.state().v, 0.2, 1e-12);
+  EXPECT_NEAR(d.state().w, 0.5, 1e-12);
+  // Wheels: v +- w * 0.115 over the 0.035 m wheel radius.
+  EXPECT_NEAR(d.rightWheel(), (0.2 + 0.5 * 0.115) / 0.035, 1e-9);
+  EXPECT_NEAR(d.leftWheel(), (0.2 - 0.5 * 0.115) / 0.035, 1e-9);
+}
+
+TEST(SimMotion, AFullCircleReturnsToTheStart) {
+  const World w = room();
+  const Collider c(w);
+  DriveLimits unlimited;
+  unlimited.linearAccel = unlimited.angularAccel = 1e9;
+  DiffDrive d(c, unlimited, {0, -0.4, 0});
+  const int steps = static_cast<int>(std::lround(2 * M_PI / 0.5 / 0.01));
+  for (int i = 0; i < steps; ++i) d.step(0.2, 0.5, 0.01);  // radius 0.4 m around the origin
+  EXPECT_NEAR(d.state().pose.x, 0.0, 2e-3);
+  EXPECT_NEAR(d.state().pose.y, -0.4, 2e-3);
+}
+
+TEST(SimMotion, TurningInPlaceAgainstAWallIsAllowed) {
+  const World w = room();
+  const Collider c(w);
+  DiffDrive d(c, {}, {2.85, 0, 0});  // touching the +x wall
+  for (int i = 0; i < 200; ++i) d.step(0.0, 0.5, 0.01);
+  EXPECT_GT(d.state().pose.yaw, 0.5);
+  EXPECT_DOUBLE_EQ(d.state().pose.x, 2.85);
+}
+
+TEST(SimMotion, ProceduralWorldStartIsFree) {
+  const World w = proceduralWorld(1);
+  const Collider c(w);
+  EXPECT_FALSE(c.collides(0, 0, 0.15));
+  EXPECT_GT(c.clearance(0, 0, 5.0), 0.5) << "SPEC: the start is at least 0.5 m from anything";
+}
+
+}  // namespace
+}  // namespace explorb::sim
