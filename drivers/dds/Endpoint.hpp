@@ -42,6 +42,10 @@ inline std::variant<Entity, Status> createTopic(const Participant& p, const dds_
   if (t < 0) return Status{t, "create topic " + n + " (" + desc->m_typename + ")"};
   return Entity(t);
 }
+inline std::uint32_t matchedReaders(dds_entity_t writer) noexcept {
+  dds_publication_matched_status_t st{};
+  return dds_get_publication_matched_status(writer, &st) == DDS_RETCODE_OK ? st.current_count : 0;
+}
 }  // namespace detail
 
 template <typename T>
@@ -60,10 +64,7 @@ class Writer {
     return Status::check(dds_write(writer_.get(), &sample), "write");
   }
   // Readers currently matched (discovery has completed with them).
-  [[nodiscard]] std::uint32_t matchedReaders() const noexcept {
-    dds_publication_matched_status_t st{};
-    return dds_get_publication_matched_status(writer_.get(), &st) == DDS_RETCODE_OK ? st.current_count : 0;
-  }
+  [[nodiscard]] std::uint32_t matchedReaders() const noexcept { return detail::matchedReaders(writer_.get()); }
   [[nodiscard]] dds_entity_t get() const noexcept { return writer_.get(); }
 
  private:

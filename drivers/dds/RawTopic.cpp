@@ -6,6 +6,7 @@
 
 #include <cstdlib>
 
+#include "drivers/dds/Endpoint.hpp"
 #include "drivers/dds/Types.hpp"
 
 namespace explorb::dds {
@@ -14,10 +15,7 @@ namespace {
 std::variant<Entity, Status> topicFor(const Participant& p, std::string_view topic, std::string_view typeName) {
   const dds_topic_descriptor_t* desc = descriptorForType(typeName);
   if (desc == nullptr) return Status{DDS_RETCODE_BAD_PARAMETER, "type " + std::string(typeName) + " is not one of ours"};
-  const std::string name(topic);
-  const dds_entity_t t = dds_create_topic(p.get(), desc, name.c_str(), nullptr, nullptr);
-  if (t < 0) return Status{t, "create topic " + name};
-  return Entity(t);
+  return detail::createTopic(p, desc, topic);
 }
 
 // The C API gives no getter for a topic's serializer type, which ddsi_serdata_from_ser needs. It
@@ -116,9 +114,6 @@ Status RawWriter::write(const std::uint8_t* data, std::size_t size) const {
   return Status::check(dds_writecdr(writer_.get(), sd), "write serialized");  // takes the reference
 }
 
-std::uint32_t RawWriter::matchedReaders() const noexcept {
-  dds_publication_matched_status_t st{};
-  return dds_get_publication_matched_status(writer_.get(), &st) == DDS_RETCODE_OK ? st.current_count : 0;
-}
+std::uint32_t RawWriter::matchedReaders() const noexcept { return detail::matchedReaders(writer_.get()); }
 
 }  // namespace explorb::dds

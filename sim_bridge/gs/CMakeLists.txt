@@ -9,7 +9,7 @@ add_custom_command(OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/ExplorbMsgSchemas.cpp
   DEPENDS ${msg_files} ${CMAKE_CURRENT_SOURCE_DIR}/GenerateSchemas.cmake)
 
 add_library(explorb_gs STATIC Schemas.cpp ${CMAKE_CURRENT_BINARY_DIR}/ExplorbMsgSchemas.cpp Recording.cpp
-            Watch.cpp Snapshot.cpp)
+            Watch.cpp Snapshot.cpp Command.cpp)
 target_include_directories(explorb_gs PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(explorb_gs PUBLIC explorb_dds explorb_mcap PRIVATE opencv_core opencv_imgproc opencv_imgcodecs
                       explorb_warnings)
