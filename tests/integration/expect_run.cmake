@@ -1,6 +1,10 @@
 # Runs a command and checks its exit code and output: used by ctest for the programs' command-line
 # behaviour. Variables: CMD (program and arguments separated by '|'), EXPECT_EXIT, EXPECT_OUTPUT (regex, optional),
-# REJECT_OUTPUT (regex, optional), INPUT_FILE/INPUT_TEXT (optional: write INPUT_TEXT to INPUT_FILE first).
+# REJECT_OUTPUT (regex, optional), INPUT_FILE/INPUT_TEXT (optional: write INPUT_TEXT to INPUT_FILE first),
+# CLEAN_DIR (optional: removed first, for programs that refuse to overwrite their output).
+if(DEFINED CLEAN_DIR)
+  file(REMOVE_RECURSE "${CLEAN_DIR}")
+endif()
 if(DEFINED INPUT_FILE)
   file(WRITE "${INPUT_FILE}" "${INPUT_TEXT}")
 endif()

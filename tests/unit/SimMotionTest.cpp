@@ -5,29 +5,12 @@
 
 #include "sim_bridge/motion/DiffDrive.hpp"
 #include "sim_bridge/world/ProceduralWorld.hpp"
+#include "tests/unit/SimTestWorld.hpp"
 
 namespace explorb::sim {
 namespace {
 
-Mesh box(float x0, float y0, float z0, float x1, float y1, float z1) {
-  Mesh m;
-  for (int i = 0; i < 8; ++i) m.vertices.push_back({i & 1 ? x1 : x0, i & 2 ? y1 : y0, i & 4 ? z1 : z0});
-  m.triangles = {{0, 1, 3}, {0, 3, 2}, {4, 6, 7}, {4, 7, 5}, {0, 4, 5}, {0, 5, 1},
-                 {2, 3, 7}, {2, 7, 6}, {0, 2, 6}, {0, 6, 4}, {1, 5, 7}, {1, 7, 3}};
-  return m;
-}
-
-World room() {  // inside x in [-3, 3], y in [-2, 2], and a floor slab that must not count
-  World w;
-  w.collision = {box(3.0F, -2.1F, 0, 3.1F, 2.1F, 2.5F), box(-3.1F, -2.1F, 0, -3.0F, 2.1F, 2.5F),
-                 box(-3.1F, 2.0F, 0, 3.1F, 2.1F, 2.5F), box(-3.1F, -2.1F, 0, 3.1F, -2.0F, 2.5F),
-                 box(-3.1F, -2.1F, -0.1F, 3.1F, 2.1F, 0.0F)};
-  w.minX = -3.1F;
-  w.maxX = 3.1F;
-  w.minY = -2.1F;
-  w.maxY = 2.1F;
-  return w;
-}
+using test::room;
 
 TEST(SimMotion, DrivingAtAWallStopsWithTheFootprintOutside) {
   const World w = room();

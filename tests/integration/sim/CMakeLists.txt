@@ -13,7 +13,7 @@ add_test(NAME sim_render_missing_world COMMAND ${CMAKE_COMMAND}
          -DEXPECT_EXIT=1 "-DEXPECT_OUTPUT=/nonexistent/x.world" -P ${EXPECT})
 add_test(NAME sim_render_bad_pose COMMAND ${CMAKE_COMMAND}
          "-DCMD=${SIM}|render|--pose|1|two|3|--out|${SCRATCH}/none" -DEXPECT_EXIT=2
-         "-DEXPECT_OUTPUT=--pose expects three numbers X Y YAW" -P ${EXPECT})
+         "-DEXPECT_OUTPUT=bad value for --pose: expected --pose X Y YAW" -P ${EXPECT})
 # The images a render leaves: 8-bit colour, 16-bit depth, the scan plot.
 add_test(NAME sim_render_outputs COMMAND ${CMAKE_COMMAND} -DDIR=${SCRATCH}/procedural -P ${CMAKE_CURRENT_SOURCE_DIR}/check_render.cmake)
 set_tests_properties(sim_render_outputs PROPERTIES DEPENDS sim_render_procedural)
@@ -21,3 +21,31 @@ set_tests_properties(sim_render_procedural sim_render_house sim_render_missing_w
                      PROPERTIES LABELS integration TIMEOUT 120)
 # A clone without ../shared has no AWS worlds: the house test says so and is skipped, not failed.
 set_tests_properties(sim_render_house PROPERTIES SKIP_REGULAR_EXPRESSION "no AWS worlds under")
+
+# explorb-sim run over DDS between real processes: the robot's side receives every sensor stream at
+# its rate and drives the base over rt/cmd_vel (domain 130).
+add_executable(sim_stream_check SimStreamCheck.cpp)
+target_include_directories(sim_stream_check PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(sim_stream_check PRIVATE explorb_sensors explorb_rt_time explorb_warnings)
+add_test(NAME sim_run_streams_over_dds
+         COMMAND ${PROJECT_SOURCE_DIR}/tests/integration/dds/run_pair.sh 0 --
+                 ${SIM} run --world procedural --seed 3 --domain 130 --rtf 0.5 --duration 60 --
+                 $<TARGET_FILE:sim_stream_check> --domain 130 --turn 2 --timeout 60)
+set_tests_properties(sim_run_streams_over_dds PROPERTIES LABELS integration TIMEOUT 120)
+
+# explorb-sim drive: a figure-eight recorded as a TUM RGB-D folder, twice, identical; bad input.
+add_test(NAME sim_drive_deterministic_tum COMMAND ${CMAKE_COMMAND} -DSIM=${SIM}
+         "-DARGS=--world|procedural|--seed|3|--duration|3" -DDIR=${SCRATCH}/drive -P ${CMAKE_CURRENT_SOURCE_DIR}/check_drive.cmake)
+add_test(NAME sim_drive_bad_path COMMAND ${CMAKE_COMMAND}
+         "-DCMD=${SIM}|drive|--world|procedural|--path|/nonexistent/route.txt|--out|${SCRATCH}/none" -DEXPECT_EXIT=1
+         "-DEXPECT_OUTPUT=/nonexistent/route.txt: cannot open" -P ${EXPECT})
+add_test(NAME sim_drive_existing_out COMMAND ${CMAKE_COMMAND}
+         "-DCMD=${SIM}|drive|--world|procedural|--out|${CMAKE_CURRENT_SOURCE_DIR}" -DEXPECT_EXIT=1
+         "-DEXPECT_OUTPUT=exists already" -P ${EXPECT})
+# The house's own route (planned round the furniture), the first 8 s.
+add_test(NAME sim_drive_house_route COMMAND ${CMAKE_COMMAND}
+         "-DCMD=${SIM}|drive|--world|house|--path|${PROJECT_SOURCE_DIR}/../shared/data/worlds/small-house/routes/route.yaml|--duration|8|--out|${SCRATCH}/house-drive"
+         -DCLEAN_DIR=${SCRATCH}/house-drive -DEXPECT_EXIT=0 "-DEXPECT_OUTPUT=route: [0-9]+ waypoints.*drove [0-9.]+ m in 8.0 sim s .*241 frames at 30 Hz, bumps 0" -P ${EXPECT})
+set_tests_properties(sim_drive_deterministic_tum sim_drive_bad_path sim_drive_existing_out sim_drive_house_route
+                     PROPERTIES LABELS integration TIMEOUT 600)
+set_tests_properties(sim_drive_house_route PROPERTIES SKIP_REGULAR_EXPRESSION "no AWS worlds under")

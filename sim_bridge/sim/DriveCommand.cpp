@@ -1,0 +1,121 @@
+// explorb-sim drive: a scripted drive through waypoints along planned collision-free paths,
+// recorded as a TUM RGB-D dataset with exact ground truth. Runs as fast as the renderer allows;
+// the result depends only on the world, the waypoints, the settings and the seed.
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+
+#include "sim_bridge/motion/PathFollower.hpp"
+#include "sim_bridge/sim/Commands.hpp"
+#include "sim_bridge/sim/TumRecorder.hpp"
+#include "sim_bridge/sim/Waypoints.hpp"
+
+namespace explorb::sim {
+namespace {
+
+constexpr double kStuckAfterS = 20;  // sim seconds without getting closer to the goal
+
+// One polyline from the start through every reachable waypoint; unreachable ones are reported and skipped.
+std::vector<Point2> planRoute(const PathPlanner& planner, Point2 start, const std::vector<Point2>& waypoints) {
+  std::vector<Point2> route{start};
+  for (std::size_t i = 0; i < waypoints.size(); ++i) {
+    auto leg = planner.plan(route.back(), waypoints[i]);
+    if (!leg) {
+      std::printf("  waypoint %zu (%.2f, %.2f) is not safely reachable: skipped\n", i + 1, waypoints[i].x, waypoints[i].y);
+      continue;
+    }
+    route.insert(route.end(), leg->begin() + 1, leg->end());
+  }
+  return route;
+}
+
+double routeLength(const std::vector<Point2>& r) {
+  double len = 0;
+  for (std::size_t i = 1; i < r.size(); ++i) len += std::hypot(r[i].x - r[i - 1].x, r[i].y - r[i - 1].y);
+  return len;
+}
+
+}  // namespace
+
+int driveCommand(const SimOptions& o, const LoadedWorld& world) {
+  const auto wallStart = std::chrono::steady_clock::now();
+  SimSettings settings = o.sim;
+  settings.scanHz = 0;       // the dataset is the camera's
+  settings.clockHz = 100;    // the path follower's rate
+  const PathPlanner planner(rasteriseCollision(world.world, {0.05F, 0.15F, 0.25F, 0.35F, 0.45F}, 0.05F),
+                            PlannerOptions{settings.limits.footprintRadius});
+  const BasePose& start = settings.start;
+  std::vector<Point2> waypoints;
+  if (o.path.empty()) {
+    waypoints = figureEight(start, planner);
+    if (waypoints.empty()) {
+      std::fprintf(stderr, "explorb-sim: no room for a figure-eight around (%.2f, %.2f): give --pose elsewhere or --path\n",
+                   start.x, start.y);
+      return 1;
+    }
+  } else {
+    auto loaded = loadWaypoints(o.path);
+    if (auto* e = std::get_if<std::string>(&loaded)) {
+      std::fprintf(stderr, "explorb-sim: %s\n", e->c_str());
+      return 1;
+    }
+    waypoints = std::move(std::get<std::vector<Point2>>(loaded));
+  }
+  const std::vector<Point2> route = planRoute(planner, {start.x, start.y}, waypoints);
+  if (route.size() < 2) {
+    std::fprintf(stderr, "explorb-sim: none of the %zu waypoints is reachable from (%.2f, %.2f)\n", waypoints.size(),
+                 start.x, start.y);
+    return 1;
+  }
+  std::printf("route: %zu waypoints, %zu path points, %.1f m\n", waypoints.size(), route.size(), routeLength(route));
+
+  auto opened = TumRecorder::open(o.out, settings.camera);
+  if (auto* e = std::get_if<std::string>(&opened)) {
+    std::fprintf(stderr, "explorb-sim: %s\n", e->c_str());
+    return 1;
+  }
+  TumRecorder& recorder = *std::get<std::unique_ptr<TumRecorder>>(opened);
+  Simulation sim(world.world, *world.scene, *world.collider, settings);
+  PathFollower follower(route, FollowerOptions{settings.limits.maxLinear, settings.limits.maxAngular});
+  const rt::Nanos end = o.durationS > 0 ? rt::fromSeconds(o.durationS) : rt::kNever;
+  double best = routeLength(route);
+  rt::Nanos bestAt = 0, nextProgress = 10 * rt::kNanosPerSecond;
+  double travelled = 0;
+  BasePose last = start;
+  while (!follower.done() && sim.now() < end) {
+    const Due due = sim.advance();
+    const BasePose& pose = sim.drive().pose;
+    travelled += std::hypot(pose.x - last.x, pose.y - last.y);
+    last = pose;
+    if (due.clock) {
+      const VelocityCmd cmd = follower.update(pose);
+      sim.command(cmd.v, cmd.w);
+      if (follower.remaining() < best - 0.05) {
+        best = follower.remaining();
+        bestAt = sim.now();
+      } else if (rt::toSeconds(sim.now() - bestAt) > kStuckAfterS) {
+        std::fprintf(stderr, "explorb-sim: stuck at (%.2f, %.2f) for %.0f s with %.1f m to go (bumps %llu); nothing written\n",
+                     pose.x, pose.y, kStuckAfterS, follower.remaining(), static_cast<unsigned long long>(sim.bumps()));
+        return 1;
+      }
+    }
+    if (due.camera && !recorder.add(sim.now(), sim.renderCamera(), pose)) break;
+    if (sim.now() >= nextProgress) {
+      std::printf("progress: sim %.0f s, %zu frames, %.1f m to go\n", rt::toSeconds(sim.now()), recorder.frames(),
+                  follower.remaining());
+      std::fflush(stdout);
+      nextProgress += 10 * rt::kNanosPerSecond;
+    }
+  }
+  if (const std::string e = recorder.finish(); !e.empty()) {
+    std::fprintf(stderr, "explorb-sim: %s\n", e.c_str());
+    return 1;
+  }
+  const double wallS = std::chrono::duration<double>(std::chrono::steady_clock::now() - wallStart).count();
+  std::printf("drove %.1f m in %.1f sim s (%s), %zu frames at %.0f Hz, bumps %llu: %s (wall %.1f s)\n", travelled,
+              rt::toSeconds(sim.now()), follower.done() ? "route complete" : "--duration reached", recorder.frames(),
+              settings.cameraHz, static_cast<unsigned long long>(sim.bumps()), o.out.c_str(), wallS);
+  return 0;
+}
+
+}  // namespace explorb::sim

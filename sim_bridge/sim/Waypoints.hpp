@@ -1,0 +1,21 @@
+#pragma once
+// Waypoints for scripted drives: from a world's routes/route.yaml (aws_robomaker route_manager
+// format: poses[].pose.position.{x,y}), from a text file of "x y" lines ('#' starts a comment),
+// or a figure-eight around the start sized to the free space there.
+#include <string>
+#include <variant>
+#include <vector>
+
+#include "sim_bridge/motion/PathPlanner.hpp"
+#include "sim_bridge/world/BasePose.hpp"
+
+namespace explorb::sim {
+
+// The error names the file and, for text files, the line.
+std::variant<std::vector<Point2>, std::string> loadWaypoints(const std::string& path);
+
+// Two loops, left then right, through the start, along its heading: the largest of a few sizes
+// whose every waypoint keeps a safe clearance; empty when not even the smallest fits.
+std::vector<Point2> figureEight(const BasePose& start, const PathPlanner& planner);
+
+}  // namespace explorb::sim
