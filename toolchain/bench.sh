@@ -10,3 +10,7 @@ echo "== build/bin/explorb-bench-queues"
 build/bin/explorb-bench-queues --benchmark_repetitions=3 --benchmark_report_aggregates_only=true "$@"
 echo "== build/bin/explorb-bench-dds"
 build/bin/explorb-bench-dds --seconds 10
+echo "== explorb-bench-sim"
+# The ray-cast sensors against their one-core goals (15 ms per Kinect RGB-D frame, 2 ms per scan);
+# the AWS worlds' rows are skipped with an error when the worlds are missing.
+build/bin/explorb-bench-sim

@@ -4,3 +4,5 @@ find_package(OpenCV REQUIRED COMPONENTS core)
 add_library(explorb_sim_render STATIC RayScene.cpp Sensors.cpp)
 target_include_directories(explorb_sim_render PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(explorb_sim_render PUBLIC embree opencv_core PRIVATE explorb_warnings)
+# No errno from sqrt/floor: lets the per-pixel loops vectorise and inline them (nothing reads errno).
+target_compile_options(explorb_sim_render PRIVATE -fno-math-errno)

@@ -45,6 +45,14 @@ Mesh ceilingOf(const World& w) {
   return m;
 }
 
+std::vector<std::array<Vec2f, 3>> cornerUvsOf(const Mesh& m) {
+  std::vector<std::array<Vec2f, 3>> out;
+  if (m.uvs.size() != m.vertices.size()) return out;
+  out.reserve(m.triangles.size());
+  for (const auto& t : m.triangles) out.push_back({m.uvs[t[0]], m.uvs[t[1]], m.uvs[t[2]]});
+  return out;
+}
+
 }  // namespace
 
 std::variant<RayScene, std::string> RayScene::build(const World& world) {
@@ -64,6 +72,7 @@ std::variant<RayScene, std::string> RayScene::build(const World& world) {
     }
   }
   addMesh(s.device_, s.scene_, s.ceiling_, static_cast<unsigned>(s.meshes_.size() - 1));
+  for (const Mesh* m : s.meshes_) s.cornerUvs_.push_back(cornerUvsOf(*m));
   rtcCommitScene(s.scene_);
   if (rtcGetDeviceError(s.device_) != RTC_ERROR_NONE) return std::string("Embree: scene build failed");
   return s;
@@ -71,7 +80,7 @@ std::variant<RayScene, std::string> RayScene::build(const World& world) {
 
 RayScene::RayScene(RayScene&& o) noexcept
     : device_(std::exchange(o.device_, nullptr)), scene_(std::exchange(o.scene_, nullptr)),
-      ceiling_(std::move(o.ceiling_)), meshes_(std::move(o.meshes_)) {
+      ceiling_(std::move(o.ceiling_)), meshes_(std::move(o.meshes_)), cornerUvs_(std::move(o.cornerUvs_)) {
   if (!meshes_.empty()) meshes_.back() = &ceiling_;  // the ceiling moved with us
 }
 
@@ -107,10 +116,12 @@ Hit RayScene::intersect(const Vec3f& o, const Vec3f& d, float tnear, float tfar)
   return h;
 }
 
-void RayScene::intersect16(const int* valid, RTCRayHit16& rays) const {
+void RayScene::intersect16(const int* valid, RTCRayHit16& rays, bool coherent) const {
   RTCIntersectContext ctx;
   rtcInitIntersectContext(&ctx);
+  if (coherent) ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
   rtcIntersect16(valid, scene_, &ctx, &rays);
 }
+
 
 }  // namespace explorb::sim

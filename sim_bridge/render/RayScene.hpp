@@ -4,6 +4,7 @@
 // triangle, barycentrics and the geometric normal.
 #include <embree3/rtcore.h>
 
+#include <array>
 #include <cstdint>
 #include <string>
 #include <variant>
@@ -34,12 +35,17 @@ class RayScene {
 
   // A single ray (lidar). Direction must be unit length.
   [[nodiscard]] Hit intersect(const Vec3f& origin, const Vec3f& dir, float tnear, float tfar) const;
-  // 16 rays at once (camera tiles); valid[i] = -1 for the rays to trace.
-  void intersect16(const int* valid, RTCRayHit16& rays) const;
+  // 16 rays at once (camera tiles, lidar fans); valid[i] = -1 for the rays to trace. `coherent`:
+  // the rays share an origin and nearly a direction (a camera tile), Embree may traverse them
+  // together.
+  void intersect16(const int* valid, RTCRayHit16& rays, bool coherent = false) const;
 
   // The meshes as the scene indexes them: the world's visual meshes, then the ceiling.
   [[nodiscard]] const std::vector<const Mesh*>& meshes() const noexcept { return meshes_; }
   [[nodiscard]] const Mesh& ceiling() const noexcept { return ceiling_; }
+  // Per triangle of meshes()[mesh], the UVs of its three corners (empty when the mesh has none):
+  // a textured hit reads one record instead of the triangle's indices and then three vertices.
+  [[nodiscard]] const std::vector<std::array<Vec2f, 3>>& cornerUvs(std::uint32_t mesh) const { return cornerUvs_[mesh]; }
 
  private:
   RayScene() = default;
@@ -47,6 +53,7 @@ class RayScene {
   RTCScene scene_{nullptr};
   Mesh ceiling_;
   std::vector<const Mesh*> meshes_;
+  std::vector<std::vector<std::array<Vec2f, 3>>> cornerUvs_;  // parallel to meshes_
 };
 
 }  // namespace explorb::sim

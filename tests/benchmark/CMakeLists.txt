@@ -16,3 +16,4 @@ target_link_libraries(explorb-bench-queues PRIVATE
 add_test(NAME bench_queues_smoke COMMAND explorb-bench-queues --benchmark_min_time=0.01)
 set_tests_properties(bench_queues_smoke PROPERTIES LABELS benchmark)
 add_subdirectory(dds)
+add_subdirectory(sim)

@@ -1,9 +1,13 @@
 // Rendered views are good SLAM input: a house view has at least 500 ORB features (ORB-SLAM2's
 // settings: 1000 features, scale 1.2, 8 levels, FAST 20) spread over the image, no blank quadrant.
-// Also the built-in procedural world. Needs the AWS worlds for the house (skipped, naming the path,
+// The features are stable frame to frame: after one frame's motion at the paper's limits
+// (0.2 m/s and 0.5 rad/s at 30 Hz: 7 mm and 1 degree) most are found again with the same
+// descriptor. Also the built-in procedural world. Needs the AWS worlds for the house (skipped, naming the path,
 // without them).
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <opencv2/features2d.hpp>
@@ -48,6 +52,46 @@ TEST(SimFeatures, HouseViewHasOrbFeaturesInEveryQuadrant) {
     const auto q = orbQuadrants(std::get<World>(loaded), pose, total);
     EXPECT_GE(total, 500) << "pose " << pose.x << "," << pose.y;
     for (int i = 0; i < 4; ++i) EXPECT_GE(q[static_cast<std::size_t>(i)], 20) << "quadrant " << i << " at pose " << pose.x << "," << pose.y;
+  }
+}
+
+// Fraction of the ORB features of the view at `a` matched (mutual nearest, Hamming < 40, moved
+// less than 20 px) in the view at `b`, each rendered with its own noise.
+double repeatability(const World& w, const BasePose& a, const BasePose& b) {
+  const RayScene scene = std::move(std::get<RayScene>(RayScene::build(w)));
+  auto orb = cv::ORB::create(1000, 1.2F, 8, 31, 0, 2, cv::ORB::HARRIS_SCORE, 31, 20);
+  std::vector<cv::KeyPoint> kp[2];
+  cv::Mat desc[2];
+  const BasePose poses[2] = {a, b};
+  for (int i = 0; i < 2; ++i) {
+    std::mt19937_64 rng(static_cast<std::uint64_t>(11 + i));
+    RgbdImage img;
+    renderRgbd(scene, w, CameraModel::kinect(), poses[i], rng, img);
+    cv::Mat gray;
+    cv::cvtColor(img.color, gray, cv::COLOR_RGB2GRAY);
+    orb->detectAndCompute(gray, cv::noArray(), kp[i], desc[i]);
+  }
+  std::vector<cv::DMatch> matches;
+  cv::BFMatcher(cv::NORM_HAMMING, true).match(desc[0], desc[1], matches);
+  int good = 0;
+  for (const cv::DMatch& m : matches) {
+    const cv::Point2f d = kp[0][static_cast<std::size_t>(m.queryIdx)].pt - kp[1][static_cast<std::size_t>(m.trainIdx)].pt;
+    good += m.distance < 40 && std::hypot(d.x, d.y) < 20 ? 1 : 0;
+  }
+  return kp[0].empty() ? 0.0 : static_cast<double>(good) / static_cast<double>(kp[0].size());
+}
+
+TEST(SimFeatures, HouseFeaturesAreStableFromFrameToFrame) {
+  if (!std::filesystem::exists(worldsDir() + "/small-house")) GTEST_SKIP() << "no AWS worlds under " << worldsDir();
+  WorldLoadOptions o;
+  o.dataDir = worldsDir();
+  auto loaded = loadWorld("house", o);
+  ASSERT_TRUE(std::holds_alternative<World>(loaded)) << std::get<std::string>(loaded);
+  for (const auto& [a, b] : {std::pair{BasePose{2, 1, 1.57}, BasePose{2, 1.007, 1.587}},
+                             std::pair{BasePose{0, 0, 0}, BasePose{0.007, 0, 0.017}}}) {
+    const double r = repeatability(std::get<World>(loaded), a, b);
+    std::printf("house at (%.0f, %.0f): %.0f %% of the ORB features found again one frame later\n", a.x, a.y, 100 * r);
+    EXPECT_GE(r, 0.45) << "52 % and 57 % when written";
   }
 }
 
