@@ -1,5 +1,9 @@
 #include "sim_bridge/render/RayScene.hpp"
 
+#include <opencv2/imgproc.hpp>
+
+#include <algorithm>
+#include <cmath>
 #include <cstring>
 #include <limits>
 #include <utility>
@@ -53,6 +57,33 @@ std::vector<std::array<Vec2f, 3>> cornerUvsOf(const Mesh& m) {
   return out;
 }
 
+std::vector<float> uvPerMetreOf(const Mesh& m) {
+  std::vector<float> out;
+  if (m.uvs.size() != m.vertices.size()) return out;
+  out.reserve(m.triangles.size());
+  for (const auto& t : m.triangles) {
+    const Vec3f &a = m.vertices[t[0]], &b = m.vertices[t[1]], &c = m.vertices[t[2]];
+    const float ux = b.x - a.x, uy = b.y - a.y, uz = b.z - a.z, vx = c.x - a.x, vy = c.y - a.y, vz = c.z - a.z;
+    const float cx = uy * vz - uz * vy, cy = uz * vx - ux * vz, cz = ux * vy - uy * vx;
+    const float area = std::sqrt(cx * cx + cy * cy + cz * cz);
+    const Vec2f &p = m.uvs[t[0]], &q = m.uvs[t[1]], &r = m.uvs[t[2]];
+    const float uvArea = std::fabs((q.u - p.u) * (r.v - p.v) - (q.v - p.v) * (r.u - p.u));
+    out.push_back(area > 0 && std::isfinite(uvArea) ? std::sqrt(uvArea / area) : 0.0F);
+  }
+  return out;
+}
+
+std::vector<cv::Mat> mipLevelsOf(const cv::Mat& texture) {
+  std::vector<cv::Mat> levels{texture};
+  while (levels.size() < RayScene::kMaxMipLevels && std::max(levels.back().cols, levels.back().rows) > 4) {
+    const cv::Mat& prev = levels.back();
+    cv::Mat next;
+    cv::resize(prev, next, cv::Size((prev.cols + 1) / 2, (prev.rows + 1) / 2), 0, 0, cv::INTER_AREA);
+    levels.push_back(std::move(next));
+  }
+  return levels;
+}
+
 }  // namespace
 
 std::variant<RayScene, std::string> RayScene::build(const World& world) {
@@ -72,7 +103,11 @@ std::variant<RayScene, std::string> RayScene::build(const World& world) {
     }
   }
   addMesh(s.device_, s.scene_, s.ceiling_, static_cast<unsigned>(s.meshes_.size() - 1));
-  for (const Mesh* m : s.meshes_) s.cornerUvs_.push_back(cornerUvsOf(*m));
+  for (const Mesh* m : s.meshes_) {
+    s.cornerUvs_.push_back(cornerUvsOf(*m));
+    s.uvPerMetre_.push_back(uvPerMetreOf(*m));
+  }
+  for (const cv::Mat& t : world.textures) s.mips_.push_back(t.empty() ? std::vector<cv::Mat>{} : mipLevelsOf(t));
   rtcCommitScene(s.scene_);
   if (rtcGetDeviceError(s.device_) != RTC_ERROR_NONE) return std::string("Embree: scene build failed");
   return s;
@@ -80,7 +115,8 @@ std::variant<RayScene, std::string> RayScene::build(const World& world) {
 
 RayScene::RayScene(RayScene&& o) noexcept
     : device_(std::exchange(o.device_, nullptr)), scene_(std::exchange(o.scene_, nullptr)),
-      ceiling_(std::move(o.ceiling_)), meshes_(std::move(o.meshes_)), cornerUvs_(std::move(o.cornerUvs_)) {
+      ceiling_(std::move(o.ceiling_)), meshes_(std::move(o.meshes_)), cornerUvs_(std::move(o.cornerUvs_)),
+      uvPerMetre_(std::move(o.uvPerMetre_)), mips_(std::move(o.mips_)) {
   if (!meshes_.empty()) meshes_.back() = &ceiling_;  // the ceiling moved with us
 }
 

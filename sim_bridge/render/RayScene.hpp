@@ -26,6 +26,7 @@ struct Hit {
 // Holds pointers into the World's meshes: the World must outlive the scene.
 class RayScene {
  public:
+  static constexpr std::size_t kMaxMipLevels = 12;
   // Builds the BVH. Error text when Embree refuses (device or geometry creation).
   static std::variant<RayScene, std::string> build(const World& world);
   RayScene(RayScene&& o) noexcept;
@@ -46,6 +47,13 @@ class RayScene {
   // Per triangle of meshes()[mesh], the UVs of its three corners (empty when the mesh has none):
   // a textured hit reads one record instead of the triangle's indices and then three vertices.
   [[nodiscard]] const std::vector<std::array<Vec2f, 3>>& cornerUvs(std::uint32_t mesh) const { return cornerUvs_[mesh]; }
+  // Per triangle of a mesh (parallel to cornerUvs): texture-coordinate units per metre, the square
+  // root of its UV area over its area; what the camera needs to pick a mip level.
+  [[nodiscard]] const std::vector<float>& uvPerMetre(std::uint32_t mesh) const { return uvPerMetre_[mesh]; }
+  // World texture `i` and its mip levels, each half the size of the one before (area averaged):
+  // [0] is the world's own image. Sampling the level whose texels match the pixel's footprint is
+  // the camera's anti-aliasing, and keeps its texture reads in the caches.
+  [[nodiscard]] const std::vector<cv::Mat>& textureLevels(std::size_t texture) const { return mips_[texture]; }
 
  private:
   RayScene() = default;
@@ -54,6 +62,8 @@ class RayScene {
   Mesh ceiling_;
   std::vector<const Mesh*> meshes_;
   std::vector<std::vector<std::array<Vec2f, 3>>> cornerUvs_;  // parallel to meshes_
+  std::vector<std::vector<float>> uvPerMetre_;                 // parallel to meshes_
+  std::vector<std::vector<cv::Mat>> mips_;                     // parallel to World::textures
 };
 
 }  // namespace explorb::sim

@@ -15,12 +15,19 @@ struct Rgb {
 
 // A mesh's shading inputs, resolved once per frame so that the per-pixel path is plain pointer
 // arithmetic (no material/texture index checks, no cv::Mat::at).
-struct Surface {
-  const std::uint8_t* texels{nullptr};  // CV_8UC3 RGB, row-major with `step`; nullptr: plain colour
+struct TextureLevel {
+  const std::uint8_t* texels{nullptr};  // CV_8UC3 RGB, row-major with `step`
   std::size_t step{0};
   int cols{0}, rows{0};
+};
+struct Surface {
+  std::array<TextureLevel, RayScene::kMaxMipLevels> levels{};  // levels[0].texels == nullptr: plain colour
+  int levelCount{0};
+  float texelsPerUv{0};                          // sqrt(cols * rows) of level 0
   const std::array<Vec2f, 3>* corners{nullptr};  // RayScene::cornerUvs(), per triangle
+  const float* uvPerMetre{nullptr};              // RayScene::uvPerMetre(), per triangle
   Rgb diffuse{0.8F, 0.8F, 0.8F};  // the plain colour (also the ceiling's and a bad material's)
+  [[nodiscard]] bool textured() const noexcept { return levelCount > 0; }
 };
 
 std::vector<Surface> surfacesOf(const RayScene& scene, const World& world) {
@@ -33,15 +40,22 @@ std::vector<Surface> surfacesOf(const RayScene& scene, const World& world) {
     s.diffuse = {m.diffuse[0], m.diffuse[1], m.diffuse[2]};
     const auto& corners = scene.cornerUvs(static_cast<std::uint32_t>(i));
     if (m.texture < 0 || static_cast<std::size_t>(m.texture) >= world.textures.size() || corners.empty()) continue;
-    const cv::Mat& tex = world.textures[static_cast<std::size_t>(m.texture)];
-    if (tex.empty() || tex.type() != CV_8UC3) continue;
-    s.texels = tex.data;
-    s.step = tex.step[0];
-    s.cols = tex.cols;
-    s.rows = tex.rows;
+    const std::vector<cv::Mat>& levels = scene.textureLevels(static_cast<std::size_t>(m.texture));
+    if (levels.empty() || levels[0].type() != CV_8UC3) continue;
+    for (const cv::Mat& l : levels) s.levels[static_cast<std::size_t>(s.levelCount++)] = {l.data, l.step[0], l.cols, l.rows};
+    s.texelsPerUv = std::sqrt(static_cast<float>(levels[0].cols) * static_cast<float>(levels[0].rows));
     s.corners = corners.data();
+    s.uvPerMetre = scene.uvPerMetre(static_cast<std::uint32_t>(i)).data();
   }
   return out;
+}
+
+// floor(log2(x)) for x >= 1 from the float's exponent bits (no libm call); 0 below 1.
+inline int floorLog2(float x) {
+  if (!(x >= 1.0F)) return 0;
+  std::uint32_t bits;
+  std::memcpy(&bits, &x, sizeof bits);
+  return static_cast<int>((bits >> 23) & 0xFF) - 127;
 }
 
 // A tile's hits, SoA: what shading and depth need (16 x 16 pixels: the staged texture
@@ -81,8 +95,9 @@ inline int wrapIndex(int i, int n) { return i < 0 ? i + n : (i >= n ? i - n : i)
 // Bilinear, repeating texture lookup, split in two so that the texels can be prefetched between:
 // tapsAt() finds the four taps of the triangle's interpolated UV (v is flipped, row = (1 - v) * H,
 // as the COLLADA UVs need), bilinear() blends them.
-void tapsAt(const Surface& s, std::uint32_t triangle, float bu, float bv, std::size_t k, Taps& t) {
-  const auto& [a, b, c] = s.corners[triangle];
+void tapsAt(const Surface& surface, int level, std::uint32_t triangle, float bu, float bv, std::size_t k, Taps& t) {
+  const TextureLevel& s = surface.levels[static_cast<std::size_t>(level)];
+  const auto& [a, b, c] = surface.corners[triangle];
   const float w = 1.0F - bu - bv;
   const float u = w * a.u + bu * b.u + bv * c.u, v = w * a.v + bu * b.v + bv * c.v;
   const float x = wrapUnit(u) * static_cast<float>(s.cols) - 0.5F;           // in [-0.5, cols - 0.5]
@@ -195,11 +210,16 @@ void traceTile(const RayScene& scene, const Rays& r, const CameraModel& cam, int
 // textures far larger than the cache). Shading a tile in stages, each issuing the next stage's
 // prefetches for the whole tile, overlaps those misses instead of paying them one by one; the
 // arithmetic that needs no lookup runs last, over plain arrays the compiler vectorises.
-void albedoTile(const TileHits& h, const std::vector<Surface>& surfaces, Albedo& out) {
+// The mip level is the one whose texels are no smaller than the pixel's footprint on the surface
+// (depth / f, stretched by the obliquity; isotropic, rounded down: slightly sharp rather than blurred).
+void albedoTile(const TileHits& h, const std::vector<Surface>& surfaces, float invFocal, Albedo& out) {
   for (std::size_t k = 0; k < kTileRays; ++k) {
     if (h.geom[k] == RTC_INVALID_GEOMETRY_ID) continue;
     const Surface& s = surfaces[h.geom[k]];
-    if (s.texels != nullptr) __builtin_prefetch(&s.corners[h.prim[k]]);
+    if (s.textured()) {
+      __builtin_prefetch(&s.corners[h.prim[k]]);
+      __builtin_prefetch(&s.uvPerMetre[h.prim[k]]);
+    }
   }
   Taps taps;
   for (std::size_t k = 0; k < kTileRays; ++k) {
@@ -207,14 +227,20 @@ void albedoTile(const TileHits& h, const std::vector<Surface>& surfaces, Albedo&
     out.r[k] = out.g[k] = out.b[k] = 0;
     if (h.geom[k] == RTC_INVALID_GEOMETRY_ID) continue;
     const Surface& s = surfaces[h.geom[k]];
-    if (s.texels == nullptr) {
+    if (!s.textured()) {
       out.r[k] = s.diffuse.r;
       out.g[k] = s.diffuse.g;
       out.b[k] = s.diffuse.b;
       continue;
     }
     out.textured[k] = true;
-    tapsAt(s, h.prim[k], h.u[k], h.v[k], k, taps);
+    const float nx = h.nx[k], ny = h.ny[k], nz = h.nz[k];
+    const float nn = std::sqrt(nx * nx + ny * ny + nz * nz);
+    const float facing = nn > 0 ? std::max(std::fabs(nx * h.dx[k] + ny * h.dy[k] + nz * h.dz[k]) / nn, 0.05F) : 1.0F;
+    const float footprint = h.t[k] * h.zscale[k] * invFocal / std::sqrt(facing);  // m per pixel on the surface
+    const float texelsPerPixel = s.uvPerMetre[h.prim[k]] * s.texelsPerUv * footprint;
+    const int level = std::min(floorLog2(texelsPerPixel), s.levelCount - 1);
+    tapsAt(s, level, h.prim[k], h.u[k], h.v[k], k, taps);
     __builtin_prefetch(taps.r0[k] + taps.xa[k]);
     __builtin_prefetch(taps.r0[k] + taps.xb[k]);
     __builtin_prefetch(taps.r1[k] + taps.xa[k]);
@@ -233,7 +259,7 @@ void albedoTile(const TileHits& h, const std::vector<Surface>& surfaces, Albedo&
 void shadeTile(const TileHits& h, const std::vector<Surface>& surfaces, const CameraModel& cam, int tx, int ty,
                RgbdImage& out, cv::Mat_<float>& zdepth) {
   Albedo albedo;
-  albedoTile(h, surfaces, albedo);
+  albedoTile(h, surfaces, static_cast<float>(2.0 / (cam.fx + cam.fy)), albedo);
   const float ambient = static_cast<float>(cam.ambient), diffuse = 1.0F - ambient;
   alignas(64) std::array<float, kTileRays> z, shade;
   for (std::size_t k = 0; k < kTileRays; ++k) {
