@@ -45,3 +45,4 @@ explorb_unit_test(unit_sim_simulation SOURCES SimSimulationTest.cpp LIBS explorb
 # drivers/can
 explorb_unit_test(unit_can_transport SOURCES CanTransportTest.cpp LIBS explorb_can_transport)
 explorb_unit_test(unit_can_protocol SOURCES CanProtocolTest.cpp LIBS explorb_can_protocol)
+explorb_unit_test(unit_can_device SOURCES CanDeviceTest.cpp LIBS explorb_can_device)

@@ -3,9 +3,11 @@
 // skips instead of bursting, and the heartbeat consumer's loss and recovery.
 #include <gtest/gtest.h>
 
+#include "drivers/can/protocol/Cia402.hpp"
 #include "drivers/can/protocol/HeartbeatConsumer.hpp"
 #include "drivers/can/protocol/Pdo.hpp"
 #include "drivers/can/protocol/PeriodicFrame.hpp"
+#include "drivers/can/protocol/SdoClient.hpp"
 
 namespace explorb::can::canopen {
 namespace {
@@ -109,6 +111,75 @@ TEST(HeartbeatConsumer, LossAfterTheTimeoutAndRecovery) {
   EXPECT_TRUE(hb.onFrame(heartbeatFrame(2, NmtState::Operational), ms(300)));
   EXPECT_TRUE(hb.allAlive()) << "back";
   EXPECT_FALSE(hb.health(9));
+}
+
+TEST(Sdo, ExpeditedFramesByteForByte) {
+  // Write 0x6060:00 = 3 (one byte) to node 1: 2F 60 60 00 03 00 00 00 on 0x601.
+  const CanFrame w = encodeRequest(1, {SdoRequest::Kind::Download, {0x6060, 0}, 3, 1});
+  EXPECT_EQ(w.id, 0x601u);
+  EXPECT_EQ(w.data, (std::array<std::uint8_t, 8>{0x2F, 0x60, 0x60, 0x00, 0x03, 0, 0, 0}));
+  // Read 0x1000:00: 40 00 10 00 ...
+  const CanFrame r = encodeRequest(2, {SdoRequest::Kind::Upload, {0x1000, 0}, 0, 4});
+  EXPECT_EQ(r.id, 0x602u);
+  EXPECT_EQ(r.data[0], 0x40);
+  // The server side decodes both, and answers: 4-byte upload 43 00 10 00 92 01 02 00.
+  std::optional<SdoResponse> abort;
+  const auto req = decodeRequest(w, 1, abort);
+  ASSERT_TRUE(req);
+  EXPECT_EQ(req->size, 1);
+  EXPECT_EQ(req->value, 3u);
+  EXPECT_FALSE(abort);
+  const CanFrame up = encodeResponse(2, {SdoResponse::Kind::Uploaded, {0x1000, 0}, 0x00020192, 4});
+  EXPECT_EQ(up.id, 0x582u);
+  EXPECT_EQ(up.data, (std::array<std::uint8_t, 8>{0x43, 0x00, 0x10, 0x00, 0x92, 0x01, 0x02, 0x00}));
+  const auto resp = decodeResponse(up, 2);
+  ASSERT_TRUE(resp);
+  EXPECT_EQ(resp->value, 0x00020192u);
+  // A segmented download request is answered with an abort, not served.
+  CanFrame seg = w;
+  seg.data[0] = 0x21;
+  EXPECT_FALSE(decodeRequest(seg, 1, abort));
+  ASSERT_TRUE(abort);
+  EXPECT_EQ(abort->value, static_cast<std::uint32_t>(SdoAbort::UnknownCommand));
+  // An abort frame: 80 idx sub code.
+  const CanFrame ab = encodeResponse(1, {SdoResponse::Kind::Aborted, {0x6060, 0}, static_cast<std::uint32_t>(SdoAbort::ValueRange), 4});
+  EXPECT_EQ(ab.data[0], 0x80);
+  EXPECT_EQ(getU32(&ab.data[4]), 0x06090030u);
+  EXPECT_STREQ(describe(SdoAbort::ValueRange), "invalid value for parameter");
+}
+
+TEST(SdoClient, DoneAbortedTimedOutAndStrayAnswers) {
+  SdoClient c(1, ms(100));
+  const auto f = c.start({SdoRequest::Kind::Upload, {0x1000, 0}, 0, 4}, ms(0));
+  ASSERT_TRUE(f);
+  EXPECT_FALSE(c.start({}, ms(1))) << "one transfer at a time";
+  EXPECT_FALSE(c.onFrame(encodeResponse(1, {SdoResponse::Kind::Uploaded, {0x1017, 0}, 100, 2}))) << "another object";
+  EXPECT_FALSE(c.onFrame(encodeResponse(2, {SdoResponse::Kind::Uploaded, {0x1000, 0}, 1, 4}))) << "another node";
+  EXPECT_TRUE(c.onFrame(encodeResponse(1, {SdoResponse::Kind::Uploaded, {0x1000, 0}, 0x00020192, 4})));
+  EXPECT_EQ(c.status(), SdoClient::Status::Done);
+  EXPECT_EQ(c.response().value, 0x00020192u);
+
+  ASSERT_TRUE(c.start({SdoRequest::Kind::Download, {0x6060, 0}, 9, 1}, ms(200)));
+  EXPECT_TRUE(c.onFrame(encodeResponse(1, {SdoResponse::Kind::Aborted, {0x6060, 0}, static_cast<std::uint32_t>(SdoAbort::ValueRange), 4})));
+  EXPECT_EQ(c.status(), SdoClient::Status::Aborted);
+
+  ASSERT_TRUE(c.start({SdoRequest::Kind::Download, {0x1017, 0}, 100, 2}, ms(400)));
+  c.poll(ms(500));
+  EXPECT_EQ(c.status(), SdoClient::Status::Pending) << "at the deadline, not past it";
+  c.poll(ms(501));
+  EXPECT_EQ(c.status(), SdoClient::Status::TimedOut);
+  EXPECT_EQ(c.response().value, static_cast<std::uint32_t>(SdoAbort::Timeout));
+}
+
+TEST(Cia402, StatuswordsAndStates) {
+  using cia402::State;
+  for (State s : {State::NotReadyToSwitchOn, State::SwitchOnDisabled, State::ReadyToSwitchOn, State::SwitchedOn,
+                  State::OperationEnabled, State::QuickStopActive, State::FaultReactionActive, State::Fault}) {
+    EXPECT_EQ(cia402::stateOf(cia402::statuswordOf(s)), s) << cia402::toString(s);
+    EXPECT_EQ(cia402::stateOf(cia402::statuswordOf(s) | cia402::kRemote | cia402::kWarning), s) << "extra bits ignored";
+  }
+  EXPECT_EQ(cia402::stateOf(0x0637), State::OperationEnabled) << "a typical drive's statusword";
+  EXPECT_EQ(cia402::stateOf(0x0218), State::Fault);
 }
 
 }  // namespace

@@ -1,0 +1,103 @@
+// The device layer: the master's CiA 402 drive logic (enable sequence, quick stop, fault reset
+// edges and the retry limit) and the differential base (limits, ramps, wheel targets, odometry
+// across counter wrap-around).
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "drivers/can/device/Cia402Drive.hpp"
+#include "drivers/can/device/DiffBase.hpp"
+
+namespace explorb::can {
+namespace {
+
+using cia402::State;
+constexpr rt::Nanos ms(std::int64_t v) { return v * rt::kNanosPerMilli; }
+
+TEST(Cia402Drive, EnableSequenceFromSwitchOnDisabled) {
+  Cia402Drive d;
+  d.setGoal(Cia402Drive::Goal::Enabled);
+  EXPECT_EQ(d.controlword(ms(0)), cia402::kDisableVoltage) << "nothing is known about the drive yet";
+  const State seq[] = {State::SwitchOnDisabled, State::ReadyToSwitchOn, State::SwitchedOn, State::OperationEnabled};
+  const std::uint16_t expected[] = {cia402::kShutdown, cia402::kSwitchOn, cia402::kEnableOperation, cia402::kEnableOperation};
+  for (int i = 0; i < 4; ++i) {
+    d.onStatusword(cia402::statuswordOf(seq[i]));
+    EXPECT_EQ(d.controlword(ms(10 * i)), expected[i]) << cia402::toString(seq[i]);
+  }
+  EXPECT_TRUE(d.enabled());
+  d.setGoal(Cia402Drive::Goal::QuickStop);
+  EXPECT_EQ(d.controlword(ms(50)), cia402::kQuickStop);
+  d.onStatusword(cia402::statuswordOf(State::QuickStopActive));
+  EXPECT_EQ(d.controlword(ms(60)), cia402::kQuickStop) << "held while the goal is quick stop";
+  d.setGoal(Cia402Drive::Goal::Enabled);
+  EXPECT_EQ(d.controlword(ms(70)), cia402::kEnableOperation) << "re-enabled from quick stop";
+  d.onStatusword(cia402::statuswordOf(State::OperationEnabled));
+  d.setGoal(Cia402Drive::Goal::Disabled);
+  EXPECT_EQ(d.controlword(ms(80)), cia402::kShutdown);
+  d.forget();
+  EXPECT_FALSE(d.enabled());
+}
+
+TEST(Cia402Drive, FaultResetEdgesPacedAndLimited) {
+  Cia402Drive d({3, ms(500)});
+  d.setGoal(Cia402Drive::Goal::Enabled);
+  d.onStatusword(cia402::statuswordOf(State::Fault));
+  int resets = 0;
+  std::uint16_t prev = 0;
+  for (rt::Nanos t = 0; t < ms(5000); t += ms(10)) {
+    const std::uint16_t cw = d.controlword(t);
+    if ((cw & cia402::kFaultReset) != 0) {
+      EXPECT_EQ(prev & cia402::kFaultReset, 0) << "each reset is a rising edge";
+      ++resets;
+    }
+    prev = cw;
+  }
+  EXPECT_EQ(resets, 3) << "the retry limit";
+  EXPECT_TRUE(d.faultLatched());
+  d.clearFaultLatch();
+  EXPECT_EQ(d.controlword(ms(6000)), cia402::kFaultReset) << "a person cleared the latch";
+  // A reset that works: the counter starts again.
+  d.onStatusword(cia402::statuswordOf(State::OperationEnabled));
+  EXPECT_EQ(d.faultResets(), 0);
+}
+
+TEST(DiffBase, LimitsRampsAndWheelTargets) {
+  DiffBase b({});
+  WheelTargets t = b.command(1.0, 0.0, 0.1);  // 0.7 m/s^2 for 0.1 s: 0.07 m/s
+  EXPECT_NEAR(b.rampedV(), 0.07, 1e-12);
+  EXPECT_EQ(t.left, t.right);
+  EXPECT_NEAR(t.left, 0.07 / (M_PI * 0.070) * 4096, 0.5);
+  for (int i = 0; i < 100; ++i) t = b.command(1.0, 0.0, 0.01);
+  EXPECT_NEAR(b.rampedV(), 0.2, 1e-12) << "the 0.2 m/s limit";
+  b.resetRamp();
+  for (int i = 0; i < 200; ++i) t = b.command(0.0, 0.5, 0.01);
+  EXPECT_EQ(t.left, -t.right) << "turning in place";
+  EXPECT_NEAR(t.right, 0.5 * 0.115 / (M_PI * 0.070) * 4096, 0.5);
+  t = b.command(std::nan(""), 0.0, 0.01);
+  EXPECT_NEAR(b.rampedW(), 0.5 - 0.007, 1e-12) << "a NaN command means stop, ramped";
+}
+
+TEST(DiffBase, OdometryStraightTurnAndCounterWrap) {
+  DiffBase b({});
+  const double perMetre = b.metresToCounts(1.0);
+  // Start just below the wrap: 1 m straight ahead in 100 steps crosses INT32_MAX.
+  const std::int64_t start = INT32_MAX - static_cast<std::int64_t>(perMetre / 2);
+  auto wrap = [](std::int64_t c) { return static_cast<std::int32_t>(static_cast<std::uint32_t>(static_cast<std::uint64_t>(c))); };
+  b.updateOdometry(wrap(start), wrap(-start), 0.01);
+  for (int i = 1; i <= 100; ++i) {
+    const auto c = static_cast<std::int64_t>(std::llround(perMetre * i / 100));
+    b.updateOdometry(wrap(start + c), wrap(-start + c), 0.01);
+  }
+  EXPECT_NEAR(b.odometry().x, 1.0, 1e-3);
+  EXPECT_NEAR(b.odometry().y, 0.0, 1e-9);
+  EXPECT_NEAR(b.odometry().v, 1.0, 0.01);
+  // A quarter turn in place: each wheel moves (pi/2) * 0.115 m, opposite ways.
+  const auto arc = static_cast<std::int64_t>(std::llround(b.metresToCounts(M_PI / 2 * 0.115)));
+  const std::int64_t l = start + static_cast<std::int64_t>(std::llround(perMetre)), r = -start + static_cast<std::int64_t>(std::llround(perMetre));
+  b.updateOdometry(wrap(l - arc), wrap(r + arc), 0.01);
+  EXPECT_NEAR(b.odometry().yaw, M_PI / 2, 1e-3);
+  EXPECT_NEAR(b.odometry().x, 1.0, 1e-3) << "no translation while turning in place";
+}
+
+}  // namespace
+}  // namespace explorb::can
