@@ -12,7 +12,7 @@
 namespace explorb::app {
 namespace {
 
-enum class Kind { Bool, Integer, Number, Text };
+enum class Kind { Bool, Integer, Number, Text, Choice };  // Choice: Text from the '|' list in `unit`
 
 // One configuration entry: where it lives, what it accepts, and where it goes.
 struct Entry {
@@ -44,6 +44,22 @@ const std::vector<Entry>& schema() {
        [](Options& o, double v) { o.dds.domainId = static_cast<std::uint32_t>(v); }},
       {"dds", "deployment_xml", Kind::Text, 0, 65536, "characters", nullptr,
        [](Options& o, const std::string& v) { o.dds.deploymentXml = v; }},
+      {"can", "transport", Kind::Choice, 0, 16, "none|udp|socketcan", nullptr,
+       [](Options& o, const std::string& v) { o.can.transport = v; }},
+      {"can", "interface", Kind::Text, 0, 15, "characters", nullptr,
+       [](Options& o, const std::string& v) { o.can.interface = v; }},
+      {"can", "udp_local_port", Kind::Integer, 1, 65535, "",
+       [](Options& o, double v) { o.can.udpLocalPort = static_cast<std::uint32_t>(v); }},
+      {"can", "udp_remote_host", Kind::Text, 0, 15, "characters (IPv4)", nullptr,
+       [](Options& o, const std::string& v) { o.can.udpRemoteHost = v; }},
+      {"can", "udp_remote_port", Kind::Integer, 1, 65535, "",
+       [](Options& o, double v) { o.can.udpRemotePort = static_cast<std::uint32_t>(v); }},
+      {"can", "left_node", Kind::Integer, 1, 127, "",
+       [](Options& o, double v) { o.can.leftNode = static_cast<std::uint32_t>(v); }},
+      {"can", "right_node", Kind::Integer, 1, 127, "",
+       [](Options& o, double v) { o.can.rightNode = static_cast<std::uint32_t>(v); }},
+      {"can", "counts_per_rev", Kind::Number, 1, 1e7, "counts",
+       [](Options& o, double v) { o.can.countsPerRev = v; }},
       {"demo", "payload_kib", Kind::Integer, 1, 16384, "KiB",
        [](Options& o, double v) { o.demo.payloadKiB = static_cast<std::uint32_t>(v); }},
   };
@@ -55,6 +71,11 @@ std::string expected(const Entry& e) {
   switch (e.kind) {
     case Kind::Bool: return "true or false";
     case Kind::Text: os << "a string of at most " << e.max << " characters"; return os.str();
+    case Kind::Choice: {
+      std::string list(e.unit);
+      for (std::size_t at = list.find('|'); at != std::string::npos; at = list.find('|', at)) list.replace(at, 1, ", ");
+      return "one of " + list;
+    }
     case Kind::Integer: os << "an integer in " << e.min << ".." << e.max; break;
     case Kind::Number: os << "a number in " << e.min << ".." << e.max; break;
   }
@@ -79,6 +100,16 @@ std::string describe(const YAML::Node& n) {
   if (n.IsSequence()) return "a list";
   if (n.IsMap()) return "a mapping";
   return "nothing";
+}
+
+bool isChoice(const Entry& e, const std::string& v) {
+  std::string_view rest = e.unit;
+  for (;;) {
+    const auto bar = rest.find('|');
+    if (rest.substr(0, bar) == v) return true;
+    if (bar == std::string_view::npos) return false;
+    rest.remove_prefix(bar + 1);
+  }
 }
 
 // Converts one scalar per the entry's kind; an error text when it does not fit.
@@ -137,8 +168,11 @@ std::variant<Options, ConfigError> parseConfig(const std::string& text, const st
         return ConfigError{origin + ": unknown key '" + name + "." + key + "'; " + name +
                            " accepts: " + known(name)};
       }
-      if (entry->kind == Kind::Text) {
-        if (!item.second.IsScalar() || item.second.Scalar().size() > static_cast<std::size_t>(entry->max)) {
+      if (entry->kind == Kind::Text || entry->kind == Kind::Choice) {
+        const bool fits = item.second.IsScalar() &&
+                          (entry->kind == Kind::Text ? item.second.Scalar().size() <= static_cast<std::size_t>(entry->max)
+                                                     : isChoice(*entry, item.second.Scalar()));
+        if (!fits) {
           return ConfigError{origin + ": " + name + "." + key + ": expected " + expected(*entry) + ", got " +
                              describe(item.second)};
         }

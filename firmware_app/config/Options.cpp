@@ -11,6 +11,10 @@ void Options::print(std::ostream& os) const {
      << "\n  cpu_affinity: " << b(realtime.cpuAffinity)
      << "\n  cpu_latency_qos: " << b(realtime.cpuLatencyQos) << "\n"
      << "dds:\n  domain_id: " << dds.domainId << "\n  deployment_xml: \"" << dds.deploymentXml << "\"\n"
+     << "can:\n  transport: " << can.transport << "\n  interface: " << can.interface
+     << "\n  udp_local_port: " << can.udpLocalPort << "\n  udp_remote_host: " << can.udpRemoteHost
+     << "\n  udp_remote_port: " << can.udpRemotePort << "\n  left_node: " << can.leftNode
+     << "\n  right_node: " << can.rightNode << "\n  counts_per_rev: " << can.countsPerRev << "\n"
      << "demo:\n  payload_kib: " << demo.payloadKiB << "\n";
 }
 

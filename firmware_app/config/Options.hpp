@@ -25,6 +25,17 @@ struct DdsOptions {
                                // embedded localhost-only configuration ("" = none; CYCLONEDDS_URI goes last)
 };
 
+struct CanOptions {
+  std::string transport{"none"};          // can.transport: none | udp (cannelloni) | socketcan
+  std::string interface{"can0"};          // can.interface: SocketCAN interface
+  std::uint32_t udpLocalPort{20000};      // can.udp_local_port: where this end listens
+  std::string udpRemoteHost{"127.0.0.1"}; // can.udp_remote_host: the peer (simulator, cannelloni)
+  std::uint32_t udpRemotePort{20001};     // can.udp_remote_port
+  std::uint32_t leftNode{1};              // can.left_node: CANopen node id of the left drive
+  std::uint32_t rightNode{2};             // can.right_node
+  double countsPerRev{4096};              // can.counts_per_rev: encoder counts per wheel revolution
+};
+
 struct DemoOptions {
   std::uint32_t payloadKiB{64};  // demo.payload_kib: size of each demo pipeline payload
 };
@@ -33,6 +44,7 @@ struct Options {
   RunOptions run;
   RealtimeOptions realtime;
   DdsOptions dds;
+  CanOptions can;
   DemoOptions demo;
 
   void print(std::ostream& os) const;

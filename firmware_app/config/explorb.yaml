@@ -12,5 +12,15 @@ dds:
   domain_id: 0             # DDS domain, 0..232
   deployment_xml: ""       # Cyclone XML fragment or file:// URI over the embedded localhost-only
                            # configuration; CYCLONEDDS_URI, if set, is applied after it
+can:
+  transport: none          # the wheel drives' bus: none (no drives), udp (cannelloni over UDP, e.g. to
+                           # explorb-sim), socketcan (a real or virtual CAN interface)
+  interface: can0          # SocketCAN interface (transport socketcan)
+  udp_local_port: 20000    # where this end listens (transport udp), 1..65535
+  udp_remote_host: 127.0.0.1  # the peer: explorb-sim or a cannelloni bridge (IPv4)
+  udp_remote_port: 20001   # 1..65535
+  left_node: 1             # CANopen node id of the left wheel drive, 1..127
+  right_node: 2            # CANopen node id of the right wheel drive, 1..127
+  counts_per_rev: 4096     # encoder counts per wheel revolution (the drives' velocity unit is counts/s)
 demo:
   payload_kib: 64          # size of each payload of the demo pipeline, KiB (1..16384)

@@ -2,6 +2,10 @@
 
 #include <cstdlib>
 
+#include "drivers/can/device/DriveSetup.hpp"
+#include "drivers/can/transport/SocketCanTransport.hpp"
+#include "drivers/can/transport/UdpTransport.hpp"
+
 namespace explorb::app {
 
 Deployment::Deployment(const Options& options) : options_(options) {
@@ -21,15 +25,17 @@ Deployment::Deployment(const Options& options) : options_(options) {
 
 std::string Deployment::start() {
   if (!scheduler_->tableErrors().empty()) return "task table: " + scheduler_->tableErrors().front();
-  if (!scheduler_->bind("heartbeat", heartbeat_) || !scheduler_->bind("demo_producer", *producer_) ||
-      !scheduler_->bind("demo_consumer", *consumer_)) {
-    return "the task table lacks a task the deployment binds";
-  }
-  scheduler_->setOverrunHook({&Deployment::onOverrun, this});
   processSteps_ = rt::setupProcess({options_.realtime.lockMemory,
                                     std::size_t{options_.realtime.prefaultHeapMiB} << 20,
                                     options_.realtime.cpuLatencyQos});
   processSteps_.push_back(startDds());
+  processSteps_.push_back(startCan());
+  if (!scheduler_->bind("motor_control", *motor_) || !scheduler_->bind("heartbeat", heartbeat_) ||
+      !scheduler_->bind("demo_producer", *producer_) ||
+      !scheduler_->bind("demo_consumer", *consumer_)) {
+    return "the task table lacks a task the deployment binds";
+  }
+  scheduler_->setOverrunHook({&Deployment::onOverrun, this});
   return scheduler_->start();
 }
 
@@ -48,8 +54,48 @@ rt::StepResult Deployment::startDds() {
   return r;
 }
 
+// The wheel drives: open the configured bus, configure the drives by SDO and start them (NMT).
+// Any failure leaves motor_control idle (the wheels are not driven) and says why.
+rt::StepResult Deployment::startCan() {
+  const CanOptions& c = options_.can;
+  can::BaseControllerOptions o;
+  o.leftNode = static_cast<can::canopen::NodeId>(c.leftNode);
+  o.rightNode = static_cast<can::canopen::NodeId>(c.rightNode);
+  o.geometry.countsPerRev = c.countsPerRev;
+  rt::StepResult r{"CAN wheel drives (" + c.transport + ")", true, {}};
+  std::unique_ptr<can::Transport> bus;
+  std::string error;
+  if (c.transport == "udp") {
+    auto t = can::UdpTransport::open({"0.0.0.0", static_cast<std::uint16_t>(c.udpLocalPort), c.udpRemoteHost,
+                                      static_cast<std::uint16_t>(c.udpRemotePort)});
+    if (auto* e = std::get_if<std::string>(&t)) error = *e;
+    else bus = std::move(std::get<0>(t));
+  } else if (c.transport == "socketcan") {
+    auto t = can::SocketCanTransport::open({c.interface, {}, false});
+    if (auto* e = std::get_if<std::string>(&t)) error = *e;
+    else bus = std::move(std::get<0>(t));
+  }
+  if (bus) {
+    const can::canopen::NodeId nodes[] = {o.leftNode, o.rightNode};
+    error = can::configureDrives(*bus, nodes);
+    if (error.empty()) canBus_ = std::move(bus);
+  }
+  if (c.transport == "none") {
+    r.message = "not configured (can.transport none): motor_control idles";
+  } else if (!canBus_) {
+    r.ok = false;
+    r.message = error + "; motor_control idles, the wheels are not driven";
+  } else {
+    r.message = "drives " + std::to_string(c.leftNode) + " and " + std::to_string(c.rightNode) +
+                " configured (profile velocity, heartbeat 100 ms) and started";
+  }
+  motor_ = std::make_unique<MotorControlTask>(canBus_.get(), o);
+  return r;
+}
+
 void Deployment::stop() noexcept {
   scheduler_->stop();
+  if (motor_) motor_->stopDrives(rt::monotonicNow());  // zero and shutdown before the bus closes
   // End of stream: the workers are joined, so the consumer drains what is still queued here, and
   // every payload is back in its pool before anything is destroyed.
   consumer_->run(rt::TaskContext{rt::monotonicNow(), rt::monotonicNow()});

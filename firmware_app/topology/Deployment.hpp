@@ -12,6 +12,7 @@
 #include "firmware_app/config/Options.hpp"
 #include "firmware_app/tasks/DemoPipeline.hpp"
 #include "firmware_app/tasks/HeartbeatTask.hpp"
+#include "firmware_app/tasks/MotorControlTask.hpp"
 #include "firmware_app/topology/TaskTable.hpp"
 #include "realtime/queues/MpmcQueue.hpp"
 #include "realtime/sched/Scheduler.hpp"
@@ -43,18 +44,22 @@ class Deployment {
   [[nodiscard]] const DemoProducerTask& producer() const noexcept { return *producer_; }
   [[nodiscard]] const DemoConsumerTask& consumer() const noexcept { return *consumer_; }
   [[nodiscard]] const DemoPool& payloadPool() const noexcept { return *pool_; }
+  [[nodiscard]] MotorControlTask& motorControl() noexcept { return *motor_; }
   // Overrun events not yet collected (main thread).
   bool nextOverrun(OverrunEvent& out) noexcept { return overruns_.try_pop(out); }
   [[nodiscard]] std::uint64_t overrunsLost() const noexcept { return overrunsLost_.load(std::memory_order_relaxed); }
 
  private:
   rt::StepResult startDds();
+  rt::StepResult startCan();
   static void onOverrun(void* self, const rt::TaskSpec& task, rt::Nanos exec) noexcept;
 
   Options options_;
   std::array<rt::WorkerSpec, std::size(table::kWorkers)> workers_{};
   std::vector<rt::StepResult> processSteps_;
   std::optional<dds::Participant> participant_;  // telemetry and sensors will use it (later issues)
+  std::unique_ptr<can::Transport> canBus_;        // the wheel drives' bus, when configured and answering
+  std::unique_ptr<MotorControlTask> motor_;
   std::unique_ptr<rt::Scheduler> scheduler_;
   std::unique_ptr<DemoPool> pool_;
   std::unique_ptr<DemoQueue> samples_;

@@ -3,8 +3,8 @@
 // onboard binary is declared here and nowhere else (F Prime's topology, PX4's work-queue table).
 // Scheduler creates exactly these threads at start-up; nothing creates a thread after that.
 //
-// Later issues add their tasks here (motor_control on wq:rate_ctrl, tracking on wq:tracking, ...;
-// SPEC section 3 lists them with their budgets).
+// Later issues add their tasks here (tracking on wq:tracking, ...; SPEC section 3 lists them with
+// their budgets).
 #include <cstddef>
 
 #include "realtime/sched/Task.hpp"
@@ -24,6 +24,7 @@ inline constexpr rt::WorkerSpec kWorkers[] = {
 
 inline constexpr rt::TaskSpec kTasks[] = {
     // name              worker            trigger            period                budget               prio
+    {"motor_control",    "wq:rate_ctrl",   Trigger::Periodic, 10 * kNanosPerMilli,  1 * kNanosPerMilli,  90},
     {"heartbeat",        "wq:lp_default",  Trigger::Periodic, 100 * kNanosPerMilli, 1 * kNanosPerMilli,  20},
     {"demo_producer",    "wq:rate_ctrl",   Trigger::Periodic, 10 * kNanosPerMilli,  1 * kNanosPerMilli,  10},
     {"demo_consumer",    "wq:lp_default",  Trigger::Data,     0,                    5 * kNanosPerMilli,  10},

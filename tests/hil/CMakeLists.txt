@@ -20,3 +20,10 @@ add_test(NAME hil_can_transport_on_vcan
          COMMAND ${PROJECT_SOURCE_DIR}/toolchain/vcan-vm.sh --timeout 120 --
                  ${CMAKE_CURRENT_SOURCE_DIR}/transport.sh $<TARGET_FILE:hil_can_transport>)
 set_tests_properties(hil_can_transport_on_vcan PROPERTIES LABELS "hil" TIMEOUT 300 RUN_SERIAL TRUE)
+
+# The wheel-drive control path on a real vcan0: tests/integration/can's scenarios, candump as the
+# outside witness (start-up order, SYNC rate), and 10 s under cangen's random traffic.
+add_test(NAME hil_drives_on_vcan
+         COMMAND ${PROJECT_SOURCE_DIR}/toolchain/vcan-vm.sh --timeout 240 --
+                 ${CMAKE_CURRENT_SOURCE_DIR}/drives.sh $<TARGET_FILE:can_scenarios>)
+set_tests_properties(hil_drives_on_vcan PROPERTIES LABELS "hil" TIMEOUT 400 RUN_SERIAL TRUE)

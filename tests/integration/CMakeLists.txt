@@ -35,3 +35,4 @@ explorb_cli_test(explorb_self_check 0 "self-check: PASS"
 add_subdirectory(dds)
 add_subdirectory(gs)
 add_subdirectory(sim)
+add_subdirectory(can)

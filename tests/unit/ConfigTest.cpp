@@ -58,7 +58,7 @@ TEST(Config, ShippedFileIsValidAndHoldsTheDefaults) {
 
 TEST(Config, UnknownSectionAndKeyAreNamedWithTheAlternatives) {
   EXPECT_EQ(errorOf("rum: {duration_s: 1}\n"),
-            "test.yaml: unknown section 'rum'; expected one of: run, realtime, dds, demo");
+            "test.yaml: unknown section 'rum'; expected one of: run, realtime, dds, can, demo");
   EXPECT_EQ(errorOf("realtime: {lock_memroy: true}\n"),
             "test.yaml: unknown key 'realtime.lock_memroy'; realtime accepts: lock_memory, "
             "prefault_heap_mib, sched_fifo, cpu_affinity, cpu_latency_qos");
@@ -76,7 +76,7 @@ TEST(Config, WrongTypesAreNamed) {
   EXPECT_EQ(errorOf("run: 5\n"),
             "test.yaml: run: expected a mapping of keys (duration_s), got \"5\"");
   EXPECT_EQ(errorOf("- a\n- b\n"),
-            "test.yaml: expected a mapping of sections (run, realtime, dds, demo), got a list");
+            "test.yaml: expected a mapping of sections (run, realtime, dds, can, demo), got a list");
 }
 
 TEST(Config, OutOfRangeAndNonIntegerAreNamed) {
@@ -94,6 +94,17 @@ TEST(Config, DdsEntriesAreChecked) {
   EXPECT_EQ(errorOf("dds: {domain_id: 300}\n"), "test.yaml: dds.domain_id: expected an integer in 0..232, got \"300\"");
   EXPECT_EQ(errorOf("dds: {deployment_xml: [a]}\n"),
             "test.yaml: dds.deployment_xml: expected a string of at most 65536 characters, got a list");
+}
+
+TEST(Config, CanEntriesAreChecked) {
+  EXPECT_EQ(errorOf("can: {transport: ethercat}\n"),
+            "test.yaml: can.transport: expected one of none, udp, socketcan, got \"ethercat\"");
+  EXPECT_EQ(errorOf("can: {left_node: 128}\n"), "test.yaml: can.left_node: expected an integer in 1..127, got \"128\"");
+  EXPECT_EQ(errorOf("can: {udp_local_port: 0}\n"), "test.yaml: can.udp_local_port: expected an integer in 1..65535, got \"0\"");
+  const auto ok = parseConfig("can: {transport: udp, udp_remote_port: 21001}\n", "test.yaml");
+  ASSERT_TRUE(std::holds_alternative<Options>(ok));
+  EXPECT_EQ(std::get<Options>(ok).can.transport, "udp");
+  EXPECT_EQ(std::get<Options>(ok).can.udpRemotePort, 21001u);
 }
 
 TEST(Config, BrokenYamlNamesTheLine) {

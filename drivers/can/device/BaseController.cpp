@@ -1,0 +1,136 @@
+#include "drivers/can/device/BaseController.hpp"
+
+namespace explorb::can {
+
+using canopen::NodeId;
+
+const char* toString(BaseMode m) noexcept {
+  switch (m) {
+    case BaseMode::Enabling: return "enabling";
+    case BaseMode::Running: return "running";
+    case BaseMode::Stopping: return "stopping";
+    case BaseMode::Latched: return "latched";
+  }
+  return "?";
+}
+
+namespace {
+std::array<NodeId, 2> nodesOf(const BaseControllerOptions& o) { return {o.leftNode, o.rightNode}; }
+}  // namespace
+
+BaseController::BaseController(const BaseControllerOptions& o) noexcept
+    : o_(o),
+      base_(o.geometry),
+      heartbeats_(nodesOf(o), o.heartbeatTimeout),
+      drives_{Cia402Drive(o.drive), Cia402Drive(o.drive)} {}
+
+int BaseController::wheelOf(NodeId node) const noexcept {
+  return node == o_.leftNode ? 0 : node == o_.rightNode ? 1 : -1;
+}
+
+void BaseController::onFrame(const CanFrame& f, rt::Nanos now) noexcept {
+  if (heartbeats_.onFrame(f, now)) return;
+  if (const auto e = canopen::parseEmergency(f)) {
+    const int w = wheelOf(e->node);
+    if (w < 0) return;
+    WheelState& s = wheels_[static_cast<std::size_t>(w)];
+    ++s.emergencies;
+    s.lastErrorCode = e->errorCode;
+    if (e->errorCode != 0) {  // 0x0000 is "error reset": the drive is recovering, not failing
+      faulted_[static_cast<std::size_t>(w)] = true;
+      ++counters_.emergencies;
+    }
+    return;
+  }
+  for (std::size_t w = 0; w < 2; ++w) {
+    const NodeId node = w == 0 ? o_.leftNode : o_.rightNode;
+    if (canopen::nodeOf(f, canopen::kTpdo1) == node) {
+      if (const auto p = canopen::decodeTpdo1(f, node)) {
+        drives_[w].onStatusword(p->statusword);
+        wheels_[w].state = drives_[w].state();
+        wheels_[w].velocity = p->velocityActual;
+      } else {
+        ++counters_.malformed;
+      }
+      return;
+    }
+    if (canopen::nodeOf(f, canopen::kTpdo2) == node) {
+      if (const auto p = canopen::decodeTpdo2(f, node)) {
+        wheels_[w].position = p->positionActual;
+        freshPosition_[w] = true;
+      } else {
+        ++counters_.malformed;
+      }
+      return;
+    }
+  }
+}
+
+void BaseController::clearFaultLatch() noexcept {
+  for (Cia402Drive& d : drives_) d.clearFaultLatch();
+}
+
+void BaseController::updateMode(rt::Nanos) noexcept {
+  bool trouble = false, latched = false, allEnabled = true;
+  for (std::size_t w = 0; w < 2; ++w) {
+    const auto h = heartbeats_.health(w == 0 ? o_.leftNode : o_.rightNode);
+    const bool alive = h && h->alive;
+    if (wheels_[w].alive && !alive) {  // lost just now
+      ++counters_.heartbeatLosses;
+      faulted_[w] = true;
+      drives_[w].forget();
+    }
+    wheels_[w].alive = alive;
+    if (alive && faulted_[w] && drives_[w].enabled() && wheels_[w].lastErrorCode == 0) faulted_[w] = false;  // back
+    trouble = trouble || faulted_[w] || !alive;
+    latched = latched || drives_[w].faultLatched();
+    allEnabled = allEnabled && drives_[w].enabled();
+  }
+  const BaseMode before = mode_;
+  if (latched) mode_ = BaseMode::Latched;
+  else if (trouble) mode_ = BaseMode::Stopping;
+  else mode_ = allEnabled ? BaseMode::Running : BaseMode::Enabling;
+  if (mode_ == BaseMode::Stopping && before != BaseMode::Stopping) ++counters_.quickStops;
+
+  for (std::size_t w = 0; w < 2; ++w) {
+    Cia402Drive::Goal g = Cia402Drive::Goal::Enabled;
+    if (disabled_) g = Cia402Drive::Goal::Disabled;
+    else if (mode_ == BaseMode::Latched) g = Cia402Drive::Goal::QuickStop;
+    // Stopping: the healthy drive holds a quick stop; the faulted one is brought back (reset, enable).
+    else if (mode_ == BaseMode::Stopping && !faulted_[w]) g = Cia402Drive::Goal::QuickStop;
+    drives_[w].setGoal(g);
+  }
+}
+
+void BaseController::cycle(rt::Nanos now, const VelocityCommand& cmd, FrameBuffer& out) noexcept {
+  ++counters_.cycles;
+  (void)heartbeats_.poll(now);
+  updateMode(now);
+
+  const bool fresh = now - cmd.stamp <= o_.commandTimeout;
+  if (mode_ == BaseMode::Running && fresh && !disabled_) {
+    targets_ = base_.command(cmd.v, cmd.w, rt::toSeconds(o_.cycle));
+  } else {
+    if (mode_ == BaseMode::Running && !fresh) ++counters_.staleCommands;
+    base_.resetRamp();  // zero now: the drives decelerate on their own profile
+    targets_ = {};
+  }
+  const std::int32_t target[2] = {targets_.left, targets_.right};
+  for (std::size_t w = 0; w < 2; ++w) {
+    const NodeId node = w == 0 ? o_.leftNode : o_.rightNode;
+    out.push(canopen::encode(node, canopen::Rpdo1{drives_[w].controlword(now), target[w]}));
+  }
+  out.push(canopen::syncFrame());
+  if (now >= nextMasterHeartbeat_) {
+    out.push(canopen::heartbeatFrame(o_.masterNode, canopen::NmtState::Operational));
+    nextMasterHeartbeat_ = now + o_.masterHeartbeatPeriod;
+  }
+
+  if (freshPosition_[0] && freshPosition_[1]) {
+    base_.updateOdometry(wheels_[0].position, wheels_[1].position, lastOdometry_ < 0 ? 0.0 : rt::toSeconds(now - lastOdometry_));
+    lastOdometry_ = now;
+    freshPosition_ = {false, false};
+  }
+}
+
+}  // namespace explorb::can

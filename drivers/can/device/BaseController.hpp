@@ -1,0 +1,98 @@
+#pragma once
+// The differential base on its two CiA 402 drives, as the motor_control task runs it every
+// cycle (100 Hz): frames in (TPDOs, heartbeats, EMCYs), then one cycle out (RPDO1 per drive with
+// controlword and target velocity, SYNC, the master's heartbeat), with the safety rules of SPEC
+// section 8:
+//   - no fresh velocity command for `commandTimeout` (100 ms): the drives are commanded to zero;
+//   - a drive's heartbeat lost (250 ms) or an EMCY from it: both drives quick-stop (the base stops
+//     straight), the faulted one is reset (Cia402Drive's paced, limited resets) and both are
+//     re-enabled once every drive is back and enabled;
+//   - malformed frames from the drives' COB-IDs are counted and ignored.
+// Pure: no I/O, clock injected, no allocation. Start-up configuration (SDO, NMT start) is
+// configureDrives() in DriveSetup.hpp; this class assumes the drives are operational.
+#include <array>
+#include <cstdint>
+
+#include "drivers/can/FrameBuffer.hpp"
+#include "drivers/can/device/Cia402Drive.hpp"
+#include "drivers/can/device/DiffBase.hpp"
+#include "drivers/can/protocol/HeartbeatConsumer.hpp"
+#include "drivers/can/protocol/Pdo.hpp"
+
+namespace explorb::can {
+
+struct BaseControllerOptions {
+  canopen::NodeId leftNode{1}, rightNode{2};
+  canopen::NodeId masterNode{0x7F};  // the master's own heartbeat id (0x700 + 0x7F)
+  BaseGeometry geometry;
+  rt::Nanos cycle{10 * rt::kNanosPerMilli};
+  rt::Nanos commandTimeout{100 * rt::kNanosPerMilli};
+  rt::Nanos heartbeatTimeout{250 * rt::kNanosPerMilli};
+  rt::Nanos masterHeartbeatPeriod{100 * rt::kNanosPerMilli};
+  Cia402Drive::Options drive;
+};
+
+struct VelocityCommand {
+  double v{0}, w{0};
+  rt::Nanos stamp{-rt::kNever};  // when the command was made; stale ones are not obeyed
+};
+
+enum class BaseMode : std::uint8_t {
+  Enabling,   // drives on their way to operation enabled
+  Running,    // both enabled, following commands
+  Stopping,   // a fault: quick stop until every drive is back
+  Latched,    // a drive stays in fault after its resets: stopped until a person clears it
+};
+[[nodiscard]] const char* toString(BaseMode m) noexcept;
+
+struct WheelState {
+  bool alive{false};
+  cia402::State state{cia402::State::NotReadyToSwitchOn};
+  std::int32_t velocity{0}, position{0};  // counts/s, counts (from TPDO1/TPDO2)
+  std::uint32_t emergencies{0};
+  std::uint16_t lastErrorCode{0};
+};
+
+struct BaseCounters {
+  std::uint64_t cycles{0}, staleCommands{0}, quickStops{0}, heartbeatLosses{0}, emergencies{0}, malformed{0};
+};
+
+class BaseController {
+ public:
+  explicit BaseController(const BaseControllerOptions& o = {}) noexcept;
+
+  // Every frame received since the last cycle.
+  void onFrame(const CanFrame& f, rt::Nanos now) noexcept;
+  // One control cycle at `now` following `cmd`; appends the frames to send to `out`.
+  void cycle(rt::Nanos now, const VelocityCommand& cmd, FrameBuffer& out) noexcept;
+  // Disables both drives (shutdown) from the next cycle on, e.g. before the program exits.
+  void disable() noexcept { disabled_ = true; }
+  void clearFaultLatch() noexcept;
+
+  [[nodiscard]] BaseMode mode() const noexcept { return mode_; }
+  [[nodiscard]] const WheelState& left() const noexcept { return wheels_[0]; }
+  [[nodiscard]] const WheelState& right() const noexcept { return wheels_[1]; }
+  [[nodiscard]] const Odometry& odometry() const noexcept { return base_.odometry(); }
+  [[nodiscard]] const BaseCounters& counters() const noexcept { return counters_; }
+  [[nodiscard]] WheelTargets lastTargets() const noexcept { return targets_; }
+
+ private:
+  int wheelOf(canopen::NodeId node) const noexcept;
+  void updateMode(rt::Nanos now) noexcept;
+
+  BaseControllerOptions o_;
+  DiffBase base_;
+  canopen::HeartbeatConsumer heartbeats_;
+  std::array<Cia402Drive, 2> drives_;
+  std::array<WheelState, 2> wheels_{};
+  std::array<bool, 2> freshPosition_{};
+  std::array<bool, 2> faulted_{};  // an EMCY or a lost heartbeat since the drive was last enabled
+  BaseMode mode_{BaseMode::Enabling};
+  bool disabled_{false};
+  rt::Nanos nextMasterHeartbeat_{0};
+  rt::Nanos lastOdometry_{-1};
+  WheelTargets targets_;
+  BaseCounters counters_;
+};
+
+}  // namespace explorb::can

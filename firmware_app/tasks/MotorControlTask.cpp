@@ -1,0 +1,35 @@
+#include "firmware_app/tasks/MotorControlTask.hpp"
+
+namespace explorb::app {
+
+void MotorControlTask::cycle(rt::Nanos now) noexcept {
+  can::CanFrame f;
+  for (int i = 0; i < kMaxFramesPerCycle && bus_->receive(f, 0); ++i) controller_.onFrame(f, now);
+  (void)commands_.take(command_);  // keeps the last one when nothing new came (its stamp ages)
+  out_.clear();
+  controller_.cycle(now, command_, out_);
+  for (const can::CanFrame& frame : out_) (void)bus_->send(frame);  // drops are counted by the transport
+}
+
+void MotorControlTask::run(const rt::TaskContext& ctx) noexcept {
+  if (bus_ == nullptr) return;
+  cycle(ctx.now);
+  MotorStatus s;
+  s.stamp = ctx.now;
+  s.mode = controller_.mode();
+  s.left = controller_.left();
+  s.right = controller_.right();
+  s.odometry = controller_.odometry();
+  s.counters = controller_.counters();
+  s.bus = bus_->status();
+  status_.publish(s);
+}
+
+void MotorControlTask::stopDrives(rt::Nanos now) noexcept {
+  if (bus_ == nullptr) return;
+  controller_.disable();
+  command_ = {};
+  cycle(now);
+}
+
+}  // namespace explorb::app

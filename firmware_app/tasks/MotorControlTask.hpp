@@ -1,0 +1,53 @@
+#pragma once
+// motor_control (100 Hz, wq:rate_ctrl): the wheel drives' control cycle. Each run takes the
+// frames the bus has (bounded), runs one BaseController cycle with the newest velocity command
+// and sends the cycle's frames: only cyclic traffic (RPDOs, SYNC, heartbeat) on this path; the
+// SDO configuration happened at start-up (drivers/can/device/DriveSetup). Commands come in and
+// status goes out through latest-wins mailboxes, so no other task ever waits on this one.
+// Without a bus (can.transport none, or the drives not configured) it idles.
+#include <atomic>
+
+#include "drivers/can/device/BaseController.hpp"
+#include "drivers/can/transport/Transport.hpp"
+#include "realtime/queues/Mailbox.hpp"
+#include "realtime/sched/Task.hpp"
+
+namespace explorb::app {
+
+struct MotorStatus {
+  rt::Nanos stamp{0};
+  can::BaseMode mode{can::BaseMode::Enabling};
+  can::WheelState left, right;
+  can::Odometry odometry;
+  can::BaseCounters counters;
+  can::TransportStatus bus;
+};
+
+class MotorControlTask final : public rt::Runnable {
+ public:
+  static constexpr int kMaxFramesPerCycle = 64;  // a flooded bus cannot stretch a cycle
+
+  MotorControlTask(can::Transport* bus, const can::BaseControllerOptions& o) : bus_(bus), controller_(o) {}
+
+  // Any thread: the newest command wins.
+  void command(const can::VelocityCommand& c) noexcept { commands_.publish(c); }
+  // Any one reader thread: the newest status since the last call.
+  [[nodiscard]] bool status(MotorStatus& out) noexcept { return status_.take(out); }
+  [[nodiscard]] bool active() const noexcept { return bus_ != nullptr; }
+
+  void run(const rt::TaskContext& ctx) noexcept override;
+  // After the workers stopped (main thread): zero velocity and shutdown to both drives.
+  void stopDrives(rt::Nanos now) noexcept;
+
+ private:
+  void cycle(rt::Nanos now) noexcept;
+
+  can::Transport* bus_;
+  can::BaseController controller_;
+  rt::Mailbox<can::VelocityCommand> commands_;
+  rt::Mailbox<MotorStatus> status_;
+  can::VelocityCommand command_;
+  can::FrameBuffer out_;
+};
+
+}  // namespace explorb::app

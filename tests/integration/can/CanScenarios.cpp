@@ -1,0 +1,289 @@
+// can_scenarios: the wheel-drive control path end to end on a real transport. The master is the
+// onboard binary's own code (DriveSetup's SDO configuration, then MotorControlTask at 100 Hz on
+// absolute deadlines); the two drives are the simulator's emulated CiA 402 drives, on their own
+// socket of the same bus. Scenarios, in order:
+//   start-up (SDO configuration, NMT start, enable sequence), SYNC rate and one RPDO per drive per
+//   SYNC, odometry against the drives' own wheel angles, the 100 ms command watchdog, heartbeat
+//   loss (quick stop, recovery), EMCY (quick stop, fault reset, recovery), garbage frames
+//   (counted, harmless), and a clean stop (zero and shutdown).
+// With --soak S only the start-up runs, then S seconds of motion while someone else floods the
+// bus (the hil test runs cangen): passes when the master kept its 100 Hz cycle and counted the
+// malformed frames that hit the drives' identifiers.
+//   can_scenarios --transport virtual|udp|socketcan [--interface vcan0] [--port P] [--sync-tolerance F] [--soak S]
+#include <atomic>
+#include <cstdarg>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <thread>
+
+#include "drivers/can/device/DriveSetup.hpp"
+#include "drivers/can/transport/SocketCanTransport.hpp"
+#include "drivers/can/transport/UdpTransport.hpp"
+#include "drivers/can/transport/VirtualBus.hpp"
+#include "firmware_app/tasks/MotorControlTask.hpp"
+#include "realtime/time/Clock.hpp"
+#include "sim_bridge/drives/DriveBus.hpp"
+
+using namespace explorb;
+using can::cia402::State;
+
+namespace {
+
+int failures = 0;
+bool check(bool ok, const std::string& what) {
+  std::printf("%s %s\n", ok ? "ok  " : "FAIL", what.c_str());
+  std::fflush(stdout);
+  if (!ok) ++failures;
+  return ok;
+}
+[[gnu::format(printf, 1, 2)]] std::string fmt(const char* f, ...) {
+  char buf[200];
+  va_list args;
+  va_start(args, f);
+  std::vsnprintf(buf, sizeof buf, f, args);
+  va_end(args);
+  return buf;
+}
+void sleepMs(int ms) { std::this_thread::sleep_for(std::chrono::milliseconds(ms)); }
+
+[[noreturn]] void die(const std::string& why) {
+  std::fprintf(stderr, "can_scenarios: %s\n", why.c_str());
+  std::exit(2);
+}
+
+template <typename T>
+std::unique_ptr<T> opened(std::variant<std::unique_ptr<T>, std::string>&& r) {
+  if (auto* e = std::get_if<std::string>(&r)) die(*e);
+  return std::move(std::get<0>(r));
+}
+
+// The drives' side: a thread stepping the DriveBus every millisecond; the main thread reads and
+// injects under the lock (test code: the drives are not the real-time path under test).
+class Drives {
+ public:
+  explicit Drives(can::Transport& bus) : bus_(bus) {
+    for (can::canopen::NodeId n : {1, 2}) (void)bus_.add(sim::drives::DriveParams{.node = n});
+    thread_ = std::thread([this] {
+      while (!stop_.load()) {
+        {
+          const std::lock_guard<std::mutex> lock(mutex_);
+          (void)bus_.step(rt::monotonicNow());
+        }
+        sleepMs(1);
+      }
+    });
+  }
+  ~Drives() {
+    stop_.store(true);
+    thread_.join();
+  }
+  template <typename Fn>
+  auto with(can::canopen::NodeId node, Fn&& fn) {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    return fn(*bus_.drive(node));
+  }
+
+ private:
+  sim::drives::DriveBus bus_;
+  std::mutex mutex_;
+  std::atomic<bool> stop_{false};
+  std::thread thread_;
+};
+
+// The master's side: MotorControlTask run every 10 ms on absolute deadlines, as the scheduler does.
+class Master {
+ public:
+  explicit Master(can::Transport& bus) : task_(&bus, can::BaseControllerOptions{}) {
+    thread_ = std::thread([this] {
+      timespec next{};
+      clock_gettime(CLOCK_MONOTONIC, &next);
+      while (!stop_.load()) {
+        task_.run(rt::TaskContext{rt::monotonicNow(), rt::monotonicNow()});
+        app::MotorStatus s;
+        if (task_.status(s)) {
+          const std::lock_guard<std::mutex> lock(mutex_);
+          status_ = s;
+        }
+        next.tv_nsec += 10'000'000;
+        if (next.tv_nsec >= 1'000'000'000) {
+          next.tv_nsec -= 1'000'000'000;
+          ++next.tv_sec;
+        }
+        clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &next, nullptr);
+      }
+    });
+  }
+  void stop() {
+    if (!stop_.exchange(true)) thread_.join();
+  }
+  ~Master() { stop(); }
+  void command(double v, double w) { task_.command({v, w, rt::monotonicNow()}); }
+  app::MotorStatus status() {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    return status_;
+  }
+  void stopDrives() { task_.stopDrives(rt::monotonicNow()); }
+
+ private:
+  app::MotorControlTask task_;
+  std::mutex mutex_;
+  app::MotorStatus status_;
+  std::atomic<bool> stop_{false};
+  std::thread thread_;
+};
+
+// Waits up to `timeoutMs` for pred(); the milliseconds it took, or -1.
+template <typename Pred>
+double waitFor(Pred&& pred, int timeoutMs, double commandV = 0, Master* m = nullptr) {
+  const rt::Nanos t0 = rt::monotonicNow();
+  while (rt::toMillis(rt::monotonicNow() - t0) < timeoutMs) {
+    if (m != nullptr) m->command(commandV, 0);
+    if (pred()) return rt::toMillis(rt::monotonicNow() - t0);
+    sleepMs(2);
+  }
+  return -1;
+}
+
+// Commands v for `ms` milliseconds at 20 Hz (fresher than the 100 ms watchdog).
+void drive(Master& m, double v, int ms) {
+  for (int t = 0; t < ms; t += 50) {
+    m.command(v, 0);
+    sleepMs(50);
+  }
+}
+
+void soak(Master& master, double seconds) {
+  const app::MotorStatus before = master.status();
+  drive(master, 0.1, static_cast<int>(seconds * 1000));
+  const app::MotorStatus after = master.status();
+  const double cycles = static_cast<double>(after.counters.cycles - before.counters.cycles);
+  check(cycles >= 0.9 * 100 * seconds, fmt("soak: %.0f control cycles in %.0f s under random traffic (100 Hz)", cycles, seconds));
+  check(after.counters.malformed > before.counters.malformed,
+        fmt("soak: %.0f malformed frames counted, mode %s, %.0f frames received by the master", static_cast<double>(after.counters.malformed - before.counters.malformed),
+            can::toString(after.mode), static_cast<double>(after.bus.received - before.bus.received)));
+}
+
+void scenarios(can::Transport& masterBus, can::Transport& drivesBus, double syncTolerance, double soakSeconds) {
+  Drives drives(drivesBus);
+  sleepMs(20);  // the drives boot (boot-up heartbeats)
+  const can::canopen::NodeId nodes[] = {1, 2};
+  const std::string setup = can::configureDrives(masterBus, nodes);
+  check(setup.empty(), "start-up: SDO configuration and NMT start" + (setup.empty() ? std::string() : ": " + setup));
+  auto operational = [](auto& d) { return d.modeOfOperation() == 3 && d.nmtState() == can::canopen::NmtState::Operational; };
+  check(waitFor([&] { return drives.with(1, operational) && drives.with(2, operational); }, 500) >= 0,
+        "both drives operational in profile velocity mode");
+
+  Master master(masterBus);
+  const double enableMs = waitFor([&] { return master.status().mode == can::BaseMode::Running; }, 2000);
+  check(enableMs >= 0, fmt("enable sequence: both drives operation enabled after %.0f ms", enableMs));
+  if (soakSeconds > 0) {
+    soak(master, soakSeconds);
+    return;
+  }
+
+  // SYNC at 100 Hz, one RPDO per drive per SYNC, over 2 s of motion.
+  const auto syncs0 = drives.with(1, [](auto& d) { return d.counters(); });
+  const auto rpdo2a = drives.with(2, [](auto& d) { return d.counters().rpdos; });
+  const double angle0 = drives.with(1, [](auto& d) { return d.wheelAngle(); }) + drives.with(2, [](auto& d) { return d.wheelAngle(); });
+  const double x0 = master.status().odometry.x;
+  const rt::Nanos t0 = rt::monotonicNow();
+  drive(master, 0.1, 2000);
+  const double seconds = rt::toSeconds(rt::monotonicNow() - t0);
+  const auto syncs1 = drives.with(1, [](auto& d) { return d.counters(); });
+  const auto rpdo2b = drives.with(2, [](auto& d) { return d.counters().rpdos; });
+  const double rate = static_cast<double>(syncs1.syncs - syncs0.syncs) / seconds;
+  check(std::fabs(rate - 100) <= 100 * syncTolerance, fmt("SYNC at %.1f Hz (100 Hz within %.0f %%)", rate, 100 * syncTolerance));
+  const double perSync1 = static_cast<double>(syncs1.rpdos - syncs0.rpdos) / static_cast<double>(syncs1.syncs - syncs0.syncs);
+  const double perSync2 = static_cast<double>(rpdo2b - rpdo2a) / static_cast<double>(syncs1.syncs - syncs0.syncs);
+  check(std::fabs(perSync1 - 1) < 0.02 && std::fabs(perSync2 - 1) < 0.02, fmt("RPDO1 per SYNC: %.3f (left), %.3f (right)", perSync1, perSync2));
+  sleepMs(100);  // the last TPDO2s arrive
+  const double wheelX = (drives.with(1, [](auto& d) { return d.wheelAngle(); }) + drives.with(2, [](auto& d) { return d.wheelAngle(); }) - angle0) / 2 * 0.035;
+  const double odomX = master.status().odometry.x - x0;
+  check(odomX > 0.15 && std::fabs(odomX - wheelX) < 0.005,
+        fmt("odometry %.3f m, the drives' wheels turned %.3f m (0.1 m/s for %.1f s)", odomX, wheelX, seconds));
+
+  // The command watchdog: commands stop, the targets are zero 100 ms (+ a cycle) after the last one.
+  drive(master, 0.1, 300);
+  master.command(0.1, 0);
+  const rt::Nanos lastCommand = rt::monotonicNow();
+  const bool moving = drives.with(1, [](auto& d) { return d.targetVelocity() != 0; });
+  (void)waitFor([&] { return drives.with(1, [](auto& d) { return d.targetVelocity() == 0; }); }, 1000);
+  const double sinceCommand = rt::toMillis(rt::monotonicNow() - lastCommand);
+  check(moving && sinceCommand >= 90 && sinceCommand <= 130,
+        fmt("watchdog: targets zero %.0f ms after the last command (100 ms + a cycle)", sinceCommand));
+
+  // Heartbeat loss: drive 2 goes quiet; the other quick-stops; both come back when it does.
+  (void)waitFor([&] { return master.status().mode == can::BaseMode::Running; }, 1000, 0.1, &master);
+  drives.with(2, [](auto& d) { d.inject(sim::drives::Fault::StopHeartbeat); return 0; });
+  const double lossMs = waitFor([&] { return drives.with(1, [](auto& d) { return d.state() == State::QuickStopActive; }); }, 1000, 0.1, &master);
+  check(lossMs >= 0 && lossMs <= 270, fmt("heartbeat loss: the base quick-stopped %.0f ms after drive 2 went quiet (timeout 250 ms)", lossMs));
+  drives.with(2, [](auto& d) { d.inject(sim::drives::Fault::Recover); return 0; });
+  const double backMs = waitFor([&] { return master.status().mode == can::BaseMode::Running; }, 2000, 0.1, &master);
+  check(backMs >= 0, fmt("heartbeat back: running again after %.0f ms", backMs));
+
+  // EMCY: drive 1 faults (over-current); the base stops, drive 1 is reset and both re-enabled.
+  drives.with(1, [](auto& d) { d.inject(sim::drives::Fault::Emergency); return 0; });
+  const double stopMs = waitFor([&] { return drives.with(2, [](auto& d) { return d.state() == State::QuickStopActive; }); }, 1000, 0.1, &master);
+  check(stopMs >= 0 && stopMs <= 200, fmt("EMCY: the other drive quick-stopped after %.0f ms", stopMs));
+  const double resetMs = waitFor([&] { return master.status().mode == can::BaseMode::Running; }, 3000, 0.1, &master);
+  check(resetMs >= 0 && master.status().left.emergencies >= 2,
+        fmt("EMCY: fault reset and running again after %.0f ms (%.0f EMCYs: the fault and its reset)", resetMs,
+            static_cast<double>(master.status().left.emergencies)));
+
+  // Garbage from drive 2: counted as malformed, nothing else happens.
+  const auto malformed0 = master.status().counters.malformed;
+  drives.with(2, [](auto& d) { d.inject(sim::drives::Fault::Garbage); return 0; });
+  drive(master, 0.1, 300);
+  const app::MotorStatus g = master.status();
+  check(g.counters.malformed > malformed0 && g.mode == can::BaseMode::Running,
+        fmt("garbage: %.0f malformed frames counted, still running", static_cast<double>(g.counters.malformed - malformed0)));
+
+  // Clean stop: the task stops, the drives get zero and shutdown.
+  master.stop();
+  master.stopDrives();
+  const double offMs = waitFor([&] {
+    return drives.with(1, [](auto& d) { return d.targetVelocity() == 0 && d.state() != State::OperationEnabled; }) &&
+           drives.with(2, [](auto& d) { return d.targetVelocity() == 0 && d.state() != State::OperationEnabled; });
+  }, 500);
+  check(offMs >= 0, "stop: both drives at zero and out of operation enabled");
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::string transport = "virtual", interface = "vcan0";
+  int port = 24000;
+  double syncTolerance = 0.02, soakSeconds = 0;
+  for (int i = 1; i + 1 < argc; i += 2) {
+    if (std::strcmp(argv[i], "--transport") == 0) transport = argv[i + 1];
+    else if (std::strcmp(argv[i], "--interface") == 0) interface = argv[i + 1];
+    else if (std::strcmp(argv[i], "--port") == 0) port = std::atoi(argv[i + 1]);
+    else if (std::strcmp(argv[i], "--sync-tolerance") == 0) syncTolerance = std::atof(argv[i + 1]);
+    else if (std::strcmp(argv[i], "--soak") == 0) soakSeconds = std::atof(argv[i + 1]);
+    else die(std::string("unknown option ") + argv[i]);
+  }
+  std::printf("== CAN scenarios on the %s transport\n", transport.c_str());
+  if (transport == "virtual") {
+    can::VirtualBus bus;
+    auto& a = bus.connect(1024);
+    auto& b = bus.connect(1024);
+    scenarios(a, b, syncTolerance, soakSeconds);
+  } else if (transport == "udp") {
+    const auto p = static_cast<std::uint16_t>(port);
+    auto a = opened(can::UdpTransport::open({"127.0.0.1", p, "127.0.0.1", static_cast<std::uint16_t>(p + 1)}));
+    auto b = opened(can::UdpTransport::open({"127.0.0.1", static_cast<std::uint16_t>(p + 1), "127.0.0.1", p}));
+    scenarios(*a, *b, syncTolerance, soakSeconds);
+  } else if (transport == "socketcan") {
+    auto a = opened(can::SocketCanTransport::open({interface, {}, false}));
+    auto b = opened(can::SocketCanTransport::open({interface, {}, false}));
+    scenarios(*a, *b, syncTolerance, soakSeconds);
+  } else {
+    die("--transport must be virtual, udp or socketcan");
+  }
+  std::printf("%s\n", failures == 0 ? "all scenarios passed" : "scenarios FAILED");
+  return failures == 0 ? 0 : 1;
+}
