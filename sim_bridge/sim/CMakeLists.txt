@@ -16,6 +16,10 @@ target_link_libraries(explorb_sim_core
 add_library(explorb_sim_dds STATIC SensorMessages.cpp DdsBridge.cpp)
 target_link_libraries(explorb_sim_dds PUBLIC explorb_sim_core explorb_dds PRIVATE explorb_warnings)
 
+# The wheels over CAN: the emulated drives on a cannelloni UDP link (--can-udp).
+add_library(explorb_sim_can STATIC CanWheels.cpp)
+target_link_libraries(explorb_sim_can PUBLIC explorb_sim_drives explorb_sim_motion explorb_can_transport PRIVATE explorb_warnings)
+
 add_executable(explorb-sim Main.cpp RenderCommand.cpp RunCommand.cpp DriveCommand.cpp)
 target_compile_definitions(explorb-sim PRIVATE EXPLORB_DEFAULT_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")
-target_link_libraries(explorb-sim PRIVATE explorb_sim_dds opencv_imgproc explorb_warnings)
+target_link_libraries(explorb-sim PRIVATE explorb_sim_dds explorb_sim_can opencv_imgproc explorb_warnings)

@@ -77,6 +77,15 @@ const std::map<std::string, OptionSpec>& options() {
                       [](SimOptions& o, const auto& v) { return number(v[0], 1e-3, 1e7, o.durationS); }}},
       {"--cmd-timeout", {1, "--cmd-timeout S (sim seconds > 0)", bit(SimCommand::Run),
                          [](SimOptions& o, const auto& v) { return number(v[0], 1e-3, 1e4, o.cmdTimeoutS); }}},
+      {"--can-udp", {2, "--can-udp LOCAL_PORT REMOTE_PORT (1..65535)", bit(SimCommand::Run), [](SimOptions& o, const auto& v) {
+                       double a = 0, b = 0;
+                       if (!number(v[0], 1, 65535, a) || !number(v[1], 1, 65535, b) || a != std::floor(a) || b != std::floor(b)) return false;
+                       o.canLocalPort = static_cast<std::uint16_t>(a);
+                       o.canRemotePort = static_cast<std::uint16_t>(b);
+                       return true;
+                     }}},
+      {"--can-host", {1, "--can-host IPV4 (the onboard binary's address)", bit(SimCommand::Run),
+                      [](SimOptions& o, const auto& v) { o.canHost = v[0]; return !v[0].empty(); }}},
       {"--camera-hz", {1, "--camera-hz F (0..120, 0 = off)", kLive,
                        [](SimOptions& o, const auto& v) { return number(v[0], 0, 120, o.sim.cameraHz); }}},
       {"--scan-hz", {1, "--scan-hz F (0..100, 0 = off)", kLive,
@@ -96,6 +105,8 @@ const char* simUsageText() {
          "          the world live over DDS: rt/camera/{color,depth}/image_raw, rt/camera/camera_info, rt/scan,\n"
          "          rt/clock, rt/sim/ground_truth; the base follows rt/cmd_vel (stopped after --cmd-timeout\n"
          "          sim seconds without one, default 0.5). Ctrl-C stops it.\n"
+         "          [--can-udp LOCAL_PORT REMOTE_PORT] [--can-host IP]: the wheels are two emulated CANopen\n"
+         "          CiA 402 drives (nodes 1, 2) on a cannelloni UDP link instead (rt/cmd_vel ignored).\n"
          "  drive   --out DIR [--path FILE] [--duration S]\n"
          "          drives through the waypoints of FILE (a world's routes/route.yaml, or \"x y\" lines;\n"
          "          default: a figure-eight around the start) along planned collision-free paths and writes\n"

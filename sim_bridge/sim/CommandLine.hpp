@@ -24,6 +24,10 @@ struct SimOptions {
   double realTimeFactor{1.0};  // sim seconds per wall second; 0 = as fast as possible
   double durationS{0};         // sim seconds; 0 = until Ctrl-C (run) / end of path (drive)
   double cmdTimeoutS{0.5};     // sim seconds without rt/cmd_vel before the base is stopped
+  // run --can-udp LOCAL REMOTE [--can-host IP]: the wheels are two emulated CANopen drives on a
+  // cannelloni UDP link to the onboard binary (rt/cmd_vel is then ignored); 0 = off.
+  std::uint16_t canLocalPort{0}, canRemotePort{0};
+  std::string canHost{"127.0.0.1"};
   // drive
   std::string path;            // waypoints file (route.yaml or "x y" lines); empty = figure-eight
 };

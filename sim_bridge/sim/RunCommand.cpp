@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <thread>
 
+#include "sim_bridge/sim/CanWheels.hpp"
 #include "sim_bridge/sim/Commands.hpp"
 #include "sim_bridge/sim/DdsBridge.hpp"
 
@@ -47,6 +48,17 @@ int runCommand(const SimOptions& o, const LoadedWorld& world) {
   }
   DdsBridge& bridge = *std::get<std::unique_ptr<DdsBridge>>(created);
   Simulation sim(world.world, *world.scene, *world.collider, o.sim);
+  std::unique_ptr<CanWheels> wheels;
+  if (o.canLocalPort != 0) {
+    auto opened = CanWheels::open({"0.0.0.0", o.canLocalPort, o.canHost, o.canRemotePort}, o.sim.limits);
+    if (auto* e = std::get_if<std::string>(&opened)) {
+      std::fprintf(stderr, "explorb-sim: %s\n", e->c_str());
+      return 1;
+    }
+    wheels = std::move(std::get<std::unique_ptr<CanWheels>>(opened));
+    std::printf("wheels: CANopen drives 1 and 2 on UDP port %u <-> %s:%u (rt/cmd_vel ignored)\n", o.canLocalPort,
+                o.canHost.c_str(), o.canRemotePort);
+  }
   std::signal(SIGINT, onSignal);
   std::signal(SIGTERM, onSignal);
   std::printf("running on DDS domain %u at real-time factor %.2f%s\n", o.domain, o.realTimeFactor,
@@ -68,14 +80,23 @@ int runCommand(const SimOptions& o, const LoadedWorld& world) {
         aheadS = rt::toSeconds(sim.now()) / o.realTimeFactor + lagS - secondsSince(wallStart);
         if (aheadS < 0) lagS -= aheadS;  // late: shift the schedule rather than catch up
       }
-      const auto timeout = static_cast<dds_duration_t>(aheadS * 1e9);
-      if (auto cmd = bridge.takeCommand(timeout > 0 ? timeout : 0)) {
+      // With CAN wheels the drives answer the bus at least every millisecond while we wait.
+      auto timeout = static_cast<dds_duration_t>(aheadS * 1e9);
+      if (wheels) timeout = std::min<dds_duration_t>(timeout, DDS_MSECS(1));
+      if (auto cmd = bridge.takeCommand(timeout > 0 ? timeout : 0); cmd && !wheels) {
         sim.command(cmd->v, cmd->w);
         lastCommandAt = sim.now();
       }
+      if (wheels) wheels->step(sim.now() - rt::fromSeconds(std::max(0.0, aheadS) * o.realTimeFactor));
       if (timeout <= 0 || gStop.load()) break;
     }
-    if (sim.now() - lastCommandAt > cmdTimeout) sim.command(0, 0);  // the robot went quiet: stop the base
+    if (wheels) {
+      double v = 0, w = 0;
+      wheels->velocity(v, w);
+      sim.command(v, w);
+    } else if (sim.now() - lastCommandAt > cmdTimeout) {
+      sim.command(0, 0);  // the robot went quiet: stop the base
+    }
     if (due.clock) bridge.publishClock(sim.now());
     if (sim.now() >= nextInfo) {
       bridge.publishCameraInfo(o.sim.camera, sim.now());

@@ -47,3 +47,4 @@ explorb_unit_test(unit_can_transport SOURCES CanTransportTest.cpp LIBS explorb_c
 explorb_unit_test(unit_can_protocol SOURCES CanProtocolTest.cpp LIBS explorb_can_protocol)
 explorb_unit_test(unit_can_device SOURCES CanDeviceTest.cpp LIBS explorb_can_device)
 explorb_unit_test(unit_sim_drives SOURCES SimDrivesTest.cpp LIBS explorb_sim_drives explorb_can_transport)
+explorb_unit_test(unit_app_motor_control SOURCES MotorControlTest.cpp LIBS explorb_tasks explorb_sim_drives)

@@ -1,0 +1,24 @@
+#include "sim_bridge/sim/CanWheels.hpp"
+
+namespace explorb::sim {
+
+std::variant<std::unique_ptr<CanWheels>, std::string> CanWheels::open(const can::UdpConfig& link, const DriveLimits& base) {
+  auto t = can::UdpTransport::open(link);
+  if (auto* e = std::get_if<std::string>(&t)) return *e;
+  return std::unique_ptr<CanWheels>(new CanWheels(std::move(std::get<0>(t)), base));
+}
+
+CanWheels::CanWheels(std::unique_ptr<can::UdpTransport> link, const DriveLimits& base)
+    : link_(std::move(link)), drives_(*link_), base_(base) {
+  (void)drives_.add({.node = 1});
+  (void)drives_.add({.node = 2});
+}
+
+void CanWheels::velocity(double& v, double& w) const noexcept {
+  const double r = base_.wheelDiameter / 2;
+  const double left = drives_.drive(1)->wheelVelocity(), right = drives_.drive(2)->wheelVelocity();
+  v = r * (left + right) / 2;
+  w = r * (right - left) / base_.wheelSeparation;
+}
+
+}  // namespace explorb::sim

@@ -1,0 +1,49 @@
+// motor_control on the real-time path: once running, a cycle (frames in, controller, frames out,
+// status out) allocates nothing, and it drives the (emulated) drives. Single-threaded with a
+// hand-driven clock: the drives step between the task's runs on an in-process bus.
+#include <gtest/gtest.h>
+
+#include "drivers/can/protocol/Cia301.hpp"
+#include "drivers/can/transport/VirtualBus.hpp"
+#include "firmware_app/tasks/MotorControlTask.hpp"
+#include "sim_bridge/drives/DriveBus.hpp"
+#include "tests/support/AllocCounter.hpp"
+
+namespace explorb::app {
+namespace {
+
+constexpr rt::Nanos ms(std::int64_t v) { return v * rt::kNanosPerMilli; }
+
+TEST(MotorControl, RunningCyclesAllocateNothingAndDriveTheWheels) {
+  can::VirtualBus bus;
+  auto& masterEnd = bus.connect(1024);
+  auto& drivesEnd = bus.connect(1024);
+  sim::drives::DriveBus drives(drivesEnd);
+  for (can::canopen::NodeId n : {1, 2}) ASSERT_NE(drives.add({.node = n, .modeOfOperation = 3}), nullptr);
+  MotorControlTask task(&masterEnd, can::BaseControllerOptions{});
+  rt::Nanos t = 0;
+  auto cycle = [&](double v) {
+    task.command({v, 0, t});
+    task.run(rt::TaskContext{t, t});
+    for (int k = 1; k <= 10; ++k) (void)drives.step(t + ms(k));  // the drives poll every millisecond
+    t += ms(10);
+  };
+  (void)drives.step(t);  // boot-up
+  ASSERT_TRUE(masterEnd.send(can::canopen::nmtCommand(can::canopen::NmtCommand::Start, 0)));
+  for (int i = 0; i < 100; ++i) cycle(0.1);  // 1 s: enable sequence, then moving
+  MotorStatus s;
+  ASSERT_TRUE(task.status(s));
+  ASSERT_EQ(s.mode, can::BaseMode::Running);
+  const double x0 = s.odometry.x;
+  {
+    const test::AllocationScope scope;
+    for (int i = 0; i < 100; ++i) cycle(0.1);
+    EXPECT_EQ(scope.count(), 0u) << "motor_control allocated on the real-time path";
+  }
+  ASSERT_TRUE(task.status(s));
+  EXPECT_NEAR(s.odometry.x - x0, 0.1, 0.01) << "1 s at 0.1 m/s";
+  EXPECT_GT(drives.drive(1)->velocityCounts(), 0);
+}
+
+}  // namespace
+}  // namespace explorb::app
