@@ -14,3 +14,7 @@ echo "== explorb-bench-sim"
 # The ray-cast sensors against their one-core goals (15 ms per Kinect RGB-D frame, 2 ms per scan);
 # the AWS worlds' rows are skipped with an error when the worlds are missing.
 build/bin/explorb-bench-sim
+echo "== build/bin/explorb-bench-can (UDP, native)"
+build/bin/explorb-bench-can --transport udp --seconds 10
+echo "== build/bin/explorb-bench-can (SocketCAN vcan0 in the hil VM: emulated time)"
+toolchain/vcan-vm.sh --timeout 120 -- tests/hil/bench.sh build/bin/explorb-bench-can

@@ -17,3 +17,4 @@ add_test(NAME bench_queues_smoke COMMAND explorb-bench-queues --benchmark_min_ti
 set_tests_properties(bench_queues_smoke PROPERTIES LABELS benchmark)
 add_subdirectory(dds)
 add_subdirectory(sim)
+add_subdirectory(can)

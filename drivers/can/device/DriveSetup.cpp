@@ -40,7 +40,7 @@ std::string transfer(Transport& bus, SdoClient& c, const SdoRequest& r, const Dr
       return what + ": the drive refused (" + hex(c.response().value, 8) + ", " + canopen::describe(code) + ")";
     }
   }
-  return what + ": no answer within " + std::to_string(rt::toMillis(o.sdoTimeout)) + " ms, " + std::to_string(o.attempts) +
+  return what + ": no answer within " + std::to_string(o.sdoTimeout / rt::kNanosPerMilli) + " ms, " + std::to_string(o.attempts) +
          " attempts (is the drive powered and on the bus?)";
 }
 

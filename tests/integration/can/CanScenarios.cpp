@@ -169,7 +169,7 @@ void soak(Master& master, double seconds) {
 
 void scenarios(can::Transport& masterBus, can::Transport& drivesBus, double syncTolerance, double soakSeconds) {
   Drives drives(drivesBus);
-  sleepMs(20);  // the drives boot (boot-up heartbeats)
+  sleepMs(50);  // the drives boot (boot-up heartbeats)
   const can::canopen::NodeId nodes[] = {1, 2};
   const std::string setup = can::configureDrives(masterBus, nodes);
   check(setup.empty(), "start-up: SDO configuration and NMT start" + (setup.empty() ? std::string() : ": " + setup));
