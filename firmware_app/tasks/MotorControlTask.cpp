@@ -1,5 +1,7 @@
 #include "firmware_app/tasks/MotorControlTask.hpp"
 
+#include "realtime/time/Clock.hpp"
+
 namespace explorb::app {
 
 void MotorControlTask::cycle(rt::Nanos now) noexcept {
@@ -13,8 +15,15 @@ void MotorControlTask::cycle(rt::Nanos now) noexcept {
 
 void MotorControlTask::run(const rt::TaskContext& ctx) noexcept {
   if (bus_ == nullptr) return;
+  const rt::Nanos start = rt::monotonicNow();
   cycle(ctx.now);
+  overrunsInARow_ = rt::monotonicNow() - start > budget_ ? overrunsInARow_ + 1 : 0;
+  if (overrunsInARow_ >= kOverrunsToStop && !overrunStop_) {
+    overrunStop_ = true;
+    controller_.holdStop(true);  // from the next cycle on
+  }
   MotorStatus s;
+  s.overrunStop = overrunStop_;
   s.stamp = ctx.now;
   s.mode = controller_.mode();
   s.left = controller_.left();

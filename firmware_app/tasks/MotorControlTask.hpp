@@ -4,7 +4,9 @@
 // and sends the cycle's frames: only cyclic traffic (RPDOs, SYNC, heartbeat) on this path; the
 // SDO configuration happened at start-up (drivers/can/device/DriveSetup). Commands come in and
 // status goes out through latest-wins mailboxes, so no other task ever waits on this one.
-// Without a bus (can.transport none, or the drives not configured) it idles.
+// Without a bus (can.transport none, or the drives not configured) it idles. If its own cycle
+// overruns the budget `kOverrunsToStop` times in a row, it holds a quick stop for good (SPEC
+// section 8: repeated overruns of motor_control stop the robot); a restart releases it.
 #include <atomic>
 
 #include "drivers/can/device/BaseController.hpp"
@@ -21,13 +23,16 @@ struct MotorStatus {
   can::Odometry odometry;
   can::BaseCounters counters;
   can::TransportStatus bus;
+  bool overrunStop{false};  // stopped for good: the cycle overran its budget kOverrunsToStop times in a row
 };
 
 class MotorControlTask final : public rt::Runnable {
  public:
   static constexpr int kMaxFramesPerCycle = 64;  // a flooded bus cannot stretch a cycle
+  static constexpr int kOverrunsToStop = 3;
 
-  MotorControlTask(can::Transport* bus, const can::BaseControllerOptions& o) : bus_(bus), controller_(o) {}
+  MotorControlTask(can::Transport* bus, const can::BaseControllerOptions& o, rt::Nanos budget = rt::kNanosPerMilli)
+      : bus_(bus), controller_(o), budget_(budget) {}
 
   // Any thread: the newest command wins.
   void command(const can::VelocityCommand& c) noexcept { commands_.publish(c); }
@@ -48,6 +53,9 @@ class MotorControlTask final : public rt::Runnable {
   rt::Mailbox<MotorStatus> status_;
   can::VelocityCommand command_;
   can::FrameBuffer out_;
+  rt::Nanos budget_;
+  int overrunsInARow_{0};
+  bool overrunStop_{false};
 };
 
 }  // namespace explorb::app

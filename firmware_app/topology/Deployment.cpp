@@ -89,7 +89,11 @@ rt::StepResult Deployment::startCan() {
     r.message = "drives " + std::to_string(c.leftNode) + " and " + std::to_string(c.rightNode) +
                 " configured (profile velocity, heartbeat 100 ms) and started";
   }
-  motor_ = std::make_unique<MotorControlTask>(canBus_.get(), o);
+  const rt::TaskSpec* spec = nullptr;
+  for (const rt::TaskSpec& t : table::kTasks) {
+    if (t.name == "motor_control") spec = &t;
+  }
+  motor_ = std::make_unique<MotorControlTask>(canBus_.get(), o, spec != nullptr ? spec->budget : rt::kNanosPerMilli);
   return r;
 }
 

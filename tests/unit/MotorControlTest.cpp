@@ -7,6 +7,7 @@
 #include "drivers/can/transport/VirtualBus.hpp"
 #include "firmware_app/tasks/MotorControlTask.hpp"
 #include "sim_bridge/drives/DriveBus.hpp"
+#include "realtime/time/Clock.hpp"
 #include "tests/support/AllocCounter.hpp"
 
 namespace explorb::app {
@@ -43,6 +44,55 @@ TEST(MotorControl, RunningCyclesAllocateNothingAndDriveTheWheels) {
   ASSERT_TRUE(task.status(s));
   EXPECT_NEAR(s.odometry.x - x0, 0.1, 0.01) << "1 s at 0.1 m/s";
   EXPECT_GT(drives.drive(1)->velocityCounts(), 0);
+}
+
+// A bus whose send takes 2 ms: the task's cycle overruns its 1 ms budget every time.
+class SlowBus final : public can::Transport {
+ public:
+  explicit SlowBus(can::Transport& inner) : inner_(inner) {}
+  bool send(const can::CanFrame& f) noexcept override {
+    const rt::Nanos until = rt::monotonicNow() + 2 * rt::kNanosPerMilli / 4;  // four frames per cycle
+    while (rt::monotonicNow() < until) {
+    }
+    return inner_.send(f);
+  }
+  bool receive(can::CanFrame& out, rt::Nanos timeout) noexcept override { return inner_.receive(out, timeout); }
+  [[nodiscard]] can::TransportStatus status() const noexcept override { return inner_.status(); }
+
+ private:
+  can::Transport& inner_;
+};
+
+TEST(MotorControl, RepeatedOverrunsHoldAQuickStop) {
+  can::VirtualBus bus;
+  auto& masterEnd = bus.connect(1024);
+  auto& drivesEnd = bus.connect(1024);
+  sim::drives::DriveBus drives(drivesEnd);
+  for (can::canopen::NodeId n : {1, 2}) ASSERT_NE(drives.add({.node = n, .modeOfOperation = 3}), nullptr);
+  SlowBus slow(masterEnd);
+  MotorControlTask task(&slow, can::BaseControllerOptions{}, 100 * rt::kNanosPerMilli);  // generous budget first
+  rt::Nanos t = 0;
+  (void)drives.step(t);
+  ASSERT_TRUE(masterEnd.send(can::canopen::nmtCommand(can::canopen::NmtCommand::Start, 0)));
+  auto cycle = [&](MotorControlTask& m) {
+    m.command({0.1, 0, t});
+    m.run(rt::TaskContext{t, t});
+    for (int k = 1; k <= 10; ++k) (void)drives.step(t + ms(k));
+    t += ms(10);
+  };
+  for (int i = 0; i < 50; ++i) cycle(task);
+  MotorStatus s;
+  ASSERT_TRUE(task.status(s));
+  ASSERT_EQ(s.mode, can::BaseMode::Running) << "2 ms cycles are within a 100 ms budget";
+  EXPECT_FALSE(s.overrunStop);
+  // The same drives, now with the table's 1 ms budget: three overruns in a row stop the base.
+  MotorControlTask strict(&slow, can::BaseControllerOptions{}, rt::kNanosPerMilli);
+  for (int i = 0; i < 60; ++i) cycle(strict);
+  ASSERT_TRUE(strict.status(s));
+  EXPECT_TRUE(s.overrunStop);
+  EXPECT_EQ(s.mode, can::BaseMode::Latched);
+  EXPECT_EQ(drives.drive(1)->state(), can::cia402::State::QuickStopActive);
+  EXPECT_EQ(drives.drive(1)->velocityCounts(), 0);
 }
 
 }  // namespace

@@ -87,7 +87,7 @@ void BaseController::updateMode(rt::Nanos) noexcept {
     allEnabled = allEnabled && drives_[w].enabled();
   }
   const BaseMode before = mode_;
-  if (latched) mode_ = BaseMode::Latched;
+  if (latched || held_) mode_ = BaseMode::Latched;
   else if (trouble) mode_ = BaseMode::Stopping;
   else mode_ = allEnabled ? BaseMode::Running : BaseMode::Enabling;
   if (mode_ == BaseMode::Stopping && before != BaseMode::Stopping) ++counters_.quickStops;

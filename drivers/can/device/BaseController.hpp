@@ -41,7 +41,7 @@ enum class BaseMode : std::uint8_t {
   Enabling,   // drives on their way to operation enabled
   Running,    // both enabled, following commands
   Stopping,   // a fault: quick stop until every drive is back
-  Latched,    // a drive stays in fault after its resets: stopped until a person clears it
+  Latched,    // a drive stays in fault after its resets, or the stop is held: stopped until released
 };
 [[nodiscard]] const char* toString(BaseMode m) noexcept;
 
@@ -67,6 +67,8 @@ class BaseController {
   void cycle(rt::Nanos now, const VelocityCommand& cmd, FrameBuffer& out) noexcept;
   // Disables both drives (shutdown) from the next cycle on, e.g. before the program exits.
   void disable() noexcept { disabled_ = true; }
+  // Quick stop held until released (e.g. the control task itself keeps overrunning its budget).
+  void holdStop(bool hold) noexcept { held_ = hold; }
   void clearFaultLatch() noexcept;
 
   [[nodiscard]] BaseMode mode() const noexcept { return mode_; }
@@ -89,6 +91,7 @@ class BaseController {
   std::array<bool, 2> faulted_{};  // an EMCY or a lost heartbeat since the drive was last enabled
   BaseMode mode_{BaseMode::Enabling};
   bool disabled_{false};
+  bool held_{false};
   rt::Nanos nextMasterHeartbeat_{0};
   rt::Nanos lastOdometry_{-1};
   WheelTargets targets_;
