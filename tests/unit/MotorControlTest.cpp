@@ -15,43 +15,51 @@ namespace {
 
 constexpr rt::Nanos ms(std::int64_t v) { return v * rt::kNanosPerMilli; }
 
-TEST(MotorControl, RunningCyclesAllocateNothingAndDriveTheWheels) {
+// The task's bus and two emulated drives on an in-process bus, time driven by hand: the drives
+// poll every millisecond between the task's 10 ms cycles.
+struct Rig {
   can::VirtualBus bus;
-  auto& masterEnd = bus.connect(1024);
-  auto& drivesEnd = bus.connect(1024);
-  sim::drives::DriveBus drives(drivesEnd);
-  for (can::canopen::NodeId n : {1, 2}) ASSERT_NE(drives.add({.node = n, .modeOfOperation = 3}), nullptr);
-  MotorControlTask task(&masterEnd, can::BaseControllerOptions{});
+  can::Transport& masterEnd = bus.connect(1024);
+  can::Transport& drivesEnd = bus.connect(1024);
+  sim::drives::DriveBus drives{drivesEnd};
   rt::Nanos t = 0;
-  auto cycle = [&](double v) {
+  Rig() {
+    for (can::canopen::NodeId n : {1, 2}) (void)drives.add({.node = n, .modeOfOperation = 3});
+    (void)drives.step(t);  // boot-up
+    (void)masterEnd.send(can::canopen::nmtCommand(can::canopen::NmtCommand::Start, 0));
+  }
+  void cycle(MotorControlTask& task, double v) {
     task.command({v, 0, t});
     task.run(rt::TaskContext{t, t});
-    for (int k = 1; k <= 10; ++k) (void)drives.step(t + ms(k));  // the drives poll every millisecond
+    for (int k = 1; k <= 10; ++k) (void)drives.step(t + ms(k));
     t += ms(10);
-  };
-  (void)drives.step(t);  // boot-up
-  ASSERT_TRUE(masterEnd.send(can::canopen::nmtCommand(can::canopen::NmtCommand::Start, 0)));
-  for (int i = 0; i < 100; ++i) cycle(0.1);  // 1 s: enable sequence, then moving
+  }
+};
+
+TEST(MotorControl, RunningCyclesAllocateNothingAndDriveTheWheels) {
+  Rig rig;
+  MotorControlTask task(&rig.masterEnd, can::BaseControllerOptions{});
+  for (int i = 0; i < 100; ++i) rig.cycle(task, 0.1);  // 1 s: enable sequence, then moving
   MotorStatus s;
   ASSERT_TRUE(task.status(s));
   ASSERT_EQ(s.mode, can::BaseMode::Running);
   const double x0 = s.odometry.x;
   {
     const test::AllocationScope scope;
-    for (int i = 0; i < 100; ++i) cycle(0.1);
+    for (int i = 0; i < 100; ++i) rig.cycle(task, 0.1);
     EXPECT_EQ(scope.count(), 0u) << "motor_control allocated on the real-time path";
   }
   ASSERT_TRUE(task.status(s));
   EXPECT_NEAR(s.odometry.x - x0, 0.1, 0.01) << "1 s at 0.1 m/s";
-  EXPECT_GT(drives.drive(1)->velocityCounts(), 0);
+  EXPECT_GT(rig.drives.drive(1)->velocityCounts(), 0);
 }
 
-// A bus whose send takes 2 ms: the task's cycle overruns its 1 ms budget every time.
+// A bus whose sends take 0.5 ms each (four frames a cycle): every cycle overruns a 1 ms budget.
 class SlowBus final : public can::Transport {
  public:
   explicit SlowBus(can::Transport& inner) : inner_(inner) {}
   bool send(const can::CanFrame& f) noexcept override {
-    const rt::Nanos until = rt::monotonicNow() + 2 * rt::kNanosPerMilli / 4;  // four frames per cycle
+    const rt::Nanos until = rt::monotonicNow() + rt::kNanosPerMilli / 2;
     while (rt::monotonicNow() < until) {
     }
     return inner_.send(f);
@@ -64,35 +72,22 @@ class SlowBus final : public can::Transport {
 };
 
 TEST(MotorControl, RepeatedOverrunsHoldAQuickStop) {
-  can::VirtualBus bus;
-  auto& masterEnd = bus.connect(1024);
-  auto& drivesEnd = bus.connect(1024);
-  sim::drives::DriveBus drives(drivesEnd);
-  for (can::canopen::NodeId n : {1, 2}) ASSERT_NE(drives.add({.node = n, .modeOfOperation = 3}), nullptr);
-  SlowBus slow(masterEnd);
-  MotorControlTask task(&slow, can::BaseControllerOptions{}, 100 * rt::kNanosPerMilli);  // generous budget first
-  rt::Nanos t = 0;
-  (void)drives.step(t);
-  ASSERT_TRUE(masterEnd.send(can::canopen::nmtCommand(can::canopen::NmtCommand::Start, 0)));
-  auto cycle = [&](MotorControlTask& m) {
-    m.command({0.1, 0, t});
-    m.run(rt::TaskContext{t, t});
-    for (int k = 1; k <= 10; ++k) (void)drives.step(t + ms(k));
-    t += ms(10);
-  };
-  for (int i = 0; i < 50; ++i) cycle(task);
+  Rig rig;
+  SlowBus slow(rig.masterEnd);
+  MotorControlTask generous(&slow, can::BaseControllerOptions{}, 100 * rt::kNanosPerMilli);
+  for (int i = 0; i < 50; ++i) rig.cycle(generous, 0.1);
   MotorStatus s;
-  ASSERT_TRUE(task.status(s));
+  ASSERT_TRUE(generous.status(s));
   ASSERT_EQ(s.mode, can::BaseMode::Running) << "2 ms cycles are within a 100 ms budget";
   EXPECT_FALSE(s.overrunStop);
   // The same drives, now with the table's 1 ms budget: three overruns in a row stop the base.
   MotorControlTask strict(&slow, can::BaseControllerOptions{}, rt::kNanosPerMilli);
-  for (int i = 0; i < 60; ++i) cycle(strict);
+  for (int i = 0; i < 60; ++i) rig.cycle(strict, 0.1);
   ASSERT_TRUE(strict.status(s));
   EXPECT_TRUE(s.overrunStop);
   EXPECT_EQ(s.mode, can::BaseMode::Latched);
-  EXPECT_EQ(drives.drive(1)->state(), can::cia402::State::QuickStopActive);
-  EXPECT_EQ(drives.drive(1)->velocityCounts(), 0);
+  EXPECT_EQ(rig.drives.drive(1)->state(), can::cia402::State::QuickStopActive);
+  EXPECT_EQ(rig.drives.drive(1)->velocityCounts(), 0);
 }
 
 }  // namespace

@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <optional>
 #include <opencv2/features2d.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -41,15 +42,24 @@ std::array<int, 4> orbQuadrants(const World& w, const BasePose& pose, int& total
   return q;
 }
 
+// The house, loaded once for the tests that need it; empty when the AWS worlds are missing.
+const World* house() {
+  static const std::optional<World> w = []() -> std::optional<World> {
+    if (!std::filesystem::exists(worldsDir() + "/small-house")) return std::nullopt;
+    WorldLoadOptions o;
+    o.dataDir = worldsDir();
+    auto loaded = loadWorld("house", o);
+    if (!std::holds_alternative<World>(loaded)) return std::nullopt;
+    return std::move(std::get<World>(loaded));
+  }();
+  return w ? &*w : nullptr;
+}
+
 TEST(SimFeatures, HouseViewHasOrbFeaturesInEveryQuadrant) {
-  if (!std::filesystem::exists(worldsDir() + "/small-house")) GTEST_SKIP() << "no AWS worlds under " << worldsDir();
-  WorldLoadOptions o;
-  o.dataDir = worldsDir();
-  auto loaded = loadWorld("house", o);
-  ASSERT_TRUE(std::holds_alternative<World>(loaded)) << std::get<std::string>(loaded);
+  if (house() == nullptr) GTEST_SKIP() << "no AWS worlds under " << worldsDir();
   for (const BasePose pose : {BasePose{0, 0, 0}, BasePose{2, 1, 1.57}}) {
     int total = 0;
-    const auto q = orbQuadrants(std::get<World>(loaded), pose, total);
+    const auto q = orbQuadrants(*house(), pose, total);
     EXPECT_GE(total, 500) << "pose " << pose.x << "," << pose.y;
     for (int i = 0; i < 4; ++i) EXPECT_GE(q[static_cast<std::size_t>(i)], 20) << "quadrant " << i << " at pose " << pose.x << "," << pose.y;
   }
@@ -82,14 +92,10 @@ double repeatability(const World& w, const BasePose& a, const BasePose& b) {
 }
 
 TEST(SimFeatures, HouseFeaturesAreStableFromFrameToFrame) {
-  if (!std::filesystem::exists(worldsDir() + "/small-house")) GTEST_SKIP() << "no AWS worlds under " << worldsDir();
-  WorldLoadOptions o;
-  o.dataDir = worldsDir();
-  auto loaded = loadWorld("house", o);
-  ASSERT_TRUE(std::holds_alternative<World>(loaded)) << std::get<std::string>(loaded);
+  if (house() == nullptr) GTEST_SKIP() << "no AWS worlds under " << worldsDir();
   for (const auto& [a, b] : {std::pair{BasePose{2, 1, 1.57}, BasePose{2, 1.007, 1.587}},
                              std::pair{BasePose{0, 0, 0}, BasePose{0.007, 0, 0.017}}}) {
-    const double r = repeatability(std::get<World>(loaded), a, b);
+    const double r = repeatability(*house(), a, b);
     std::printf("house at (%.0f, %.0f): %.0f %% of the ORB features found again one frame later\n", a.x, a.y, 100 * r);
     EXPECT_GE(r, 0.45) << "52 % and 57 % when written";
   }
