@@ -5,6 +5,7 @@
 
 #include <cmath>
 
+#include "drivers/can/device/BaseController.hpp"
 #include "drivers/can/device/Cia402Drive.hpp"
 #include "drivers/can/device/DiffBase.hpp"
 
@@ -97,6 +98,59 @@ TEST(DiffBase, OdometryStraightTurnAndCounterWrap) {
   b.updateOdometry(wrap(l - arc), wrap(r + arc), 0.01);
   EXPECT_NEAR(b.odometry().yaw, M_PI / 2, 1e-3);
   EXPECT_NEAR(b.odometry().x, 1.0, 1e-3) << "no translation while turning in place";
+}
+
+// Both drives heard from (heartbeat, TPDO1 with `state`) at `now`.
+void report(BaseController& c, State state, rt::Nanos now) {
+  for (canopen::NodeId n : {1, 2}) {
+    c.onFrame(canopen::heartbeatFrame(n, canopen::NmtState::Operational), now);
+    c.onFrame(canopen::encode(n, canopen::Tpdo1{cia402::statuswordOf(state), 0}), now);
+  }
+}
+
+TEST(BaseController, SpuriousEmergencyStopsThenResumes) {
+  BaseController c;
+  FrameBuffer out;
+  report(c, State::OperationEnabled, ms(0));
+  c.cycle(ms(0), {0.1, 0, ms(0)}, out);
+  ASSERT_EQ(c.mode(), BaseMode::Running);
+  // An EMCY from drive 1 while it keeps reporting operation enabled (a glitch, or a stray frame).
+  CanFrame emcy;
+  emcy.id = 0x081;
+  emcy.len = 8;
+  emcy.data = {0x10, 0x23, 0x01, 0, 0, 0, 0, 0};
+  c.onFrame(emcy, ms(5));
+  rt::Nanos resumedAt = -1;
+  for (rt::Nanos t = ms(10); t <= ms(500); t += ms(10)) {
+    report(c, State::OperationEnabled, t);
+    out.clear();
+    c.cycle(t, {0.1, 0, t}, out);
+    if (t == ms(10)) {
+      EXPECT_EQ(c.mode(), BaseMode::Stopping);
+      EXPECT_EQ(c.lastTargets().left, 0);
+      EXPECT_EQ(canopen::decodeRpdo1(out[1], 2)->controlword, cia402::kQuickStop) << "the other drive quick-stops";
+    }
+    if (resumedAt < 0 && c.mode() == BaseMode::Running) resumedAt = t;
+  }
+  EXPECT_GT(resumedAt, ms(200)) << "not before two heartbeat periods without another EMCY";
+  EXPECT_LT(resumedAt, ms(300));
+  EXPECT_EQ(c.counters().emergencies, 1u);
+}
+
+TEST(BaseController, StaleCommandsAndMalformedPdos) {
+  BaseController c;
+  FrameBuffer out;
+  report(c, State::OperationEnabled, ms(0));
+  c.cycle(ms(0), {0.1, 0, ms(0)}, out);
+  EXPECT_GT(c.lastTargets().left, 0);
+  report(c, State::OperationEnabled, ms(110));
+  c.cycle(ms(110), {0.1, 0, ms(0)}, out);
+  EXPECT_EQ(c.lastTargets().left, 0) << "110 ms old: the watchdog commands zero";
+  EXPECT_EQ(c.counters().staleCommands, 1u);
+  CanFrame shortTpdo = canopen::encode(1, canopen::Tpdo1{0x0637, 0});
+  shortTpdo.len = 3;
+  c.onFrame(shortTpdo, ms(120));
+  EXPECT_EQ(c.counters().malformed, 1u);
 }
 
 }  // namespace

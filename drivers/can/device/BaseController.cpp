@@ -37,7 +37,8 @@ void BaseController::onFrame(const CanFrame& f, rt::Nanos now) noexcept {
     ++s.emergencies;
     s.lastErrorCode = e->errorCode;
     if (e->errorCode != 0) {  // 0x0000 is "error reset": the drive is recovering, not failing
-      faulted_[static_cast<std::size_t>(w)] = true;
+      s.faulted = true;
+      lastEmergency_[static_cast<std::size_t>(w)] = now;
       ++counters_.emergencies;
     }
     return;
@@ -70,19 +71,23 @@ void BaseController::clearFaultLatch() noexcept {
   for (Cia402Drive& d : drives_) d.clearFaultLatch();
 }
 
-void BaseController::updateMode(rt::Nanos) noexcept {
+void BaseController::updateMode(rt::Nanos now) noexcept {
   bool trouble = false, latched = false, allEnabled = true;
   for (std::size_t w = 0; w < 2; ++w) {
     const auto h = heartbeats_.health(w == 0 ? o_.leftNode : o_.rightNode);
     const bool alive = h && h->alive;
     if (wheels_[w].alive && !alive) {  // lost just now
       ++counters_.heartbeatLosses;
-      faulted_[w] = true;
+      wheels_[w].faulted = true;
       drives_[w].forget();
     }
     wheels_[w].alive = alive;
-    if (alive && faulted_[w] && drives_[w].enabled() && wheels_[w].lastErrorCode == 0) faulted_[w] = false;  // back
-    trouble = trouble || faulted_[w] || !alive;
+    // Back: enabled again (after the fault reset) and quiet for two heartbeat periods, long enough
+    // for a drive that really faulted to have reported it (its TPDO1 comes every SYNC).
+    if (alive && wheels_[w].faulted && drives_[w].enabled() && now - lastEmergency_[w] > 2 * o_.masterHeartbeatPeriod) {
+      wheels_[w].faulted = false;
+    }
+    trouble = trouble || wheels_[w].faulted || !alive;
     latched = latched || drives_[w].faultLatched();
     allEnabled = allEnabled && drives_[w].enabled();
   }
@@ -97,7 +102,7 @@ void BaseController::updateMode(rt::Nanos) noexcept {
     if (disabled_) g = Cia402Drive::Goal::Disabled;
     else if (mode_ == BaseMode::Latched) g = Cia402Drive::Goal::QuickStop;
     // Stopping: the healthy drive holds a quick stop; the faulted one is brought back (reset, enable).
-    else if (mode_ == BaseMode::Stopping && !faulted_[w]) g = Cia402Drive::Goal::QuickStop;
+    else if (mode_ == BaseMode::Stopping && !wheels_[w].faulted) g = Cia402Drive::Goal::QuickStop;
     drives_[w].setGoal(g);
   }
 }

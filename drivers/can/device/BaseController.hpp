@@ -51,6 +51,7 @@ struct WheelState {
   std::int32_t velocity{0}, position{0};  // counts/s, counts (from TPDO1/TPDO2)
   std::uint32_t emergencies{0};
   std::uint16_t lastErrorCode{0};
+  bool faulted{false};  // an EMCY or a lost heartbeat since the drive was last enabled
 };
 
 struct BaseCounters {
@@ -88,7 +89,7 @@ class BaseController {
   std::array<Cia402Drive, 2> drives_;
   std::array<WheelState, 2> wheels_{};
   std::array<bool, 2> freshPosition_{};
-  std::array<bool, 2> faulted_{};  // an EMCY or a lost heartbeat since the drive was last enabled
+  std::array<rt::Nanos, 2> lastEmergency_{-rt::kNever, -rt::kNever};
   BaseMode mode_{BaseMode::Enabling};
   bool disabled_{false};
   bool held_{false};

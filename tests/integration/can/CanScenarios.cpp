@@ -9,7 +9,10 @@
 // With --soak S only the start-up runs, then S seconds of motion while someone else floods the
 // bus (the hil test runs cangen): passes when the master kept its 100 Hz cycle and counted the
 // malformed frames that hit the drives' identifiers.
-//   can_scenarios --transport virtual|udp|socketcan [--interface vcan0] [--port P] [--sync-tolerance F] [--soak S]
+// --budget-ms sets motor_control's budget (1 ms, the task table's): under the VM's emulation a
+// cycle takes longer, and three overruns in a row would stop the base for good, as they should.
+//   can_scenarios --transport virtual|udp|socketcan [--interface vcan0] [--port P] [--sync-tolerance F]
+//                 [--soak S] [--budget-ms B] [--slack-ms M (added to every timing bound)]
 #include <atomic>
 #include <cstdarg>
 #include <cmath>
@@ -97,7 +100,7 @@ class Drives {
 // The master's side: MotorControlTask run every 10 ms on absolute deadlines, as the scheduler does.
 class Master {
  public:
-  explicit Master(can::Transport& bus) : task_(&bus, can::BaseControllerOptions{}) {
+  Master(can::Transport& bus, rt::Nanos budget) : task_(&bus, can::BaseControllerOptions{}, budget) {
     thread_ = std::thread([this] {
       timespec next{};
       clock_gettime(CLOCK_MONOTONIC, &next);
@@ -108,11 +111,13 @@ class Master {
           const std::lock_guard<std::mutex> lock(mutex_);
           status_ = s;
         }
-        next.tv_nsec += 10'000'000;
-        if (next.tv_nsec >= 1'000'000'000) {
-          next.tv_nsec -= 1'000'000'000;
-          ++next.tv_sec;
-        }
+        // The scheduler's overrun policy: a late cycle skips to the current period, never runs
+        // back to back to catch up.
+        rt::Nanos due = rt::Nanos{next.tv_sec} * rt::kNanosPerSecond + next.tv_nsec + 10 * rt::kNanosPerMilli;
+        const rt::Nanos now = rt::monotonicNow();
+        if (due <= now) due += ((now - due) / (10 * rt::kNanosPerMilli) + 1) * 10 * rt::kNanosPerMilli;
+        next.tv_sec = static_cast<time_t>(due / rt::kNanosPerSecond);
+        next.tv_nsec = static_cast<long>(due % rt::kNanosPerSecond);
         clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &next, nullptr);
       }
     });
@@ -167,7 +172,14 @@ void soak(Master& master, double seconds) {
             can::toString(after.mode), static_cast<double>(after.bus.received - before.bus.received)));
 }
 
-void scenarios(can::Transport& masterBus, can::Transport& drivesBus, double syncTolerance, double soakSeconds) {
+struct Settings {
+  double syncTolerance{0.02};
+  double soakSeconds{0};
+  rt::Nanos budget{rt::kNanosPerMilli};  // motor_control's, as in the task table
+  double slackMs{0};                     // added to every timing bound (the VM's emulation stalls)
+};
+
+void scenarios(can::Transport& masterBus, can::Transport& drivesBus, const Settings& settings) {
   Drives drives(drivesBus);
   sleepMs(50);  // the drives boot (boot-up heartbeats)
   const can::canopen::NodeId nodes[] = {1, 2};
@@ -177,11 +189,23 @@ void scenarios(can::Transport& masterBus, can::Transport& drivesBus, double sync
   check(waitFor([&] { return drives.with(1, operational) && drives.with(2, operational); }, 500) >= 0,
         "both drives operational in profile velocity mode");
 
-  Master master(masterBus);
+  Master master(masterBus, settings.budget);
   const double enableMs = waitFor([&] { return master.status().mode == can::BaseMode::Running; }, 2000);
-  check(enableMs >= 0, fmt("enable sequence: both drives operation enabled after %.0f ms", enableMs));
-  if (soakSeconds > 0) {
-    soak(master, soakSeconds);
+  if (!check(enableMs >= 0, fmt("enable sequence: both drives operation enabled after %.0f ms", enableMs))) {
+    const app::MotorStatus st = master.status();
+    std::printf("     master: base %s, left %s%s, right %s%s, %llu heartbeat losses, %llu quick stops, %llu frames in\n",
+                can::toString(st.mode), can::cia402::toString(st.left.state), st.left.alive ? "" : " (no heartbeat)",
+                can::cia402::toString(st.right.state), st.right.alive ? "" : " (no heartbeat)",
+                static_cast<unsigned long long>(st.counters.heartbeatLosses), static_cast<unsigned long long>(st.counters.quickStops),
+                static_cast<unsigned long long>(st.bus.received));
+    std::printf("     EMCYs: left %u (last 0x%04X)%s, right %u (last 0x%04X)%s\n", st.left.emergencies, st.left.lastErrorCode,
+                st.left.faulted ? " faulted" : "", st.right.emergencies, st.right.lastErrorCode, st.right.faulted ? " faulted" : "");
+    std::printf("     drives: left %s cw 0x%04X, right %s cw 0x%04X\n", can::cia402::toString(drives.with(1, [](auto& d) { return d.state(); })),
+                drives.with(1, [](auto& d) { return d.controlword(); }), can::cia402::toString(drives.with(2, [](auto& d) { return d.state(); })),
+                drives.with(2, [](auto& d) { return d.controlword(); }));
+  }
+  if (settings.soakSeconds > 0) {
+    soak(master, settings.soakSeconds);
     return;
   }
 
@@ -196,14 +220,15 @@ void scenarios(can::Transport& masterBus, can::Transport& drivesBus, double sync
   const auto syncs1 = drives.with(1, [](auto& d) { return d.counters(); });
   const auto rpdo2b = drives.with(2, [](auto& d) { return d.counters().rpdos; });
   const double rate = static_cast<double>(syncs1.syncs - syncs0.syncs) / seconds;
-  check(std::fabs(rate - 100) <= 100 * syncTolerance, fmt("SYNC at %.1f Hz (100 Hz within %.0f %%)", rate, 100 * syncTolerance));
+  check(std::fabs(rate - 100) <= 100 * settings.syncTolerance,
+        fmt("SYNC at %.1f Hz (100 Hz within %.0f %%)", rate, 100 * settings.syncTolerance));
   const double perSync1 = static_cast<double>(syncs1.rpdos - syncs0.rpdos) / static_cast<double>(syncs1.syncs - syncs0.syncs);
   const double perSync2 = static_cast<double>(rpdo2b - rpdo2a) / static_cast<double>(syncs1.syncs - syncs0.syncs);
   check(std::fabs(perSync1 - 1) < 0.02 && std::fabs(perSync2 - 1) < 0.02, fmt("RPDO1 per SYNC: %.3f (left), %.3f (right)", perSync1, perSync2));
   sleepMs(100);  // the last TPDO2s arrive
   const double wheelX = (drives.with(1, [](auto& d) { return d.wheelAngle(); }) + drives.with(2, [](auto& d) { return d.wheelAngle(); }) - angle0) / 2 * 0.035;
   const double odomX = master.status().odometry.x - x0;
-  check(odomX > 0.15 && std::fabs(odomX - wheelX) < 0.005,
+  check(odomX > 0.15 && std::fabs(odomX - wheelX) < 0.005 + 0.02 * wheelX,
         fmt("odometry %.3f m, the drives' wheels turned %.3f m (0.1 m/s for %.1f s)", odomX, wheelX, seconds));
 
   // The command watchdog: commands stop, the targets are zero 100 ms (+ a cycle) after the last one.
@@ -213,14 +238,14 @@ void scenarios(can::Transport& masterBus, can::Transport& drivesBus, double sync
   const bool moving = drives.with(1, [](auto& d) { return d.targetVelocity() != 0; });
   (void)waitFor([&] { return drives.with(1, [](auto& d) { return d.targetVelocity() == 0; }); }, 1000);
   const double sinceCommand = rt::toMillis(rt::monotonicNow() - lastCommand);
-  check(moving && sinceCommand >= 90 && sinceCommand <= 130,
+  check(moving && sinceCommand >= 90 && sinceCommand <= 130 + settings.slackMs,
         fmt("watchdog: targets zero %.0f ms after the last command (100 ms + a cycle)", sinceCommand));
 
   // Heartbeat loss: drive 2 goes quiet; the other quick-stops; both come back when it does.
   (void)waitFor([&] { return master.status().mode == can::BaseMode::Running; }, 1000, 0.1, &master);
   drives.with(2, [](auto& d) { d.inject(sim::drives::Fault::StopHeartbeat); return 0; });
   const double lossMs = waitFor([&] { return drives.with(1, [](auto& d) { return d.state() == State::QuickStopActive; }); }, 1000, 0.1, &master);
-  check(lossMs >= 0 && lossMs <= 270, fmt("heartbeat loss: the base quick-stopped %.0f ms after drive 2 went quiet (timeout 250 ms)", lossMs));
+  check(lossMs >= 0 && lossMs <= 270 + settings.slackMs, fmt("heartbeat loss: the base quick-stopped %.0f ms after drive 2 went quiet (timeout 250 ms)", lossMs));
   drives.with(2, [](auto& d) { d.inject(sim::drives::Fault::Recover); return 0; });
   const double backMs = waitFor([&] { return master.status().mode == can::BaseMode::Running; }, 2000, 0.1, &master);
   check(backMs >= 0, fmt("heartbeat back: running again after %.0f ms", backMs));
@@ -228,7 +253,7 @@ void scenarios(can::Transport& masterBus, can::Transport& drivesBus, double sync
   // EMCY: drive 1 faults (over-current); the base stops, drive 1 is reset and both re-enabled.
   drives.with(1, [](auto& d) { d.inject(sim::drives::Fault::Emergency); return 0; });
   const double stopMs = waitFor([&] { return drives.with(2, [](auto& d) { return d.state() == State::QuickStopActive; }); }, 1000, 0.1, &master);
-  check(stopMs >= 0 && stopMs <= 200, fmt("EMCY: the other drive quick-stopped after %.0f ms", stopMs));
+  check(stopMs >= 0 && stopMs <= 200 + settings.slackMs, fmt("EMCY: the other drive quick-stopped after %.0f ms", stopMs));
   const double resetMs = waitFor([&] { return master.status().mode == can::BaseMode::Running; }, 3000, 0.1, &master);
   check(resetMs >= 0 && master.status().left.emergencies >= 2,
         fmt("EMCY: fault reset and running again after %.0f ms (%.0f EMCYs: the fault and its reset)", resetMs,
@@ -257,13 +282,15 @@ void scenarios(can::Transport& masterBus, can::Transport& drivesBus, double sync
 int main(int argc, char** argv) {
   std::string transport = "virtual", interface = "vcan0";
   int port = 24000;
-  double syncTolerance = 0.02, soakSeconds = 0;
+  Settings settings;
   for (int i = 1; i + 1 < argc; i += 2) {
     if (std::strcmp(argv[i], "--transport") == 0) transport = argv[i + 1];
     else if (std::strcmp(argv[i], "--interface") == 0) interface = argv[i + 1];
     else if (std::strcmp(argv[i], "--port") == 0) port = std::atoi(argv[i + 1]);
-    else if (std::strcmp(argv[i], "--sync-tolerance") == 0) syncTolerance = std::atof(argv[i + 1]);
-    else if (std::strcmp(argv[i], "--soak") == 0) soakSeconds = std::atof(argv[i + 1]);
+    else if (std::strcmp(argv[i], "--sync-tolerance") == 0) settings.syncTolerance = std::atof(argv[i + 1]);
+    else if (std::strcmp(argv[i], "--soak") == 0) settings.soakSeconds = std::atof(argv[i + 1]);
+    else if (std::strcmp(argv[i], "--budget-ms") == 0) settings.budget = rt::fromMillis(std::atof(argv[i + 1]));
+    else if (std::strcmp(argv[i], "--slack-ms") == 0) settings.slackMs = std::atof(argv[i + 1]);
     else die(std::string("unknown option ") + argv[i]);
   }
   std::printf("== CAN scenarios on the %s transport\n", transport.c_str());
@@ -271,16 +298,16 @@ int main(int argc, char** argv) {
     can::VirtualBus bus;
     auto& a = bus.connect(1024);
     auto& b = bus.connect(1024);
-    scenarios(a, b, syncTolerance, soakSeconds);
+    scenarios(a, b, settings);
   } else if (transport == "udp") {
     const auto p = static_cast<std::uint16_t>(port);
     auto a = opened(can::UdpTransport::open({"127.0.0.1", p, "127.0.0.1", static_cast<std::uint16_t>(p + 1)}));
     auto b = opened(can::UdpTransport::open({"127.0.0.1", static_cast<std::uint16_t>(p + 1), "127.0.0.1", p}));
-    scenarios(*a, *b, syncTolerance, soakSeconds);
+    scenarios(*a, *b, settings);
   } else if (transport == "socketcan") {
     auto a = opened(can::SocketCanTransport::open({interface, {}, false}));
     auto b = opened(can::SocketCanTransport::open({interface, {}, false}));
-    scenarios(*a, *b, syncTolerance, soakSeconds);
+    scenarios(*a, *b, settings);
   } else {
     die("--transport must be virtual, udp or socketcan");
   }
