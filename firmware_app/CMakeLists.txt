@@ -1,4 +1,5 @@
 # firmware_app/: the onboard executable `explorb` and its components.
+add_subdirectory(slam)
 find_package(yaml-cpp REQUIRED)
 
 # Configuration: options and their YAML loader with validation.

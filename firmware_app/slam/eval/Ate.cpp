@@ -1,0 +1,74 @@
+#include "firmware_app/slam/eval/Ate.hpp"
+
+#include <Eigen/SVD>
+
+#include <algorithm>
+#include <cmath>
+
+namespace explorb::slam::eval {
+
+std::variant<AteResult, std::string> absoluteTrajectoryError(const std::vector<tum::StampedPose>& unsortedReference,
+                                                             const std::vector<tum::StampedPose>& estimate,
+                                                             double maxDifference) {
+  std::vector<tum::StampedPose> reference = unsortedReference;
+  std::sort(reference.begin(), reference.end(), [](const auto& a, const auto& b) { return a.stamp < b.stamp; });
+  // Association: every candidate pair within the window, closest first (associate.py's rule).
+  struct Candidate {
+    double dt;
+    std::size_t ref, est;
+  };
+  std::vector<Candidate> candidates;
+  for (std::size_t e = 0; e < estimate.size(); ++e) {
+    const auto lo = std::lower_bound(reference.begin(), reference.end(), estimate[e].stamp - maxDifference,
+                                     [](const tum::StampedPose& p, double t) { return p.stamp < t; });
+    for (auto it = lo; it != reference.end() && it->stamp <= estimate[e].stamp + maxDifference; ++it) {
+      candidates.push_back({std::fabs(it->stamp - estimate[e].stamp), static_cast<std::size_t>(it - reference.begin()), e});
+    }
+  }
+  std::sort(candidates.begin(), candidates.end(), [](const Candidate& a, const Candidate& b) { return a.dt < b.dt; });
+  std::vector<bool> refUsed(reference.size()), estUsed(estimate.size());
+  std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>> pairs;  // (reference, estimate) positions
+  for (const Candidate& c : candidates) {
+    if (refUsed[c.ref] || estUsed[c.est]) continue;
+    refUsed[c.ref] = estUsed[c.est] = true;
+    pairs.emplace_back(reference[c.ref].pose.translation(), estimate[c.est].pose.translation());
+  }
+  if (pairs.size() < 3) {
+    return "only " + std::to_string(pairs.size()) + " poses associate within " + std::to_string(maxDifference) +
+           " s (expected at least 3: are both trajectories on the same clock?)";
+  }
+  // Umeyama without scale: R = U diag(1, 1, det(U V^T)) V^T on the centred cross-covariance.
+  Eigen::Vector3d muRef = Eigen::Vector3d::Zero(), muEst = Eigen::Vector3d::Zero();
+  for (const auto& [r, e] : pairs) {
+    muRef += r;
+    muEst += e;
+  }
+  muRef /= static_cast<double>(pairs.size());
+  muEst /= static_cast<double>(pairs.size());
+  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+  for (const auto& [r, e] : pairs) cov += (r - muRef) * (e - muEst).transpose();
+  const Eigen::JacobiSVD<Eigen::Matrix3d> svd(cov, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  Eigen::Matrix3d s = Eigen::Matrix3d::Identity();
+  if ((svd.matrixU() * svd.matrixV().transpose()).determinant() < 0) s(2, 2) = -1;
+  AteResult out;
+  out.alignment.linear() = svd.matrixU() * s * svd.matrixV().transpose();
+  out.alignment.translation() = muRef - out.alignment.linear() * muEst;
+  std::vector<double> errors;
+  errors.reserve(pairs.size());
+  double sum = 0, sum2 = 0;
+  for (const auto& [r, e] : pairs) {
+    const double err = (r - out.alignment * e).norm();
+    errors.push_back(err);
+    sum += err;
+    sum2 += err * err;
+  }
+  std::sort(errors.begin(), errors.end());
+  out.pairs = pairs.size();
+  out.rmse = std::sqrt(sum2 / static_cast<double>(errors.size()));
+  out.mean = sum / static_cast<double>(errors.size());
+  out.median = errors[errors.size() / 2];
+  out.max = errors.back();
+  return out;
+}
+
+}  // namespace explorb::slam::eval

@@ -1,0 +1,25 @@
+#pragma once
+// The TUM benchmark's absolute trajectory error: estimated and reference poses associated by
+// timestamp (closest pairs first, each pose used once, |dt| <= maxDifference), the estimate
+// aligned to the reference by the rigid motion that minimises the squared position errors
+// (Horn / Umeyama without scale), then statistics of the remaining position errors.
+#include <string>
+#include <variant>
+#include <vector>
+
+#include "firmware_app/slam/io/Tum.hpp"
+
+namespace explorb::slam::eval {
+
+struct AteResult {
+  std::size_t pairs{0};
+  double rmse{0}, mean{0}, median{0}, max{0};  // m
+  Eigen::Isometry3d alignment{Eigen::Isometry3d::Identity()};  // reference = alignment * estimate
+};
+
+// Fails (with the reason) when fewer than 3 pairs associate.
+std::variant<AteResult, std::string> absoluteTrajectoryError(const std::vector<tum::StampedPose>& reference,
+                                                             const std::vector<tum::StampedPose>& estimate,
+                                                             double maxDifference = 0.02);
+
+}  // namespace explorb::slam::eval

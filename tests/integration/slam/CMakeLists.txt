@@ -1,0 +1,14 @@
+# explorb-slam-offline's command line (label "integration").
+set(EXPECT ${PROJECT_SOURCE_DIR}/tests/integration/expect_run.cmake)
+set(OFFLINE $<TARGET_FILE:explorb-slam-offline>)
+set(SEVEN ${PROJECT_SOURCE_DIR}/../shared/data/rgbd/7scenes-50)
+add_test(NAME slam_ate_of_the_reference_is_zero COMMAND ${CMAKE_COMMAND}
+         "-DCMD=${OFFLINE}|--ate|${SEVEN}/groundtruth.txt|--traj|${SEVEN}/groundtruth.txt"
+         -DEXPECT_EXIT=0 "-DEXPECT_OUTPUT=ATE over 50 pose pairs: RMSE 0.0000 m" -P ${EXPECT})
+set_tests_properties(slam_ate_of_the_reference_is_zero PROPERTIES SKIP_REGULAR_EXPRESSION "cannot open")
+add_test(NAME slam_ate_bad_file COMMAND ${CMAKE_COMMAND}
+         "-DCMD=${OFFLINE}|--ate|${CMAKE_CURRENT_SOURCE_DIR}/CMakeLists.txt|--traj|${CMAKE_CURRENT_SOURCE_DIR}/CMakeLists.txt"
+         -DEXPECT_EXIT=1 "-DEXPECT_OUTPUT=CMakeLists.txt:[0-9]+: expected \"timestamp tx ty tz qx qy qz qw\"" -P ${EXPECT})
+add_test(NAME slam_offline_usage COMMAND ${CMAKE_COMMAND} "-DCMD=${OFFLINE}|--traj" -DEXPECT_EXIT=2
+         "-DEXPECT_OUTPUT=bad or incomplete argument '--traj'" -P ${EXPECT})
+set_tests_properties(slam_ate_of_the_reference_is_zero slam_ate_bad_file slam_offline_usage PROPERTIES LABELS integration TIMEOUT 60)
