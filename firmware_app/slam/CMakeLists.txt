@@ -17,5 +17,20 @@ target_link_libraries(explorb_slam_optim PUBLIC Eigen3::Eigen PRIVATE explorb_wa
 add_library(explorb_slam_eval STATIC io/Tum.cpp eval/Ate.cpp)
 target_include_directories(explorb_slam_eval PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(explorb_slam_eval PUBLIC Eigen3::Eigen PRIVATE explorb_warnings)
+
+# Frames, the map and tracking (issue 6, part 1 in progress).
+find_package(OpenCV REQUIRED COMPONENTS imgcodecs)
+add_library(explorb_slam_tracking STATIC frame/Frame.cpp map/Map.cpp tracking/Tracker.cpp)
+target_include_directories(explorb_slam_tracking PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(explorb_slam_tracking PUBLIC explorb_slam_features explorb_slam_optim PRIVATE explorb_warnings)
+
 add_executable(explorb-slam-offline tools/SlamOffline.cpp)
-target_link_libraries(explorb-slam-offline PRIVATE explorb_slam_eval explorb_warnings)
+target_link_libraries(explorb-slam-offline PRIVATE explorb_slam_tracking explorb_slam_eval opencv_imgcodecs explorb_warnings)
+
+# Local bundle adjustment: LM on the Schur-reduced camera system, CHOLMOD (SuiteSparse) for the
+# reduced system; the CHOLMOD wrapper (solves, log-determinants) is shared with the pose graph.
+find_path(CHOLMOD_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse REQUIRED)
+find_library(CHOLMOD_LIBRARY cholmod REQUIRED)
+add_library(explorb_slam_ba STATIC optim/BundleAdjuster.cpp optim/BaSystem.cpp optim/Cholmod.cpp)
+target_include_directories(explorb_slam_ba PUBLIC ${CHOLMOD_INCLUDE_DIR})
+target_link_libraries(explorb_slam_ba PUBLIC explorb_slam_optim ${CHOLMOD_LIBRARY} PRIVATE explorb_warnings)

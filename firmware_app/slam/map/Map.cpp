@@ -1,0 +1,60 @@
+#include "firmware_app/slam/map/Map.hpp"
+
+#include <algorithm>
+
+namespace explorb::slam {
+
+int Map::addKeyFrame(const Frame& f, const std::vector<int>& matched) {
+  KeyFrame kf;
+  kf.id = static_cast<int>(keyframes_.size());
+  kf.stamp = f.stamp;
+  kf.Tcw = f.Tcw;
+  kf.frame = f;
+  kf.frame.descriptors = f.descriptors.clone();  // the frame's buffer is reused by the next frame
+  kf.points.assign(f.size(), -1);
+  keyframes_.push_back(std::move(kf));
+  const int id = keyframes_.back().id;
+  for (std::size_t i = 0; i < matched.size(); ++i) {
+    if (matched[i] >= 0) addObservation(matched[i], id, static_cast<int>(i));
+  }
+  ++version_;
+  return id;
+}
+
+int Map::addPoint(const Vec3& Xw, int keyframe, int keypoint) {
+  MapPoint p;
+  p.Xw = Xw;
+  const KeyFrame& kf = keyframes_[static_cast<std::size_t>(keyframe)];
+  p.descriptor = kf.frame.descriptors.row(keypoint).clone();
+  p.octave = kf.frame.keypoints[static_cast<std::size_t>(keypoint)].octave;
+  points_.push_back(std::move(p));
+  const int id = static_cast<int>(points_.size()) - 1;
+  addObservation(id, keyframe, keypoint);
+  ++version_;
+  return id;
+}
+
+void Map::addObservation(int point, int keyframe, int keypoint) {
+  MapPoint& p = points_[static_cast<std::size_t>(point)];
+  KeyFrame& kf = keyframes_[static_cast<std::size_t>(keyframe)];
+  if (kf.points[static_cast<std::size_t>(keypoint)] >= 0) return;  // that keypoint already sees a point
+  for (const auto& [other, kp] : p.observations) {
+    if (other == keyframe) return;  // one observation per keyframe
+    ++kf.covisibility[other];
+    ++keyframes_[static_cast<std::size_t>(other)].covisibility[keyframe];
+  }
+  p.observations.emplace_back(keyframe, keypoint);
+  kf.points[static_cast<std::size_t>(keypoint)] = point;
+  ++version_;
+}
+
+std::vector<int> Map::covisible(int kf, std::size_t n) const {
+  std::vector<std::pair<int, int>> byWeight;
+  for (const auto& [other, w] : keyframes_[static_cast<std::size_t>(kf)].covisibility) byWeight.emplace_back(w, other);
+  std::sort(byWeight.begin(), byWeight.end(), std::greater<>());
+  std::vector<int> out;
+  for (std::size_t i = 0; i < byWeight.size() && i < n; ++i) out.push_back(byWeight[i].second);
+  return out;
+}
+
+}  // namespace explorb::slam

@@ -1,0 +1,59 @@
+#pragma once
+// The sparse map: keyframes (pose, keypoints, the map point seen at each) and map points (world
+// position, a descriptor, the keyframes that observe them), with covisibility weights (shared
+// points) between keyframes. Elements are referred to by index, never by pointer, and owned here
+// only. Part 1 of the SLAM (issue 6) runs tracking and mapping on one thread; the version counter
+// is what snapshot readers in other tasks will compare (the snapshot API is still to come).
+#include <opencv2/core.hpp>
+
+#include <cstdint>
+#include <map>
+#include <utility>
+#include <vector>
+
+#include "firmware_app/slam/frame/Frame.hpp"
+
+namespace explorb::slam {
+
+struct MapPoint {
+  Vec3 Xw{0, 0, 0};
+  cv::Mat descriptor;                             // 1 x 32
+  std::vector<std::pair<int, int>> observations;  // (keyframe, keypoint)
+  int octave{0};                                  // of the first observation: predicts the search scale
+  bool bad{false};
+  int lastSearchFrame{-1};                        // tracking's de-duplication mark
+};
+
+struct KeyFrame {
+  int id{0};
+  double stamp{0};
+  SE3 Tcw{SE3::Identity()};
+  Frame frame;                      // keypoints, descriptors, depth, grid
+  std::vector<int> points;          // map point per keypoint, -1 = none
+  std::map<int, int> covisibility;  // other keyframe -> shared map points
+};
+
+class Map {
+ public:
+  // A keyframe from a tracked frame; `matched` gives the map point of each keypoint (-1 = none).
+  int addKeyFrame(const Frame& f, const std::vector<int>& matched);
+  int addPoint(const Vec3& Xw, int keyframe, int keypoint);
+  void addObservation(int point, int keyframe, int keypoint);
+
+  [[nodiscard]] KeyFrame& keyframe(int id) { return keyframes_[static_cast<std::size_t>(id)]; }
+  [[nodiscard]] const KeyFrame& keyframe(int id) const { return keyframes_[static_cast<std::size_t>(id)]; }
+  [[nodiscard]] MapPoint& point(int id) { return points_[static_cast<std::size_t>(id)]; }
+  [[nodiscard]] const MapPoint& point(int id) const { return points_[static_cast<std::size_t>(id)]; }
+  [[nodiscard]] int keyframes() const noexcept { return static_cast<int>(keyframes_.size()); }
+  [[nodiscard]] int points() const noexcept { return static_cast<int>(points_.size()); }
+  // Up to n keyframes sharing the most points with `kf`, best first.
+  [[nodiscard]] std::vector<int> covisible(int kf, std::size_t n) const;
+  [[nodiscard]] std::uint64_t version() const noexcept { return version_; }
+
+ private:
+  std::vector<KeyFrame> keyframes_;
+  std::vector<MapPoint> points_;
+  std::uint64_t version_{0};
+};
+
+}  // namespace explorb::slam

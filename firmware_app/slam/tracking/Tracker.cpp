@@ -1,0 +1,195 @@
+#include "firmware_app/slam/tracking/Tracker.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace explorb::slam {
+
+const char* toString(TrackingState s) noexcept {
+  switch (s) {
+    case TrackingState::NotInitialized: return "not initialised";
+    case TrackingState::Ok: return "OK";
+    case TrackingState::Lost: return "LOST";
+  }
+  return "?";
+}
+
+Tracker::Tracker(const RgbdCamera& cam, std::vector<float> scales, std::vector<float> invSigma2, const TrackerOptions& o)
+    : cam_(cam), scales_(std::move(scales)), invSigma2_(std::move(invSigma2)), o_(o) {}
+
+void Tracker::initialize(Frame& f) {
+  int withDepth = 0;
+  for (float d : f.depth) withDepth += d > 0 ? 1 : 0;
+  if (withDepth < o_.initialPoints) return;
+  f.Tcw = SE3::Identity();
+  matched_.assign(f.size(), -1);
+  insertKeyframe(f);
+  lastTcw_ = f.Tcw;
+  state_ = TrackingState::Ok;
+}
+
+void Tracker::collectLocalPoints() {
+  localPoints_.clear();
+  std::vector<int> kfs = map_.covisible(referenceKf_, o_.localKeyframes);
+  kfs.push_back(referenceKf_);
+  for (int k = map_.keyframes() - 1; k >= 0 && k >= map_.keyframes() - 3; --k) kfs.push_back(k);  // the newest, too
+  for (int k : kfs) {
+    for (int p : map_.keyframe(k).points) {
+      if (p < 0) continue;
+      MapPoint& mp = map_.point(p);
+      if (mp.bad || mp.lastSearchFrame == frameIndex_) continue;
+      mp.lastSearchFrame = frameIndex_;
+      localPoints_.push_back(p);
+    }
+  }
+}
+
+int Tracker::searchByProjection(const Frame& f, double radius) {
+  int count = 0;
+  for (int p : localPoints_) {
+    const MapPoint& mp = map_.point(p);
+    const Vec3 Xc = f.Tcw * mp.Xw;
+    if (Xc.z() < 0.1) continue;
+    const Vec3 uvr = cam_.project(Xc);
+    if (uvr.x() < 0 || uvr.y() < 0 || uvr.x() >= f.width || uvr.y() >= f.height) continue;
+    const int level = mp.octave;
+    const double r = radius * static_cast<double>(scales_[static_cast<std::size_t>(level)]);
+    f.grid.near(f.keypoints, uvr.x(), uvr.y(), r, std::max(0, level - 1), level + 1, candidates_);
+    int best = 256, second = 256, bestIdx = -1;
+    for (int i : candidates_) {
+      if (f.depth[static_cast<std::size_t>(i)] > 0) {  // the stereo coordinate must agree too
+        const double ur = static_cast<double>(f.keypoints[static_cast<std::size_t>(i)].pt.x) -
+                          cam_.bf / static_cast<double>(f.depth[static_cast<std::size_t>(i)]);
+        if (std::fabs(ur - uvr.z()) > r) continue;
+      }
+      const int d = static_cast<int>(cv::norm(mp.descriptor, f.descriptors.row(i), cv::NORM_HAMMING));
+      if (d < best) {
+        second = best;
+        best = d;
+        bestIdx = i;
+      } else if (d < second) {
+        second = d;
+      }
+    }
+    if (bestIdx < 0 || best > o_.maxDistance || best > o_.ratio * second) continue;
+    const auto b = static_cast<std::size_t>(bestIdx);
+    if (matched_[b] >= 0 && matchDistance_[b] <= best) continue;  // the keypoint has a better point already
+    if (matched_[b] < 0) ++count;
+    matched_[b] = p;
+    matchDistance_[b] = best;
+  }
+  return count;
+}
+
+int Tracker::optimize(Frame& f) {
+  poseMatches_.clear();
+  poseMatchKeypoint_.clear();
+  for (std::size_t i = 0; i < matched_.size(); ++i) {
+    if (matched_[i] < 0) continue;
+    poseMatches_.push_back({map_.point(matched_[i]).Xw, f.observation(i, cam_, invSigma2_), true});
+    poseMatchKeypoint_.push_back(static_cast<int>(i));
+  }
+  if (poseMatches_.size() < 10) return 0;
+  const PoseResult r = optimizePose(cam_, f.Tcw, poseMatches_);
+  f.Tcw = r.Tcw;
+  for (std::size_t k = 0; k < poseMatches_.size(); ++k) {
+    if (!poseMatches_[k].inlier) matched_[static_cast<std::size_t>(poseMatchKeypoint_[k])] = -1;
+  }
+  return r.inliers;
+}
+
+bool Tracker::needKeyframe(const Frame& f, int inliers) const {
+  const KeyFrame& ref = map_.keyframe(referenceKf_);
+  // ORB-SLAM2's nRefMatches: the reference keyframe's points seen by at least 3 keyframes (2 while
+  // the map has at most two), i.e. the ones confirmed by more than one view.
+  const std::size_t minObservations = map_.keyframes() <= 2 ? 2 : 3;
+  int refPoints = 0;
+  for (int p : ref.points) refPoints += p >= 0 && map_.point(p).observations.size() >= minObservations ? 1 : 0;
+  int trackedClose = 0, untrackedClose = 0;
+  for (std::size_t i = 0; i < f.size(); ++i) {
+    if (f.depth[i] <= 0 || static_cast<double>(f.depth[i]) > o_.closeDepth) continue;
+    (matched_[i] >= 0 ? trackedClose : untrackedClose)++;
+  }
+  const bool needClose = trackedClose < 100 && untrackedClose > 70;
+  const bool timeUp = frameIndex_ - lastKfFrame_ >= o_.maxFramesBetweenKeyframes;
+  // Mapping runs inline here, so it is always "idle": ORB-SLAM2's c1b holds every frame.
+  return (inliers < 0.75 * refPoints || needClose || timeUp) && inliers > 15;
+}
+
+void Tracker::insertKeyframe(const Frame& f) {
+  const int kf = map_.addKeyFrame(f, matched_);
+  // Map points for the close keypoints that tracked nothing (at least the 100 nearest).
+  std::vector<std::pair<float, int>> fresh;
+  for (std::size_t i = 0; i < f.size(); ++i) {
+    if (matched_[i] < 0 && f.depth[i] > 0) fresh.emplace_back(f.depth[i], static_cast<int>(i));
+  }
+  std::sort(fresh.begin(), fresh.end());
+  const SE3 Twc = f.Tcw.inverse();
+  for (std::size_t n = 0; n < fresh.size(); ++n) {
+    if (static_cast<double>(fresh[n].first) > o_.closeDepth && n >= 100) break;
+    const cv::KeyPoint& k = f.keypoints[static_cast<std::size_t>(fresh[n].second)];
+    (void)map_.addPoint(Twc * cam_.unproject(k.pt.x, k.pt.y, static_cast<double>(fresh[n].first)), kf, fresh[n].second);
+  }
+  referenceKf_ = kf;
+  lastKfFrame_ = frameIndex_;
+}
+
+int Tracker::trackFrom(Frame& f, const SE3& predicted, double radius, int& matches) {
+  matched_.assign(f.size(), -1);
+  matchDistance_.assign(f.size(), 256);
+  f.Tcw = predicted;
+  matches = searchByProjection(f, radius);
+  if (matches < 20) matches += searchByProjection(f, 2 * radius);
+  return optimize(f);
+}
+
+TrackingResult Tracker::track(Frame& f) {
+  TrackingResult r;
+  ++frameIndex_;
+  if (state_ == TrackingState::NotInitialized) {
+    initialize(f);
+    r.state = state_;
+    r.keyframe = state_ == TrackingState::Ok;
+    return r;
+  }
+  collectLocalPoints();
+  // The motion model first; when it explains the matches poorly (a hand-held camera's jerk, a
+  // blurred frame), the last pose with a wider window; the better of the two is kept. Lost: the
+  // last good pose only.
+  int inliers = 0;
+  if (state_ == TrackingState::Ok) inliers = trackFrom(f, velocity_ * lastTcw_, o_.searchRadius, r.matches);
+  if (state_ != TrackingState::Ok || inliers < o_.minInliers * 3 || inliers < r.matches / 2) {
+    const SE3 keepTcw = f.Tcw;
+    std::vector<int> keepMatched = matched_;
+    int matches = 0;
+    const int still = trackFrom(f, lastTcw_, 2 * o_.searchRadius, matches);
+    if (still > inliers) {
+      inliers = still;
+      r.matches = matches;
+    } else {
+      f.Tcw = keepTcw;
+      matched_ = std::move(keepMatched);
+    }
+  }
+  if (inliers >= 10) {  // the local map again, with the refined pose and a tighter window
+    r.matches += searchByProjection(f, o_.refineRadius);
+    inliers = optimize(f);
+  }
+  r.inliers = inliers;
+  if (inliers < o_.minInliers) {
+    state_ = TrackingState::Lost;
+    r.state = state_;
+    return r;
+  }
+  state_ = TrackingState::Ok;
+  velocity_ = f.Tcw * lastTcw_.inverse();
+  lastTcw_ = f.Tcw;
+  if (needKeyframe(f, inliers)) {
+    insertKeyframe(f);
+    r.keyframe = true;
+  }
+  r.state = state_;
+  return r;
+}
+
+}  // namespace explorb::slam

@@ -1,0 +1,74 @@
+#pragma once
+// Tracking (SPEC section 3, issue 6): each frame's camera pose against the map. The pose is
+// predicted by a constant-velocity motion model, map points of the local map (the reference
+// keyframe and its most covisible keyframes) are projected and matched by descriptor within a
+// window, and motion-only bundle adjustment refines the pose (twice: after the first search and
+// after a tighter one with the refined pose). Keyframes follow ORB-SLAM2's RGB-D decision; a new
+// keyframe adds map points for its untracked close keypoints. LOST is reported honestly (part 1
+// has no relocalisation); tracking retries from the last good pose on every later frame.
+//
+// Partial (issue 6 is open): no local bundle adjustment, point culling or keyframe culling yet,
+// and tracking and mapping run on the caller's thread.
+#include <vector>
+
+#include "firmware_app/slam/map/Map.hpp"
+#include "firmware_app/slam/optim/PoseOptimizer.hpp"
+
+namespace explorb::slam {
+
+enum class TrackingState { NotInitialized, Ok, Lost };
+[[nodiscard]] const char* toString(TrackingState s) noexcept;
+
+struct TrackerOptions {
+  int initialPoints{300};          // keypoints with depth needed to start the map
+  std::size_t localKeyframes{20};  // covisible keyframes of the reference keyframe in the local map
+  double searchRadius{15};         // px at octave 0, motion-model search (doubled when few matches)
+  double refineRadius{5};          // px at octave 0, local-map search after the first optimisation
+  int maxDistance{100};            // Hamming, ORB-SLAM2's TH_HIGH
+  double ratio{0.9};               // best / second best within the window
+  int minInliers{30};              // after the local-map optimisation
+  double closeDepth{3.0};          // m: "close" points (ORB-SLAM2's ThDepth x baseline)
+  int maxFramesBetweenKeyframes{30};
+};
+
+struct TrackingResult {
+  TrackingState state{TrackingState::NotInitialized};
+  int matches{0}, inliers{0};
+  bool keyframe{false};
+};
+
+class Tracker {
+ public:
+  Tracker(const RgbdCamera& cam, std::vector<float> scales, std::vector<float> invSigma2, const TrackerOptions& o = {});
+
+  // Tracks `f` (sets f.Tcw when tracked).
+  TrackingResult track(Frame& f);
+  [[nodiscard]] const Map& map() const noexcept { return map_; }
+  [[nodiscard]] TrackingState state() const noexcept { return state_; }
+
+ private:
+  void initialize(Frame& f);
+  void collectLocalPoints();
+  int searchByProjection(const Frame& f, double radius);
+  int optimize(Frame& f);
+  // Search and optimisation from a predicted pose; the inliers (matches: the search's count).
+  int trackFrom(Frame& f, const SE3& predicted, double radius, int& matches);
+  bool needKeyframe(const Frame& f, int inliers) const;
+  void insertKeyframe(const Frame& f);
+
+  RgbdCamera cam_;
+  std::vector<float> scales_, invSigma2_;
+  TrackerOptions o_;
+  Map map_;
+  TrackingState state_{TrackingState::NotInitialized};
+  SE3 lastTcw_{SE3::Identity()}, velocity_{SE3::Identity()};
+  int referenceKf_{-1}, lastKfFrame_{0}, frameIndex_{0};
+  std::vector<int> localPoints_;
+  std::vector<int> matched_;       // map point per keypoint of the current frame, -1 = none
+  std::vector<int> matchDistance_;
+  std::vector<PoseMatch> poseMatches_;
+  std::vector<int> poseMatchKeypoint_;
+  std::vector<int> candidates_;
+};
+
+}  // namespace explorb::slam
