@@ -51,3 +51,4 @@ explorb_unit_test(unit_app_motor_control SOURCES MotorControlTest.cpp LIBS explo
 explorb_unit_test(unit_slam_orb SOURCES SlamOrbTest.cpp LIBS explorb_slam_features opencv_imgcodecs)
 explorb_unit_test(unit_slam_eval SOURCES SlamEvalTest.cpp LIBS explorb_slam_eval)
 explorb_unit_test(unit_slam_optim SOURCES SlamOptimTest.cpp LIBS explorb_slam_optim)
+explorb_unit_test(unit_slam_ba SOURCES SlamBaTest.cpp LIBS explorb_slam_ba)

@@ -164,7 +164,10 @@ void BaSystem::assemble(double lambda) {
       rhs_.segment<6>(6 * edgeCam_[e]).noalias() += Y_[e] * gp;
       blocks_[edgeCam_[e]].noalias() -= Y_[e] * W_[e].transpose();
     }
-    for (int q = pairStart_[p]; q < pairStart_[p + 1]; ++q) blocks_[pairs_[q].block].noalias() -= Y_[pairs_[q].a] * W_[pairs_[q].b].transpose();
+    for (int q = pairStart_[p]; q < pairStart_[p + 1]; ++q) {
+      const Pair& pr = pairs_[q];
+      blocks_[pr.block].noalias() -= Y_[pr.a] * W_[pr.b].transpose();
+    }
   }
   double* x = S_.valuePtr();
   for (size_t b = 0; b < blocks_.size(); ++b) {

@@ -61,6 +61,17 @@ std::vector<char> inliers(const std::vector<BaObservation>& obs, size_t ncams, s
   return a;
 }
 
+// Indexes the inlier observations of the problem and linearises it at its current estimate.
+void linearizeAt(BaSystem& sys, const std::vector<BaCamera>& cams, const std::vector<BaPoint>& pts,
+                 const std::vector<BaObservation>& obs, const RgbdCamera& cam, const BaWeights& w) {
+  std::vector<SE3> Tcw(cams.size());
+  std::vector<Vec3> Xw(pts.size());
+  for (size_t i = 0; i < cams.size(); ++i) Tcw[i] = cams[i].Tcw;
+  for (size_t i = 0; i < pts.size(); ++i) Xw[i] = pts[i].Xw;
+  sys.setup(cams, pts, obs, inliers(obs, cams.size(), pts.size()), gaugeCamera(cams, pts));
+  sys.linearize(cam, Tcw, Xw, obs, w);
+}
+
 }  // namespace
 
 BundleAdjuster::BundleAdjuster() : system_(std::make_unique<BaSystem>()) {}
@@ -160,12 +171,7 @@ BaHessian BundleAdjuster::hessian(const std::vector<BaCamera>& cams, const std::
                                   const std::vector<BaObservation>& obs, const RgbdCamera& cam, bool dense, bool robust,
                                   const BaOptions& o) {
   BaSystem& sys = *system_;
-  std::vector<SE3> Tcw(cams.size());
-  std::vector<Vec3> Xw(pts.size());
-  for (size_t i = 0; i < cams.size(); ++i) Tcw[i] = cams[i].Tcw;
-  for (size_t i = 0; i < pts.size(); ++i) Xw[i] = pts[i].Xw;
-  sys.setup(cams, pts, obs, inliers(obs, cams.size(), pts.size()), gaugeCamera(cams, pts));
-  sys.linearize(cam, Tcw, Xw, obs, BaWeights{robust, o.chi2Stereo, o.chi2Mono});
+  linearizeAt(sys, cams, pts, obs, cam, BaWeights{robust, o.chi2Stereo, o.chi2Mono});
   sys.assemble(0);
   BaHessian h;
   h.cameras = sys.cameras();
@@ -181,12 +187,7 @@ Eigen::VectorXd BundleAdjuster::step(const std::vector<BaCamera>& cams, const st
                                      const std::vector<BaObservation>& obs, const RgbdCamera& cam, double lambda, bool robust,
                                      const BaOptions& o) {
   BaSystem& sys = *system_;
-  std::vector<SE3> Tcw(cams.size());
-  std::vector<Vec3> Xw(pts.size());
-  for (size_t i = 0; i < cams.size(); ++i) Tcw[i] = cams[i].Tcw;
-  for (size_t i = 0; i < pts.size(); ++i) Xw[i] = pts[i].Xw;
-  sys.setup(cams, pts, obs, inliers(obs, cams.size(), pts.size()), gaugeCamera(cams, pts));
-  sys.linearize(cam, Tcw, Xw, obs, BaWeights{robust, o.chi2Stereo, o.chi2Mono});
+  linearizeAt(sys, cams, pts, obs, cam, BaWeights{robust, o.chi2Stereo, o.chi2Mono});
   Eigen::VectorXd dc, dp;
   if (!sys.solve(lambda, dc, dp)) return {};
   Eigen::VectorXd x(dc.size() + dp.size());

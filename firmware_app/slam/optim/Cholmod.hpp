@@ -8,6 +8,7 @@
 // Matrices are Eigen compressed column-major with int indices; only the UPPER triangle (and the
 // diagonal) is read: entries below the diagonal are ignored (CHOLMOD stype = 1).
 // Not thread-safe: one instance per thread. Allocates (CHOLMOD's workspace) on analyse/factorise.
+// Movable; a moved-from instance may only be destroyed or assigned to.
 #include <Eigen/Core>
 #include <Eigen/SparseCore>
 #include <memory>
