@@ -48,6 +48,23 @@ void Map::addObservation(int point, int keyframe, int keypoint) {
   ++version_;
 }
 
+void Map::eraseObservation(int point, int keyframe) {
+  MapPoint& p = points_[static_cast<std::size_t>(point)];
+  const auto it = std::find_if(p.observations.begin(), p.observations.end(), [&](const auto& o) { return o.first == keyframe; });
+  if (it == p.observations.end()) return;
+  KeyFrame& kf = keyframes_[static_cast<std::size_t>(keyframe)];
+  kf.points[static_cast<std::size_t>(it->second)] = -1;
+  p.observations.erase(it);
+  for (const auto& [other, kp] : p.observations) {
+    (void)kp;
+    if (--kf.covisibility[other] <= 0) kf.covisibility.erase(other);
+    auto& back = keyframes_[static_cast<std::size_t>(other)].covisibility;
+    if (--back[keyframe] <= 0) back.erase(keyframe);
+  }
+  if (p.observations.empty()) p.bad = true;
+  ++version_;
+}
+
 std::vector<int> Map::covisible(int kf, std::size_t n) const {
   std::vector<std::pair<int, int>> byWeight;
   for (const auto& [other, w] : keyframes_[static_cast<std::size_t>(kf)].covisibility) byWeight.emplace_back(w, other);

@@ -39,6 +39,9 @@ class Map {
   int addKeyFrame(const Frame& f, const std::vector<int>& matched);
   int addPoint(const Vec3& Xw, int keyframe, int keypoint);
   void addObservation(int point, int keyframe, int keypoint);
+  // Removes what `keyframe` saw of `point` (a rejected observation); a point seen by no keyframe
+  // any more is marked bad.
+  void eraseObservation(int point, int keyframe);
 
   [[nodiscard]] KeyFrame& keyframe(int id) { return keyframes_[static_cast<std::size_t>(id)]; }
   [[nodiscard]] const KeyFrame& keyframe(int id) const { return keyframes_[static_cast<std::size_t>(id)]; }

@@ -100,9 +100,10 @@ int Tracker::optimize(Frame& f) {
 
 bool Tracker::needKeyframe(const Frame& f, int inliers) const {
   const KeyFrame& ref = map_.keyframe(referenceKf_);
-  // ORB-SLAM2's nRefMatches: the reference keyframe's points seen by at least 3 keyframes (2 while
-  // the map has at most two), i.e. the ones confirmed by more than one view.
-  const std::size_t minObservations = map_.keyframes() <= 2 ? 2 : 3;
+  // ORB-SLAM2's nRefMatches: the reference keyframe's points seen by at least 3 keyframes (as many
+  // as there are while the map is younger). With one keyframe every point counts, so a second
+  // keyframe comes as soon as tracking has lost a quarter of them.
+  const std::size_t minObservations = static_cast<std::size_t>(std::min(map_.keyframes(), 3));
   int refPoints = 0;
   for (int p : ref.points) refPoints += p >= 0 && map_.point(p).observations.size() >= minObservations ? 1 : 0;
   int trackedClose = 0, untrackedClose = 0;
@@ -132,6 +133,13 @@ void Tracker::insertKeyframe(const Frame& f) {
   }
   referenceKf_ = kf;
   lastKfFrame_ = frameIndex_;
+}
+
+void Tracker::mapAround(int keyframe, Frame& f) {
+  if (!o_.localBundleAdjustment || map_.keyframes() < 2) return;
+  (void)localBundleAdjustment(map_, keyframe, cam_, invSigma2_, adjuster_);
+  f.Tcw = map_.keyframe(keyframe).Tcw;  // the frame is the keyframe: take its adjusted pose
+  lastTcw_ = f.Tcw;
 }
 
 int Tracker::trackFrom(Frame& f, const SE3& predicted, double radius, int& matches) {
@@ -186,6 +194,7 @@ TrackingResult Tracker::track(Frame& f) {
   lastTcw_ = f.Tcw;
   if (needKeyframe(f, inliers)) {
     insertKeyframe(f);
+    mapAround(referenceKf_, f);
     r.keyframe = true;
   }
   r.state = state_;

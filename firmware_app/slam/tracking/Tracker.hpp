@@ -7,11 +7,12 @@
 // keyframe adds map points for its untracked close keypoints. LOST is reported honestly (part 1
 // has no relocalisation); tracking retries from the last good pose on every later frame.
 //
-// Partial (issue 6 is open): no local bundle adjustment, point culling or keyframe culling yet,
-// and tracking and mapping run on the caller's thread.
+// Partial (issue 6 is open): each new keyframe gets a local bundle adjustment on the caller's
+// thread (no local-mapping task yet); no point or keyframe culling yet.
 #include <vector>
 
 #include "firmware_app/slam/map/Map.hpp"
+#include "firmware_app/slam/mapping/LocalMapping.hpp"
 #include "firmware_app/slam/optim/PoseOptimizer.hpp"
 
 namespace explorb::slam {
@@ -28,7 +29,9 @@ struct TrackerOptions {
   double ratio{0.9};               // best / second best within the window
   int minInliers{30};              // after the local-map optimisation
   double closeDepth{3.0};          // m: "close" points (ORB-SLAM2's ThDepth x baseline)
-  int maxFramesBetweenKeyframes{30};
+  bool localBundleAdjustment{true};
+  int maxFramesBetweenKeyframes{10};  // ORB-SLAM2 waits fps (30) frames; with local BA inline, a
+                                      // keyframe every third of a second measured better on 7-Scenes
 };
 
 struct TrackingResult {
@@ -51,6 +54,7 @@ class Tracker {
   void collectLocalPoints();
   int searchByProjection(const Frame& f, double radius);
   int optimize(Frame& f);
+  void mapAround(int keyframe, Frame& f);
   // Search and optimisation from a predicted pose; the inliers (matches: the search's count).
   int trackFrom(Frame& f, const SE3& predicted, double radius, int& matches);
   bool needKeyframe(const Frame& f, int inliers) const;
@@ -69,6 +73,7 @@ class Tracker {
   std::vector<PoseMatch> poseMatches_;
   std::vector<int> poseMatchKeypoint_;
   std::vector<int> candidates_;
+  BundleAdjuster adjuster_;
 };
 
 }  // namespace explorb::slam

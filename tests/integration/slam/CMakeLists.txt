@@ -12,3 +12,8 @@ add_test(NAME slam_ate_bad_file COMMAND ${CMAKE_COMMAND}
 add_test(NAME slam_offline_usage COMMAND ${CMAKE_COMMAND} "-DCMD=${OFFLINE}|--traj" -DEXPECT_EXIT=2
          "-DEXPECT_OUTPUT=bad or incomplete argument '--traj'" -P ${EXPECT})
 set_tests_properties(slam_ate_of_the_reference_is_zero slam_ate_bad_file slam_offline_usage PROPERTIES LABELS integration TIMEOUT 60)
+
+# Accuracy: the real Kinect frames of 7-Scenes (issue 6: ATE RMSE at most 2 cm, every frame tracked).
+add_test(NAME slam_seven_scenes_ate COMMAND ${CMAKE_COMMAND} -DOFFLINE=${OFFLINE} -DDIR=${SEVEN}
+         -DOUT=${CMAKE_CURRENT_BINARY_DIR}/seven-scenes.tum -DMAX_RMSE=0.02 -P ${CMAKE_CURRENT_SOURCE_DIR}/check_ate.cmake)
+set_tests_properties(slam_seven_scenes_ate PROPERTIES LABELS integration TIMEOUT 300 SKIP_REGULAR_EXPRESSION "no dataset at")
