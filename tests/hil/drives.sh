@@ -10,8 +10,8 @@ sleep 0.2
 # TCG emulates the CPU: a 100 Hz cycle costs more than the robot's 1 ms budget here, and the
 # emulation stalls for tens of milliseconds now and then: late cycles skip (the scheduler's
 # policy), so the in-program SYNC count over 2 s is only reported loosely (50 %) and the timing
-# bounds get 60 ms of slack; the wire's median SYNC period (below) keeps the 2 % bound.
-./can_scenarios --transport socketcan --interface vcan0 --budget-ms 20 --sync-tolerance 0.5 --slack-ms 60
+# bounds get 150 ms of slack; the wire's median SYNC period (below) keeps the 2 % bound.
+./can_scenarios --transport socketcan --interface vcan0 --budget-ms 20 --sync-tolerance 0.5 --slack-ms 150
 kill "$dump"; wait "$dump" 2>/dev/null || true
 echo "candump recorded $(wc -l </tmp/bus.log) frames"
 
@@ -38,7 +38,7 @@ echo "ok   SYNC period 10 ms within 2 % on the wire (median)"
 echo "== 10 s of random traffic (cangen) while the base drives"
 # cangen starts once the drives are enabled: random frames include EMCYs and NMT commands, which
 # legitimately stop the base; what must hold is that nothing crashes and the cycle keeps its rate.
-./can_scenarios --transport socketcan --interface vcan0 --budget-ms 20 --slack-ms 60 --soak 10 &
+./can_scenarios --transport socketcan --interface vcan0 --budget-ms 20 --slack-ms 150 --soak 10 &
 scen=$!
 sleep 2
 cangen vcan0 -g 1 -I r -L r -D r >/dev/null 2>&1 &

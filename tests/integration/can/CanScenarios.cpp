@@ -196,7 +196,10 @@ struct Settings {
   double syncTolerance{0.3};
   double soakSeconds{0};
   rt::Nanos budget{rt::kNanosPerMilli};  // motor_control's, as in the task table
-  double slackMs{0};                     // added to every timing bound (the VM's emulation stalls)
+  // Added to every timing bound: these VMs' hosts stall a process for up to 240 ms (tests/timing),
+  // more under TCG. The exact timing logic is unit-tested on a fake clock (CanDeviceTest); here
+  // the bounds catch wiring errors, not milliseconds.
+  double slackMs{100};
 };
 
 void scenarios(can::Transport& masterBus, can::Transport& drivesBus, const Settings& settings) {
