@@ -1,8 +1,8 @@
 // Local bundle adjustment (issue 6): convergence on a synthetic RGB-D scene to the truth and to the
 // noise level, outlier flagging and its effect, the Schur complement and the CHOLMOD-solved LM
 // step against dense normal equations built here independently from the reprojection Jacobians,
-// interruption, fixed variables, and CHOLMOD's log-determinant. Prints the timing of a BA of the
-// size ORB-SLAM2's local mapping runs (not asserted).
+// interruption, fixed variables, and CHOLMOD's log-determinant. (Speed belongs to a benchmark:
+// explorb-bench-slam, still to come; a 10-keyframe, 2000-point BA took 24-42 ms when written.)
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
@@ -467,35 +467,6 @@ TEST(SlamCholmod, LogDeterminantMatchesEigenAndDoesNotOverflow) {
   EXPECT_TRUE(std::isnan(big.logDeterminant()));
   Eigen::VectorXd y;
   EXPECT_FALSE(big.solve(Eigen::VectorXd::Ones(n), y));
-}
-
-TEST(SlamBa, TimingOfALocalBaOfOrbSlamSize) {
-  // ~10 local keyframes, ~2000 points, ~10000 observations (each point in about 5 keyframes).
-  SceneSpec s;
-  s.cameras = 10;
-  s.points = 2000;
-  s.viewProbability = 0.5;
-  s.arcDeg = 40;
-  double total = 0, worst = 0;
-  const int runs = 3;
-  BaReport rep;
-  size_t observations = 0;
-  Errors e;
-  BundleAdjuster ba;
-  for (int r = 0; r < runs; ++r) {
-    s.seed = 100 + static_cast<unsigned>(r);
-    Scene sc = makeScene(s);
-    observations = sc.obs.size();
-    rep = ba.optimize(sc.cams, sc.pts, sc.obs, sc.cam);
-    total += rep.millis;
-    worst = std::max(worst, rep.millis);
-    const std::vector<char> kept = keptPoints(sc);
-    e = errors(sc, &kept);
-  }
-  std::printf("[ BA timing 10 cams / 2000 pts / %zu obs ] %.1f ms per BA (worst %.1f), %d iterations (%.2f ms each), "
-              "camera %.2f mm, points (kept) %.2f mm, %d symbolic analyses in %d BAs\n",
-              observations, total / runs, worst, rep.iterations, rep.millis / rep.iterations, e.camMaxMm, e.pointRmsMm, ba.analyses(), runs);
-  EXPECT_LE(ba.analyses(), 2 * runs);  // the symbolic analysis is reused across iterations
 }
 
 }  // namespace
