@@ -21,7 +21,6 @@ class CanWheels {
   void step(rt::Nanos now) noexcept { (void)drives_.step(now); }
   // The base velocity the two wheels give (m/s, rad/s).
   void velocity(double& v, double& w) const noexcept;
-  [[nodiscard]] const drives::DriveBus& bus() const noexcept { return drives_; }
 
  private:
   CanWheels(std::unique_ptr<can::UdpTransport> link, const DriveLimits& base);

@@ -33,9 +33,7 @@ class DdsBridge {
 
   // Waits up to `timeout` for rt/cmd_vel; the newest command taken, if any.
   std::optional<VelocityCommand> takeCommand(dds_duration_t timeout);
-  [[nodiscard]] std::uint32_t matchedCommandWriters() const noexcept { return cmdVel_.matchedWriters(); }
   [[nodiscard]] const BridgeCounters& counters() const noexcept { return counters_; }
-  [[nodiscard]] const char* lastRejection() const noexcept { return cmdVel_.lastRejection(); }
 
  private:
   DdsBridge(dds::Participant p, dds::Writer<dds::Image> color, dds::Writer<dds::Image> depth,

@@ -41,8 +41,6 @@ class Simulation {
 
   [[nodiscard]] rt::Nanos now() const noexcept { return now_; }
   [[nodiscard]] const DriveState& drive() const noexcept { return drive_.state(); }
-  [[nodiscard]] const DiffDrive& diffDrive() const noexcept { return drive_; }
-  [[nodiscard]] const SimSettings& settings() const noexcept { return settings_; }
   [[nodiscard]] std::uint64_t bumps() const noexcept { return bumps_; }
 
   // What the sensors see at the current pose (valid until the next call).

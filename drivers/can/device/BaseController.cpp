@@ -14,18 +14,15 @@ const char* toString(BaseMode m) noexcept {
   return "?";
 }
 
-namespace {
-std::array<NodeId, 2> nodesOf(const BaseControllerOptions& o) { return {o.leftNode, o.rightNode}; }
-}  // namespace
-
 BaseController::BaseController(const BaseControllerOptions& o) noexcept
     : o_(o),
+      nodes_{o.leftNode, o.rightNode},
       base_(o.geometry),
-      heartbeats_(nodesOf(o), o.heartbeatTimeout),
+      heartbeats_(nodes_, o.heartbeatTimeout),
       drives_{Cia402Drive(o.drive), Cia402Drive(o.drive)} {}
 
 int BaseController::wheelOf(NodeId node) const noexcept {
-  return node == o_.leftNode ? 0 : node == o_.rightNode ? 1 : -1;
+  return node == nodes_[0] ? 0 : node == nodes_[1] ? 1 : -1;
 }
 
 void BaseController::onFrame(const CanFrame& f, rt::Nanos now) noexcept {
@@ -44,7 +41,7 @@ void BaseController::onFrame(const CanFrame& f, rt::Nanos now) noexcept {
     return;
   }
   for (std::size_t w = 0; w < 2; ++w) {
-    const NodeId node = w == 0 ? o_.leftNode : o_.rightNode;
+    const NodeId node = nodes_[w];
     if (canopen::nodeOf(f, canopen::kTpdo1) == node) {
       if (const auto p = canopen::decodeTpdo1(f, node)) {
         drives_[w].onStatusword(p->statusword);
@@ -74,7 +71,7 @@ void BaseController::clearFaultLatch() noexcept {
 void BaseController::updateMode(rt::Nanos now) noexcept {
   bool trouble = false, latched = false, allEnabled = true;
   for (std::size_t w = 0; w < 2; ++w) {
-    const auto h = heartbeats_.health(w == 0 ? o_.leftNode : o_.rightNode);
+    const auto h = heartbeats_.health(nodes_[w]);
     const bool alive = h && h->alive;
     if (wheels_[w].alive && !alive) {  // lost just now
       ++counters_.heartbeatLosses;
@@ -122,7 +119,7 @@ void BaseController::cycle(rt::Nanos now, const VelocityCommand& cmd, FrameBuffe
   }
   const std::int32_t target[2] = {targets_.left, targets_.right};
   for (std::size_t w = 0; w < 2; ++w) {
-    const NodeId node = w == 0 ? o_.leftNode : o_.rightNode;
+    const NodeId node = nodes_[w];
     out.push(canopen::encode(node, canopen::Rpdo1{drives_[w].controlword(now), target[w]}));
   }
   out.push(canopen::syncFrame());

@@ -84,6 +84,7 @@ class BaseController {
   void updateMode(rt::Nanos now) noexcept;
 
   BaseControllerOptions o_;
+  std::array<canopen::NodeId, 2> nodes_;  // left, right: the order of every per-wheel array here
   DiffBase base_;
   canopen::HeartbeatConsumer heartbeats_;
   std::array<Cia402Drive, 2> drives_;

@@ -24,7 +24,6 @@ class SdoClient {
 
   [[nodiscard]] Status status() const noexcept { return status_; }
   [[nodiscard]] const SdoResponse& response() const noexcept { return response_; }
-  [[nodiscard]] const SdoRequest& request() const noexcept { return request_; }
   [[nodiscard]] rt::Nanos deadline() const noexcept { return deadline_; }
   [[nodiscard]] NodeId server() const noexcept { return server_; }
 
