@@ -36,4 +36,16 @@ using SE3 = Eigen::Isometry3d;
   return T;
 }
 
+// T with its rotation made orthonormal again. Isometry3d::inverse() transposes the rotation, so
+// rounding that products leave in it (the motion model composes a pose with the inverse of another
+// on every frame) would otherwise grow geometrically: every composed pose goes through here.
+[[nodiscard]] inline SE3 orthonormalised(const SE3& T) {
+  SE3 out = T;
+  out.linear() = Eigen::Quaterniond(T.linear()).normalized().toRotationMatrix();
+  return out;
+}
+
+// The left update T <- exp(xi) T of the optimisers.
+[[nodiscard]] inline SE3 leftUpdate(const Vec6& xi, const SE3& T) { return orthonormalised(expSE3(xi) * T); }
+
 }  // namespace explorb::slam

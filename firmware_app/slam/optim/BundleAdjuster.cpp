@@ -115,7 +115,7 @@ BaReport BundleAdjuster::optimize(std::vector<BaCamera>& cams, std::vector<BaPoi
           XwTry = Xw;
           for (size_t i = 0; i < sys.cameras().size(); ++i) {
             SE3& T = TcwTry[static_cast<size_t>(sys.cameras()[i])];
-            T = expSE3(dc.segment<6>(static_cast<Eigen::Index>(6 * i))) * T;
+            T = leftUpdate(dc.segment<6>(static_cast<Eigen::Index>(6 * i)), T);
           }
           for (size_t i = 0; i < sys.points().size(); ++i)
             XwTry[static_cast<size_t>(sys.points()[i])] += dp.segment<3>(static_cast<Eigen::Index>(3 * i));

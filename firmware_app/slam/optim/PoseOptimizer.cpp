@@ -37,7 +37,7 @@ PoseResult optimizePose(const RgbdCamera& cam, const SE3& initialTcw, std::span<
       if (used < 3) break;  // under-determined: keep the pose, the caller sees few inliers
       const Vec6 step = -H.ldlt().solve(b);
       if (!step.allFinite()) break;
-      result.Tcw = expSE3(step) * result.Tcw;
+      result.Tcw = leftUpdate(step, result.Tcw);
       if (step.squaredNorm() < 1e-16) break;
     }
     // Re-classify every match (outliers may come back) for the next round and the result.

@@ -136,10 +136,19 @@ void Tracker::insertKeyframe(const Frame& f) {
 }
 
 void Tracker::mapAround(int keyframe, Frame& f) {
-  if (!o_.localBundleAdjustment || map_.keyframes() < 2) return;
+  if (map_.keyframes() < 2) return;
+  (void)triangulateNewPoints(map_, keyframe, cam_, scales_);
+  if (!o_.localBundleAdjustment) return;
   (void)localBundleAdjustment(map_, keyframe, cam_, invSigma2_, adjuster_);
   f.Tcw = map_.keyframe(keyframe).Tcw;  // the frame is the keyframe: take its adjusted pose
   lastTcw_ = f.Tcw;
+}
+
+bool Tracker::plausible(const Frame& f) const {
+  const SE3 step = f.Tcw * lastTcw_.inverse();
+  const double frames = std::max(1, frameIndex_ - lastTrackedFrame_);
+  return Eigen::AngleAxisd(step.linear()).angle() <= o_.maxStepRotation * frames &&
+         step.translation().norm() <= o_.maxStepTranslation * frames;
 }
 
 int Tracker::trackFrom(Frame& f, const SE3& predicted, double radius, int& matches) {
@@ -148,7 +157,8 @@ int Tracker::trackFrom(Frame& f, const SE3& predicted, double radius, int& match
   f.Tcw = predicted;
   matches = searchByProjection(f, radius);
   if (matches < 20) matches += searchByProjection(f, 2 * radius);
-  return optimize(f);
+  const int inliers = optimize(f);
+  return plausible(f) ? inliers : 0;
 }
 
 TrackingResult Tracker::track(Frame& f) {
@@ -165,7 +175,7 @@ TrackingResult Tracker::track(Frame& f) {
   // blurred frame), the last pose with a wider window; the better of the two is kept. Lost: the
   // last good pose only.
   int inliers = 0;
-  if (state_ == TrackingState::Ok) inliers = trackFrom(f, velocity_ * lastTcw_, o_.searchRadius, r.matches);
+  if (state_ == TrackingState::Ok) inliers = trackFrom(f, orthonormalised(velocity_ * lastTcw_), o_.searchRadius, r.matches);
   if (state_ != TrackingState::Ok || inliers < o_.minInliers * 3 || inliers < r.matches / 2) {
     const SE3 keepTcw = f.Tcw;
     std::vector<int> keepMatched = matched_;
@@ -182,6 +192,7 @@ TrackingResult Tracker::track(Frame& f) {
   if (inliers >= 10) {  // the local map again, with the refined pose and a tighter window
     r.matches += searchByProjection(f, o_.refineRadius);
     inliers = optimize(f);
+    if (!plausible(f)) inliers = 0;
   }
   r.inliers = inliers;
   if (inliers < o_.minInliers) {
@@ -190,7 +201,9 @@ TrackingResult Tracker::track(Frame& f) {
     return r;
   }
   state_ = TrackingState::Ok;
-  velocity_ = f.Tcw * lastTcw_.inverse();
+  // The motion model is a per-frame step: after a frame that did not track, start again from rest.
+  velocity_ = lastTrackedFrame_ == frameIndex_ - 1 ? orthonormalised(f.Tcw * lastTcw_.inverse()) : SE3::Identity();
+  lastTrackedFrame_ = frameIndex_;
   lastTcw_ = f.Tcw;
   if (needKeyframe(f, inliers)) {
     insertKeyframe(f);

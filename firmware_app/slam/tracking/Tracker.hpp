@@ -4,8 +4,10 @@
 // keyframe and its most covisible keyframes) are projected and matched by descriptor within a
 // window, and motion-only bundle adjustment refines the pose (twice: after the first search and
 // after a tighter one with the refined pose). Keyframes follow ORB-SLAM2's RGB-D decision; a new
-// keyframe adds map points for its untracked close keypoints. LOST is reported honestly (part 1
-// has no relocalisation); tracking retries from the last good pose on every later frame.
+// keyframe adds map points for its untracked close keypoints, and triangulates its far ones
+// against its covisible keyframes. A pose that would be a physically impossible step from the last
+// one is rejected (it is a wrong solution in a low-texture view, not motion). LOST is reported
+// honestly (part 1 has no relocalisation); tracking retries from the last good pose on every frame.
 //
 // Partial (issue 6 is open): each new keyframe gets a local bundle adjustment on the caller's
 // thread (no local-mapping task yet); no point or keyframe culling yet.
@@ -13,6 +15,7 @@
 
 #include "firmware_app/slam/map/Map.hpp"
 #include "firmware_app/slam/mapping/LocalMapping.hpp"
+#include "firmware_app/slam/mapping/Triangulation.hpp"
 #include "firmware_app/slam/optim/PoseOptimizer.hpp"
 
 namespace explorb::slam {
@@ -23,13 +26,16 @@ enum class TrackingState { NotInitialized, Ok, Lost };
 struct TrackerOptions {
   int initialPoints{300};          // keypoints with depth needed to start the map
   std::size_t localKeyframes{20};  // covisible keyframes of the reference keyframe in the local map
-  double searchRadius{15};         // px at octave 0, motion-model search (doubled when few matches)
+  double searchRadius{7};          // px at octave 0, motion-model search (ORB-SLAM2's RGB-D value;
+                                   // doubled when few matches)
   double refineRadius{5};          // px at octave 0, local-map search after the first optimisation
   int maxDistance{100};            // Hamming, ORB-SLAM2's TH_HIGH
   double ratio{0.9};               // best / second best within the window
   int minInliers{30};              // after the local-map optimisation
   double closeDepth{3.0};          // m: "close" points (ORB-SLAM2's ThDepth x baseline)
   bool localBundleAdjustment{true};
+  double maxStepRotation{0.17};     // rad per frame: a solution that turns the camera further is
+  double maxStepTranslation{0.15};  // wrong (10 deg, 4.5 m/s at 30 Hz), and so is one moving further
   int maxFramesBetweenKeyframes{10};  // ORB-SLAM2 waits fps (30) frames; with local BA inline, a
                                       // keyframe every third of a second measured better on 7-Scenes
 };
@@ -57,6 +63,8 @@ class Tracker {
   void mapAround(int keyframe, Frame& f);
   // Search and optimisation from a predicted pose; the inliers (matches: the search's count).
   int trackFrom(Frame& f, const SE3& predicted, double radius, int& matches);
+  // Whether f.Tcw is a physically possible step from the last tracked pose.
+  [[nodiscard]] bool plausible(const Frame& f) const;
   bool needKeyframe(const Frame& f, int inliers) const;
   void insertKeyframe(const Frame& f);
 
@@ -66,7 +74,7 @@ class Tracker {
   Map map_;
   TrackingState state_{TrackingState::NotInitialized};
   SE3 lastTcw_{SE3::Identity()}, velocity_{SE3::Identity()};
-  int referenceKf_{-1}, lastKfFrame_{0}, frameIndex_{0};
+  int referenceKf_{-1}, lastKfFrame_{0}, frameIndex_{0}, lastTrackedFrame_{0};
   std::vector<int> localPoints_;
   std::vector<int> matched_;       // map point per keypoint of the current frame, -1 = none
   std::vector<int> matchDistance_;

@@ -17,3 +17,12 @@ set_tests_properties(slam_ate_of_the_reference_is_zero slam_ate_bad_file slam_of
 add_test(NAME slam_seven_scenes_ate COMMAND ${CMAKE_COMMAND} -DOFFLINE=${OFFLINE} -DDIR=${SEVEN}
          -DOUT=${CMAKE_CURRENT_BINARY_DIR}/seven-scenes.tum -DMAX_RMSE=0.02 -P ${CMAKE_CURRENT_SOURCE_DIR}/check_ate.cmake)
 set_tests_properties(slam_seven_scenes_ate PROPERTIES LABELS integration TIMEOUT 300 SKIP_REGULAR_EXPRESSION "no dataset at")
+
+# Accuracy on the house (issue 6: ATE RMSE at most 3 cm, never LOST): the first 60 s of the world's
+# route, rendered by explorb-sim drive (about 70 s on 2 cores), then the SLAM (about 45 s).
+add_test(NAME slam_house_route_ate COMMAND ${CMAKE_COMMAND} -DOFFLINE=${OFFLINE} -DSIM=$<TARGET_FILE:explorb-sim>
+         "-DDRIVE_ARGS=--world|house|--path|${PROJECT_SOURCE_DIR}/../shared/data/worlds/small-house/routes/route.yaml|--duration|60"
+         -DDIR=${CMAKE_CURRENT_BINARY_DIR}/house-60s -DOUT=${CMAKE_CURRENT_BINARY_DIR}/house-60s.tum -DMAX_RMSE=0.03
+         -P ${CMAKE_CURRENT_SOURCE_DIR}/check_ate.cmake)
+set_tests_properties(slam_house_route_ate PROPERTIES LABELS integration TIMEOUT 900
+                     SKIP_REGULAR_EXPRESSION "no AWS worlds under")

@@ -1,5 +1,18 @@
 # Runs explorb-slam-offline on a TUM folder against its ground truth and checks the ATE RMSE and
-# that every frame was tracked. Variables: OFFLINE, DIR, OUT, MAX_RMSE (m).
+# that every frame was tracked (never LOST). Variables: OFFLINE, DIR, OUT, MAX_RMSE (m); with SIM
+# and DRIVE_ARGS ('|'-separated), the folder is first rendered anew by `explorb-sim drive`.
+if(DEFINED SIM)
+  file(REMOVE_RECURSE ${DIR})
+  string(REPLACE "|" ";" drive_args "${DRIVE_ARGS}")
+  execute_process(COMMAND ${SIM} drive ${drive_args} --out ${DIR} RESULT_VARIABLE rc OUTPUT_VARIABLE out
+                  ERROR_VARIABLE err TIMEOUT 900)
+  message("${out}${err}")
+  if(NOT rc EQUAL 0 AND "${out}${err}" MATCHES "no AWS worlds under")
+    return()  # the test's skip expression sees the message
+  elseif(NOT rc EQUAL 0)
+    message(FATAL_ERROR "explorb-sim drive exited ${rc}")
+  endif()
+endif()
 if(NOT EXISTS ${DIR}/groundtruth.txt)
   message("no dataset at ${DIR}: skipped")
   return()
