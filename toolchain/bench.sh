@@ -14,6 +14,11 @@ echo "== explorb-bench-sim"
 # The ray-cast sensors against their one-core goals (15 ms per Kinect RGB-D frame, 2 ms per scan);
 # the AWS worlds' rows are skipped with an error when the worlds are missing.
 build/bin/explorb-bench-sim
+echo "== build/bin/explorb-bench-slam (7scenes-50)"
+# The SLAM front end on one core against issue 6's budgets (tracking per frame, local BA per
+# keyframe, memory after 1000 keyframes, allocations per frame), cv::ORB as the ORB part's peer;
+# every row is skipped with a message when ../shared/data/rgbd/7scenes-50 is missing.
+build/bin/explorb-bench-slam
 echo "== build/bin/explorb-bench-can (UDP, native)"
 build/bin/explorb-bench-can --transport udp --seconds 10
 echo "== build/bin/explorb-bench-can (SocketCAN vcan0 in the hil VM: emulated time)"

@@ -1,0 +1,120 @@
+// explorb-bench-slam, memory after N keyframes: a Map grown to N keyframes from the sequence's
+// real frames (cycled), each keyframe built the way Tracker::insertKeyframe builds one: the frame
+// copied in by Map::addKeyFrame with its matched points observed, then a new map point for every
+// close keypoint with depth that matched nothing (at least the 100 nearest). "Matched" here:
+// keypoint i observes the point at keypoint i of one of the W previous keyframes (i mod W picks
+// which) while that point has fewer observations than the tracked map's mean (the track length);
+// W and the track length come from the tracked map, so points, observations and covisibility grow
+// roughly as there; the rows print both shapes side by side.
+#include <malloc.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <utility>
+
+#include "firmware_app/slam/features/OrbExtractor.hpp"
+#include "tests/benchmark/slam/SlamBench.hpp"
+
+namespace explorb::bench {
+namespace {
+
+using namespace explorb::slam;
+
+constexpr std::size_t kDistinctFrames = 100;  // frames built once and cycled through
+constexpr double kCloseDepth = 3.0;          // TrackerOptions::closeDepth
+
+// Bytes the allocator has handed out and not got back: small chunks (uordblks) plus mmap'd
+// blocks (hblkhd: every allocation >= 128 KiB, e.g. the Map's keyframe vector).
+double heapBytes() {
+  const struct mallinfo2 m = mallinfo2();
+  return static_cast<double>(m.uordblks + m.hblkhd);
+}
+
+double rssBytes() {
+  std::ifstream in("/proc/self/statm");
+  double size = 0, resident = 0;
+  in >> size >> resident;
+  return resident * static_cast<double>(sysconf(_SC_PAGESIZE));
+}
+
+constexpr double kMiB = 1024.0 * 1024.0;
+
+}  // namespace
+
+MapShape shapeOf(const Map& map) {
+  MapShape s;
+  s.keyframes = map.keyframes();
+  s.points = map.points();
+  double observations = 0, covisible = 0;
+  for (int p = 0; p < map.points(); ++p) observations += static_cast<double>(map.point(p).observations.size());
+  for (int k = 0; k < map.keyframes(); ++k) covisible += static_cast<double>(map.keyframe(k).covisibility.size());
+  if (s.keyframes > 0) {
+    s.pointsPerKeyframe = static_cast<double>(s.points) / s.keyframes;
+    s.covisiblePerKeyframe = covisible / s.keyframes;
+  }
+  if (s.points > 0) s.observationsPerPoint = observations / s.points;
+  return s;
+}
+
+void memoryRows(const Sequence& seq, const MapShape& tracked, int keyframes) {
+  std::printf("\n== memory after %d keyframes (a Map grown from the sequence's frames; no goal set in issue 6)\n", keyframes);
+  OrbExtractor orb(OrbOptions{}, seq.gray.front().cols, seq.gray.front().rows);
+  std::vector<Frame> frames(std::min(seq.gray.size(), kDistinctFrames));
+  for (std::size_t i = 0; i < frames.size(); ++i) buildFrame(orb, seq.gray[i], seq.depth[i], seq.depthFactor, seq.stamps[i], frames[i]);
+  const std::size_t trackLength =
+      tracked.observationsPerPoint > 0 ? static_cast<std::size_t>(std::clamp(std::lround(tracked.observationsPerPoint), 2L, 8L)) : 3;
+  const std::size_t window =
+      static_cast<std::size_t>(std::clamp(std::lround(tracked.covisiblePerKeyframe / 2), 1L, 10L));  // half: each edge has two ends
+  std::vector<int> matched;
+  std::vector<std::pair<float, int>> fresh;
+  matched.reserve(2000);
+  fresh.reserve(2000);
+
+  const double heap0 = heapBytes(), rss0 = rssBytes();
+  Map map;
+  for (int k = 0; k < keyframes; ++k) {
+    const Frame& f = frames[static_cast<std::size_t>(k) % frames.size()];
+    matched.assign(f.size(), -1);
+    for (std::size_t i = 0; i < f.size(); ++i) {  // keypoint i: a point of one of the `window` previous keyframes
+      const int source = k - 1 - static_cast<int>(i % window);
+      if (source < 0 || i >= map.keyframe(source).points.size()) continue;
+      const int p = map.keyframe(source).points[i];
+      if (p >= 0 && map.point(p).observations.size() < trackLength) matched[i] = p;
+    }
+    const int kf = map.addKeyFrame(f, matched);
+    fresh.clear();
+    for (std::size_t i = 0; i < f.size(); ++i) {
+      if (matched[i] < 0 && f.depth[i] > 0) fresh.emplace_back(f.depth[i], static_cast<int>(i));
+    }
+    std::sort(fresh.begin(), fresh.end());
+    for (std::size_t n = 0; n < fresh.size(); ++n) {
+      if (static_cast<double>(fresh[n].first) > kCloseDepth && n >= 100) break;
+      const cv::KeyPoint& kp = f.keypoints[static_cast<std::size_t>(fresh[n].second)];
+      (void)map.addPoint(seq.cam.unproject(kp.pt.x, kp.pt.y, static_cast<double>(fresh[n].first)), kf, fresh[n].second);
+    }
+  }
+  const double heap1 = heapBytes(), rss1 = rssBytes();
+  const MapShape grown = shapeOf(map);
+
+  std::printf("  %-34s %10s %10s %12s\n", "", "before", "after", "per keyframe");
+  std::printf("  %-34s %8.1f MiB %6.1f MiB %8.1f KiB   (total %.1f MiB)\n", "heap in use (mallinfo2)", heap0 / kMiB, heap1 / kMiB,
+              (heap1 - heap0) / keyframes / 1024.0, (heap1 - heap0) / kMiB);
+  std::printf("  %-34s %8.1f MiB %6.1f MiB %8.1f KiB   (total %.1f MiB)\n", "resident set (/proc/self/statm)", rss0 / kMiB,
+              rss1 / kMiB, (rss1 - rss0) / keyframes / 1024.0, (rss1 - rss0) / kMiB);
+  std::printf("  %-34s %10s %10s %12s %12s\n", "map shape", "keyframes", "points", "points/kf", "obs/point");
+  std::printf("  %-34s %10d %10d %12.1f %12.2f   covisible kfs/kf %.1f\n", "  grown here", grown.keyframes, grown.points,
+              grown.pointsPerKeyframe, grown.observationsPerPoint, grown.covisiblePerKeyframe);
+  std::printf("  %-34s %10d %10d %12.1f %12.2f   covisible kfs/kf %.1f\n", "  tracked map (BA off)", tracked.keyframes,
+              tracked.points, tracked.pointsPerKeyframe, tracked.observationsPerPoint, tracked.covisiblePerKeyframe);
+  note("heap = uordblks + hblkhd (cv::Mat data included: OpenCV allocates through malloc); " + std::to_string(frames.size()) +
+       " distinct frames cycled; a keyframe observes points of the " + std::to_string(window) +
+       " previous keyframes, each point followed for up to " + std::to_string(trackLength) + " keyframes");
+  note("sizeof(KeyFrame) " + std::to_string(sizeof(KeyFrame)) + " B, of which the Frame's FeatureGrid (64 x 48 cell vectors) " +
+       std::to_string(sizeof(FeatureGrid)) + " B inline, plus its cells' heap; sizeof(MapPoint) " + std::to_string(sizeof(MapPoint)) +
+       " B; the keyframe vector's spare capacity (it doubles) is counted too");
+}
+
+}  // namespace explorb::bench
