@@ -100,8 +100,9 @@ TEST(Triangulation, KeypointsThatAlreadySeeAPointAreLeftAlone) {
 
 TEST(Triangulation, MismatchedDescriptorsAreNotTriangulated) {
   TwoViews s = makeTwoViews(0.5, 0.3);
-  cv::Mat& d1 = s.map.keyframe(1).frame.descriptors;
-  cv::bitwise_not(d1, d1);  // every descriptor of the second view now differs in all 256 bits
+  auto changed = std::make_shared<Frame>(*s.map.keyframe(1).features);
+  changed->descriptors = ~changed->descriptors;  // every descriptor now differs in all 256 bits
+  s.map.keyframe(1).features = changed;
   EXPECT_EQ(triangulateNewPoints(s.map, 1, s.cam, kScales), 0);
 }
 

@@ -9,8 +9,9 @@ int Map::addKeyFrame(const Frame& f, const std::vector<int>& matched) {
   kf.id = static_cast<int>(keyframes_.size());
   kf.stamp = f.stamp;
   kf.Tcw = f.Tcw;
-  kf.frame = f;
-  kf.frame.descriptors = f.descriptors.clone();  // the frame's buffer is reused by the next frame
+  auto features = std::make_shared<Frame>(f);
+  features->descriptors = f.descriptors.clone();  // the frame's buffer is reused by the next frame
+  kf.features = std::move(features);
   kf.points.assign(f.size(), -1);
   keyframes_.push_back(std::move(kf));
   const int id = keyframes_.back().id;
@@ -25,8 +26,8 @@ int Map::addPoint(const Vec3& Xw, int keyframe, int keypoint) {
   MapPoint p;
   p.Xw = Xw;
   const KeyFrame& kf = keyframes_[static_cast<std::size_t>(keyframe)];
-  p.descriptor = kf.frame.descriptors.row(keypoint).clone();
-  p.octave = kf.frame.keypoints[static_cast<std::size_t>(keypoint)].octave;
+  p.descriptor = kf.features->descriptors.row(keypoint).clone();
+  p.octave = kf.features->keypoints[static_cast<std::size_t>(keypoint)].octave;
   points_.push_back(std::move(p));
   const int id = static_cast<int>(points_.size()) - 1;
   addObservation(id, keyframe, keypoint);
@@ -65,13 +66,13 @@ void Map::eraseObservation(int point, int keyframe) {
   ++version_;
 }
 
-std::vector<int> Map::covisible(int kf, std::size_t n) const {
-  std::vector<std::pair<int, int>> byWeight;
+void Map::covisible(int kf, std::size_t n, std::vector<int>& out) const {
+  thread_local std::vector<std::pair<int, int>> byWeight;
+  byWeight.clear();
   for (const auto& [other, w] : keyframes_[static_cast<std::size_t>(kf)].covisibility) byWeight.emplace_back(w, other);
   std::sort(byWeight.begin(), byWeight.end(), std::greater<>());
-  std::vector<int> out;
+  out.clear();
   for (std::size_t i = 0; i < byWeight.size() && i < n; ++i) out.push_back(byWeight[i].second);
-  return out;
 }
 
 }  // namespace explorb::slam

@@ -2,12 +2,15 @@
 // The sparse map: keyframes (pose, keypoints, the map point seen at each) and map points (world
 // position, a descriptor, the keyframes that observe them), with covisibility weights (shared
 // points) between keyframes. Elements are referred to by index, never by pointer, and owned here
-// only. Part 1 of the SLAM (issue 6) runs tracking and mapping on one thread; the version counter
-// is what snapshot readers in other tasks will compare (the snapshot API is still to come).
+// only; a keyframe's features never change after insertion and are shared read-only (the local-
+// mapping task works on them without a copy). The map belongs to the tracking task: other tasks
+// get copies of what they need (mapping/MappingWork) and send their results back; the version
+// counter tells snapshot readers that something changed.
 #include <opencv2/core.hpp>
 
 #include <cstdint>
 #include <map>
+#include <memory>
 #include <utility>
 #include <vector>
 
@@ -28,7 +31,7 @@ struct KeyFrame {
   int id{0};
   double stamp{0};
   SE3 Tcw{SE3::Identity()};
-  Frame frame;                      // keypoints, descriptors, depth, grid
+  std::shared_ptr<const Frame> features;  // keypoints, descriptors, depth, grid: immutable
   std::vector<int> points;          // map point per keypoint, -1 = none
   std::map<int, int> covisibility;  // other keyframe -> shared map points
 };
@@ -49,8 +52,14 @@ class Map {
   [[nodiscard]] const MapPoint& point(int id) const { return points_[static_cast<std::size_t>(id)]; }
   [[nodiscard]] int keyframes() const noexcept { return static_cast<int>(keyframes_.size()); }
   [[nodiscard]] int points() const noexcept { return static_cast<int>(points_.size()); }
-  // Up to n keyframes sharing the most points with `kf`, best first.
-  [[nodiscard]] std::vector<int> covisible(int kf, std::size_t n) const;
+  // Up to n keyframes sharing the most points with `kf`, best first, into `out` (no allocation
+  // once `out` and this thread's scratch have grown to the map's covisibility).
+  void covisible(int kf, std::size_t n, std::vector<int>& out) const;
+  [[nodiscard]] std::vector<int> covisible(int kf, std::size_t n) const {
+    std::vector<int> out;
+    covisible(kf, n, out);
+    return out;
+  }
   [[nodiscard]] std::uint64_t version() const noexcept { return version_; }
 
  private:

@@ -1,64 +1,125 @@
 #include "firmware_app/slam/mapping/LocalMapping.hpp"
 
-#include <unordered_map>
+#include <algorithm>
 
 namespace explorb::slam {
+namespace {
 
-LocalBaReport localBundleAdjustment(Map& map, int keyframe, const RgbdCamera& cam, const std::vector<float>& invSigma2,
-                                    BundleAdjuster& adjuster, const LocalBaOptions& o, const std::atomic<bool>* stop) {
-  LocalBaReport report;
-  std::vector<int> local = map.covisible(keyframe, o.covisibleKeyframes);
-  local.push_back(keyframe);
-  std::unordered_map<int, int> camIndex;  // keyframe -> index into cams
-  std::vector<BaCamera> cams;
-  std::vector<int> camKf;
-  for (int kf : local) {
-    camIndex[kf] = static_cast<int>(cams.size());
-    cams.push_back({map.keyframe(kf).Tcw, kf == 0});  // the first keyframe holds the gauge
-    camKf.push_back(kf);
+int cameraIndex(const std::vector<int>& camKf, int kf) {
+  const auto it = std::find(camKf.begin(), camKf.end(), kf);
+  return it == camKf.end() ? -1 : static_cast<int>(it - camKf.begin());
+}
+
+}  // namespace
+
+void prepareMapping(const Map& map, int keyframe, const RgbdCamera& cam, const std::vector<float>& invSigma2,
+                    const LocalMappingOptions& o, MappingWork& w) {
+  w.keyframe = keyframe;
+  w.report = {};
+  w.created.clear();
+  w.cams.clear();
+  w.camKf.clear();
+  w.pts.clear();
+  w.ptId.clear();
+  w.obs.clear();
+  w.obsKey.clear();
+  TriangulationOptions to = o.triangulation;
+  to.neighbours = o.covisibleKeyframes;
+  triangulationViews(map, keyframe, to, w.views);  // the keyframe first, then its covisible ones
+  for (const TriangulationView& v : w.views) {
+    w.cams.push_back({v.Tcw, v.keyframe == 0});  // the first keyframe holds the gauge
+    w.camKf.push_back(v.keyframe);
   }
-  std::unordered_map<int, int> pointIndex;  // map point -> index into pts
-  std::vector<BaPoint> pts;
-  std::vector<int> ptId;
-  for (int kf : local) {
-    for (int p : map.keyframe(kf).points) {
-      if (p < 0 || map.point(p).bad || pointIndex.count(p) != 0) continue;
-      pointIndex[p] = static_cast<int>(pts.size());
-      pts.push_back({map.point(p).Xw, false});
-      ptId.push_back(p);
+  w.report.freeKeyframes = static_cast<int>(w.views.size());
+  thread_local std::vector<int> seen;  // per map point: the call it was last added in
+  thread_local int calls = 0;
+  seen.resize(static_cast<std::size_t>(map.points()), 0);
+  const int stamp = ++calls;
+  for (const TriangulationView& v : w.views) {
+    for (int p : map.keyframe(v.keyframe).points) {
+      if (p < 0 || map.point(p).bad || seen[static_cast<std::size_t>(p)] == stamp) continue;
+      seen[static_cast<std::size_t>(p)] = stamp;
+      w.pts.push_back({map.point(p).Xw, false});
+      w.ptId.push_back(p);
     }
   }
-  std::vector<BaObservation> obs;
-  std::vector<std::pair<int, int>> obsKey;  // (point, keyframe) of each observation
-  for (std::size_t i = 0; i < ptId.size(); ++i) {
-    for (const auto& [kf, kp] : map.point(ptId[i]).observations) {
-      auto c = camIndex.find(kf);
-      if (c == camIndex.end()) {  // an observer outside the local window: held fixed
-        c = camIndex.emplace(kf, static_cast<int>(cams.size())).first;
-        cams.push_back({map.keyframe(kf).Tcw, true});
-        camKf.push_back(kf);
-        ++report.fixedKeyframes;
+  for (std::size_t i = 0; i < w.ptId.size(); ++i) {
+    for (const auto& [kf, kp] : map.point(w.ptId[i]).observations) {
+      int c = cameraIndex(w.camKf, kf);
+      if (c < 0) {  // an observer outside the window: held fixed
+        c = static_cast<int>(w.cams.size());
+        w.cams.push_back({map.keyframe(kf).Tcw, true});
+        w.camKf.push_back(kf);
+        ++w.report.fixedKeyframes;
       }
-      const Frame& f = map.keyframe(kf).frame;
-      obs.push_back({c->second, static_cast<int>(i), f.observation(static_cast<std::size_t>(kp), cam, invSigma2), true});
-      obsKey.emplace_back(ptId[i], kf);
+      const Frame& f = *map.keyframe(kf).features;
+      w.obs.push_back({c, static_cast<int>(i), f.observation(static_cast<std::size_t>(kp), cam, invSigma2), true});
+      w.obsKey.emplace_back(w.ptId[i], kf);
     }
   }
-  report.freeKeyframes = static_cast<int>(local.size());
-  report.points = static_cast<int>(pts.size());
-  report.observations = static_cast<int>(obs.size());
-  if (obs.empty()) return report;
-  report.ba = adjuster.optimize(cams, pts, obs, cam, o.ba, stop);
-  for (std::size_t c = 0; c < cams.size(); ++c) {
-    if (!cams[c].fixed) map.keyframe(camKf[c]).Tcw = cams[c].Tcw;
+}
+
+void runMapping(MappingWork& w, const RgbdCamera& cam, const std::vector<float>& scales, const std::vector<float>& invSigma2,
+                BundleAdjuster& adjuster, const LocalMappingOptions& o, const std::atomic<bool>* stop) {
+  TriangulationOptions to = o.triangulation;
+  to.neighbours = o.covisibleKeyframes;
+  triangulate(w.views, cam, scales, to, w.created);
+  w.report.created = static_cast<int>(w.created.size());
+  for (std::size_t n = 0; n < w.created.size(); ++n) {  // the new points join the adjustment
+    const NewPoint& p = w.created[n];
+    const int point = static_cast<int>(w.pts.size());
+    w.pts.push_back({p.Xw, false});
+    w.ptId.push_back(-1 - static_cast<int>(n));
+    for (const auto& [view, kp] : {std::pair{0, p.kp0}, std::pair{p.view, p.kp}}) {
+      const TriangulationView& v = w.views[static_cast<std::size_t>(view)];
+      w.obs.push_back({view, point, v.features->observation(static_cast<std::size_t>(kp), cam, invSigma2), true});
+      w.obsKey.emplace_back(w.ptId.back(), v.keyframe);
+    }
   }
-  for (std::size_t i = 0; i < pts.size(); ++i) map.point(ptId[i]).Xw = pts[i].Xw;
-  for (std::size_t k = 0; k < obs.size(); ++k) {
-    if (obs[k].inlier) continue;
-    map.eraseObservation(obsKey[k].first, obsKey[k].second);
-    ++report.removed;
+  w.report.points = static_cast<int>(w.pts.size());
+  w.report.observations = static_cast<int>(w.obs.size());
+  if (!w.obs.empty()) w.report.ba = adjuster.optimize(w.cams, w.pts, w.obs, cam, o.ba, stop);
+}
+
+LocalMappingReport applyMapping(Map& map, const MappingWork& w) {
+  LocalMappingReport report = w.report;
+  for (std::size_t c = 0; c < w.cams.size(); ++c) {
+    if (!w.cams[c].fixed) map.keyframe(w.camKf[c]).Tcw = w.cams[c].Tcw;
+  }
+  for (std::size_t i = 0; i < w.pts.size(); ++i) {
+    if (w.ptId[i] >= 0 && !map.point(w.ptId[i]).bad) map.point(w.ptId[i]).Xw = w.pts[i].Xw;
+  }
+  thread_local std::vector<char> rejected;  // per created point: one of its two observations failed
+  rejected.assign(w.created.size(), 0);
+  for (std::size_t k = 0; k < w.obs.size(); ++k) {
+    if (w.obs[k].inlier) continue;
+    const auto [point, kf] = w.obsKey[k];
+    if (point < 0) {
+      rejected[static_cast<std::size_t>(-1 - point)] = 1;
+    } else {
+      map.eraseObservation(point, kf);
+      ++report.removed;
+    }
+  }
+  const std::size_t firstCreated = w.pts.size() - w.created.size();
+  for (std::size_t n = 0; n < w.created.size(); ++n) {
+    const NewPoint& p = w.created[n];
+    const int other = w.views[static_cast<std::size_t>(p.view)].keyframe;
+    const bool free = map.keyframe(w.keyframe).points[static_cast<std::size_t>(p.kp0)] < 0 &&
+                      map.keyframe(other).points[static_cast<std::size_t>(p.kp)] < 0;
+    if (rejected[n] != 0 || !free) continue;
+    const int id = map.addPoint(w.pts[firstCreated + n].Xw, w.keyframe, p.kp0);
+    map.addObservation(id, other, p.kp);
   }
   return report;
+}
+
+LocalMappingReport localMapping(Map& map, int keyframe, const RgbdCamera& cam, const std::vector<float>& scales,
+                                const std::vector<float>& invSigma2, BundleAdjuster& adjuster, const LocalMappingOptions& o) {
+  MappingWork w;
+  prepareMapping(map, keyframe, cam, invSigma2, o, w);
+  runMapping(w, cam, scales, invSigma2, adjuster, o);
+  return applyMapping(map, w);
 }
 
 }  // namespace explorb::slam

@@ -1,29 +1,66 @@
 #pragma once
-// Local mapping's bundle adjustment (issue 6): after a keyframe is inserted, the keyframe and its
-// most covisible keyframes (free) and the points they see are optimised together, the other
-// keyframes that see those points held fixed, with the project's sparse LM (BundleAdjuster);
-// observations that fail the chi-square test are removed from the map. Part 1 runs it on the
-// tracking thread right after the keyframe decision (the local-mapping task comes later).
+// Local mapping (issue 6, SPEC section 3: one task per keyframe, budget 300 ms): for a new keyframe,
+// new map points by triangulation against its covisible keyframes, then a local bundle adjustment
+// of the keyframe and its covisible keyframes (free) with the points they see, the other keyframes
+// that see those points held fixed, with the project's sparse LM (BundleAdjuster); observations
+// that fail the chi-square test are removed.
+//
+// The work is message passing, not shared state: the tracking task, which owns the Map, fills a
+// MappingWork with the window as it stands (prepareMapping: copies of poses and points, the
+// keyframes' immutable features shared), the local-mapping task runs it on that copy
+// (runMapping: it never sees the Map) and the tracking task merges the result back
+// (applyMapping), keeping whatever changed in the meantime (a new point is only added where both
+// of its keypoints are still free; a point that went bad stays bad).
 #include <atomic>
+#include <utility>
 #include <vector>
 
 #include "firmware_app/slam/map/Map.hpp"
+#include "firmware_app/slam/mapping/Triangulation.hpp"
 #include "firmware_app/slam/optim/BundleAdjuster.hpp"
 
 namespace explorb::slam {
 
-struct LocalBaOptions {
-  std::size_t covisibleKeyframes{10};
+struct LocalMappingOptions {
+  std::size_t covisibleKeyframes{10};  // the BA window besides the keyframe (and triangulation's neighbours)
+  TriangulationOptions triangulation;
   BaOptions ba;
 };
 
-struct LocalBaReport {
-  int freeKeyframes{0}, fixedKeyframes{0}, points{0}, observations{0}, removed{0};
+struct LocalMappingReport {
+  int freeKeyframes{0}, fixedKeyframes{0}, points{0}, observations{0};
+  int created{0};  // new points by triangulation
+  int removed{0};  // observations rejected by the BA (applyMapping: those still present)
   BaReport ba;
 };
 
-LocalBaReport localBundleAdjustment(Map& map, int keyframe, const RgbdCamera& cam, const std::vector<float>& invSigma2,
-                                    BundleAdjuster& adjuster, const LocalBaOptions& o = {},
-                                    const std::atomic<bool>* stop = nullptr);
+struct MappingWork {
+  int keyframe{-1};
+  std::vector<TriangulationView> views;  // views[0]: the keyframe
+  std::vector<NewPoint> created;
+  // The BA problem: cameras with their keyframe ids, points with their map ids (-1 - n: the n-th
+  // created point), observations with their (point id, keyframe) keys.
+  std::vector<BaCamera> cams;
+  std::vector<int> camKf;
+  std::vector<BaPoint> pts;
+  std::vector<int> ptId;
+  std::vector<BaObservation> obs;
+  std::vector<std::pair<int, int>> obsKey;
+  LocalMappingReport report;
+};
+
+// Tracking side: the window of `keyframe` from the map, into `w` (its buffers are reused).
+void prepareMapping(const Map& map, int keyframe, const RgbdCamera& cam, const std::vector<float>& invSigma2,
+                    const LocalMappingOptions& o, MappingWork& w);
+// Local-mapping side: triangulation, then the BA (interruptible between iterations by `stop`).
+void runMapping(MappingWork& w, const RgbdCamera& cam, const std::vector<float>& scales, const std::vector<float>& invSigma2,
+                BundleAdjuster& adjuster, const LocalMappingOptions& o, const std::atomic<bool>* stop = nullptr);
+// Tracking side: merges the result into the map; returns the report with `removed` counted.
+LocalMappingReport applyMapping(Map& map, const MappingWork& w);
+
+// The three in a row, on one thread (tests, benchmarks).
+LocalMappingReport localMapping(Map& map, int keyframe, const RgbdCamera& cam, const std::vector<float>& scales,
+                                const std::vector<float>& invSigma2, BundleAdjuster& adjuster,
+                                const LocalMappingOptions& o = {});
 
 }  // namespace explorb::slam

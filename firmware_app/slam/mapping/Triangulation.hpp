@@ -5,11 +5,26 @@
 // both cameras, reprojection within the chi-square bound, distance consistent with both octaves).
 // In an RGB-D map this is what maps the far structure beyond the depth range (walls, doors across a
 // room): without it only the floor near the robot carries map points.
+#include <memory>
 #include <vector>
 
 #include "firmware_app/slam/map/Map.hpp"
 
 namespace explorb::slam {
+
+// A keyframe as triangulation sees it: pose, features and which keypoints are still free.
+struct TriangulationView {
+  int keyframe{-1};
+  SE3 Tcw{SE3::Identity()};
+  std::shared_ptr<const Frame> features;
+  std::vector<char> free;  // per keypoint: sees no map point yet
+};
+
+// A new point seen at keypoint kp0 of views[0] and kp of views[view].
+struct NewPoint {
+  Vec3 Xw{0, 0, 0};
+  int kp0{-1}, view{-1}, kp{-1};
+};
 
 struct TriangulationOptions {
   std::size_t neighbours{10};  // covisible keyframes to pair with
@@ -21,7 +36,15 @@ struct TriangulationOptions {
   double maxPointDepth{20};  // m
 };
 
-// Adds the new points to `map` (observed in both keyframes); returns how many.
+// The views of `keyframe` (first) and its covisible neighbours, from the map as it stands.
+void triangulationViews(const Map& map, int keyframe, const TriangulationOptions& o, std::vector<TriangulationView>& views);
+
+// New points between views[0] and each other view, into `out`; marks the keypoints they take as no
+// longer free. Touches no map: the local-mapping task runs it on its own copy of the views.
+void triangulate(std::vector<TriangulationView>& views, const RgbdCamera& cam, const std::vector<float>& scales,
+                 const TriangulationOptions& o, std::vector<NewPoint>& out);
+
+// All of the above on `map`, adding the new points (observed in both keyframes); returns how many.
 int triangulateNewPoints(Map& map, int keyframe, const RgbdCamera& cam, const std::vector<float>& scales,
                          const TriangulationOptions& o = {});
 

@@ -68,9 +68,11 @@ std::variant<std::vector<tum::StampedPose>, std::string> runSlam(const std::stri
   cam.bf = 0.0762 * cam.fx;  // the Kinect v1's virtual baseline (TUM: bf = 40 at fx = 525)
   OrbExtractor orb(OrbOptions{}, first.cols, first.rows);
   Tracker tracker(cam, orb.scales(), orb.invSigma2());
+  BundleAdjuster adjuster;
+  MappingWork work;  // local mapping runs on this thread, after each keyframe (the robot has a task)
   Frame frame;
   std::vector<tum::StampedPose> poses;
-  std::vector<double> extractMs, trackMs;
+  std::vector<double> extractMs, trackMs, mappingMs;
   int lost = 0, keyframes = 0;
   for (const tum::Frame& fr : ds.frames) {
     const cv::Mat gray = cv::imread(fr.rgbPath, cv::IMREAD_GRAYSCALE);
@@ -85,6 +87,13 @@ std::variant<std::vector<tum::StampedPose>, std::string> runSlam(const std::stri
     const auto t2 = std::chrono::steady_clock::now();
     extractMs.push_back(std::chrono::duration<double, std::milli>(t1 - t0).count());
     trackMs.push_back(std::chrono::duration<double, std::milli>(t2 - t1).count());
+    if (r.keyframe) {
+      tracker.prepareMapping(work);
+      runMapping(work, cam, orb.scales(), orb.invSigma2(), adjuster, TrackerOptions{}.mapping);
+      tracker.applyMapping(work);
+      mappingMs.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t2).count());
+      frame.Tcw = tracker.map().keyframe(work.keyframe).Tcw;  // the frame is the keyframe: its adjusted pose
+    }
     if (verbose) {
       const Vec3 t = frame.Tcw.inverse().translation();
       std::printf("%.3f %s matches %d inliers %d kf %d  t %.3f %.3f %.3f\n", fr.rgbStamp, toString(r.state), r.matches, r.inliers,
@@ -94,12 +103,13 @@ std::variant<std::vector<tum::StampedPose>, std::string> runSlam(const std::stri
     else ++lost;
     keyframes += r.keyframe ? 1 : 0;
   }
-  const Percentiles e = percentiles(extractMs), t = percentiles(trackMs);
+  const Percentiles e = percentiles(extractMs), t = percentiles(trackMs), m = percentiles(mappingMs);
   std::printf("%zu frames: %zu tracked, %d not (LOST or before initialisation); %d keyframes, %d map points\n",
               ds.frames.size(), poses.size(), lost, keyframes, tracker.map().points());
   std::printf("timing (ms)      p50      p99      max\n");
   std::printf("  ORB frame  %8.2f %8.2f %8.2f\n", e.p50, e.p99, e.max);
   std::printf("  tracking   %8.2f %8.2f %8.2f\n", t.p50, t.p99, t.max);
+  std::printf("  mapping    %8.2f %8.2f %8.2f   (per keyframe: triangulation, local BA)\n", m.p50, m.p99, m.max);
   return poses;
 }
 

@@ -30,10 +30,10 @@ void Tracker::initialize(Frame& f) {
 
 void Tracker::collectLocalPoints() {
   localPoints_.clear();
-  std::vector<int> kfs = map_.covisible(referenceKf_, o_.localKeyframes);
-  kfs.push_back(referenceKf_);
-  for (int k = map_.keyframes() - 1; k >= 0 && k >= map_.keyframes() - 3; --k) kfs.push_back(k);  // the newest, too
-  for (int k : kfs) {
+  map_.covisible(referenceKf_, o_.localKeyframes, localKeyframes_);
+  localKeyframes_.push_back(referenceKf_);
+  for (int k = map_.keyframes() - 1; k >= 0 && k >= map_.keyframes() - 3; --k) localKeyframes_.push_back(k);  // the newest, too
+  for (int k : localKeyframes_) {
     for (int p : map_.keyframe(k).points) {
       if (p < 0) continue;
       MapPoint& mp = map_.point(p);
@@ -135,13 +135,18 @@ void Tracker::insertKeyframe(const Frame& f) {
   lastKfFrame_ = frameIndex_;
 }
 
-void Tracker::mapAround(int keyframe, Frame& f) {
-  if (map_.keyframes() < 2) return;
-  (void)triangulateNewPoints(map_, keyframe, cam_, scales_);
-  if (!o_.localBundleAdjustment) return;
-  (void)localBundleAdjustment(map_, keyframe, cam_, invSigma2_, adjuster_);
-  f.Tcw = map_.keyframe(keyframe).Tcw;  // the frame is the keyframe: take its adjusted pose
-  lastTcw_ = f.Tcw;
+void Tracker::prepareMapping(MappingWork& w) {
+  slam::prepareMapping(map_, referenceKf_, cam_, invSigma2_, o_.mapping, w);
+  mappingOut_ = true;
+}
+
+void Tracker::applyMapping(const MappingWork& w) {
+  lastMapping_ = slam::applyMapping(map_, w);
+  mappingOut_ = false;
+  // Back before the next frame (on one thread): the last pose is the keyframe's, adjusted.
+  if (w.keyframe == referenceKf_ && lastKfFrame_ == frameIndex_ && lastTrackedFrame_ == frameIndex_) {
+    lastTcw_ = map_.keyframe(w.keyframe).Tcw;
+  }
 }
 
 bool Tracker::plausible(const Frame& f) const {
@@ -178,7 +183,7 @@ TrackingResult Tracker::track(Frame& f) {
   if (state_ == TrackingState::Ok) inliers = trackFrom(f, orthonormalised(velocity_ * lastTcw_), o_.searchRadius, r.matches);
   if (state_ != TrackingState::Ok || inliers < o_.minInliers * 3 || inliers < r.matches / 2) {
     const SE3 keepTcw = f.Tcw;
-    std::vector<int> keepMatched = matched_;
+    keepMatched_ = matched_;
     int matches = 0;
     const int still = trackFrom(f, lastTcw_, 2 * o_.searchRadius, matches);
     if (still > inliers) {
@@ -186,7 +191,7 @@ TrackingResult Tracker::track(Frame& f) {
       r.matches = matches;
     } else {
       f.Tcw = keepTcw;
-      matched_ = std::move(keepMatched);
+      matched_.swap(keepMatched_);
     }
   }
   if (inliers >= 10) {  // the local map again, with the refined pose and a tighter window
@@ -205,9 +210,8 @@ TrackingResult Tracker::track(Frame& f) {
   velocity_ = lastTrackedFrame_ == frameIndex_ - 1 ? orthonormalised(f.Tcw * lastTcw_.inverse()) : SE3::Identity();
   lastTrackedFrame_ = frameIndex_;
   lastTcw_ = f.Tcw;
-  if (needKeyframe(f, inliers)) {
+  if (!mappingOut_ && needKeyframe(f, inliers)) {
     insertKeyframe(f);
-    mapAround(referenceKf_, f);
     r.keyframe = true;
   }
   r.state = state_;

@@ -4,18 +4,21 @@
 // keyframe and its most covisible keyframes) are projected and matched by descriptor within a
 // window, and motion-only bundle adjustment refines the pose (twice: after the first search and
 // after a tighter one with the refined pose). Keyframes follow ORB-SLAM2's RGB-D decision; a new
-// keyframe adds map points for its untracked close keypoints, and triangulates its far ones
-// against its covisible keyframes. A pose that would be a physically impossible step from the last
-// one is rejected (it is a wrong solution in a low-texture view, not motion). LOST is reported
-// honestly (part 1 has no relocalisation); tracking retries from the last good pose on every frame.
+// keyframe adds map points for its untracked close keypoints; its far ones are triangulated by
+// local mapping. A pose that would be a physically impossible step from the last one is rejected
+// (it is a wrong solution in a low-texture view, not motion). LOST is reported honestly (part 1 has
+// no relocalisation); tracking retries from the last good pose on every frame.
 //
-// Partial (issue 6 is open): each new keyframe gets a local bundle adjustment on the caller's
-// thread (no local-mapping task yet); no point or keyframe culling yet.
+// The tracker owns the map. After a keyframe, its owner takes the keyframe's mapping work
+// (prepareMapping), has it run wherever local mapping runs (mapping/LocalMapping.hpp: on the same
+// thread offline, on the local-mapping task on the robot) and hands it back (applyMapping); while
+// a keyframe's work is out, no new keyframe is made (ORB-SLAM2's "local mapping idle" condition).
+//
+// Partial (issue 6 is open): no point or keyframe culling yet.
 #include <vector>
 
 #include "firmware_app/slam/map/Map.hpp"
 #include "firmware_app/slam/mapping/LocalMapping.hpp"
-#include "firmware_app/slam/mapping/Triangulation.hpp"
 #include "firmware_app/slam/optim/PoseOptimizer.hpp"
 
 namespace explorb::slam {
@@ -33,11 +36,11 @@ struct TrackerOptions {
   double ratio{0.9};               // best / second best within the window
   int minInliers{30};              // after the local-map optimisation
   double closeDepth{3.0};          // m: "close" points (ORB-SLAM2's ThDepth x baseline)
-  bool localBundleAdjustment{true};
   double maxStepRotation{0.17};     // rad per frame: a solution that turns the camera further is
   double maxStepTranslation{0.15};  // wrong (10 deg, 4.5 m/s at 30 Hz), and so is one moving further
-  int maxFramesBetweenKeyframes{10};  // ORB-SLAM2 waits fps (30) frames; with local BA inline, a
-                                      // keyframe every third of a second measured better on 7-Scenes
+  int maxFramesBetweenKeyframes{10};  // ORB-SLAM2 waits fps (30) frames; a keyframe every third
+                                      // of a second measured better on 7-Scenes
+  LocalMappingOptions mapping;
 };
 
 struct TrackingResult {
@@ -50,8 +53,14 @@ class Tracker {
  public:
   Tracker(const RgbdCamera& cam, std::vector<float> scales, std::vector<float> invSigma2, const TrackerOptions& o = {});
 
-  // Tracks `f` (sets f.Tcw when tracked).
+  // Tracks `f` (sets f.Tcw when tracked). With result.keyframe, the keyframe's mapping work is due.
   TrackingResult track(Frame& f);
+  // The newest keyframe's mapping work, into `w` (its buffers are reused); the tracker then waits
+  // for it: no keyframe until applyMapping.
+  void prepareMapping(MappingWork& w);
+  void applyMapping(const MappingWork& w);
+  [[nodiscard]] bool mappingOut() const noexcept { return mappingOut_; }
+  [[nodiscard]] const LocalMappingReport& lastMapping() const noexcept { return lastMapping_; }
   [[nodiscard]] const Map& map() const noexcept { return map_; }
   [[nodiscard]] TrackingState state() const noexcept { return state_; }
 
@@ -60,7 +69,6 @@ class Tracker {
   void collectLocalPoints();
   int searchByProjection(const Frame& f, double radius);
   int optimize(Frame& f);
-  void mapAround(int keyframe, Frame& f);
   // Search and optimisation from a predicted pose; the inliers (matches: the search's count).
   int trackFrom(Frame& f, const SE3& predicted, double radius, int& matches);
   // Whether f.Tcw is a physically possible step from the last tracked pose.
@@ -75,13 +83,14 @@ class Tracker {
   TrackingState state_{TrackingState::NotInitialized};
   SE3 lastTcw_{SE3::Identity()}, velocity_{SE3::Identity()};
   int referenceKf_{-1}, lastKfFrame_{0}, frameIndex_{0}, lastTrackedFrame_{0};
+  bool mappingOut_{false};
+  LocalMappingReport lastMapping_;
   std::vector<int> localPoints_;
-  std::vector<int> matched_;       // map point per keypoint of the current frame, -1 = none
+  std::vector<int> matched_, keepMatched_;  // map point per keypoint of the current frame, -1 = none
   std::vector<int> matchDistance_;
   std::vector<PoseMatch> poseMatches_;
   std::vector<int> poseMatchKeypoint_;
-  std::vector<int> candidates_;
-  BundleAdjuster adjuster_;
+  std::vector<int> candidates_, localKeyframes_;
 };
 
 }  // namespace explorb::slam

@@ -109,22 +109,22 @@ std::string loadSequence(const std::string& dir, int maxFrames, Sequence& s) {
 }
 
 struct Sample {
-  double buildMs{0}, trackMs{0};
-  std::uint64_t buildAllocs{0}, trackAllocs{0}, covisibleAllocs{0};
+  double buildMs{0}, trackMs{0}, mappingMs{0};
+  std::uint64_t buildAllocs{0}, trackAllocs{0};
   std::size_t index{0};  // in its run
   bool keyframe{false};
+  LocalMappingReport mapping;  // at keyframes
 };
 
-TrackerOptions trackingOptions() {
-  TrackerOptions o;
-  o.localBundleAdjustment = false;  // timed on its own (section 2): it is to become the local-mapping task
-  return o;
-}
-
-// 1. and 5.: the sequence tracked with local BA off, each frame timed and its allocations counted.
+// 1., 2. and 5.: the sequence through the SLAM as the tasks run it, on one thread. Per frame:
+// buildFrame, then the tracking task's part (Tracker::track, and at a keyframe prepareMapping and
+// applyMapping), then at a keyframe the local-mapping task's part (runMapping), each timed and its
+// allocations counted apart.
 std::vector<Sample> trackSequence(const Sequence& seq, MapShape& shape, int& lost) {
   OrbExtractor orb(OrbOptions{}, seq.gray.front().cols, seq.gray.front().rows);
-  Tracker tracker(seq.cam, orb.scales(), orb.invSigma2(), trackingOptions());
+  Tracker tracker(seq.cam, orb.scales(), orb.invSigma2());
+  BundleAdjuster adjuster;
+  MappingWork work;
   Frame frame;
   std::vector<Sample> out(seq.gray.size());
   lost = 0;
@@ -136,20 +136,26 @@ std::vector<Sample> trackSequence(const Sequence& seq, MapShape& shape, int& los
     buildFrame(orb, seq.gray[i], seq.depth[i], seq.depthFactor, seq.stamps[i], frame);
     const auto t1 = Clock::now();
     s.buildAllocs = buildScope.count();
-    const test::AllocationScope trackScope;
-    const auto t2 = Clock::now();
-    const TrackingResult r = tracker.track(frame);
-    const auto t3 = Clock::now();
-    s.trackAllocs = trackScope.count();
     s.buildMs = ms(t0, t1);
-    s.trackMs = ms(t2, t3);
+    const test::AllocationScope trackScope;
+    auto t2 = Clock::now();
+    const TrackingResult r = tracker.track(frame);
     s.keyframe = r.keyframe;
-    lost += r.state == TrackingState::Ok ? 0 : 1;
-    if (tracker.map().keyframes() > 0) {  // what collectLocalPoints' Map::covisible call allocates alone
-      const test::AllocationScope covisibleScope;
-      const std::vector<int> covisible = tracker.map().covisible(tracker.map().keyframes() - 1, TrackerOptions{}.localKeyframes);
-      s.covisibleAllocs = covisibleScope.count();
+    if (r.keyframe) tracker.prepareMapping(work);
+    s.trackMs = ms(t2, Clock::now());
+    s.trackAllocs = trackScope.count();
+    if (r.keyframe) {
+      const auto t3 = Clock::now();
+      runMapping(work, seq.cam, orb.scales(), orb.invSigma2(), adjuster, TrackerOptions{}.mapping);
+      s.mappingMs = ms(t3, Clock::now());
+      const test::AllocationScope applyScope;
+      t2 = Clock::now();
+      tracker.applyMapping(work);
+      s.trackMs += ms(t2, Clock::now());
+      s.trackAllocs += applyScope.count();
+      s.mapping = tracker.lastMapping();
     }
+    lost += r.state == TrackingState::Ok ? 0 : 1;
   }
   shape = shapeOf(tracker.map());
   return out;
@@ -166,12 +172,12 @@ void trackingRows(const std::vector<Sample>& samples, int runs, int lost, const 
               samples.size(), runs, lost, shape.keyframes, shape.points);
   std::printf("  %-40s %9s %9s %9s   %-14s %s\n", "", "median", "p99", "max", "goal", "");
   row("ORB + Frame (buildFrame)", stats(build), "", "");
-  row("Tracker::track (local BA off)", stats(track), "", "");
+  row("tracking task (track + mapping hand-off)", stats(track), "", "");
   const Stats t = stats(total);
   row("total per frame: median", t, "median <= 15", verdict(t.p50 <= kMedianGoalMs));
   row("total per frame: p99", t, "p99 <= 33", verdict(t.p99 <= kP99GoalMs));
-  note("TrackerOptions::localBundleAdjustment = false here (today's default runs it inline at each keyframe);");
-  note("local BA is timed on its own below. Every frame counts, each run's first (map initialisation) included.");
+  note("the local-mapping task's work (runMapping) is timed on its own below; the tracking task's share of it");
+  note("(prepareMapping, applyMapping) is in its row. Every frame counts, each run's first (map initialisation) included.");
   if (samples.size() < 100) note("p99 of fewer than 100 frames is the largest frame time");
 }
 
@@ -184,76 +190,61 @@ void allocationRows(const std::vector<Sample>& samples) {
   }
   std::printf("  %-40s %9s %9s %9s   %-14s %s\n", "", "median", "p99", "max", "goal", "frames");
   for (const bool keyframe : {false, true}) {
-    std::vector<double> build, track, covisible, rest;
+    std::vector<double> build, track;
     for (const Sample& s : samples) {
       if (s.index < static_cast<std::size_t>(kWarmUpFrames) || s.keyframe != keyframe) continue;
       build.push_back(static_cast<double>(s.buildAllocs));
       track.push_back(static_cast<double>(s.trackAllocs));
-      covisible.push_back(static_cast<double>(s.covisibleAllocs));
-      rest.push_back(static_cast<double>(s.trackAllocs) - static_cast<double>(s.covisibleAllocs));
     }
     const std::string n = std::to_string(build.size()) + (keyframe ? " keyframe frames" : " other frames");
     if (build.empty()) {
       note("no " + std::string(keyframe ? "keyframe frames" : "frames without a keyframe") + " after the warm-up");
       continue;
     }
-    const Stats b = stats(build), t = stats(track), c = stats(covisible), o = stats(rest);
+    const Stats b = stats(build), t = stats(track);
     const std::string kind = keyframe ? ", keyframe" : ", no keyframe";
     std::printf("  %-40s %9.0f %9.0f %9.0f   %-14s %s  %s\n", ("ORB + Frame" + kind).c_str(), b.p50, b.p99, b.max, "0",
                 verdict(b.max == 0), n.c_str());
-    std::printf("  %-40s %9.0f %9.0f %9.0f   %-14s %s  %s\n", ("Tracker::track" + kind).c_str(), t.p50, t.p99, t.max, "0",
+    std::printf("  %-40s %9.0f %9.0f %9.0f   %-14s %s  %s\n", ("tracking task" + kind).c_str(), t.p50, t.p99, t.max, "0",
                 verdict(t.max == 0), n.c_str());
-    std::printf("  %-40s %9.0f %9.0f %9.0f\n", "  Map::covisible alone (once per track)", c.p50, c.p99, c.max);
-    std::printf("  %-40s %9.0f %9.0f %9.0f\n", "  the rest (track - Map::covisible)", o.p50, o.p99, o.max);
   }
   note("ORB + Frame: the extractor reuses its own buffers; what remains is inside OpenCV (cv::GaussianBlur's filter engine,");
   note("cv::resize, cv::FAST per level: tests/unit/SlamOrbTest.cpp), plus a Frame grid cell or depth vector growing when a");
   note("frame needs more room than any before.");
-  note("Tracker::track, every frame: Map::covisible's sort and result vectors and collectLocalPoints' keyframe list; a");
-  note("copy of the match vector when the motion model is retried from the last pose. At keyframes also: Map::addKeyFrame's");
-  note("copy of the Frame (keypoints, depths, 64 x 48 grid cells), the new MapPoints (descriptor Mats, observation vectors),");
-  note("covisibility map nodes, and whatever mapping step the Tracker still runs inline.");
+  note("tracking task, other frames: buffers grow only when a frame needs more room than any before. At keyframes: the");
+  note("map grows (Map::addKeyFrame's shared copy of the Frame, new MapPoints with descriptor Mats and observation");
+  note("vectors, covisibility map nodes), and the mapping work's buffers grow with the window.");
   note("Not counted: cv::Mat data and cv::AutoBuffer (cv::fastMalloc calls malloc directly), so any descriptor clone");
   note("is counted by its cv::Mat header allocation only.");
 }
 
-// 2.: the sequence tracked again (local BA off); at each keyframe after the first, local BA on a
-// copy of the tracker's map (the copy is not timed; the tracker's own map is never adjusted).
-void localBaRows(const Sequence& seq, int runs) {
-  OrbExtractor orb(OrbOptions{}, seq.gray.front().cols, seq.gray.front().rows);
-  BundleAdjuster adjuster;
-  Frame frame;
+// 2.: the local-mapping task's work per keyframe (triangulation and local BA), from the samples.
+void localMappingRows(const std::vector<Sample>& samples) {
   std::vector<double> times;
-  double freeKfs = 0, fixedKfs = 0, points = 0, observations = 0, iterations = 0, removed = 0;
-  for (int run = 0; run < runs; ++run) {
-  Tracker tracker(seq.cam, orb.scales(), orb.invSigma2(), trackingOptions());
-  for (std::size_t i = 0; i < seq.gray.size(); ++i) {
-    buildFrame(orb, seq.gray[i], seq.depth[i], seq.depthFactor, seq.stamps[i], frame);
-    if (!tracker.track(frame).keyframe || tracker.map().keyframes() < 2) continue;
-    Map copy = tracker.map();
-    const auto t0 = Clock::now();
-    const LocalBaReport r = localBundleAdjustment(copy, copy.keyframes() - 1, seq.cam, orb.invSigma2(), adjuster);
-    times.push_back(ms(t0, Clock::now()));
+  double freeKfs = 0, fixedKfs = 0, points = 0, observations = 0, iterations = 0, removed = 0, created = 0;
+  for (const Sample& smp : samples) {
+    if (!smp.keyframe || smp.index == 0) continue;
+    const LocalMappingReport& r = smp.mapping;
+    times.push_back(smp.mappingMs);
     freeKfs += r.freeKeyframes;
     fixedKfs += r.fixedKeyframes;
     points += r.points;
     observations += r.observations;
     iterations += r.ba.iterations;
     removed += r.removed;
+    created += r.created;
   }
-  }
-  std::printf("\n== local bundle adjustment per keyframe, ms (%zu = %d run(s) x the keyframes after the first)\n", times.size(), runs);
+  std::printf("\n== local mapping per keyframe (runMapping: triangulation + local BA), ms (%zu keyframes after each run's first)\n",
+              times.size());
   if (times.empty()) {
     note("not measured: the tracker inserted no keyframe after the first");
     return;
   }
   const Stats s = stats(times);
-  row("localBundleAdjustment (mapping/)", s, "each <= 300", verdict(s.max <= kBaGoalMs));
+  row("runMapping (mapping/)", s, "each <= 300", verdict(s.max <= kBaGoalMs));
   const double n = static_cast<double>(times.size());
-  std::printf("    mean problem: %.1f free + %.1f fixed keyframes, %.0f points, %.0f observations, %.1f LM iterations, %.0f removed\n",
-              freeKfs / n, fixedKfs / n, points / n, observations / n, iterations / n, removed / n);
-  note("each run adjusts a copy of the tracker's map as it stands at that keyframe: earlier keyframes were never");
-  note("adjusted (BA off in the tracker), so the problems start a little further from the optimum than inline BA's");
+  std::printf("    mean problem: %.1f free + %.1f fixed keyframes, %.0f points (%.0f new), %.0f observations, %.1f LM iterations, %.0f removed\n",
+              freeKfs / n, fixedKfs / n, points / n, created / n, observations / n, iterations / n, removed / n);
 }
 
 // 3.: ORB extraction alone next to cv::ORB with the same parameters, frame by frame in the same loop.
@@ -372,7 +363,7 @@ int main(int argc, char** argv) {
   }
   trackingRows(samples, runs, lost, shape);
   allocationRows(samples);
-  localBaRows(seq, runs);
+  localMappingRows(samples);
   peerRows(seq, runs);
   memoryRows(seq, shape, keyframes);
   return 0;
