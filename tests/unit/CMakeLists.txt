@@ -53,3 +53,4 @@ explorb_unit_test(unit_slam_eval SOURCES SlamEvalTest.cpp LIBS explorb_slam_eval
 explorb_unit_test(unit_slam_optim SOURCES SlamOptimTest.cpp LIBS explorb_slam_optim)
 explorb_unit_test(unit_slam_ba SOURCES SlamBaTest.cpp LIBS explorb_slam_ba)
 explorb_unit_test(unit_slam_mapping SOURCES SlamMappingTest.cpp LIBS explorb_slam_tracking)
+explorb_unit_test(unit_slam_frame SOURCES SlamFrameTest.cpp LIBS explorb_slam_tracking)

@@ -4,7 +4,6 @@
 // searching keypoints near a projected map point. Buffers are reused from frame to frame.
 #include <opencv2/core.hpp>
 
-#include <array>
 #include <vector>
 
 #include "firmware_app/slam/features/OrbExtractor.hpp"
@@ -13,17 +12,26 @@
 
 namespace explorb::slam {
 
+// Keypoints bucketed into kCols x kRows image cells, to find those near a projected map point.
+// CSR (counting sort) rather than a vector per cell: index_ holds the keypoint indices sorted by
+// cell and cell c owns index_[start_[c], start_[c + 1]), so the object stays small (every KeyFrame
+// copies its Frame) and build() reuses the two buffers, allocating nothing once they are big enough.
 class FeatureGrid {
  public:
-  static constexpr int kCols = 64, kRows = 48;
+  static constexpr int kCols = 64, kRows = 48, kCells = kCols * kRows;
+  // Keypoints outside the image go to the nearest edge cell.
   void build(const std::vector<cv::KeyPoint>& kps, int width, int height);
-  // Indices of keypoints within `radius` px of (u, v) on octaves [minLevel, maxLevel] (-1: any).
+  // Indices of keypoints within `radius` px of (u, v) on octaves [minLevel, maxLevel] (-1: any),
+  // by cell (row-major), ascending within a cell. `kps` must be the keypoints of the last build().
   void near(const std::vector<cv::KeyPoint>& kps, double u, double v, double radius, int minLevel, int maxLevel,
             std::vector<int>& out) const;
 
  private:
+  [[nodiscard]] int cellOf(const cv::KeyPoint& k) const noexcept;
+
   double cellW_{1}, cellH_{1};
-  std::array<std::vector<int>, kCols * kRows> cells_;
+  std::vector<int> start_;  // kCells + 1 offsets into index_ (empty before the first build())
+  std::vector<int> index_;  // keypoint indices sorted by cell
 };
 
 struct Frame {

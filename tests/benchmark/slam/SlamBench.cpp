@@ -209,8 +209,8 @@ void allocationRows(const std::vector<Sample>& samples) {
                 verdict(t.max == 0), n.c_str());
   }
   note("ORB + Frame: the extractor reuses its own buffers; what remains is inside OpenCV (cv::GaussianBlur's filter engine,");
-  note("cv::resize, cv::FAST per level: tests/unit/SlamOrbTest.cpp), plus a Frame grid cell or depth vector growing when a");
-  note("frame needs more room than any before.");
+  note("cv::resize, cv::FAST per level: tests/unit/SlamOrbTest.cpp), plus the Frame's depth and grid vectors growing when");
+  note("a frame needs more room than any before.");
   note("tracking task, other frames: buffers grow only when a frame needs more room than any before. At keyframes: the");
   note("map grows (Map::addKeyFrame's shared copy of the Frame, new MapPoints with descriptor Mats and observation");
   note("vectors, covisibility map nodes), and the mapping work's buffers grow with the window.");

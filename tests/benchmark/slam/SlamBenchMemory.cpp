@@ -107,13 +107,13 @@ void memoryRows(const Sequence& seq, const MapShape& tracked, int keyframes) {
   std::printf("  %-34s %10s %10s %12s %12s\n", "map shape", "keyframes", "points", "points/kf", "obs/point");
   std::printf("  %-34s %10d %10d %12.1f %12.2f   covisible kfs/kf %.1f\n", "  grown here", grown.keyframes, grown.points,
               grown.pointsPerKeyframe, grown.observationsPerPoint, grown.covisiblePerKeyframe);
-  std::printf("  %-34s %10d %10d %12.1f %12.2f   covisible kfs/kf %.1f\n", "  tracked map (BA off)", tracked.keyframes,
+  std::printf("  %-34s %10d %10d %12.1f %12.2f   covisible kfs/kf %.1f\n", "  tracked map", tracked.keyframes,
               tracked.points, tracked.pointsPerKeyframe, tracked.observationsPerPoint, tracked.covisiblePerKeyframe);
   note("heap = uordblks + hblkhd (cv::Mat data included: OpenCV allocates through malloc); " + std::to_string(frames.size()) +
        " distinct frames cycled; a keyframe observes points of the " + std::to_string(window) +
        " previous keyframes, each point followed for up to " + std::to_string(trackLength) + " keyframes");
-  note("sizeof(KeyFrame) " + std::to_string(sizeof(KeyFrame)) + " B, of which the Frame's FeatureGrid (64 x 48 cell vectors) " +
-       std::to_string(sizeof(FeatureGrid)) + " B inline, plus its cells' heap; sizeof(MapPoint) " + std::to_string(sizeof(MapPoint)) +
+  note("sizeof(KeyFrame) " + std::to_string(sizeof(KeyFrame)) + " B + its shared Frame of " + std::to_string(sizeof(Frame)) +
+       " B (the FeatureGrid's CSR arrays on the heap); sizeof(MapPoint) " + std::to_string(sizeof(MapPoint)) +
        " B; the keyframe vector's spare capacity (it doubles) is counted too");
 }
 
