@@ -8,8 +8,9 @@ target_include_directories(explorb_config PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(explorb_config PRIVATE yaml-cpp explorb_warnings)
 
 # Tasks: thin glue scheduled by realtime/.
-add_library(explorb_tasks STATIC tasks/DemoPipeline.cpp tasks/MotorControlTask.cpp)
-target_link_libraries(explorb_tasks PUBLIC explorb_rt_queues explorb_rt_sched explorb_can_device PRIVATE explorb_warnings)
+add_library(explorb_tasks STATIC tasks/DemoPipeline.cpp tasks/MotorControlTask.cpp tasks/SlamTasks.cpp)
+target_link_libraries(explorb_tasks PUBLIC explorb_rt_queues explorb_rt_sched explorb_can_device explorb_sensors
+                      explorb_slam_tracking PRIVATE explorb_warnings)
 
 # Topology: the task table and the wiring.
 add_library(explorb_topology STATIC topology/Deployment.cpp)

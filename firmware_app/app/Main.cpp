@@ -88,6 +88,7 @@ int main(int argc, char** argv) {
   deployment.stop();
 
   printTiming(std::cout, deployment.scheduler());
+  printSlam(std::cout, deployment);
   OverrunEvent ev;
   int shown = 0;
   while (deployment.nextOverrun(ev)) {

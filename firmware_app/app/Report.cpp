@@ -49,6 +49,17 @@ void printTiming(std::ostream& os, const rt::Scheduler& s) {
   }
 }
 
+void printSlam(std::ostream& os, const Deployment& d) {
+  if (d.camera() == nullptr) return;
+  const SlamCounters& c = d.tracking().counters();
+  const sensors::CameraInputCounters in = d.camera()->counters();
+  os << "SLAM: " << c.frames.load() << " frames, " << c.tracked.load() << " tracked, " << c.lost.load() << " lost ("
+     << slam::toString(static_cast<slam::TrackingState>(c.state.load())) << " at the end); " << c.keyframes.load()
+     << " keyframes (" << c.mapped.load() << " mapped), " << c.mapPoints.load() << " map points; camera: "
+     << in.published << " frames in, " << in.overwritten << " overwritten before tracking took them, "
+     << in.poolEmpty + in.unpaired + in.wrongFormat + in.rejected << " lost on the way\n";
+}
+
 std::vector<Check> selfChecks(const Deployment& d, double durationS) {
   std::vector<Check> out;
   const rt::Scheduler& s = d.scheduler();
@@ -63,6 +74,11 @@ std::vector<Check> selfChecks(const Deployment& d, double durationS) {
     out.push_back({std::string(t.name) + " released " + std::to_string(served) + " times (expected " +
                        std::to_string(expected) + " +- " + std::to_string(slack) + ")",
                    std::llabs(served - expected) <= slack});
+  }
+  if (d.camera() != nullptr) {
+    const SlamCounters& c = d.tracking().counters();
+    out.push_back({"SLAM: " + std::to_string(c.frames.load()) + " camera frames tracked or reported lost",
+                   c.frames.load() > 0});
   }
   const auto produced = d.producer().produced();
   const auto dropped = d.producer().dropped();

@@ -15,6 +15,8 @@ struct Check {
 
 void printStartup(std::ostream& os, const Deployment& d);
 void printTiming(std::ostream& os, const rt::Scheduler& s);
+// The SLAM's counters: frames tracked and lost, keyframes, map points, camera frames dropped.
+void printSlam(std::ostream& os, const Deployment& d);
 // The self-check's functional checks after a run of `durationS` seconds (workers stopped).
 std::vector<Check> selfChecks(const Deployment& d, double durationS);
 

@@ -60,6 +60,12 @@ const std::vector<Entry>& schema() {
        [](Options& o, double v) { o.can.rightNode = static_cast<std::uint32_t>(v); }},
       {"can", "counts_per_rev", Kind::Number, 1, 1e7, "counts",
        [](Options& o, double v) { o.can.countsPerRev = v; }},
+      {"slam", "enabled", Kind::Bool, 0, 1, "",
+       [](Options& o, double v) { o.slam.enabled = v != 0.0; }},
+      {"slam", "fx", Kind::Number, 1, 1e5, "px", [](Options& o, double v) { o.slam.fx = v; }},
+      {"slam", "fy", Kind::Number, 1, 1e5, "px", [](Options& o, double v) { o.slam.fy = v; }},
+      {"slam", "cx", Kind::Number, 0, 1e5, "px", [](Options& o, double v) { o.slam.cx = v; }},
+      {"slam", "cy", Kind::Number, 0, 1e5, "px", [](Options& o, double v) { o.slam.cy = v; }},
       {"demo", "payload_kib", Kind::Integer, 1, 16384, "KiB",
        [](Options& o, double v) { o.demo.payloadKiB = static_cast<std::uint32_t>(v); }},
   };

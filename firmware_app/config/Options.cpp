@@ -15,6 +15,8 @@ void Options::print(std::ostream& os) const {
      << "\n  udp_local_port: " << can.udpLocalPort << "\n  udp_remote_host: " << can.udpRemoteHost
      << "\n  udp_remote_port: " << can.udpRemotePort << "\n  left_node: " << can.leftNode
      << "\n  right_node: " << can.rightNode << "\n  counts_per_rev: " << can.countsPerRev << "\n"
+     << "slam:\n  enabled: " << b(slam.enabled) << "\n  fx: " << slam.fx << "\n  fy: " << slam.fy << "\n  cx: " << slam.cx
+     << "\n  cy: " << slam.cy << "\n"
      << "demo:\n  payload_kib: " << demo.payloadKiB << "\n";
 }
 

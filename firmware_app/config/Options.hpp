@@ -36,6 +36,11 @@ struct CanOptions {
   double countsPerRev{4096};              // can.counts_per_rev: encoder counts per wheel revolution
 };
 
+struct SlamOptions {
+  bool enabled{false};  // slam.enabled: track the RGB-D camera from DDS (rt/camera/{color,depth}/image_raw)
+  double fx{525}, fy{525}, cx{319.5}, cy{239.5};  // slam.fx, .fy, .cx, .cy: the camera's pinhole (px)
+};
+
 struct DemoOptions {
   std::uint32_t payloadKiB{64};  // demo.payload_kib: size of each demo pipeline payload
 };
@@ -45,6 +50,7 @@ struct Options {
   RealtimeOptions realtime;
   DdsOptions dds;
   CanOptions can;
+  SlamOptions slam;
   DemoOptions demo;
 
   void print(std::ostream& os) const;

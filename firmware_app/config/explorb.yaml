@@ -22,5 +22,12 @@ can:
   left_node: 1             # CANopen node id of the left wheel drive, 1..127
   right_node: 2            # CANopen node id of the right wheel drive, 1..127
   counts_per_rev: 4096     # encoder counts per wheel revolution (the drives' velocity unit is counts/s)
+slam:
+  enabled: false           # track the RGB-D camera from DDS (rt/camera/{color,depth}/image_raw, 640x480,
+                           # depth 16UC1 in mm): tracking and local_mapping tasks; false: they idle
+  fx: 525                  # the camera's pinhole, px (SPEC section 6: the Kinect v1)
+  fy: 525
+  cx: 319.5
+  cy: 239.5
 demo:
   payload_kib: 64          # size of each payload of the demo pipeline, KiB (1..16384)

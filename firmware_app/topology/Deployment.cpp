@@ -30,7 +30,10 @@ std::string Deployment::start() {
                                     options_.realtime.cpuLatencyQos});
   processSteps_.push_back(startDds());
   processSteps_.push_back(startCan());
+  processSteps_.push_back(startSlam());
   if (!scheduler_->bind("motor_control", *motor_) || !scheduler_->bind("heartbeat", heartbeat_) ||
+      !scheduler_->bind("camera_input", *cameraTask_) || !scheduler_->bind("tracking", *tracking_) ||
+      !scheduler_->bind("local_mapping", *localMapping_) ||
       !scheduler_->bind("demo_producer", *producer_) ||
       !scheduler_->bind("demo_consumer", *consumer_)) {
     return "the task table lacks a task the deployment binds";
@@ -51,6 +54,43 @@ rt::StepResult Deployment::startDds() {
   r.message = options_.dds.deploymentXml.empty() ? "embedded localhost-only configuration"
                                                  : "embedded configuration + dds.deployment_xml";
   if (std::getenv("CYCLONEDDS_URI") != nullptr) r.message += " + CYCLONEDDS_URI";
+  return r;
+}
+
+// The SLAM: the camera from DDS when slam.enabled, and its three tasks (idle without a camera).
+rt::StepResult Deployment::startSlam() {
+  const SlamOptions& o = options_.slam;
+  rt::StepResult r{"SLAM camera", false, {}};
+  const sensors::CameraInput::Options cameraOptions{640, 480, static_cast<std::uint32_t>(table::kCameraFrames.capacity)};
+  if (!o.enabled) {
+    r.ok = true;
+    r.message = "not configured (slam.enabled false): tracking and local_mapping idle";
+  } else if (!participant_) {
+    r.message = "no DDS participant: tracking and local_mapping idle";
+  } else {
+    auto created = sensors::CameraInput::create(*participant_, cameraOptions);
+    if (auto* s = std::get_if<dds::Status>(&created)) {
+      r.message = "camera readers refused: " + s->message() + "; tracking and local_mapping idle";
+    } else {
+      camera_ = std::move(std::get<std::unique_ptr<sensors::CameraInput>>(created));
+      r.ok = true;
+      r.message = "rt/camera/{color,depth}/image_raw, 640x480, fx " + std::to_string(o.fx);
+    }
+  }
+  slam::RgbdCamera cam;
+  cam.fx = o.fx;
+  cam.fy = o.fy;
+  cam.cx = o.cx;
+  cam.cy = o.cy;
+  cam.bf = 0.0762 * cam.fx;  // the Kinect v1's virtual baseline
+  mappingPool_ = std::make_unique<MappingPool>(static_cast<std::uint32_t>(table::kMappingWorkPool.capacity));
+  mappingJobs_ = std::make_unique<MappingQueue>(table::kMappingJobs.capacity);
+  mappingDone_ = std::make_unique<MappingQueue>(table::kMappingDone.capacity);
+  tracking_ = std::make_unique<TrackingTask>(camera_.get(), cam, 640, 480, *mappingPool_, *mappingJobs_, *mappingDone_,
+                                             scheduler_->notifier("local_mapping"));
+  localMapping_ = std::make_unique<LocalMappingTask>(cam, tracking_->tracker().scales(), tracking_->tracker().invSigma2(),
+                                                     *mappingJobs_, *mappingDone_, scheduler_->notifier("tracking"));
+  cameraTask_ = std::make_unique<CameraInputTask>(camera_.get(), scheduler_->notifier("tracking"));
   return r;
 }
 

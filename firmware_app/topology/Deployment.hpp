@@ -13,6 +13,7 @@
 #include "firmware_app/tasks/DemoPipeline.hpp"
 #include "firmware_app/tasks/HeartbeatTask.hpp"
 #include "firmware_app/tasks/MotorControlTask.hpp"
+#include "firmware_app/tasks/SlamTasks.hpp"
 #include "firmware_app/topology/TaskTable.hpp"
 #include "realtime/queues/MpmcQueue.hpp"
 #include "realtime/sched/Scheduler.hpp"
@@ -45,6 +46,8 @@ class Deployment {
   [[nodiscard]] const DemoConsumerTask& consumer() const noexcept { return *consumer_; }
   [[nodiscard]] const DemoPool& payloadPool() const noexcept { return *pool_; }
   [[nodiscard]] MotorControlTask& motorControl() noexcept { return *motor_; }
+  [[nodiscard]] const TrackingTask& tracking() const noexcept { return *tracking_; }
+  [[nodiscard]] const sensors::CameraInput* camera() const noexcept { return camera_.get(); }
   // Overrun events not yet collected (main thread).
   bool nextOverrun(OverrunEvent& out) noexcept { return overruns_.try_pop(out); }
   [[nodiscard]] std::uint64_t overrunsLost() const noexcept { return overrunsLost_.load(std::memory_order_relaxed); }
@@ -52,6 +55,7 @@ class Deployment {
  private:
   rt::StepResult startDds();
   rt::StepResult startCan();
+  rt::StepResult startSlam();
   static void onOverrun(void* self, const rt::TaskSpec& task, rt::Nanos exec) noexcept;
 
   Options options_;
@@ -60,6 +64,12 @@ class Deployment {
   std::optional<dds::Participant> participant_;  // telemetry and sensors will use it (later issues)
   std::unique_ptr<can::Transport> canBus_;        // the wheel drives' bus, when configured and answering
   std::unique_ptr<MotorControlTask> motor_;
+  std::unique_ptr<sensors::CameraInput> camera_;  // when slam.enabled and DDS is up
+  std::unique_ptr<MappingPool> mappingPool_;
+  std::unique_ptr<MappingQueue> mappingJobs_, mappingDone_;
+  std::unique_ptr<CameraInputTask> cameraTask_;
+  std::unique_ptr<TrackingTask> tracking_;
+  std::unique_ptr<LocalMappingTask> localMapping_;
   std::unique_ptr<rt::Scheduler> scheduler_;
   std::unique_ptr<DemoPool> pool_;
   std::unique_ptr<DemoQueue> samples_;

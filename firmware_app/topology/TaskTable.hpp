@@ -3,8 +3,7 @@
 // onboard binary is declared here and nowhere else (F Prime's topology, PX4's work-queue table).
 // Scheduler creates exactly these threads at start-up; nothing creates a thread after that.
 //
-// Later issues add their tasks here (tracking on wq:tracking, ...; SPEC section 3 lists them with
-// their budgets).
+// Later issues add their tasks here (SPEC section 3 lists them with their budgets).
 #include <cstddef>
 
 #include "realtime/sched/Task.hpp"
@@ -19,12 +18,18 @@ using rt::Trigger;
 inline constexpr rt::WorkerSpec kWorkers[] = {
     // name            prio  cpu  stack
     {"wq:rate_ctrl",     80,   1, 256 * 1024},  // fast periodic control
+    {"wq:tracking",      50,   0, 1024 * 1024}, // the camera's frames, one at a time
+    {"wq:dds_io",        30,  -1, 512 * 1024},  // DDS readers: sensor samples into pooled frames
     {"wq:lp_default",    10,  -1, 512 * 1024},  // low-priority housekeeping and pipelines
+    {"wq:mapping",        5,  -1, 1024 * 1024}, // long jobs (bundle adjustment), interruptible
 };
 
 inline constexpr rt::TaskSpec kTasks[] = {
     // name              worker            trigger            period                budget               prio
     {"motor_control",    "wq:rate_ctrl",   Trigger::Periodic, 10 * kNanosPerMilli,  1 * kNanosPerMilli,  90},
+    {"tracking",         "wq:tracking",    Trigger::Data,     0,                    33 * kNanosPerMilli, 50},
+    {"camera_input",     "wq:dds_io",      Trigger::Periodic, 10 * kNanosPerMilli,  5 * kNanosPerMilli,  30},
+    {"local_mapping",    "wq:mapping",     Trigger::Data,     0,                    300 * kNanosPerMilli, 10},
     {"heartbeat",        "wq:lp_default",  Trigger::Periodic, 100 * kNanosPerMilli, 1 * kNanosPerMilli,  20},
     {"demo_producer",    "wq:rate_ctrl",   Trigger::Periodic, 10 * kNanosPerMilli,  1 * kNanosPerMilli,  10},
     {"demo_consumer",    "wq:lp_default",  Trigger::Data,     0,                    5 * kNanosPerMilli,  10},
@@ -38,5 +43,11 @@ struct QueueSpec {
 };
 inline constexpr QueueSpec kDemoSamples{"demo_samples", 16, "reject newest when full, counted"};
 inline constexpr QueueSpec kDemoPayloadPool{"demo_payload_pool", 24, "drop sample when empty, counted"};
+// Camera frames: CameraInput's pool and latest-wins mailbox (sensors/CameraInput.hpp).
+inline constexpr QueueSpec kCameraFrames{"camera_frames", 5, "latest wins, every overwritten frame counted"};
+// One keyframe's mapping work out at a time (the tracker waits for it), two in the pool.
+inline constexpr QueueSpec kMappingWorkPool{"mapping_work_pool", 2, "never empty: one work out at a time"};
+inline constexpr QueueSpec kMappingJobs{"mapping_jobs", 2, "never full: one work out at a time"};
+inline constexpr QueueSpec kMappingDone{"mapping_done", 2, "never full: one work out at a time"};
 
 }  // namespace explorb::app::table

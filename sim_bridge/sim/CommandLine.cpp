@@ -90,7 +90,7 @@ const std::map<std::string, OptionSpec>& options() {
                        [](SimOptions& o, const auto& v) { return number(v[0], 0, 120, o.sim.cameraHz); }}},
       {"--scan-hz", {1, "--scan-hz F (0..100, 0 = off)", kLive,
                      [](SimOptions& o, const auto& v) { return number(v[0], 0, 100, o.sim.scanHz); }}},
-      {"--path", {1, "--path FILE (route.yaml, or one \"x y\" waypoint per line)", bit(SimCommand::Drive),
+      {"--path", {1, "--path FILE (route.yaml, or one \"x y\" waypoint per line)", kLive,
                   [](SimOptions& o, const auto& v) { o.path = v[0]; return !v[0].empty(); }}},
   };
   return table;
@@ -107,6 +107,8 @@ const char* simUsageText() {
          "          sim seconds without one, default 0.5). Ctrl-C stops it.\n"
          "          [--can-udp LOCAL_PORT REMOTE_PORT] [--can-host IP]: the wheels are two emulated CANopen\n"
          "          CiA 402 drives (nodes 1, 2) on a cannelloni UDP link instead (rt/cmd_vel ignored).\n"
+         "          [--path FILE]: a scripted base instead, along the planned route through FILE's waypoints\n"
+         "          (as drive; rt/cmd_vel ignored, stopped at the end of the route).\n"
          "  drive   --out DIR [--path FILE] [--duration S]\n"
          "          drives through the waypoints of FILE (a world's routes/route.yaml, or \"x y\" lines;\n"
          "          default: a figure-eight around the start) along planned collision-free paths and writes\n"
@@ -142,6 +144,9 @@ std::variant<SimOptions, SimUsageError> parseSimCommandLine(const std::vector<st
     i += static_cast<std::size_t>(s.arity);
   }
   if (o.command != SimCommand::Run && o.out.empty()) return SimUsageError{"--out DIR is required for " + args[0]};
+  if (o.command == SimCommand::Run && !o.path.empty() && o.canLocalPort != 0) {
+    return SimUsageError{"--path and --can-udp both drive the base: give one"};
+  }
   return o;
 }
 

@@ -15,26 +15,6 @@ namespace {
 
 constexpr double kStuckAfterS = 20;  // sim seconds without getting closer to the goal
 
-// One polyline from the start through every reachable waypoint; unreachable ones are reported and skipped.
-std::vector<Point2> planRoute(const PathPlanner& planner, Point2 start, const std::vector<Point2>& waypoints) {
-  std::vector<Point2> route{start};
-  for (std::size_t i = 0; i < waypoints.size(); ++i) {
-    auto leg = planner.plan(route.back(), waypoints[i]);
-    if (!leg) {
-      std::printf("  waypoint %zu (%.2f, %.2f) is not safely reachable: skipped\n", i + 1, waypoints[i].x, waypoints[i].y);
-      continue;
-    }
-    route.insert(route.end(), leg->begin() + 1, leg->end());
-  }
-  return route;
-}
-
-double routeLength(const std::vector<Point2>& r) {
-  double len = 0;
-  for (std::size_t i = 1; i < r.size(); ++i) len += std::hypot(r[i].x - r[i - 1].x, r[i].y - r[i - 1].y);
-  return len;
-}
-
 }  // namespace
 
 int driveCommand(const SimOptions& o, const LoadedWorld& world) {
@@ -45,29 +25,12 @@ int driveCommand(const SimOptions& o, const LoadedWorld& world) {
   const PathPlanner planner(rasteriseCollision(world.world, {0.05F, 0.15F, 0.25F, 0.35F, 0.45F}, 0.05F),
                             PlannerOptions{settings.limits.footprintRadius});
   const BasePose& start = settings.start;
-  std::vector<Point2> waypoints;
-  if (o.path.empty()) {
-    waypoints = figureEight(start, planner);
-    if (waypoints.empty()) {
-      std::fprintf(stderr, "explorb-sim: no room for a figure-eight around (%.2f, %.2f): give --pose elsewhere or --path\n",
-                   start.x, start.y);
-      return 1;
-    }
-  } else {
-    auto loaded = loadWaypoints(o.path);
-    if (auto* e = std::get_if<std::string>(&loaded)) {
-      std::fprintf(stderr, "explorb-sim: %s\n", e->c_str());
-      return 1;
-    }
-    waypoints = std::move(std::get<std::vector<Point2>>(loaded));
-  }
-  const std::vector<Point2> route = planRoute(planner, {start.x, start.y}, waypoints);
-  if (route.size() < 2) {
-    std::fprintf(stderr, "explorb-sim: none of the %zu waypoints is reachable from (%.2f, %.2f)\n", waypoints.size(),
-                 start.x, start.y);
+  auto planned = scriptedRoute(o.path, start, planner);
+  if (auto* e = std::get_if<std::string>(&planned)) {
+    std::fprintf(stderr, "explorb-sim: %s\n", e->c_str());
     return 1;
   }
-  std::printf("route: %zu waypoints, %zu path points, %.1f m\n", waypoints.size(), route.size(), routeLength(route));
+  const std::vector<Point2>& route = std::get<std::vector<Point2>>(planned);
 
   auto opened = TumRecorder::open(o.out, settings.camera);
   if (auto* e = std::get_if<std::string>(&opened)) {

@@ -9,9 +9,11 @@
 #include <cstdio>
 #include <thread>
 
+#include "sim_bridge/motion/PathFollower.hpp"
 #include "sim_bridge/sim/CanWheels.hpp"
 #include "sim_bridge/sim/Commands.hpp"
 #include "sim_bridge/sim/DdsBridge.hpp"
+#include "sim_bridge/sim/Waypoints.hpp"
 
 namespace explorb::sim {
 namespace {
@@ -59,6 +61,19 @@ int runCommand(const SimOptions& o, const LoadedWorld& world) {
     std::printf("wheels: CANopen drives 1 and 2 on UDP port %u <-> %s:%u (rt/cmd_vel ignored)\n", o.canLocalPort,
                 o.canHost.c_str(), o.canRemotePort);
   }
+  std::unique_ptr<PathFollower> script;  // --path: the base follows the planned route
+  if (!o.path.empty()) {
+    const PathPlanner planner(rasteriseCollision(world.world, {0.05F, 0.15F, 0.25F, 0.35F, 0.45F}, 0.05F),
+                              PlannerOptions{o.sim.limits.footprintRadius});
+    auto planned = scriptedRoute(o.path, o.sim.start, planner);
+    if (auto* e = std::get_if<std::string>(&planned)) {
+      std::fprintf(stderr, "explorb-sim: %s\n", e->c_str());
+      return 1;
+    }
+    script = std::make_unique<PathFollower>(std::get<std::vector<Point2>>(planned),
+                                            FollowerOptions{o.sim.limits.maxLinear, o.sim.limits.maxAngular});
+    std::printf("base: scripted along the route of %s (rt/cmd_vel ignored)\n", o.path.c_str());
+  }
   std::signal(SIGINT, onSignal);
   std::signal(SIGTERM, onSignal);
   std::printf("running on DDS domain %u at real-time factor %.2f%s\n", o.domain, o.realTimeFactor,
@@ -83,7 +98,7 @@ int runCommand(const SimOptions& o, const LoadedWorld& world) {
       // With CAN wheels the drives answer the bus at least every millisecond while we wait.
       auto timeout = static_cast<dds_duration_t>(aheadS * 1e9);
       if (wheels) timeout = std::min<dds_duration_t>(timeout, DDS_MSECS(1));
-      if (auto cmd = bridge.takeCommand(timeout > 0 ? timeout : 0); cmd && !wheels) {
+      if (auto cmd = bridge.takeCommand(timeout > 0 ? timeout : 0); cmd && !wheels && !script) {
         sim.command(cmd->v, cmd->w);
         lastCommandAt = sim.now();
       }
@@ -94,6 +109,11 @@ int runCommand(const SimOptions& o, const LoadedWorld& world) {
       double v = 0, w = 0;
       wheels->velocity(v, w);
       sim.command(v, w);
+    } else if (script) {
+      if (due.clock) {
+        const VelocityCmd cmd = script->done() ? VelocityCmd{} : script->update(sim.drive().pose);
+        sim.command(cmd.v, cmd.w);
+      }
     } else if (sim.now() - lastCommandAt > cmdTimeout) {
       sim.command(0, 0);  // the robot went quiet: stop the base
     }

@@ -3,6 +3,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <sstream>
 
@@ -74,6 +75,43 @@ std::vector<Point2> figureEight(const BasePose& start, const PathPlanner& planne
     if (fits) return points;
   }
   return {};
+}
+
+std::variant<std::vector<Point2>, std::string> scriptedRoute(const std::string& path, const BasePose& start,
+                                                             const PathPlanner& planner) {
+  std::vector<Point2> waypoints;
+  if (path.empty()) {
+    waypoints = figureEight(start, planner);
+    if (waypoints.empty()) {
+      return "no room for a figure-eight around (" + std::to_string(start.x) + ", " + std::to_string(start.y) +
+             "): give --pose elsewhere or --path";
+    }
+  } else {
+    auto loaded = loadWaypoints(path);
+    if (auto* e = std::get_if<std::string>(&loaded)) return *e;
+    waypoints = std::move(std::get<std::vector<Point2>>(loaded));
+  }
+  std::vector<Point2> route{{start.x, start.y}};
+  for (std::size_t i = 0; i < waypoints.size(); ++i) {
+    auto leg = planner.plan(route.back(), waypoints[i]);
+    if (!leg) {
+      std::printf("  waypoint %zu (%.2f, %.2f) is not safely reachable: skipped\n", i + 1, waypoints[i].x, waypoints[i].y);
+      continue;
+    }
+    route.insert(route.end(), leg->begin() + 1, leg->end());
+  }
+  if (route.size() < 2) {
+    return "none of the " + std::to_string(waypoints.size()) + " waypoints is reachable from (" + std::to_string(start.x) +
+           ", " + std::to_string(start.y) + ")";
+  }
+  std::printf("route: %zu waypoints, %zu path points, %.1f m\n", waypoints.size(), route.size(), routeLength(route));
+  return route;
+}
+
+double routeLength(const std::vector<Point2>& r) {
+  double len = 0;
+  for (std::size_t i = 1; i < r.size(); ++i) len += std::hypot(r[i].x - r[i - 1].x, r[i].y - r[i - 1].y);
+  return len;
 }
 
 }  // namespace explorb::sim

@@ -14,6 +14,13 @@ namespace explorb::sim {
 // The error names the file and, for text files, the line.
 std::variant<std::vector<Point2>, std::string> loadWaypoints(const std::string& path);
 
+// A scripted drive's route: the waypoints of `path` (or, when empty, a figure-eight around the start)
+// joined by planned collision-free legs into one polyline from the start; unreachable waypoints are
+// reported on stdout and skipped. The error says why there is no route.
+std::variant<std::vector<Point2>, std::string> scriptedRoute(const std::string& path, const BasePose& start,
+                                                             const PathPlanner& planner);
+double routeLength(const std::vector<Point2>& route);
+
 // Two loops, left then right, through the start, along its heading: the largest of a few sizes
 // whose every waypoint keeps a safe clearance; empty when not even the smallest fits.
 std::vector<Point2> figureEight(const BasePose& start, const PathPlanner& planner);

@@ -58,7 +58,7 @@ TEST(Config, ShippedFileIsValidAndHoldsTheDefaults) {
 
 TEST(Config, UnknownSectionAndKeyAreNamedWithTheAlternatives) {
   EXPECT_EQ(errorOf("rum: {duration_s: 1}\n"),
-            "test.yaml: unknown section 'rum'; expected one of: run, realtime, dds, can, demo");
+            "test.yaml: unknown section 'rum'; expected one of: run, realtime, dds, can, slam, demo");
   EXPECT_EQ(errorOf("realtime: {lock_memroy: true}\n"),
             "test.yaml: unknown key 'realtime.lock_memroy'; realtime accepts: lock_memory, "
             "prefault_heap_mib, sched_fifo, cpu_affinity, cpu_latency_qos");
@@ -76,7 +76,7 @@ TEST(Config, WrongTypesAreNamed) {
   EXPECT_EQ(errorOf("run: 5\n"),
             "test.yaml: run: expected a mapping of keys (duration_s), got \"5\"");
   EXPECT_EQ(errorOf("- a\n- b\n"),
-            "test.yaml: expected a mapping of sections (run, realtime, dds, can, demo), got a list");
+            "test.yaml: expected a mapping of sections (run, realtime, dds, can, slam, demo), got a list");
 }
 
 TEST(Config, OutOfRangeAndNonIntegerAreNamed) {
@@ -105,6 +105,16 @@ TEST(Config, CanEntriesAreChecked) {
   ASSERT_TRUE(std::holds_alternative<Options>(ok));
   EXPECT_EQ(std::get<Options>(ok).can.transport, "udp");
   EXPECT_EQ(std::get<Options>(ok).can.udpRemotePort, 21001u);
+}
+
+TEST(Config, SlamEntriesAreChecked) {
+  EXPECT_EQ(errorOf("slam: {enabled: maybe}\n"), "test.yaml: slam.enabled: expected true or false, got \"maybe\"");
+  EXPECT_EQ(errorOf("slam: {fx: 0}\n"), "test.yaml: slam.fx: expected a number in 1..100000 (px), got \"0\"");
+  const auto ok = parseConfig("slam: {enabled: true, cx: 320}\n", "test.yaml");
+  ASSERT_TRUE(std::holds_alternative<Options>(ok));
+  EXPECT_TRUE(std::get<Options>(ok).slam.enabled);
+  EXPECT_EQ(std::get<Options>(ok).slam.cx, 320.0);
+  EXPECT_EQ(std::get<Options>(ok).slam.fx, 525.0);
 }
 
 TEST(Config, BrokenYamlNamesTheLine) {

@@ -63,6 +63,8 @@ class Tracker {
   [[nodiscard]] const LocalMappingReport& lastMapping() const noexcept { return lastMapping_; }
   [[nodiscard]] const Map& map() const noexcept { return map_; }
   [[nodiscard]] TrackingState state() const noexcept { return state_; }
+  [[nodiscard]] const std::vector<float>& scales() const noexcept { return scales_; }
+  [[nodiscard]] const std::vector<float>& invSigma2() const noexcept { return invSigma2_; }
 
  private:
   void initialize(Frame& f);

@@ -26,3 +26,17 @@ add_test(NAME slam_house_route_ate COMMAND ${CMAKE_COMMAND} -DOFFLINE=${OFFLINE}
          -P ${CMAKE_CURRENT_SOURCE_DIR}/check_ate.cmake)
 set_tests_properties(slam_house_route_ate PROPERTIES LABELS integration TIMEOUT 900
                      SKIP_REGULAR_EXPRESSION "no AWS worlds under")
+
+# Live: explorb's tracking and local_mapping tasks on explorb-sim's camera over DDS (domain 132),
+# the simulated base scripted along the house route; every frame tracked, keyframes mapped.
+set(SLAM_CONFIG ${CMAKE_CURRENT_BINARY_DIR}/explorb-slam.yaml)
+file(WRITE ${SLAM_CONFIG} "dds: {domain_id: 132}\nslam: {enabled: true}\n")
+add_test(NAME slam_live_explorb_on_explorb_sim
+         COMMAND ${PROJECT_SOURCE_DIR}/tests/integration/dds/run_pair.sh 6 --
+                 $<TARGET_FILE:explorb-sim> run --world house --domain 132 --rtf 0.5 --duration 300
+                 --path ${PROJECT_SOURCE_DIR}/../shared/data/worlds/small-house/routes/route.yaml --
+                 ${CMAKE_COMMAND} "-DCMD=$<TARGET_FILE:explorb>|--config|${SLAM_CONFIG}|--self-check|--duration|30"
+                 -DEXPECT_EXIT=0 "-DEXPECT_OUTPUT=SLAM: [1-9][0-9][0-9]+ frames, [0-9]+ tracked, 0 lost .* [1-9][0-9]* keyframes \\([1-9][0-9]* mapped\\)"
+                 -P ${PROJECT_SOURCE_DIR}/tests/integration/expect_run.cmake)
+set_tests_properties(slam_live_explorb_on_explorb_sim PROPERTIES LABELS integration TIMEOUT 150
+                     SKIP_REGULAR_EXPRESSION "no AWS worlds under")

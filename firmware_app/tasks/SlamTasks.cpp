@@ -1,0 +1,57 @@
+#include "firmware_app/tasks/SlamTasks.hpp"
+
+#include <opencv2/imgproc.hpp>
+
+namespace explorb::app {
+
+TrackingTask::TrackingTask(sensors::CameraInput* in, const slam::RgbdCamera& cam, int width, int height, MappingPool& pool,
+                           MappingQueue& toMapping, MappingQueue& fromMapping, rt::TaskNotifier mapping)
+    : in_(in),
+      orb_(slam::OrbOptions{}, width, height),
+      tracker_(cam, orb_.scales(), orb_.invSigma2()),
+      gray_(height, width, CV_8UC1),
+      pool_(pool),
+      toMapping_(toMapping),
+      fromMapping_(fromMapping),
+      mapping_(mapping) {}
+
+void TrackingTask::run(const rt::TaskContext&) noexcept {
+  rt::PoolPtr<slam::MappingWork> done;
+  while (fromMapping_.try_pop(done)) {
+    tracker_.applyMapping(*done);
+    done.reset();
+    counters_.mapped.fetch_add(1, std::memory_order_relaxed);
+  }
+  sensors::CameraInput::FramePtr f;
+  if (in_ == nullptr || !in_->latest(f)) return;
+  const int w = static_cast<int>(f->width), h = static_cast<int>(f->height);
+  const cv::Mat rgb(h, w, CV_8UC3, f->color.data());
+  const cv::Mat depth(h, w, CV_16UC1, f->depth.data());
+  cv::cvtColor(rgb, gray_, cv::COLOR_RGB2GRAY);
+  slam::buildFrame(orb_, gray_, depth, 1000.0, rt::toSeconds(f->stamp), frame_);  // depth in mm
+  f.reset();  // the camera's frame back to its pool before the tracking proper
+  const slam::TrackingResult r = tracker_.track(frame_);
+  counters_.frames.fetch_add(1, std::memory_order_relaxed);
+  (r.state == slam::TrackingState::Ok ? counters_.tracked : counters_.lost).fetch_add(1, std::memory_order_relaxed);
+  counters_.state.store(static_cast<int>(r.state), std::memory_order_relaxed);
+  if (r.keyframe) {
+    counters_.keyframes.fetch_add(1, std::memory_order_relaxed);
+    // One work is out at most (the tracker waits for it), and the pool holds two.
+    rt::PoolPtr<slam::MappingWork> work = pool_.acquire();
+    if (work) {
+      tracker_.prepareMapping(*work);
+      if (toMapping_.try_push(std::move(work))) mapping_.notify();
+    }
+  }
+  counters_.mapPoints.store(static_cast<std::uint64_t>(tracker_.map().points()), std::memory_order_relaxed);
+}
+
+void LocalMappingTask::run(const rt::TaskContext&) noexcept {
+  rt::PoolPtr<slam::MappingWork> work;
+  while (in_.try_pop(work)) {
+    slam::runMapping(*work, cam_, scales_, invSigma2_, adjuster_, slam::TrackerOptions{}.mapping);
+    if (out_.try_push(std::move(work))) tracking_.notify();
+  }
+}
+
+}  // namespace explorb::app

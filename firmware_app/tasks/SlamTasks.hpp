@@ -1,0 +1,82 @@
+#pragma once
+// The SLAM's tasks (SPEC section 3), thin glue over the slam/ libraries:
+//   camera_input   (wq:dds_io)    DDS colour + depth paired into pooled frames, latest wins;
+//   tracking       (wq:tracking)  one run per frame: ORB features, Tracker::track, the keyframe
+//                                 decision; merges finished mapping work first;
+//   local_mapping  (wq:mapping)   one run per keyframe: triangulation and local BA on its own copy
+//                                 of the keyframe's window (slam/mapping/LocalMapping.hpp).
+// Tracking owns the map. Mapping work leaves and returns through two SPSC queues of pooled
+// MappingWork, so neither task ever waits for the other; while a keyframe's work is out the
+// tracker makes no new keyframe. Counters are atomics, readable from any thread.
+#include <atomic>
+#include <cstdint>
+
+#include <opencv2/core.hpp>
+
+#include "drivers/sensors/CameraInput.hpp"
+#include "firmware_app/slam/tracking/Tracker.hpp"
+#include "realtime/queues/ObjectPool.hpp"
+#include "realtime/queues/SpscQueue.hpp"
+#include "realtime/sched/Scheduler.hpp"
+#include "realtime/sched/Task.hpp"
+
+namespace explorb::app {
+
+using MappingPool = rt::ObjectPool<slam::MappingWork>;
+using MappingQueue = rt::SpscQueue<rt::PoolPtr<slam::MappingWork>>;
+
+struct SlamCounters {
+  std::atomic<std::uint64_t> frames{0}, tracked{0}, lost{0}, keyframes{0}, mapped{0}, mapPoints{0};
+  std::atomic<int> state{0};  // slam::TrackingState
+};
+
+class CameraInputTask final : public rt::Runnable {
+ public:
+  CameraInputTask(sensors::CameraInput* in, rt::TaskNotifier tracking) : in_(in), tracking_(tracking) {}
+  void run(const rt::TaskContext&) noexcept override {
+    if (in_ != nullptr && in_->poll() > 0) tracking_.notify();
+  }
+
+ private:
+  sensors::CameraInput* in_;  // null: no camera configured, the task idles
+  rt::TaskNotifier tracking_;
+};
+
+class TrackingTask final : public rt::Runnable {
+ public:
+  TrackingTask(sensors::CameraInput* in, const slam::RgbdCamera& cam, int width, int height, MappingPool& pool,
+               MappingQueue& toMapping, MappingQueue& fromMapping, rt::TaskNotifier mapping);
+  void run(const rt::TaskContext& ctx) noexcept override;
+  [[nodiscard]] const SlamCounters& counters() const noexcept { return counters_; }
+  [[nodiscard]] const slam::Tracker& tracker() const noexcept { return tracker_; }  // after the workers stopped
+
+ private:
+  sensors::CameraInput* in_;
+  slam::OrbExtractor orb_;
+  slam::Tracker tracker_;
+  slam::Frame frame_;
+  cv::Mat gray_;
+  MappingPool& pool_;
+  MappingQueue& toMapping_;
+  MappingQueue& fromMapping_;
+  rt::TaskNotifier mapping_;
+  SlamCounters counters_;
+};
+
+class LocalMappingTask final : public rt::Runnable {
+ public:
+  LocalMappingTask(const slam::RgbdCamera& cam, std::vector<float> scales, std::vector<float> invSigma2, MappingQueue& in,
+                   MappingQueue& out, rt::TaskNotifier tracking)
+      : cam_(cam), scales_(std::move(scales)), invSigma2_(std::move(invSigma2)), in_(in), out_(out), tracking_(tracking) {}
+  void run(const rt::TaskContext& ctx) noexcept override;
+
+ private:
+  slam::RgbdCamera cam_;
+  std::vector<float> scales_, invSigma2_;
+  slam::BundleAdjuster adjuster_;
+  MappingQueue& in_;
+  MappingQueue& out_;
+  rt::TaskNotifier tracking_;
+};
+
+}  // namespace explorb::app
