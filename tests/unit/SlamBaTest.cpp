@@ -10,6 +10,7 @@
 #include <atomic>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <random>
 #include <vector>
 
@@ -405,6 +406,26 @@ TEST(SlamBa, NothingFixedHoldsTheGaugeWithCameraZero) {
   EXPECT_LT(errors(sc).camMaxMm, 8.0);
 }
 
+// No thread may start after start-up: CHOLMOD's OpenMP regions stay on the calling thread.
+TEST(SlamBa, StartsNoThread) {
+  auto threads = [] {
+    std::size_t n = 0;
+    for ([[maybe_unused]] const auto& e : std::filesystem::directory_iterator("/proc/self/task")) ++n;
+    return n;
+  };
+  const std::size_t before = threads();
+  for (unsigned seed = 1; seed <= 3; ++seed) {
+    SceneSpec spec;
+    spec.cameras = 20;
+    spec.points = 2000;
+    spec.seed = seed;
+    Scene sc = makeScene(spec);
+    BundleAdjuster ba;
+    (void)ba.optimize(sc.cams, sc.pts, sc.obs, sc.cam);
+  }
+  EXPECT_EQ(threads(), before);
+}
+
 TEST(SlamCholmod, LogDeterminantMatchesEigenAndDoesNotOverflow) {
   std::mt19937 rng(11);
   std::normal_distribution<double> g(0, 1);
@@ -415,21 +436,20 @@ TEST(SlamCholmod, LogDeterminantMatchesEigenAndDoesNotOverflow) {
   CholmodFactor f;
   ASSERT_TRUE(f.factorize(As));
   const double eigen = std::log(A.determinant());
-  std::printf("[ logdet 50x50 ] cholmod %.12f, Eigen log(det) %.12f (%s)\n", f.logDeterminant(), eigen, f.supernodal() ? "supernodal" : "simplicial");
+  std::printf("[ logdet 50x50 ] cholmod %.12f, Eigen log(det) %.12f\n", f.logDeterminant(), eigen);
   EXPECT_NEAR(f.logDeterminant(), eigen, 1e-9 * std::abs(eigen));
   Eigen::VectorXd b = Eigen::VectorXd::LinSpaced(50, -1, 1), x;
   ASSERT_TRUE(f.solve(b, x));
   EXPECT_LT((A * x - b).norm(), 1e-10);
 
-  // Larger and denser: CHOLMOD goes supernodal (the other branch of the diagonal walk).
+  // Larger and dense (where CHOLMOD would choose supernodal; it is held simplicial: no OpenMP threads).
   Eigen::MatrixXd M2(300, 300);
   for (Eigen::Index i = 0; i < M2.size(); ++i) M2.data()[i] = g(rng);
   const Eigen::MatrixXd A2 = M2 * M2.transpose() / 300.0 + Eigen::MatrixXd::Identity(300, 300);
   CholmodFactor f2;
   ASSERT_TRUE(f2.factorize(SparseMatrixd(A2.sparseView())));
   const double eigen2 = std::log(A2.determinant());
-  std::printf("[ logdet 300x300 ] cholmod %.12f, Eigen log(det) %.12f (%s)\n", f2.logDeterminant(), eigen2, f2.supernodal() ? "supernodal" : "simplicial");
-  EXPECT_TRUE(f2.supernodal());
+  std::printf("[ logdet 300x300 ] cholmod %.12f, Eigen log(det) %.12f\n", f2.logDeterminant(), eigen2);
   EXPECT_NEAR(f2.logDeterminant(), eigen2, 1e-9 * std::abs(eigen2));
 
   // A path-graph Laplacian + I, n = 2000: eigenvalues 3 - 2 cos(k pi / n), det ~ e^1900.
@@ -447,8 +467,8 @@ TEST(SlamCholmod, LogDeterminantMatchesEigenAndDoesNotOverflow) {
   for (int k = 0; k < n; ++k) exact += std::log(3 - 2 * std::cos(k * kPi / n));
   CholmodFactor big;
   ASSERT_TRUE(big.factorize(L));
-  std::printf("[ logdet 2000x2000 path Laplacian + I ] cholmod %.9f, exact %.9f, exp(logdet) = %g (%s)\n", big.logDeterminant(), exact,
-              std::exp(big.logDeterminant()), big.supernodal() ? "supernodal" : "simplicial");
+  std::printf("[ logdet 2000x2000 path Laplacian + I ] cholmod %.9f, exact %.9f, exp(logdet) = %g\n", big.logDeterminant(), exact,
+              std::exp(big.logDeterminant()));
   EXPECT_TRUE(std::isinf(std::exp(exact)));  // det itself overflows a double
   EXPECT_NEAR(big.logDeterminant(), exact, 1e-9 * exact);
 

@@ -20,7 +20,11 @@ struct CholmodFactor::Impl {
   Impl() {
     cholmod_start(&common);
     common.print = 0;  // "not positive definite" is an answer here, not something to print
-    common.supernodal = CHOLMOD_AUTO;
+    // Simplicial: the supernodal factorisation runs OpenMP regions with a fixed 4 threads
+    // (CHOLMOD_OMP_NUM_THREADS, which omp_set_num_threads does not override), so it would start
+    // threads on the calling worker after start-up (SPEC section 3 forbids that) and compete with
+    // tracking for the two cores. BA's reduced camera systems and pose graphs are sparse enough.
+    common.supernodal = CHOLMOD_SIMPLICIAL;
   }
   ~Impl() {
     if (factor != nullptr) cholmod_free_factor(&factor, &common);
@@ -56,22 +60,12 @@ struct CholmodFactor::Impl {
            std::equal(inner.begin(), inner.end(), A.innerIndexPtr());
   }
 
-  // Visits the diagonal of the factor: L_jj (LL', supernodal or simplicial) or D_j (LDL').
+  // Visits the diagonal of the (simplicial) factor: L_jj (LL') or D_j (LDL').
   template <typename F>
   void forEachDiagonal(F&& f) const {
     const auto* x = static_cast<const double*>(factor->x);
-    if (factor->is_super) {
-      const auto* super = static_cast<const int*>(factor->super);
-      const auto* pi = static_cast<const int*>(factor->pi);
-      const auto* px = static_cast<const int*>(factor->px);
-      for (size_t s = 0; s < factor->nsuper; ++s) {
-        const int ncols = super[s + 1] - super[s], nrows = pi[s + 1] - pi[s];
-        for (int j = 0; j < ncols; ++j) f(x[px[s] + j * (nrows + 1)]);
-      }
-    } else {
-      const auto* p = static_cast<const int*>(factor->p);
-      for (int j = 0; j < n; ++j) f(x[p[j]]);
-    }
+    const auto* p = static_cast<const int*>(factor->p);
+    for (int j = 0; j < n; ++j) f(x[p[j]]);
   }
 };
 
@@ -145,6 +139,5 @@ double CholmodFactor::logDeterminant() const {
 bool CholmodFactor::factorized() const noexcept { return impl_->ok; }
 int CholmodFactor::rows() const noexcept { return impl_->n; }
 int CholmodFactor::analyses() const noexcept { return impl_->analyses; }
-bool CholmodFactor::supernodal() const noexcept { return impl_->factor != nullptr && impl_->factor->is_super; }
 
 }  // namespace explorb::slam

@@ -39,7 +39,6 @@ class CholmodFactor {
   [[nodiscard]] bool factorized() const noexcept;
   [[nodiscard]] int rows() const noexcept;
   [[nodiscard]] int analyses() const noexcept;  // symbolic analyses done so far (reuse check)
-  [[nodiscard]] bool supernodal() const noexcept;
 
  private:
   struct Impl;
