@@ -53,7 +53,8 @@ void printSlam(std::ostream& os, const Deployment& d) {
   if (d.camera() == nullptr) return;
   const SlamCounters& c = d.tracking().counters();
   const sensors::CameraInputCounters in = d.camera()->counters();
-  os << "SLAM: " << c.frames.load() << " frames, " << c.tracked.load() << " tracked, " << c.lost.load() << " lost ("
+  os << "SLAM: " << c.frames.load() << " frames, " << c.tracked.load() << " tracked, " << c.lost.load() << " lost, "
+     << c.waiting.load() << " before initialisation ("
      << slam::toString(static_cast<slam::TrackingState>(c.state.load())) << " at the end); " << c.keyframes.load()
      << " keyframes (" << c.mapped.load() << " mapped), " << c.mapPoints.load() << " map points; camera: "
      << in.published << " frames in, " << in.overwritten << " overwritten before tracking took them, "

@@ -32,7 +32,10 @@ void TrackingTask::run(const rt::TaskContext&) noexcept {
   f.reset();  // the camera's frame back to its pool before the tracking proper
   const slam::TrackingResult r = tracker_.track(frame_);
   counters_.frames.fetch_add(1, std::memory_order_relaxed);
-  (r.state == slam::TrackingState::Ok ? counters_.tracked : counters_.lost).fetch_add(1, std::memory_order_relaxed);
+  (r.state == slam::TrackingState::Ok     ? counters_.tracked
+   : r.state == slam::TrackingState::Lost ? counters_.lost
+                                          : counters_.waiting)
+      .fetch_add(1, std::memory_order_relaxed);
   counters_.state.store(static_cast<int>(r.state), std::memory_order_relaxed);
   if (r.keyframe) {
     counters_.keyframes.fetch_add(1, std::memory_order_relaxed);
@@ -44,6 +47,7 @@ void TrackingTask::run(const rt::TaskContext&) noexcept {
     }
   }
   counters_.mapPoints.store(static_cast<std::uint64_t>(tracker_.map().points()), std::memory_order_relaxed);
+  if (snapshots_.wanted()) snapshots_.publish(slam::takeSnapshot(tracker_.map()));  // O(map), on request only
 }
 
 void LocalMappingTask::run(const rt::TaskContext&) noexcept {

@@ -7,13 +7,15 @@
 //                                 of the keyframe's window (slam/mapping/LocalMapping.hpp).
 // Tracking owns the map. Mapping work leaves and returns through two SPSC queues of pooled
 // MappingWork, so neither task ever waits for the other; while a keyframe's work is out the
-// tracker makes no new keyframe. Counters are atomics, readable from any thread.
+// tracker makes no new keyframe. Counters are atomics, readable from any thread. A reader in another
+// task asks snapshots() for a consistent copy of the map; tracking takes it after its next frame.
 #include <atomic>
 #include <cstdint>
 
 #include <opencv2/core.hpp>
 
 #include "drivers/sensors/CameraInput.hpp"
+#include "firmware_app/slam/map/MapSnapshot.hpp"
 #include "firmware_app/slam/tracking/Tracker.hpp"
 #include "realtime/queues/ObjectPool.hpp"
 #include "realtime/queues/SpscQueue.hpp"
@@ -26,7 +28,8 @@ using MappingPool = rt::ObjectPool<slam::MappingWork>;
 using MappingQueue = rt::SpscQueue<rt::PoolPtr<slam::MappingWork>>;
 
 struct SlamCounters {
-  std::atomic<std::uint64_t> frames{0}, tracked{0}, lost{0}, keyframes{0}, mapped{0}, mapPoints{0};
+  std::atomic<std::uint64_t> frames{0}, tracked{0}, lost{0}, waiting{0};  // waiting: before initialisation
+  std::atomic<std::uint64_t> keyframes{0}, mapped{0}, mapPoints{0};
   std::atomic<int> state{0};  // slam::TrackingState
 };
 
@@ -49,6 +52,7 @@ class TrackingTask final : public rt::Runnable {
   void run(const rt::TaskContext& ctx) noexcept override;
   [[nodiscard]] const SlamCounters& counters() const noexcept { return counters_; }
   [[nodiscard]] const slam::Tracker& tracker() const noexcept { return tracker_; }  // after the workers stopped
+  [[nodiscard]] slam::SnapshotChannel& snapshots() noexcept { return snapshots_; }  // for one reader task
 
  private:
   sensors::CameraInput* in_;
@@ -61,6 +65,7 @@ class TrackingTask final : public rt::Runnable {
   MappingQueue& fromMapping_;
   rt::TaskNotifier mapping_;
   SlamCounters counters_;
+  slam::SnapshotChannel snapshots_;
 };
 
 class LocalMappingTask final : public rt::Runnable {

@@ -3,10 +3,13 @@
 // repeats every frame staying a rigid motion.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 
 #include "firmware_app/slam/map/Map.hpp"
+#include "firmware_app/slam/map/MapSnapshot.hpp"
+#include "firmware_app/slam/mapping/Culling.hpp"
 #include "firmware_app/slam/mapping/Triangulation.hpp"
 
 namespace explorb::slam {
@@ -104,6 +107,136 @@ TEST(Triangulation, MismatchedDescriptorsAreNotTriangulated) {
   changed->descriptors = ~changed->descriptors;  // every descriptor now differs in all 256 bits
   s.map.keyframe(1).features = changed;
   EXPECT_EQ(triangulateNewPoints(s.map, 1, s.cam, kScales), 0);
+}
+
+// `n` keyframes 0.1 m apart along x, every one seeing the same `points` close points (with depth,
+// octave 0) at the same keypoint index.
+Map sharedView(int n, int points) {
+  Map map;
+  RgbdCamera cam;
+  for (int k = 0; k < n; ++k) {
+    Frame f;
+    f.width = 640;
+    f.height = 480;
+    f.Tcw = cameraAt(0.1 * k, 0);
+    for (int i = 0; i < points; ++i) {
+      const Vec3 X(-1 + 2.0 * i / points, 0.3 * std::sin(i), 2.0);
+      const Vec3 uvr = cam.project(f.Tcw * X);
+      f.keypoints.emplace_back(static_cast<float>(uvr.x()), static_cast<float>(uvr.y()), 31.0F, -1.0F, 0.0F, 0);
+    }
+    f.descriptors = cv::Mat::zeros(points, 32, CV_8UC1);
+    f.depth.assign(static_cast<std::size_t>(points), 2.0F);
+    f.grid.build(f.keypoints, f.width, f.height);
+    std::vector<int> matched(static_cast<std::size_t>(points), -1);
+    for (int i = 0; k > 0 && i < points; ++i) matched[static_cast<std::size_t>(i)] = i;
+    const int id = map.addKeyFrame(f, matched);
+    for (int i = 0; k == 0 && i < points; ++i) (void)map.addPoint(Vec3(-1 + 2.0 * i / points, 0.3 * std::sin(i), 2.0), id, i);
+  }
+  return map;
+}
+
+TEST(Map, SpanningTreeCovisibilityAndErasure) {
+  Map map = sharedView(4, 20);
+  EXPECT_EQ(map.keyframe(1).parent, 0);
+  EXPECT_EQ(map.keyframe(0).covisibility.at(3), 20);
+  EXPECT_EQ(map.children(0).size(), 3U) << "every later keyframe shares most with keyframe 0 (first of the ties)";
+  map.erasePoint(5);
+  EXPECT_TRUE(map.point(5).bad);
+  EXPECT_TRUE(map.point(5).observations.empty());
+  EXPECT_EQ(map.keyframe(2).points[5], -1);
+  EXPECT_EQ(map.keyframe(0).covisibility.at(3), 19);
+  map.eraseKeyFrame(0);
+  EXPECT_FALSE(map.keyframe(0).bad) << "keyframe 0 holds the gauge";
+  const std::uint64_t v = map.version();
+  map.eraseKeyFrame(1);
+  EXPECT_TRUE(map.keyframe(1).bad);
+  EXPECT_GT(map.version(), v);
+  EXPECT_EQ(map.keyframe(0).covisibility.count(1), 0U);
+  for (int p = 0; p < map.points(); ++p) {
+    for (const auto& [kf, kp] : map.point(p).observations) EXPECT_NE(kf, 1) << "no dangling observation of the erased keyframe";
+  }
+  std::vector<int> covisible = map.covisible(2, 10);
+  std::sort(covisible.begin(), covisible.end());
+  EXPECT_EQ(covisible, (std::vector<int>{0, 3}));
+}
+
+TEST(Map, NormalsAndScaleRangesPredictTheLevel) {
+  Map map = sharedView(1, 10);
+  const MapPoint& p = map.point(0);
+  const double d = (p.Xw - cameraAt(0, 0).inverse().translation()).norm();
+  EXPECT_NEAR(p.maxDistance, d, 1e-9) << "first seen at octave 0: the finest level's distance";
+  EXPECT_NEAR(p.minDistance, d / std::pow(1.2, 7), 1e-9);
+  EXPECT_NEAR(p.normal.norm(), 1.0, 1e-12);
+  EXPECT_GT(p.normal.z(), 0.8);
+  EXPECT_EQ(map.predictLevel(p, d), 0);
+  EXPECT_EQ(map.predictLevel(p, d / std::pow(1.2, 3) * 1.01), 3);
+  EXPECT_EQ(map.predictLevel(p, d / 100), 7) << "clamped to the coarsest level";
+}
+
+TEST(Culling, PointsRarelyFoundWhereTheyShouldBeAreErased) {
+  Map map = sharedView(1, 4);
+  map.point(0).visible = 20, map.point(0).found = 2;   // 10 %: erased
+  map.point(1).visible = 20, map.point(1).found = 10;  // 50 %: kept
+  map.point(2).visible = 5, map.point(2).found = 0;    // too few frames in view to judge
+  std::vector<int> recent{0, 1, 2, 3};
+  EXPECT_EQ(cullRecentPoints(map, 0, recent), 1);
+  EXPECT_TRUE(map.point(0).bad);
+  EXPECT_FALSE(map.point(1).bad);
+  EXPECT_FALSE(map.point(2).bad);
+  EXPECT_EQ(recent, (std::vector<int>{1, 2, 3}));
+  EXPECT_EQ(cullRecentPoints(map, 3, recent), 0);
+  EXPECT_TRUE(recent.empty()) << "three keyframes on, the survivors leave probation";
+}
+
+TEST(Culling, RedundantKeyframesGoNeverTheFirstOrTheNewest) {
+  Map map = sharedView(6, 30);  // every point seen by all six: each keyframe is redundant
+  const int culled = cullKeyFrames(map, 5);
+  EXPECT_EQ(culled, 3);
+  EXPECT_FALSE(map.keyframe(0).bad);
+  EXPECT_FALSE(map.keyframe(5).bad);
+  int alive = 0;
+  for (int k = 0; k < map.keyframes(); ++k) alive += map.keyframe(k).bad ? 0 : 1;
+  EXPECT_EQ(alive, 6 - culled);
+  EXPECT_EQ(alive, 3) << "culling stops once the points are seen by three keyframes only";
+  Map sparse = sharedView(3, 30);  // two other observers at most: nothing is redundant
+  EXPECT_EQ(cullKeyFrames(sparse, 2), 0);
+}
+
+TEST(MapSnapshot, IsTheMapAtOneVersionAndStaysSo) {
+  Map map = sharedView(4, 20);
+  map.eraseKeyFrame(2);
+  const std::shared_ptr<const MapSnapshot> s = takeSnapshot(map);
+  EXPECT_EQ(s->version, map.version());
+  ASSERT_EQ(s->keyframes.size(), 3U) << "the culled keyframe is left out";
+  EXPECT_EQ(s->keyframes[2].id, 3);
+  EXPECT_EQ(s->points.size(), 20U);
+  EXPECT_EQ(s->points[7].observations.size(), 3U);
+  EXPECT_EQ(s->covisibility.size(), 3U) << "0-1, 0-3, 1-3";
+  // The map moves on; the snapshot does not.
+  const Vec3 before = s->points[7].Xw;
+  map.point(7).Xw += Vec3(1, 0, 0);
+  map.keyframe(3).Tcw = SE3::Identity();
+  map.erasePoint(8);
+  EXPECT_EQ(s->points[7].Xw, before);
+  EXPECT_FALSE(s->keyframes[2].Tcw.isApprox(SE3::Identity()));
+  EXPECT_EQ(s->points[8].observations.size(), 3U);
+  EXPECT_GT(map.version(), s->version);
+  EXPECT_EQ(s->keyframes[0].features.get(), map.keyframe(0).features.get()) << "features shared, not copied";
+}
+
+TEST(MapSnapshot, ChannelHandsTheNewestToTheReaderOnRequest) {
+  Map map = sharedView(2, 5);
+  SnapshotChannel channel;
+  SnapshotChannel::Ptr got;
+  EXPECT_FALSE(channel.wanted());
+  EXPECT_FALSE(channel.take(got));
+  channel.request();
+  ASSERT_TRUE(channel.wanted());
+  channel.publish(takeSnapshot(map));
+  EXPECT_FALSE(channel.wanted());
+  ASSERT_TRUE(channel.take(got));
+  EXPECT_EQ(got->version, map.version());
+  EXPECT_FALSE(channel.take(got)) << "one snapshot per request";
 }
 
 // The motion model composes the last pose with the inverse of the one before on every frame.

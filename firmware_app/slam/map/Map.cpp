@@ -1,6 +1,7 @@
 #include "firmware_app/slam/map/Map.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 namespace explorb::slam {
 
@@ -18,6 +19,15 @@ int Map::addKeyFrame(const Frame& f, const std::vector<int>& matched) {
   for (std::size_t i = 0; i < matched.size(); ++i) {
     if (matched[i] >= 0) addObservation(matched[i], id, static_cast<int>(i));
   }
+  KeyFrame& added = keyframes_.back();
+  int best = 0;
+  for (const auto& [other, w] : added.covisibility) {
+    if (w > best) {
+      best = w;
+      added.parent = other;
+    }
+  }
+  if (added.parent < 0 && id > 0) added.parent = id - 1;  // nothing shared (yet): the previous one
   ++version_;
   return id;
 }
@@ -28,6 +38,7 @@ int Map::addPoint(const Vec3& Xw, int keyframe, int keypoint) {
   const KeyFrame& kf = keyframes_[static_cast<std::size_t>(keyframe)];
   p.descriptor = kf.features->descriptors.row(keypoint).clone();
   p.octave = kf.features->keypoints[static_cast<std::size_t>(keypoint)].octave;
+  p.firstKeyframe = keyframe;
   points_.push_back(std::move(p));
   const int id = static_cast<int>(points_.size()) - 1;
   addObservation(id, keyframe, keypoint);
@@ -46,7 +57,27 @@ void Map::addObservation(int point, int keyframe, int keypoint) {
   }
   p.observations.emplace_back(keyframe, keypoint);
   kf.points[static_cast<std::size_t>(keypoint)] = point;
+  updateNormalAndRange(point);
   ++version_;
+}
+
+// ORB-SLAM2's UpdateNormalAndDepth: the mean direction from the observing cameras, and the
+// distances at which the first observation's octave maps to the pyramid's finest and coarsest level.
+void Map::updateNormalAndRange(int point) {
+  MapPoint& p = points_[static_cast<std::size_t>(point)];
+  if (p.observations.empty()) return;
+  Vec3 sum = Vec3::Zero();
+  for (const auto& [kf, kp] : p.observations) {
+    (void)kp;
+    sum += (p.Xw - keyframes_[static_cast<std::size_t>(kf)].Tcw.inverse().translation()).normalized();
+  }
+  p.normal = sum.normalized();
+  const auto& [kf0, kp0] = p.observations.front();
+  const KeyFrame& first = keyframes_[static_cast<std::size_t>(kf0)];
+  const double dist = (p.Xw - first.Tcw.inverse().translation()).norm();
+  const int level = first.features->keypoints[static_cast<std::size_t>(kp0)].octave;
+  p.maxDistance = dist * std::pow(scaleFactor_, level);
+  p.minDistance = p.maxDistance / std::pow(scaleFactor_, levels_ - 1);
 }
 
 void Map::eraseObservation(int point, int keyframe) {
@@ -64,6 +95,39 @@ void Map::eraseObservation(int point, int keyframe) {
   }
   if (p.observations.empty()) p.bad = true;
   ++version_;
+}
+
+int Map::predictLevel(const MapPoint& p, double distance) const {
+  const int level = static_cast<int>(std::ceil(std::log(p.maxDistance / distance) / std::log(scaleFactor_)));
+  return std::clamp(level, 0, levels_ - 1);
+}
+
+void Map::erasePoint(int point) {
+  MapPoint& p = points_[static_cast<std::size_t>(point)];
+  while (!p.observations.empty()) eraseObservation(point, p.observations.back().first);
+  p.bad = true;
+  ++version_;
+}
+
+void Map::eraseKeyFrame(int keyframe) {
+  KeyFrame& kf = keyframes_[static_cast<std::size_t>(keyframe)];
+  if (keyframe == 0 || kf.bad) return;
+  for (int p : kf.points) {
+    if (p >= 0) eraseObservation(p, keyframe);
+  }
+  for (KeyFrame& other : keyframes_) {
+    if (other.parent == keyframe) other.parent = kf.parent;
+  }
+  kf.bad = true;
+  ++version_;
+}
+
+std::vector<int> Map::children(int kf) const {
+  std::vector<int> out;
+  for (const KeyFrame& k : keyframes_) {
+    if (k.parent == kf && !k.bad) out.push_back(k.id);
+  }
+  return out;
 }
 
 void Map::covisible(int kf, std::size_t n, std::vector<int>& out) const {

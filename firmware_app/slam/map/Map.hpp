@@ -23,7 +23,11 @@ struct MapPoint {
   cv::Mat descriptor;                             // 1 x 32
   std::vector<std::pair<int, int>> observations;  // (keyframe, keypoint)
   int octave{0};                                  // of the first observation: predicts the search scale
+  Vec3 normal{0, 0, 1};                           // mean viewing direction (point minus camera centre)
+  double minDistance{0}, maxDistance{0};          // m: where ORB's pyramid can still see it
   bool bad{false};
+  int firstKeyframe{0};                           // the keyframe it was created in
+  int visible{1}, found{1};                       // frames it projected into / was matched in (culling)
   int lastSearchFrame{-1};                        // tracking's de-duplication mark
 };
 
@@ -34,10 +38,14 @@ struct KeyFrame {
   std::shared_ptr<const Frame> features;  // keypoints, descriptors, depth, grid: immutable
   std::vector<int> points;          // map point per keypoint, -1 = none
   std::map<int, int> covisibility;  // other keyframe -> shared map points
+  int parent{-1};                   // spanning tree: the keyframe it shared most points with when made
+  bool bad{false};                  // culled as redundant: no observations, out of every graph
 };
 
 class Map {
  public:
+  // The pyramid the keypoints came from: the scale ranges of the map points follow from it.
+  explicit Map(double scaleFactor = 1.2, int levels = 8) : scaleFactor_(scaleFactor), levels_(levels) {}
   // A keyframe from a tracked frame; `matched` gives the map point of each keypoint (-1 = none).
   int addKeyFrame(const Frame& f, const std::vector<int>& matched);
   int addPoint(const Vec3& Xw, int keyframe, int keypoint);
@@ -45,6 +53,15 @@ class Map {
   // Removes what `keyframe` saw of `point` (a rejected observation); a point seen by no keyframe
   // any more is marked bad.
   void eraseObservation(int point, int keyframe);
+  // Recomputes the point's normal and scale range (after its position or observations changed).
+  void updateNormalAndRange(int point);
+  // The pyramid level at which a point `distance` m away is expected (ORB-SLAM2's PredictScale).
+  [[nodiscard]] int predictLevel(const MapPoint& p, double distance) const;
+  // A point judged wrong: every observation removed, marked bad.
+  void erasePoint(int point);
+  // A redundant keyframe: every observation removed, its children in the spanning tree handed to
+  // its parent, marked bad. Never keyframe 0 (it holds the gauge).
+  void eraseKeyFrame(int keyframe);
 
   [[nodiscard]] KeyFrame& keyframe(int id) { return keyframes_[static_cast<std::size_t>(id)]; }
   [[nodiscard]] const KeyFrame& keyframe(int id) const { return keyframes_[static_cast<std::size_t>(id)]; }
@@ -61,11 +78,15 @@ class Map {
     return out;
   }
   [[nodiscard]] std::uint64_t version() const noexcept { return version_; }
+  // The spanning tree's children of `kf`.
+  [[nodiscard]] std::vector<int> children(int kf) const;
 
  private:
   std::vector<KeyFrame> keyframes_;
   std::vector<MapPoint> points_;
   std::uint64_t version_{0};
+  double scaleFactor_;
+  int levels_;
 };
 
 }  // namespace explorb::slam

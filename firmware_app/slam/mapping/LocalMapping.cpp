@@ -87,7 +87,9 @@ LocalMappingReport applyMapping(Map& map, const MappingWork& w) {
     if (!w.cams[c].fixed) map.keyframe(w.camKf[c]).Tcw = w.cams[c].Tcw;
   }
   for (std::size_t i = 0; i < w.pts.size(); ++i) {
-    if (w.ptId[i] >= 0 && !map.point(w.ptId[i]).bad) map.point(w.ptId[i]).Xw = w.pts[i].Xw;
+    if (w.ptId[i] < 0 || map.point(w.ptId[i]).bad) continue;
+    map.point(w.ptId[i]).Xw = w.pts[i].Xw;
+    map.updateNormalAndRange(w.ptId[i]);
   }
   thread_local std::vector<char> rejected;  // per created point: one of its two observations failed
   rejected.assign(w.created.size(), 0);

@@ -31,6 +31,7 @@ struct LocalMappingReport {
   int freeKeyframes{0}, fixedKeyframes{0}, points{0}, observations{0};
   int created{0};  // new points by triangulation
   int removed{0};  // observations rejected by the BA (applyMapping: those still present)
+  int culledPoints{0}, culledKeyframes{0};  // by the map's owner after the merge (mapping/Culling.hpp)
   BaReport ba;
 };
 

@@ -73,7 +73,7 @@ std::variant<std::vector<tum::StampedPose>, std::string> runSlam(const std::stri
   Frame frame;
   std::vector<tum::StampedPose> poses;
   std::vector<double> extractMs, trackMs, mappingMs;
-  int lost = 0, keyframes = 0;
+  int lost = 0, keyframes = 0, culledPoints = 0, culledKeyframes = 0;
   for (const tum::Frame& fr : ds.frames) {
     const cv::Mat gray = cv::imread(fr.rgbPath, cv::IMREAD_GRAYSCALE);
     const cv::Mat depth = cv::imread(fr.depthPath, cv::IMREAD_UNCHANGED);
@@ -91,6 +91,8 @@ std::variant<std::vector<tum::StampedPose>, std::string> runSlam(const std::stri
       tracker.prepareMapping(work);
       runMapping(work, cam, orb.scales(), orb.invSigma2(), adjuster, TrackerOptions{}.mapping);
       tracker.applyMapping(work);
+      culledPoints += tracker.lastMapping().culledPoints;
+      culledKeyframes += tracker.lastMapping().culledKeyframes;
       mappingMs.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t2).count());
       frame.Tcw = tracker.map().keyframe(work.keyframe).Tcw;  // the frame is the keyframe: its adjusted pose
     }
@@ -104,8 +106,10 @@ std::variant<std::vector<tum::StampedPose>, std::string> runSlam(const std::stri
     keyframes += r.keyframe ? 1 : 0;
   }
   const Percentiles e = percentiles(extractMs), t = percentiles(trackMs), m = percentiles(mappingMs);
-  std::printf("%zu frames: %zu tracked, %d not (LOST or before initialisation); %d keyframes, %d map points\n",
-              ds.frames.size(), poses.size(), lost, keyframes, tracker.map().points());
+  int points = 0;
+  for (int p = 0; p < tracker.map().points(); ++p) points += tracker.map().point(p).bad ? 0 : 1;
+  std::printf("%zu frames: %zu tracked, %d not (LOST or before initialisation); %d keyframes (%d culled), %d map points (%d culled)\n",
+              ds.frames.size(), poses.size(), lost, keyframes, culledKeyframes, points, culledPoints);
   std::printf("timing (ms)      p50      p99      max\n");
   std::printf("  ORB frame  %8.2f %8.2f %8.2f\n", e.p50, e.p99, e.max);
   std::printf("  tracking   %8.2f %8.2f %8.2f\n", t.p50, t.p99, t.max);

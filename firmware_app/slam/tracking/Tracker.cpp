@@ -15,7 +15,11 @@ const char* toString(TrackingState s) noexcept {
 }
 
 Tracker::Tracker(const RgbdCamera& cam, std::vector<float> scales, std::vector<float> invSigma2, const TrackerOptions& o)
-    : cam_(cam), scales_(std::move(scales)), invSigma2_(std::move(invSigma2)), o_(o) {}
+    : cam_(cam),
+      scales_(std::move(scales)),
+      invSigma2_(std::move(invSigma2)),
+      o_(o),
+      map_(scales_.size() > 1 ? static_cast<double>(scales_[1]) : 1.2, static_cast<int>(scales_.size())) {}
 
 void Tracker::initialize(Frame& f) {
   int withDepth = 0;
@@ -24,6 +28,7 @@ void Tracker::initialize(Frame& f) {
   f.Tcw = SE3::Identity();
   matched_.assign(f.size(), -1);
   insertKeyframe(f);
+  recentPoints_.clear();  // the first map is taken as it is (ORB-SLAM2 does not cull it either)
   lastTcw_ = f.Tcw;
   state_ = TrackingState::Ok;
 }
@@ -44,15 +49,21 @@ void Tracker::collectLocalPoints() {
   }
 }
 
-int Tracker::searchByProjection(const Frame& f, double radius) {
+int Tracker::searchByProjection(const Frame& f, double radius, bool countVisible) {
   int count = 0;
+  const Vec3 centre = f.Tcw.inverse().translation();
   for (int p : localPoints_) {
-    const MapPoint& mp = map_.point(p);
+    MapPoint& mp = map_.point(p);
     const Vec3 Xc = f.Tcw * mp.Xw;
     if (Xc.z() < 0.1) continue;
     const Vec3 uvr = cam_.project(Xc);
     if (uvr.x() < 0 || uvr.y() < 0 || uvr.x() >= f.width || uvr.y() >= f.height) continue;
-    const int level = mp.octave;
+    // ORB-SLAM2's frustum test: within the point's scale range and seen from its side (60 deg).
+    const Vec3 ray = mp.Xw - centre;
+    const double distance = ray.norm();
+    if (distance < 0.8 * mp.minDistance || distance > 1.2 * mp.maxDistance || ray.dot(mp.normal) < 0.5 * distance) continue;
+    if (countVisible) ++mp.visible;
+    const int level = map_.predictLevel(mp, distance);
     const double r = radius * static_cast<double>(scales_[static_cast<std::size_t>(level)]);
     f.grid.near(f.keypoints, uvr.x(), uvr.y(), r, std::max(0, level - 1), level + 1, candidates_);
     int best = 256, second = 256, bestIdx = -1;
@@ -129,7 +140,7 @@ void Tracker::insertKeyframe(const Frame& f) {
   for (std::size_t n = 0; n < fresh.size(); ++n) {
     if (static_cast<double>(fresh[n].first) > o_.closeDepth && n >= 100) break;
     const cv::KeyPoint& k = f.keypoints[static_cast<std::size_t>(fresh[n].second)];
-    (void)map_.addPoint(Twc * cam_.unproject(k.pt.x, k.pt.y, static_cast<double>(fresh[n].first)), kf, fresh[n].second);
+    recentPoints_.push_back(map_.addPoint(Twc * cam_.unproject(k.pt.x, k.pt.y, static_cast<double>(fresh[n].first)), kf, fresh[n].second));
   }
   referenceKf_ = kf;
   lastKfFrame_ = frameIndex_;
@@ -141,7 +152,11 @@ void Tracker::prepareMapping(MappingWork& w) {
 }
 
 void Tracker::applyMapping(const MappingWork& w) {
+  const int before = map_.points();
   lastMapping_ = slam::applyMapping(map_, w);
+  for (int p = before; p < map_.points(); ++p) recentPoints_.push_back(p);  // the triangulated ones
+  lastMapping_.culledPoints = cullRecentPoints(map_, w.keyframe, recentPoints_, o_.culling);
+  lastMapping_.culledKeyframes = cullKeyFrames(map_, w.keyframe, o_.culling);
   mappingOut_ = false;
   // Back before the next frame (on one thread): the last pose is the keyframe's, adjusted.
   if (w.keyframe == referenceKf_ && lastKfFrame_ == frameIndex_ && lastTrackedFrame_ == frameIndex_) {
@@ -195,7 +210,7 @@ TrackingResult Tracker::track(Frame& f) {
     }
   }
   if (inliers >= 10) {  // the local map again, with the refined pose and a tighter window
-    r.matches += searchByProjection(f, o_.refineRadius);
+    r.matches += searchByProjection(f, o_.refineRadius, true);
     inliers = optimize(f);
     if (!plausible(f)) inliers = 0;
   }
@@ -206,6 +221,9 @@ TrackingResult Tracker::track(Frame& f) {
     return r;
   }
   state_ = TrackingState::Ok;
+  for (int p : matched_) {
+    if (p >= 0) ++map_.point(p).found;
+  }
   // The motion model is a per-frame step: after a frame that did not track, start again from rest.
   velocity_ = lastTrackedFrame_ == frameIndex_ - 1 ? orthonormalised(f.Tcw * lastTcw_.inverse()) : SE3::Identity();
   lastTrackedFrame_ = frameIndex_;

@@ -14,10 +14,12 @@
 // thread offline, on the local-mapping task on the robot) and hands it back (applyMapping); while
 // a keyframe's work is out, no new keyframe is made (ORB-SLAM2's "local mapping idle" condition).
 //
-// Partial (issue 6 is open): no point or keyframe culling yet.
+// When the work comes back, recent points that tracking rarely finds and redundant keyframes are
+// culled (mapping/Culling.hpp).
 #include <vector>
 
 #include "firmware_app/slam/map/Map.hpp"
+#include "firmware_app/slam/mapping/Culling.hpp"
 #include "firmware_app/slam/mapping/LocalMapping.hpp"
 #include "firmware_app/slam/optim/PoseOptimizer.hpp"
 
@@ -41,6 +43,7 @@ struct TrackerOptions {
   int maxFramesBetweenKeyframes{10};  // ORB-SLAM2 waits fps (30) frames; a keyframe every third
                                       // of a second measured better on 7-Scenes
   LocalMappingOptions mapping;
+  CullingOptions culling;
 };
 
 struct TrackingResult {
@@ -69,7 +72,9 @@ class Tracker {
  private:
   void initialize(Frame& f);
   void collectLocalPoints();
-  int searchByProjection(const Frame& f, double radius);
+  // Matches local points into f within `radius` px (octave 0); `countVisible`: the final search of
+  // the frame, which counts the points that project into it (for culling).
+  int searchByProjection(const Frame& f, double radius, bool countVisible = false);
   int optimize(Frame& f);
   // Search and optimisation from a predicted pose; the inliers (matches: the search's count).
   int trackFrom(Frame& f, const SE3& predicted, double radius, int& matches);
@@ -93,6 +98,7 @@ class Tracker {
   std::vector<PoseMatch> poseMatches_;
   std::vector<int> poseMatchKeypoint_;
   std::vector<int> candidates_, localKeyframes_;
+  std::vector<int> recentPoints_;  // created in the last few keyframes, on probation (culling)
 };
 
 }  // namespace explorb::slam

@@ -26,6 +26,7 @@
 #include <variant>
 
 #include "firmware_app/slam/io/Tum.hpp"
+#include "firmware_app/slam/map/MapSnapshot.hpp"
 #include "firmware_app/slam/tracking/Tracker.hpp"
 #include "tests/benchmark/slam/SlamBench.hpp"
 #include "tests/support/AllocCounter.hpp"
@@ -110,6 +111,7 @@ std::string loadSequence(const std::string& dir, int maxFrames, Sequence& s) {
 
 struct Sample {
   double buildMs{0}, trackMs{0}, mappingMs{0};
+  double snapshotMs{-1};  // the last frame of a run: a map snapshot taken then
   std::uint64_t buildAllocs{0}, trackAllocs{0};
   std::size_t index{0};  // in its run
   bool keyframe{false};
@@ -158,6 +160,9 @@ std::vector<Sample> trackSequence(const Sequence& seq, MapShape& shape, int& los
     lost += r.state == TrackingState::Ok ? 0 : 1;
   }
   shape = shapeOf(tracker.map());
+  const auto t0 = Clock::now();
+  const auto snapshot = takeSnapshot(tracker.map());
+  out.back().snapshotMs = ms(t0, Clock::now());
   return out;
 }
 
@@ -179,6 +184,12 @@ void trackingRows(const std::vector<Sample>& samples, int runs, int lost, const 
   note("the local-mapping task's work (runMapping) is timed on its own below; the tracking task's share of it");
   note("(prepareMapping, applyMapping) is in its row. Every frame counts, each run's first (map initialisation) included.");
   if (samples.size() < 100) note("p99 of fewer than 100 frames is the largest frame time");
+  for (const Sample& s : samples) {
+    if (s.snapshotMs >= 0) {
+      std::printf("  map snapshot at the end of a run (%d keyframes, %d points): %.2f ms (taken on request by the tracking task)\n",
+                  shape.keyframes, shape.points, s.snapshotMs);
+    }
+  }
 }
 
 void allocationRows(const std::vector<Sample>& samples) {
