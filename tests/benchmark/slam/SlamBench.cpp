@@ -184,11 +184,14 @@ void trackingRows(const std::vector<Sample>& samples, int runs, int lost, const 
   note("the local-mapping task's work (runMapping) is timed on its own below; the tracking task's share of it");
   note("(prepareMapping, applyMapping) is in its row. Every frame counts, each run's first (map initialisation) included.");
   if (samples.size() < 100) note("p99 of fewer than 100 frames is the largest frame time");
+  std::vector<double> snapshot;
   for (const Sample& s : samples) {
-    if (s.snapshotMs >= 0) {
-      std::printf("  map snapshot at the end of a run (%d keyframes, %d points): %.2f ms (taken on request by the tracking task)\n",
-                  shape.keyframes, shape.points, s.snapshotMs);
-    }
+    if (s.snapshotMs >= 0) snapshot.push_back(s.snapshotMs);
+  }
+  if (!snapshot.empty()) {
+    std::printf("  map snapshot (takeSnapshot) of the final map, %d keyframes, %d points: median %.2f ms of %zu\n", shape.keyframes,
+                shape.points, stats(snapshot).p50, snapshot.size());
+    note("taken by the tracking task only when a reader asks (SnapshotChannel); it allocates, O(map)");
   }
 }
 
