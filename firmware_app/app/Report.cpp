@@ -56,7 +56,7 @@ void printSlam(std::ostream& os, const Deployment& d) {
   os << "SLAM: " << c.frames.load() << " frames, " << c.tracked.load() << " tracked, " << c.lost.load() << " lost, "
      << c.waiting.load() << " before initialisation ("
      << slam::toString(static_cast<slam::TrackingState>(c.state.load())) << " at the end); " << c.keyframes.load()
-     << " keyframes (" << c.mapped.load() << " mapped), " << c.mapPoints.load() << " map points; camera: "
+     << " keyframes (" << c.mapped.load() << " mapped, " << d.localMapping().interrupted() << " BAs cut short), " << c.mapPoints.load() << " map points; camera: "
      << in.published << " frames in, " << in.overwritten << " overwritten before tracking took them, "
      << in.poolEmpty + in.unpaired + in.wrongFormat + in.rejected << " lost on the way\n";
 }

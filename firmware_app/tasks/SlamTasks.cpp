@@ -5,7 +5,8 @@
 namespace explorb::app {
 
 TrackingTask::TrackingTask(sensors::CameraInput* in, const slam::RgbdCamera& cam, int width, int height, MappingPool& pool,
-                           MappingQueue& toMapping, MappingQueue& fromMapping, rt::TaskNotifier mapping)
+                           MappingQueue& toMapping, MappingQueue& fromMapping, rt::TaskNotifier mapping,
+                           std::atomic<bool>& interruptMapping)
     : in_(in),
       orb_(slam::OrbOptions{}, width, height),
       tracker_(cam, orb_.scales(), orb_.invSigma2()),
@@ -13,7 +14,8 @@ TrackingTask::TrackingTask(sensors::CameraInput* in, const slam::RgbdCamera& cam
       pool_(pool),
       toMapping_(toMapping),
       fromMapping_(fromMapping),
-      mapping_(mapping) {}
+      mapping_(mapping),
+      interruptMapping_(interruptMapping) {}
 
 void TrackingTask::run(const rt::TaskContext&) noexcept {
   rt::PoolPtr<slam::MappingWork> done;
@@ -37,6 +39,7 @@ void TrackingTask::run(const rt::TaskContext&) noexcept {
                                           : counters_.waiting)
       .fetch_add(1, std::memory_order_relaxed);
   counters_.state.store(static_cast<int>(r.state), std::memory_order_relaxed);
+  if (r.keyframeWaiting) interruptMapping_.store(true, std::memory_order_relaxed);
   if (r.keyframe) {
     counters_.keyframes.fetch_add(1, std::memory_order_relaxed);
     // One work is out at most (the tracker waits for it), and the pool holds two.
@@ -53,7 +56,9 @@ void TrackingTask::run(const rt::TaskContext&) noexcept {
 void LocalMappingTask::run(const rt::TaskContext&) noexcept {
   rt::PoolPtr<slam::MappingWork> work;
   while (in_.try_pop(work)) {
-    slam::runMapping(*work, cam_, scales_, invSigma2_, adjuster_, slam::TrackerOptions{}.mapping);
+    interrupt_.store(false, std::memory_order_relaxed);
+    slam::runMapping(*work, cam_, scales_, invSigma2_, adjuster_, slam::TrackerOptions{}.mapping, &interrupt_);
+    if (work->report.ba.interrupted) interrupted_.fetch_add(1, std::memory_order_relaxed);
     if (out_.try_push(std::move(work))) tracking_.notify();
   }
 }

@@ -7,7 +7,8 @@
 //                                 of the keyframe's window (slam/mapping/LocalMapping.hpp).
 // Tracking owns the map. Mapping work leaves and returns through two SPSC queues of pooled
 // MappingWork, so neither task ever waits for the other; while a keyframe's work is out the
-// tracker makes no new keyframe. Counters are atomics, readable from any thread. A reader in another
+// tracker makes no new keyframe, and when it needs one it interrupts the local bundle adjustment
+// between two iterations (ORB-SLAM2's abort flag) so the work comes back sooner. Counters are atomics, readable from any thread. A reader in another
 // task asks snapshots() for a consistent copy of the map; tracking takes it after its next frame.
 #include <atomic>
 #include <cstdint>
@@ -48,7 +49,8 @@ class CameraInputTask final : public rt::Runnable {
 class TrackingTask final : public rt::Runnable {
  public:
   TrackingTask(sensors::CameraInput* in, const slam::RgbdCamera& cam, int width, int height, MappingPool& pool,
-               MappingQueue& toMapping, MappingQueue& fromMapping, rt::TaskNotifier mapping);
+               MappingQueue& toMapping, MappingQueue& fromMapping, rt::TaskNotifier mapping,
+               std::atomic<bool>& interruptMapping);
   void run(const rt::TaskContext& ctx) noexcept override;
   [[nodiscard]] const SlamCounters& counters() const noexcept { return counters_; }
   [[nodiscard]] const slam::Tracker& tracker() const noexcept { return tracker_; }  // after the workers stopped
@@ -64,6 +66,7 @@ class TrackingTask final : public rt::Runnable {
   MappingQueue& toMapping_;
   MappingQueue& fromMapping_;
   rt::TaskNotifier mapping_;
+  std::atomic<bool>& interruptMapping_;
   SlamCounters counters_;
   slam::SnapshotChannel snapshots_;
 };
@@ -74,6 +77,9 @@ class LocalMappingTask final : public rt::Runnable {
                    MappingQueue& out, rt::TaskNotifier tracking)
       : cam_(cam), scales_(std::move(scales)), invSigma2_(std::move(invSigma2)), in_(in), out_(out), tracking_(tracking) {}
   void run(const rt::TaskContext& ctx) noexcept override;
+  // Set by tracking (a keyframe is waiting) or at shutdown: the BA stops after its current iteration.
+  [[nodiscard]] std::atomic<bool>& interrupt() noexcept { return interrupt_; }
+  [[nodiscard]] std::uint64_t interrupted() const noexcept { return interrupted_.load(std::memory_order_relaxed); }
 
  private:
   slam::RgbdCamera cam_;
@@ -82,6 +88,8 @@ class LocalMappingTask final : public rt::Runnable {
   MappingQueue& in_;
   MappingQueue& out_;
   rt::TaskNotifier tracking_;
+  std::atomic<bool> interrupt_{false};
+  std::atomic<std::uint64_t> interrupted_{0};
 };
 
 }  // namespace explorb::app

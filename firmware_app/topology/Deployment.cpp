@@ -86,10 +86,11 @@ rt::StepResult Deployment::startSlam() {
   mappingPool_ = std::make_unique<MappingPool>(static_cast<std::uint32_t>(table::kMappingWorkPool.capacity));
   mappingJobs_ = std::make_unique<MappingQueue>(table::kMappingJobs.capacity);
   mappingDone_ = std::make_unique<MappingQueue>(table::kMappingDone.capacity);
+  const slam::OrbExtractor pyramid(slam::OrbOptions{}, 640, 480);
+  localMapping_ = std::make_unique<LocalMappingTask>(cam, pyramid.scales(), pyramid.invSigma2(), *mappingJobs_, *mappingDone_,
+                                                     scheduler_->notifier("tracking"));
   tracking_ = std::make_unique<TrackingTask>(camera_.get(), cam, 640, 480, *mappingPool_, *mappingJobs_, *mappingDone_,
-                                             scheduler_->notifier("local_mapping"));
-  localMapping_ = std::make_unique<LocalMappingTask>(cam, tracking_->tracker().scales(), tracking_->tracker().invSigma2(),
-                                                     *mappingJobs_, *mappingDone_, scheduler_->notifier("tracking"));
+                                             scheduler_->notifier("local_mapping"), localMapping_->interrupt());
   cameraTask_ = std::make_unique<CameraInputTask>(camera_.get(), scheduler_->notifier("tracking"));
   return r;
 }
@@ -138,6 +139,7 @@ rt::StepResult Deployment::startCan() {
 }
 
 void Deployment::stop() noexcept {
+  if (localMapping_) localMapping_->interrupt().store(true);  // a BA in progress ends after its iteration
   scheduler_->stop();
   if (motor_) motor_->stopDrives(rt::monotonicNow());  // zero and shutdown before the bus closes
   // End of stream: the workers are joined, so the consumer drains what is still queued here, and

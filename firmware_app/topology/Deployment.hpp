@@ -47,6 +47,7 @@ class Deployment {
   [[nodiscard]] const DemoPool& payloadPool() const noexcept { return *pool_; }
   [[nodiscard]] MotorControlTask& motorControl() noexcept { return *motor_; }
   [[nodiscard]] const TrackingTask& tracking() const noexcept { return *tracking_; }
+  [[nodiscard]] const LocalMappingTask& localMapping() const noexcept { return *localMapping_; }
   [[nodiscard]] const sensors::CameraInput* camera() const noexcept { return camera_.get(); }
   // Overrun events not yet collected (main thread).
   bool nextOverrun(OverrunEvent& out) noexcept { return overruns_.try_pop(out); }

@@ -228,9 +228,13 @@ TrackingResult Tracker::track(Frame& f) {
   velocity_ = lastTrackedFrame_ == frameIndex_ - 1 ? orthonormalised(f.Tcw * lastTcw_.inverse()) : SE3::Identity();
   lastTrackedFrame_ = frameIndex_;
   lastTcw_ = f.Tcw;
-  if (!mappingOut_ && needKeyframe(f, inliers)) {
-    insertKeyframe(f);
-    r.keyframe = true;
+  if (needKeyframe(f, inliers)) {
+    if (mappingOut_) {
+      r.keyframeWaiting = true;
+    } else {
+      insertKeyframe(f);
+      r.keyframe = true;
+    }
   }
   r.state = state_;
   return r;

@@ -50,6 +50,7 @@ struct TrackingResult {
   TrackingState state{TrackingState::NotInitialized};
   int matches{0}, inliers{0};
   bool keyframe{false};
+  bool keyframeWaiting{false};  // a keyframe is due but the last one's mapping work is still out
 };
 
 class Tracker {
