@@ -1,5 +1,6 @@
 # firmware_app/: the onboard executable `explorb` and its components.
 add_subdirectory(slam)
+add_subdirectory(graph)
 find_package(yaml-cpp REQUIRED)
 
 # Configuration: options and their YAML loader with validation.
@@ -8,9 +9,9 @@ target_include_directories(explorb_config PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(explorb_config PRIVATE yaml-cpp explorb_warnings)
 
 # Tasks: thin glue scheduled by realtime/.
-add_library(explorb_tasks STATIC tasks/DemoPipeline.cpp tasks/MotorControlTask.cpp tasks/SlamTasks.cpp)
+add_library(explorb_tasks STATIC tasks/DemoPipeline.cpp tasks/MotorControlTask.cpp tasks/SlamTasks.cpp tasks/GraphTask.cpp)
 target_link_libraries(explorb_tasks PUBLIC explorb_rt_queues explorb_rt_sched explorb_can_device explorb_sensors
-                      explorb_slam_tracking PRIVATE explorb_warnings)
+                      explorb_slam_tracking explorb_graph explorb_dds PRIVATE explorb_warnings)
 
 # Topology: the task table and the wiring.
 add_library(explorb_topology STATIC topology/Deployment.cpp)

@@ -33,7 +33,7 @@ std::string Deployment::start() {
   processSteps_.push_back(startSlam());
   if (!scheduler_->bind("motor_control", *motor_) || !scheduler_->bind("heartbeat", heartbeat_) ||
       !scheduler_->bind("camera_input", *cameraTask_) || !scheduler_->bind("tracking", *tracking_) ||
-      !scheduler_->bind("local_mapping", *localMapping_) ||
+      !scheduler_->bind("local_mapping", *localMapping_) || !scheduler_->bind("graph_extraction", *graph_) ||
       !scheduler_->bind("demo_producer", *producer_) ||
       !scheduler_->bind("demo_consumer", *consumer_)) {
     return "the task table lacks a task the deployment binds";
@@ -92,6 +92,13 @@ rt::StepResult Deployment::startSlam() {
   tracking_ = std::make_unique<TrackingTask>(camera_.get(), cam, 640, 480, *mappingPool_, *mappingJobs_, *mappingDone_,
                                              scheduler_->notifier("local_mapping"), localMapping_->interrupt());
   cameraTask_ = std::make_unique<CameraInputTask>(camera_.get(), scheduler_->notifier("tracking"));
+  std::optional<dds::Writer<dds::PoseGraph>> graphWriter;
+  if (camera_ && participant_) {
+    auto w = dds::Writer<dds::PoseGraph>::create(*participant_, "rt/explorb/pose_graph", dds::QosProfile::Latched);
+    if (auto* ok = std::get_if<dds::Writer<dds::PoseGraph>>(&w)) graphWriter.emplace(std::move(*ok));
+    else r.message += "; rt/explorb/pose_graph refused: " + std::get<dds::Status>(w).message();
+  }
+  graph_ = std::make_unique<GraphTask>(tracking_->snapshots(), cam, pyramid.invSigma2(), std::move(graphWriter));
   return r;
 }
 

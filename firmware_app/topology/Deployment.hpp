@@ -11,6 +11,7 @@
 
 #include "firmware_app/config/Options.hpp"
 #include "firmware_app/tasks/DemoPipeline.hpp"
+#include "firmware_app/tasks/GraphTask.hpp"
 #include "firmware_app/tasks/HeartbeatTask.hpp"
 #include "firmware_app/tasks/MotorControlTask.hpp"
 #include "firmware_app/tasks/SlamTasks.hpp"
@@ -48,6 +49,7 @@ class Deployment {
   [[nodiscard]] MotorControlTask& motorControl() noexcept { return *motor_; }
   [[nodiscard]] const TrackingTask& tracking() const noexcept { return *tracking_; }
   [[nodiscard]] const LocalMappingTask& localMapping() const noexcept { return *localMapping_; }
+  [[nodiscard]] const GraphTask& graph() const noexcept { return *graph_; }
   [[nodiscard]] const sensors::CameraInput* camera() const noexcept { return camera_.get(); }
   // Overrun events not yet collected (main thread).
   bool nextOverrun(OverrunEvent& out) noexcept { return overruns_.try_pop(out); }
@@ -71,6 +73,7 @@ class Deployment {
   std::unique_ptr<CameraInputTask> cameraTask_;
   std::unique_ptr<TrackingTask> tracking_;
   std::unique_ptr<LocalMappingTask> localMapping_;
+  std::unique_ptr<GraphTask> graph_;
   std::unique_ptr<rt::Scheduler> scheduler_;
   std::unique_ptr<DemoPool> pool_;
   std::unique_ptr<DemoQueue> samples_;

@@ -30,6 +30,7 @@ inline constexpr rt::TaskSpec kTasks[] = {
     {"tracking",         "wq:tracking",    Trigger::Data,     0,                    33 * kNanosPerMilli, 50},
     {"camera_input",     "wq:dds_io",      Trigger::Periodic, 10 * kNanosPerMilli,  5 * kNanosPerMilli,  30},
     {"local_mapping",    "wq:mapping",     Trigger::Data,     0,                    300 * kNanosPerMilli, 10},
+    {"graph_extraction", "wq:mapping",     Trigger::Periodic, 500 * kNanosPerMilli, 100 * kNanosPerMilli, 20},
     {"heartbeat",        "wq:lp_default",  Trigger::Periodic, 100 * kNanosPerMilli, 1 * kNanosPerMilli,  20},
     {"demo_producer",    "wq:rate_ctrl",   Trigger::Periodic, 10 * kNanosPerMilli,  1 * kNanosPerMilli,  10},
     {"demo_consumer",    "wq:lp_default",  Trigger::Data,     0,                    5 * kNanosPerMilli,  10},

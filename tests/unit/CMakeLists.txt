@@ -54,3 +54,6 @@ explorb_unit_test(unit_slam_optim SOURCES SlamOptimTest.cpp LIBS explorb_slam_op
 explorb_unit_test(unit_slam_ba SOURCES SlamBaTest.cpp LIBS explorb_slam_ba)
 explorb_unit_test(unit_slam_mapping SOURCES SlamMappingTest.cpp LIBS explorb_slam_tracking)
 explorb_unit_test(unit_slam_frame SOURCES SlamFrameTest.cpp LIBS explorb_slam_tracking)
+explorb_unit_test(unit_graph_spanning_trees SOURCES GraphSpanningTreesTest.cpp LIBS explorb_graph)
+explorb_unit_test(unit_graph_extraction SOURCES GraphExtractionTest.cpp LIBS explorb_graph)
+explorb_unit_test(unit_graph_g2o SOURCES GraphG2oTest.cpp LIBS explorb_graph)

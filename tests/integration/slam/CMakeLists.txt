@@ -36,7 +36,7 @@ add_test(NAME slam_live_explorb_on_explorb_sim
                  $<TARGET_FILE:explorb-sim> run --world house --domain 132 --rtf 0.5 --duration 300
                  --path ${PROJECT_SOURCE_DIR}/../shared/data/worlds/small-house/routes/route.yaml --
                  ${CMAKE_COMMAND} "-DCMD=$<TARGET_FILE:explorb>|--config|${SLAM_CONFIG}|--self-check|--duration|30"
-                 -DEXPECT_EXIT=0 "-DEXPECT_OUTPUT=SLAM: [1-9][0-9][0-9]+ frames, [0-9]+ tracked, 0 lost, [0-9]+ before initialisation .* [1-9][0-9]* keyframes \\([1-9][0-9]* mapped, [0-9]+ BAs cut short\\)"
+                 -DEXPECT_EXIT=0 "-DEXPECT_OUTPUT=SLAM: [1-9][0-9][0-9]+ frames, [0-9]+ tracked, 0 lost, [0-9]+ before initialisation .* [1-9][0-9]* keyframes \\([1-9][0-9]* mapped, [0-9]+ BAs cut short\\).*pose graph: [1-9][0-9]* extracted \\([1-9][0-9]* published\\), the last with [1-9][0-9]* keyframes, [1-9][0-9]* edges"
                  -P ${PROJECT_SOURCE_DIR}/tests/integration/expect_run.cmake)
 set_tests_properties(slam_live_explorb_on_explorb_sim PROPERTIES LABELS integration TIMEOUT 150
                      SKIP_REGULAR_EXPRESSION "no AWS worlds under")

@@ -1,0 +1,56 @@
+#pragma once
+// graph_extraction (SPEC section 3: 2 Hz, budget 100 ms, wq:mapping): asks the tracking task for a
+// map snapshot, turns the one that arrived since the last run into the weighted pose graph
+// (graph/Extraction.hpp), scores it (log t(G), D-opt) and publishes rt/explorb/pose_graph; the
+// latest graph is kept for the decision task (latest()). Thin glue: the algorithms are graph/.
+#include <atomic>
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <vector>
+
+#include "drivers/dds/Endpoint.hpp"
+#include "drivers/dds/Types.hpp"
+#include "firmware_app/graph/PoseGraph.hpp"
+#include "firmware_app/slam/map/MapSnapshot.hpp"
+#include "realtime/queues/Mailbox.hpp"
+#include "realtime/sched/Task.hpp"
+
+namespace explorb::app {
+
+struct ScoredGraph {
+  graph::PoseGraph graph;
+  std::uint64_t mapVersion{0};
+  double logTrees{0}, dOptimality{0};
+};
+
+struct GraphCounters {
+  std::atomic<std::uint64_t> graphs{0}, published{0}, vertices{0}, edges{0};
+  std::atomic<double> logTrees{0}, dOptimality{0};
+};
+
+class GraphTask final : public rt::Runnable {
+ public:
+  GraphTask(slam::SnapshotChannel& snapshots, const slam::RgbdCamera& cam, std::vector<float> invSigma2,
+            std::optional<dds::Writer<dds::PoseGraph>> writer)
+      : snapshots_(snapshots), cam_(cam), invSigma2_(std::move(invSigma2)), writer_(std::move(writer)) {}
+  void run(const rt::TaskContext& ctx) noexcept override;
+  [[nodiscard]] const GraphCounters& counters() const noexcept { return counters_; }
+  // For the decision task (one reader): the newest graph since its last call.
+  [[nodiscard]] bool latest(std::shared_ptr<const ScoredGraph>& out) noexcept { return latest_.take(out); }
+
+ private:
+  void publish(const ScoredGraph& g, rt::Nanos now);
+
+  slam::SnapshotChannel& snapshots_;
+  slam::RgbdCamera cam_;
+  std::vector<float> invSigma2_;
+  std::optional<dds::Writer<dds::PoseGraph>> writer_;  // none without DDS
+  rt::Mailbox<std::shared_ptr<const ScoredGraph>> latest_;
+  std::uint64_t lastVersion_{~std::uint64_t{0}};
+  GraphCounters counters_;
+  std::vector<explorb_msgs_msg_dds__PoseGraphVertex_> vertices_;
+  std::vector<explorb_msgs_msg_dds__PoseGraphEdge_> edges_;
+};
+
+}  // namespace explorb::app
