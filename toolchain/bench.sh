@@ -19,6 +19,11 @@ echo "== build/bin/explorb-bench-slam (7scenes-50)"
 # keyframe, memory after 1000 keyframes, allocations per frame), cv::ORB as the ORB part's peer;
 # every row is skipped with a message when ../shared/data/rgbd/7scenes-50 is missing.
 build/bin/explorb-bench-slam
+echo "== build/bin/explorb-bench-dopt"
+# D-optimality on one core against issue 8's goals (sparse >= 100x the dense log-det at 1,000
+# vertices, <= 1 ms per candidate branch at 10,000); the dense baseline at 10,000 runs once
+# (minutes: --no-dense-10000 skips it).
+build/bin/explorb-bench-dopt
 echo "== build/bin/explorb-bench-can (UDP, native)"
 build/bin/explorb-bench-can --transport udp --seconds 10
 echo "== build/bin/explorb-bench-can (SocketCAN vcan0 in the hil VM: emulated time)"
