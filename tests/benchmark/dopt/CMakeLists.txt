@@ -2,10 +2,9 @@
 # vertices, on one core: one evaluation (sparse logSpanningTrees) next to the reference's dense
 # log-determinant (Eigen LLT and PartialPivLU), and candidate branches scored incrementally
 # (BaseGraph) next to a full evaluation. A timed tool; builds build/bin/explorb-bench-dopt.
-find_package(OpenMP REQUIRED COMPONENTS CXX)  # omp_set_num_threads(1): CHOLMOD's parallel regions on one core
 add_executable(explorb-bench-dopt DoptBench.cpp)
 target_include_directories(explorb-bench-dopt PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(explorb-bench-dopt PRIVATE explorb_graph OpenMP::OpenMP_CXX explorb_warnings)
+target_link_libraries(explorb-bench-dopt PRIVATE explorb_graph explorb_warnings)
 
 # Smoke run (labelled "benchmark", so the release test preset skips it): 100 and 1,000 vertices,
 # dense baseline included; fails only if a result disagrees (sparse vs dense, incremental vs full)

@@ -11,7 +11,6 @@
 //      and full must agree (relative 1e-9).
 //   explorb-bench-dopt [--max-vertices N] [--candidates N] [--no-dense-10000]
 // Goals missed still exit 0; a disagreement (or a failed factorisation) exits 1; bad arguments exit 2.
-#include <omp.h>
 #include <sched.h>
 #include <sys/resource.h>
 
@@ -29,6 +28,7 @@
 #include <vector>
 
 #include "firmware_app/graph/SpanningTrees.hpp"
+#include "tests/support/PinCpu.hpp"
 
 namespace explorb::bench {
 namespace {
@@ -85,23 +85,6 @@ long involuntarySwitches() {
   return getrusage(RUSAGE_THREAD, &u) == 0 ? u.ru_nivcsw : -1;
 }
 
-// Pins the process to the CPU it runs on (one core) and OpenMP (CHOLMOD, Eigen) to one thread. The CPU, or -1.
-int pinToOneCore() {
-  cpu_set_t allowed;
-  CPU_ZERO(&allowed);
-  if (sched_getaffinity(0, sizeof allowed, &allowed) != 0) return -1;
-  int cpu = sched_getcpu();
-  if (cpu < 0 || !CPU_ISSET(cpu, &allowed)) {
-    cpu = -1;
-    for (int c = 0; c < CPU_SETSIZE && cpu < 0; ++c) cpu = CPU_ISSET(c, &allowed) ? c : -1;
-  }
-  cpu_set_t one;
-  CPU_ZERO(&one);
-  CPU_SET(cpu, &one);
-  if (cpu < 0 || sched_setaffinity(0, sizeof one, &one) != 0) return -1;
-  omp_set_num_threads(1);
-  return cpu;
-}
 
 double odometryWeight(int v) { return 1.0 + v % 7; }
 
@@ -363,8 +346,8 @@ int main(int argc, char** argv) {
   for (const int n : {100, 1000, 10000}) {
     if (n <= maxVertices) sizes.push_back(n);
   }
-  const int cpu = pinToOneCore();
-  std::printf("explorb-bench-dopt: %s; OpenMP threads: 1; Eigen %d.%d.%d (%s)\n",
+  const int cpu = explorb::test::pinToOneCore();
+  std::printf("explorb-bench-dopt: %s; Eigen %d.%d.%d (%s)\n",
               cpu >= 0 ? ("pinned to CPU " + std::to_string(cpu)).c_str() : "NOT pinned (sched_setaffinity failed)", EIGEN_WORLD_VERSION,
               EIGEN_MAJOR_VERSION, EIGEN_MINOR_VERSION, Eigen::SimdInstructionSetsInUse());
   if (std::FILE* f = std::fopen("/proc/loadavg", "r")) {

@@ -3,13 +3,12 @@
 # the ORB part, memory after N keyframes, heap allocations per frame after warm-up (the counter of
 # tests/support). A timed tool; builds build/bin/explorb-bench-slam.
 find_package(OpenCV REQUIRED COMPONENTS core imgcodecs features2d)
-find_package(OpenMP REQUIRED COMPONENTS CXX)  # omp_set_num_threads(1): CHOLMOD's parallel regions on one core
 add_executable(explorb-bench-slam SlamBench.cpp SlamBenchMemory.cpp $<TARGET_OBJECTS:explorb_test_alloc_counter>)
 target_include_directories(explorb-bench-slam PRIVATE ${PROJECT_SOURCE_DIR})
 # The folder holding rgbd/ (as the SLAM tests: the source tree's ../shared/data), unless $EXPLORB_DATA_DIR.
 target_compile_definitions(explorb-bench-slam PRIVATE EXPLORB_DEFAULT_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")
 target_link_libraries(explorb-bench-slam PRIVATE
-  explorb_slam_tracking explorb_slam_eval opencv_imgcodecs opencv_features2d OpenMP::OpenMP_CXX explorb_warnings)
+  explorb_slam_tracking explorb_slam_eval opencv_imgcodecs opencv_features2d explorb_warnings)
 
 # Smoke run (labelled "benchmark", so the release test preset skips it): the first 40 frames of
 # 7scenes-50 and a 100-keyframe map; skipped when the data is missing, fails only if the program

@@ -9,9 +9,8 @@
 //      tests/support/AllocCounter (C++ operator new on this thread).
 //   explorb-bench-slam [--tum DIR] [--frames N] [--keyframes N]
 // DIR defaults to $EXPLORB_DATA_DIR/rgbd/7scenes-50, else the source tree's
-// ../shared/data/rgbd/7scenes-50. The process is pinned to one CPU and OpenCV and OpenMP (CHOLMOD)
+// ../shared/data/rgbd/7scenes-50. The process is pinned to one CPU and OpenCV
 // run one thread. Goals missed still exit 0; bad arguments exit 2; unreadable data exits 1.
-#include <omp.h>
 #include <sched.h>
 
 #include <algorithm>
@@ -30,6 +29,7 @@
 #include "firmware_app/slam/tracking/Tracker.hpp"
 #include "tests/benchmark/slam/SlamBench.hpp"
 #include "tests/support/AllocCounter.hpp"
+#include "tests/support/PinCpu.hpp"
 
 namespace explorb::bench {
 
@@ -64,23 +64,10 @@ const char* kUsage =
 double ms(Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double, std::milli>(b - a).count(); }
 const char* verdict(bool ok) { return ok ? "ok" : "MISSED"; }
 
-// Pins the process to the CPU it runs on (one core), OpenCV and OpenMP to one thread. The CPU, or -1.
+// One core: the process pinned, OpenCV on one thread (CHOLMOD, simplicial here, starts none).
 int pinToOneCore() {
-  cpu_set_t allowed;
-  CPU_ZERO(&allowed);
-  if (sched_getaffinity(0, sizeof allowed, &allowed) != 0) return -1;
-  int cpu = sched_getcpu();
-  if (cpu < 0 || !CPU_ISSET(cpu, &allowed)) {
-    cpu = -1;
-    for (int c = 0; c < CPU_SETSIZE && cpu < 0; ++c) cpu = CPU_ISSET(c, &allowed) ? c : -1;
-  }
-  cpu_set_t one;
-  CPU_ZERO(&one);
-  CPU_SET(cpu, &one);
-  if (cpu < 0 || sched_setaffinity(0, sizeof one, &one) != 0) return -1;
   cv::setNumThreads(1);
-  omp_set_num_threads(1);
-  return cpu;
+  return test::pinToOneCore();
 }
 
 std::string loadSequence(const std::string& dir, int maxFrames, Sequence& s) {
@@ -363,7 +350,7 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "explorb-bench-slam: every row skipped: cannot load the sequence: %s\n", e.c_str());
     return 1;
   }
-  std::printf("  %zu frames %dx%d, fx %.1f; %s; OpenCV and OpenMP threads: 1\n", seq.gray.size(), seq.gray.front().cols,
+  std::printf("  %zu frames %dx%d, fx %.1f; %s; OpenCV threads: 1\n", seq.gray.size(), seq.gray.front().cols,
               seq.gray.front().rows, seq.cam.fx, cpu >= 0 ? ("pinned to CPU " + std::to_string(cpu)).c_str() : "NOT pinned (sched_setaffinity failed)");
   if (seq.gray.front().cols != 640 || seq.gray.front().rows != 480) note("the goals are for 640x480 frames");
 
