@@ -406,23 +406,25 @@ TEST(SlamBa, NothingFixedHoldsTheGaugeWithCameraZero) {
   EXPECT_LT(errors(sc).camMaxMm, 8.0);
 }
 
-// No thread may start after start-up: CHOLMOD's OpenMP regions stay on the calling thread.
-TEST(SlamBa, StartsNoThread) {
+// No thread may start after start-up. A dense 300 x 300 system is one CHOLMOD would factorise
+// supernodally, with OpenMP threads (CHOLMOD_AUTO did, on the first BA of 20 keyframes): held
+// simplicial, it starts none. (Small on purpose: this also runs under the sanitizers.)
+TEST(SlamCholmod, StartsNoThread) {
   auto threads = [] {
     std::size_t n = 0;
     for ([[maybe_unused]] const auto& e : std::filesystem::directory_iterator("/proc/self/task")) ++n;
     return n;
   };
+  std::mt19937 rng(4);
+  std::normal_distribution<double> g(0, 1);
+  Eigen::MatrixXd M(300, 300);
+  for (Eigen::Index i = 0; i < M.size(); ++i) M.data()[i] = g(rng);
+  const Eigen::MatrixXd A = M * M.transpose() / 300.0 + Eigen::MatrixXd::Identity(300, 300);
   const std::size_t before = threads();
-  for (unsigned seed = 1; seed <= 3; ++seed) {
-    SceneSpec spec;
-    spec.cameras = 20;
-    spec.points = 2000;
-    spec.seed = seed;
-    Scene sc = makeScene(spec);
-    BundleAdjuster ba;
-    (void)ba.optimize(sc.cams, sc.pts, sc.obs, sc.cam);
-  }
+  CholmodFactor f;
+  ASSERT_TRUE(f.factorize(SparseMatrixd(A.sparseView())));
+  Eigen::VectorXd x;
+  ASSERT_TRUE(f.solve(Eigen::VectorXd::Ones(300), x));
   EXPECT_EQ(threads(), before);
 }
 
