@@ -1,9 +1,9 @@
 #include "firmware_app/slam/eval/Ate.hpp"
 
-#include <Eigen/SVD>
-
 #include <algorithm>
 #include <cmath>
+
+#include "firmware_app/slam/geometry/RigidAlignment.hpp"
 
 namespace explorb::slam::eval {
 
@@ -37,22 +37,17 @@ std::variant<AteResult, std::string> absoluteTrajectoryError(const std::vector<t
     return "only " + std::to_string(pairs.size()) + " poses associate within " + std::to_string(maxDifference) +
            " s (expected at least 3: are both trajectories on the same clock?)";
   }
-  // Umeyama without scale: R = U diag(1, 1, det(U V^T)) V^T on the centred cross-covariance.
-  Eigen::Vector3d muRef = Eigen::Vector3d::Zero(), muEst = Eigen::Vector3d::Zero();
+  // Horn / Umeyama without scale (geometry/RigidAlignment): estimate -> reference. Collinear
+  // positions (a straight run) have no unique alignment, but any of the minimisers gives the error.
+  std::vector<Eigen::Vector3d> ref, est;
+  ref.reserve(pairs.size());
+  est.reserve(pairs.size());
   for (const auto& [r, e] : pairs) {
-    muRef += r;
-    muEst += e;
+    ref.push_back(r);
+    est.push_back(e);
   }
-  muRef /= static_cast<double>(pairs.size());
-  muEst /= static_cast<double>(pairs.size());
-  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
-  for (const auto& [r, e] : pairs) cov += (r - muRef) * (e - muEst).transpose();
-  const Eigen::JacobiSVD<Eigen::Matrix3d> svd(cov, Eigen::ComputeFullU | Eigen::ComputeFullV);
-  Eigen::Matrix3d s = Eigen::Matrix3d::Identity();
-  if ((svd.matrixU() * svd.matrixV().transpose()).determinant() < 0) s(2, 2) = -1;
   AteResult out;
-  out.alignment.linear() = svd.matrixU() * s * svd.matrixV().transpose();
-  out.alignment.translation() = muRef - out.alignment.linear() * muEst;
+  out.alignment = fitRigid(est, ref).T;
   std::vector<double> errors;
   errors.reserve(pairs.size());
   double sum = 0, sum2 = 0;
