@@ -66,6 +66,8 @@ const std::vector<Entry>& schema() {
       {"slam", "fy", Kind::Number, 1, 1e5, "px", [](Options& o, double v) { o.slam.fy = v; }},
       {"slam", "cx", Kind::Number, 0, 1e5, "px", [](Options& o, double v) { o.slam.cx = v; }},
       {"slam", "cy", Kind::Number, 0, 1e5, "px", [](Options& o, double v) { o.slam.cy = v; }},
+      {"slam", "vocabulary", Kind::Text, 0, 4096, "characters (a file path, or none)", nullptr,
+       [](Options& o, const std::string& v) { o.slam.vocabulary = v; }},
       {"demo", "payload_kib", Kind::Integer, 1, 16384, "KiB",
        [](Options& o, double v) { o.demo.payloadKiB = static_cast<std::uint32_t>(v); }},
   };

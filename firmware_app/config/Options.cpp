@@ -16,7 +16,7 @@ void Options::print(std::ostream& os) const {
      << "\n  udp_remote_port: " << can.udpRemotePort << "\n  left_node: " << can.leftNode
      << "\n  right_node: " << can.rightNode << "\n  counts_per_rev: " << can.countsPerRev << "\n"
      << "slam:\n  enabled: " << b(slam.enabled) << "\n  fx: " << slam.fx << "\n  fy: " << slam.fy << "\n  cx: " << slam.cx
-     << "\n  cy: " << slam.cy << "\n"
+     << "\n  cy: " << slam.cy << "\n  vocabulary: \"" << slam.vocabulary << "\"\n"
      << "demo:\n  payload_kib: " << demo.payloadKiB << "\n";
 }
 

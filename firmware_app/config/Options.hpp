@@ -39,6 +39,8 @@ struct CanOptions {
 struct SlamOptions {
   bool enabled{false};  // slam.enabled: track the RGB-D camera from DDS (rt/camera/{color,depth}/image_raw)
   double fx{525}, fy{525}, cx{319.5}, cy{239.5};  // slam.fx, .fy, .cx, .cy: the camera's pinhole (px)
+  std::string vocabulary;  // slam.vocabulary: the ORB vocabulary file; empty: the shipped one; none: no
+                           // place recognition (no relocalisation, no loop closing)
 };
 
 struct DemoOptions {

@@ -4,26 +4,48 @@
 
 namespace explorb::app {
 
-TrackingTask::TrackingTask(sensors::CameraInput* in, const slam::RgbdCamera& cam, int width, int height, MappingPool& pool,
-                           MappingQueue& toMapping, MappingQueue& fromMapping, rt::TaskNotifier mapping,
-                           std::atomic<bool>& interruptMapping)
+TrackingTask::TrackingTask(sensors::CameraInput* in, const slam::RgbdCamera& cam, int width, int height, const TrackingLinks& links,
+                           const slam::Vocabulary* vocabulary)
     : in_(in),
       orb_(slam::OrbOptions{}, width, height),
-      tracker_(cam, orb_.scales(), orb_.invSigma2()),
+      tracker_(cam, orb_.scales(), orb_.invSigma2(), slam::TrackerOptions{}, vocabulary),
       gray_(height, width, CV_8UC1),
-      pool_(pool),
-      toMapping_(toMapping),
-      fromMapping_(fromMapping),
-      mapping_(mapping),
-      interruptMapping_(interruptMapping) {}
+      links_(links) {}
+
+// A loop's result merged; a closed loop's global BA sent out in the same message.
+void TrackingTask::mergeLoopWork() {
+  rt::PoolPtr<LoopJob> job;
+  while (links_.fromLoop.try_pop(job)) {
+    if (job->globalBa) {
+      if (tracker_.applyGlobalBa(job->ba)) counters_.globalBas.fetch_add(1, std::memory_order_relaxed);
+    } else if (tracker_.applyLoop(job->loop)) {
+      counters_.loopsClosed.fetch_add(1, std::memory_order_relaxed);
+      job->globalBa = true;
+      tracker_.prepareGlobalBa(job->ba);
+      if (links_.toLoop.try_push(std::move(job))) links_.loop.notify();
+    } else {
+      counters_.loopsRejected.fetch_add(1, std::memory_order_relaxed);
+    }
+    job.reset();
+  }
+  if (tracker_.loopDue()) {
+    job = links_.loopPool.acquire();
+    if (job) {
+      job->globalBa = false;
+      tracker_.prepareLoop(job->loop);
+      if (links_.toLoop.try_push(std::move(job))) links_.loop.notify();
+    }
+  }
+}
 
 void TrackingTask::run(const rt::TaskContext&) noexcept {
   rt::PoolPtr<slam::MappingWork> done;
-  while (fromMapping_.try_pop(done)) {
+  while (links_.fromMapping.try_pop(done)) {
     tracker_.applyMapping(*done);
     done.reset();
     counters_.mapped.fetch_add(1, std::memory_order_relaxed);
   }
+  mergeLoopWork();
   sensors::CameraInput::FramePtr f;
   if (in_ == nullptr || !in_->latest(f)) return;
   const int w = static_cast<int>(f->width), h = static_cast<int>(f->height);
@@ -39,14 +61,15 @@ void TrackingTask::run(const rt::TaskContext&) noexcept {
                                           : counters_.waiting)
       .fetch_add(1, std::memory_order_relaxed);
   counters_.state.store(static_cast<int>(r.state), std::memory_order_relaxed);
-  if (r.keyframeWaiting) interruptMapping_.store(true, std::memory_order_relaxed);
+  if (r.keyframeWaiting) links_.interruptMapping.store(true, std::memory_order_relaxed);
+  if (r.relocalised) counters_.relocalisations.fetch_add(1, std::memory_order_relaxed);
   if (r.keyframe) {
     counters_.keyframes.fetch_add(1, std::memory_order_relaxed);
     // One work is out at most (the tracker waits for it), and the pool holds two.
-    rt::PoolPtr<slam::MappingWork> work = pool_.acquire();
+    rt::PoolPtr<slam::MappingWork> work = links_.mappingPool.acquire();
     if (work) {
       tracker_.prepareMapping(*work);
-      if (toMapping_.try_push(std::move(work))) mapping_.notify();
+      if (links_.toMapping.try_push(std::move(work))) links_.mapping.notify();
     }
   }
   counters_.mapPoints.store(static_cast<std::uint64_t>(tracker_.map().points()), std::memory_order_relaxed);
@@ -60,6 +83,18 @@ void LocalMappingTask::run(const rt::TaskContext&) noexcept {
     slam::runMapping(*work, cam_, scales_, invSigma2_, adjuster_, slam::TrackerOptions{}.mapping, &interrupt_);
     if (work->report.ba.interrupted) interrupted_.fetch_add(1, std::memory_order_relaxed);
     if (out_.try_push(std::move(work))) tracking_.notify();
+  }
+}
+
+void LoopClosingTask::run(const rt::TaskContext&) noexcept {
+  rt::PoolPtr<LoopJob> job;
+  while (in_.try_pop(job)) {
+    if (job->globalBa) {
+      slam::runGlobalBa(job->ba, cam_, adjuster_, slam::globalBaOptions(), &interrupt_);
+    } else {
+      slam::runLoop(job->loop, cam_, invSigma2_);
+    }
+    if (out_.try_push(std::move(job))) tracking_.notify();
   }
 }
 

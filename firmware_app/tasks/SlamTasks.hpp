@@ -4,11 +4,15 @@
 //   tracking       (wq:tracking)  one run per frame: ORB features, Tracker::track, the keyframe
 //                                 decision; merges finished mapping work first;
 //   local_mapping  (wq:mapping)   one run per keyframe: triangulation and local BA on its own copy
-//                                 of the keyframe's window (slam/mapping/LocalMapping.hpp).
+//                                 of the keyframe's window (slam/mapping/LocalMapping.hpp);
+//   loop_closing   (wq:loop)      one run per loop candidate: verification and the essential
+//                                 graph (slam/loop/LoopClosing.hpp), then one for the global BA
+//                                 that follows a closed loop (slam/loop/GlobalBa.hpp).
 // Tracking owns the map. Mapping work leaves and returns through two SPSC queues of pooled
 // MappingWork, so neither task ever waits for the other; while a keyframe's work is out the
 // tracker makes no new keyframe, and when it needs one it interrupts the local bundle adjustment
-// between two iterations (ORB-SLAM2's abort flag) so the work comes back sooner. Counters are atomics, readable from any thread. A reader in another
+// between two iterations (ORB-SLAM2's abort flag) so the work comes back sooner. Loop work goes
+// the same way through its own pool and queues, one job out at a time (a loop, then its global BA). Counters are atomics, readable from any thread. A reader in another
 // task asks snapshots() for a consistent copy of the map; tracking takes it after its next frame.
 #include <atomic>
 #include <cstdint>
@@ -28,9 +32,32 @@ namespace explorb::app {
 using MappingPool = rt::ObjectPool<slam::MappingWork>;
 using MappingQueue = rt::SpscQueue<rt::PoolPtr<slam::MappingWork>>;
 
+// A loop's work or, after a closed loop, the global BA's: one pooled message, one out at a time.
+struct LoopJob {
+  bool globalBa{false};
+  slam::LoopWork loop;
+  slam::GlobalBaWork ba;
+};
+using LoopPool = rt::ObjectPool<LoopJob>;
+using LoopQueue = rt::SpscQueue<rt::PoolPtr<LoopJob>>;
+
+// How the tracking task reaches the tasks that work on copies of its map.
+struct TrackingLinks {
+  MappingPool& mappingPool;
+  MappingQueue& toMapping;
+  MappingQueue& fromMapping;
+  rt::TaskNotifier mapping;
+  std::atomic<bool>& interruptMapping;
+  LoopPool& loopPool;
+  LoopQueue& toLoop;
+  LoopQueue& fromLoop;
+  rt::TaskNotifier loop;
+};
+
 struct SlamCounters {
   std::atomic<std::uint64_t> frames{0}, tracked{0}, lost{0}, waiting{0};  // waiting: before initialisation
   std::atomic<std::uint64_t> keyframes{0}, mapped{0}, mapPoints{0};
+  std::atomic<std::uint64_t> relocalisations{0}, loopsClosed{0}, loopsRejected{0}, globalBas{0};
   std::atomic<int> state{0};  // slam::TrackingState
 };
 
@@ -48,25 +75,23 @@ class CameraInputTask final : public rt::Runnable {
 
 class TrackingTask final : public rt::Runnable {
  public:
-  TrackingTask(sensors::CameraInput* in, const slam::RgbdCamera& cam, int width, int height, MappingPool& pool,
-               MappingQueue& toMapping, MappingQueue& fromMapping, rt::TaskNotifier mapping,
-               std::atomic<bool>& interruptMapping);
+  // Without a vocabulary: no relocalisation and no loops (the loop task then idles).
+  TrackingTask(sensors::CameraInput* in, const slam::RgbdCamera& cam, int width, int height, const TrackingLinks& links,
+               const slam::Vocabulary* vocabulary);
   void run(const rt::TaskContext& ctx) noexcept override;
   [[nodiscard]] const SlamCounters& counters() const noexcept { return counters_; }
   [[nodiscard]] const slam::Tracker& tracker() const noexcept { return tracker_; }  // after the workers stopped
   [[nodiscard]] slam::SnapshotChannel& snapshots() noexcept { return snapshots_; }  // for one reader task
 
  private:
+  void mergeLoopWork();
+
   sensors::CameraInput* in_;
   slam::OrbExtractor orb_;
   slam::Tracker tracker_;
   slam::Frame frame_;
   cv::Mat gray_;
-  MappingPool& pool_;
-  MappingQueue& toMapping_;
-  MappingQueue& fromMapping_;
-  rt::TaskNotifier mapping_;
-  std::atomic<bool>& interruptMapping_;
+  TrackingLinks links_;
   SlamCounters counters_;
   slam::SnapshotChannel snapshots_;
 };
@@ -90,6 +115,25 @@ class LocalMappingTask final : public rt::Runnable {
   rt::TaskNotifier tracking_;
   std::atomic<bool> interrupt_{false};
   std::atomic<std::uint64_t> interrupted_{0};
+};
+
+class LoopClosingTask final : public rt::Runnable {
+ public:
+  LoopClosingTask(const slam::RgbdCamera& cam, std::vector<float> invSigma2, LoopQueue& in, LoopQueue& out,
+                  rt::TaskNotifier tracking)
+      : cam_(cam), invSigma2_(std::move(invSigma2)), in_(in), out_(out), tracking_(tracking) {}
+  void run(const rt::TaskContext& ctx) noexcept override;
+  // Set at shutdown: a global BA stops after its current iteration.
+  [[nodiscard]] std::atomic<bool>& interrupt() noexcept { return interrupt_; }
+
+ private:
+  slam::RgbdCamera cam_;
+  std::vector<float> invSigma2_;
+  slam::BundleAdjuster adjuster_;
+  LoopQueue& in_;
+  LoopQueue& out_;
+  rt::TaskNotifier tracking_;
+  std::atomic<bool> interrupt_{false};
 };
 
 }  // namespace explorb::app

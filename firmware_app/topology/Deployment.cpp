@@ -34,6 +34,7 @@ std::string Deployment::start() {
   if (!scheduler_->bind("motor_control", *motor_) || !scheduler_->bind("heartbeat", heartbeat_) ||
       !scheduler_->bind("camera_input", *cameraTask_) || !scheduler_->bind("tracking", *tracking_) ||
       !scheduler_->bind("local_mapping", *localMapping_) || !scheduler_->bind("graph_extraction", *graph_) ||
+      !scheduler_->bind("loop_closing", *loopClosing_) ||
       !scheduler_->bind("demo_producer", *producer_) ||
       !scheduler_->bind("demo_consumer", *consumer_)) {
     return "the task table lacks a task the deployment binds";
@@ -86,11 +87,28 @@ rt::StepResult Deployment::startSlam() {
   mappingPool_ = std::make_unique<MappingPool>(static_cast<std::uint32_t>(table::kMappingWorkPool.capacity));
   mappingJobs_ = std::make_unique<MappingQueue>(table::kMappingJobs.capacity);
   mappingDone_ = std::make_unique<MappingQueue>(table::kMappingDone.capacity);
+  loopPool_ = std::make_unique<LoopPool>(static_cast<std::uint32_t>(table::kLoopWorkPool.capacity));
+  loopJobs_ = std::make_unique<LoopQueue>(table::kLoopJobs.capacity);
+  loopDone_ = std::make_unique<LoopQueue>(table::kLoopDone.capacity);
+  if (camera_ && o.vocabulary != "none") {
+    const std::string path = o.vocabulary.empty() ? slam::defaultVocabularyFile() : o.vocabulary;
+    auto loaded = slam::Vocabulary::load(path);
+    if (auto* v = std::get_if<slam::Vocabulary>(&loaded)) {
+      vocabulary_ = std::make_unique<slam::Vocabulary>(std::move(*v));
+      r.message += "; vocabulary " + path + " (" + std::to_string(vocabulary_->words()) + " words)";
+    } else {
+      r.message += "; " + std::get<std::string>(loaded) + ": no relocalisation, no loop closing";
+    }
+  }
   const slam::OrbExtractor pyramid(slam::OrbOptions{}, 640, 480);
   localMapping_ = std::make_unique<LocalMappingTask>(cam, pyramid.scales(), pyramid.invSigma2(), *mappingJobs_, *mappingDone_,
                                                      scheduler_->notifier("tracking"));
-  tracking_ = std::make_unique<TrackingTask>(camera_.get(), cam, 640, 480, *mappingPool_, *mappingJobs_, *mappingDone_,
-                                             scheduler_->notifier("local_mapping"), localMapping_->interrupt());
+  loopClosing_ = std::make_unique<LoopClosingTask>(cam, pyramid.invSigma2(), *loopJobs_, *loopDone_, scheduler_->notifier("tracking"));
+  tracking_ = std::make_unique<TrackingTask>(
+      camera_.get(), cam, 640, 480,
+      TrackingLinks{*mappingPool_, *mappingJobs_, *mappingDone_, scheduler_->notifier("local_mapping"), localMapping_->interrupt(),
+                    *loopPool_, *loopJobs_, *loopDone_, scheduler_->notifier("loop_closing")},
+      vocabulary_.get());
   cameraTask_ = std::make_unique<CameraInputTask>(camera_.get(), scheduler_->notifier("tracking"));
   std::optional<dds::Writer<dds::PoseGraph>> graphWriter;
   if (camera_ && participant_) {
@@ -147,6 +165,7 @@ rt::StepResult Deployment::startCan() {
 
 void Deployment::stop() noexcept {
   if (localMapping_) localMapping_->interrupt().store(true);  // a BA in progress ends after its iteration
+  if (loopClosing_) loopClosing_->interrupt().store(true);
   scheduler_->stop();
   if (motor_) motor_->stopDrives(rt::monotonicNow());  // zero and shutdown before the bus closes
   // End of stream: the workers are joined, so the consumer drains what is still queued here, and

@@ -49,6 +49,7 @@ class Deployment {
   [[nodiscard]] MotorControlTask& motorControl() noexcept { return *motor_; }
   [[nodiscard]] const TrackingTask& tracking() const noexcept { return *tracking_; }
   [[nodiscard]] const LocalMappingTask& localMapping() const noexcept { return *localMapping_; }
+  [[nodiscard]] bool placeRecognition() const noexcept { return vocabulary_ != nullptr; }
   [[nodiscard]] const GraphTask& graph() const noexcept { return *graph_; }
   [[nodiscard]] const sensors::CameraInput* camera() const noexcept { return camera_.get(); }
   // Overrun events not yet collected (main thread).
@@ -70,6 +71,10 @@ class Deployment {
   std::unique_ptr<sensors::CameraInput> camera_;  // when slam.enabled and DDS is up
   std::unique_ptr<MappingPool> mappingPool_;
   std::unique_ptr<MappingQueue> mappingJobs_, mappingDone_;
+  std::unique_ptr<slam::Vocabulary> vocabulary_;  // null: no place recognition
+  std::unique_ptr<LoopPool> loopPool_;
+  std::unique_ptr<LoopQueue> loopJobs_, loopDone_;
+  std::unique_ptr<LoopClosingTask> loopClosing_;
   std::unique_ptr<CameraInputTask> cameraTask_;
   std::unique_ptr<TrackingTask> tracking_;
   std::unique_ptr<LocalMappingTask> localMapping_;

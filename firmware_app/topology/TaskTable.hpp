@@ -22,6 +22,7 @@ inline constexpr rt::WorkerSpec kWorkers[] = {
     {"wq:dds_io",        30,  -1, 512 * 1024},  // DDS readers: sensor samples into pooled frames
     {"wq:lp_default",    10,  -1, 512 * 1024},  // low-priority housekeeping and pipelines
     {"wq:mapping",        5,  -1, 1024 * 1024}, // long jobs (bundle adjustment), interruptible
+    {"wq:loop",           3,  -1, 1024 * 1024}, // loop closing and the global BA: never delays local mapping
 };
 
 inline constexpr rt::TaskSpec kTasks[] = {
@@ -31,6 +32,7 @@ inline constexpr rt::TaskSpec kTasks[] = {
     {"camera_input",     "wq:dds_io",      Trigger::Periodic, 10 * kNanosPerMilli,  5 * kNanosPerMilli,  30},
     {"local_mapping",    "wq:mapping",     Trigger::Data,     0,                    300 * kNanosPerMilli, 10},
     {"graph_extraction", "wq:mapping",     Trigger::Periodic, 500 * kNanosPerMilli, 100 * kNanosPerMilli, 20},
+    {"loop_closing",     "wq:loop",        Trigger::Data,     0,                    2000 * kNanosPerMilli, 5},
     {"heartbeat",        "wq:lp_default",  Trigger::Periodic, 100 * kNanosPerMilli, 1 * kNanosPerMilli,  20},
     {"demo_producer",    "wq:rate_ctrl",   Trigger::Periodic, 10 * kNanosPerMilli,  1 * kNanosPerMilli,  10},
     {"demo_consumer",    "wq:lp_default",  Trigger::Data,     0,                    5 * kNanosPerMilli,  10},
@@ -50,5 +52,9 @@ inline constexpr QueueSpec kCameraFrames{"camera_frames", 5, "latest wins, every
 inline constexpr QueueSpec kMappingWorkPool{"mapping_work_pool", 2, "never empty: one work out at a time"};
 inline constexpr QueueSpec kMappingJobs{"mapping_jobs", 2, "never full: one work out at a time"};
 inline constexpr QueueSpec kMappingDone{"mapping_done", 2, "never full: one work out at a time"};
+// One loop job out at a time (a loop's verification, then its global BA), two in the pool.
+inline constexpr QueueSpec kLoopWorkPool{"loop_work_pool", 2, "never empty: one job out at a time"};
+inline constexpr QueueSpec kLoopJobs{"loop_jobs", 2, "never full: one job out at a time"};
+inline constexpr QueueSpec kLoopDone{"loop_done", 2, "never full: one job out at a time"};
 
 }  // namespace explorb::app::table

@@ -109,6 +109,22 @@ void Map::erasePoint(int point) {
   ++version_;
 }
 
+void Map::replacePoint(int from, int to) {
+  if (from == to) return;
+  const std::vector<std::pair<int, int>> seen = points_[static_cast<std::size_t>(from)].observations;
+  erasePoint(from);
+  for (const auto& [kf, kp] : seen) {
+    const auto& obs = points_[static_cast<std::size_t>(to)].observations;
+    if (std::none_of(obs.begin(), obs.end(), [&](const auto& o) { return o.first == kf; })) addObservation(to, kf, kp);
+  }
+}
+
+void Map::addLoopEdge(int a, int b) {
+  keyframes_[static_cast<std::size_t>(a)].loops.push_back(b);
+  keyframes_[static_cast<std::size_t>(b)].loops.push_back(a);
+  ++version_;
+}
+
 void Map::eraseKeyFrame(int keyframe) {
   KeyFrame& kf = keyframes_[static_cast<std::size_t>(keyframe)];
   if (keyframe == 0 || kf.bad) return;

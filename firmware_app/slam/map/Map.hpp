@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "firmware_app/slam/frame/Frame.hpp"
+#include "firmware_app/slam/place/Vocabulary.hpp"
 
 namespace explorb::slam {
 
@@ -39,6 +40,9 @@ struct KeyFrame {
   std::vector<int> points;          // map point per keypoint, -1 = none
   std::map<int, int> covisibility;  // other keyframe -> shared map points
   int parent{-1};                   // spanning tree: the keyframe it shared most points with when made
+  std::vector<int> loops;           // keyframes it closed a loop with (edges of the essential graph)
+  BowVector bow;                    // its words (place recognition), empty without a vocabulary
+  FeatureVector words;              // its keypoints by vocabulary node (matching by words)
   bool bad{false};                  // culled as redundant: no observations, out of every graph
 };
 
@@ -59,6 +63,10 @@ class Map {
   [[nodiscard]] int predictLevel(const MapPoint& p, double distance) const;
   // A point judged wrong: every observation removed, marked bad.
   void erasePoint(int point);
+  // Loop fusion: `from` and `to` are the same point seen twice; every keyframe that saw `from`
+  // sees `to` instead (unless it sees `to` already), and `from` is erased.
+  void replacePoint(int from, int to);
+  void addLoopEdge(int a, int b);
   // A redundant keyframe: every observation removed, its children in the spanning tree handed to
   // its parent, marked bad. Never keyframe 0 (it holds the gauge).
   void eraseKeyFrame(int keyframe);
@@ -78,13 +86,17 @@ class Map {
     return out;
   }
   [[nodiscard]] std::uint64_t version() const noexcept { return version_; }
+  // Counts the map-wide corrections (a loop closed, a global BA merged): work prepared under an
+  // older epoch (a local-mapping window) describes a map that has moved since and is not merged.
+  [[nodiscard]] std::uint64_t epoch() const noexcept { return epoch_; }
+  void newEpoch() noexcept { ++epoch_; ++version_; }
   // The spanning tree's children of `kf`.
   [[nodiscard]] std::vector<int> children(int kf) const;
 
  private:
   std::vector<KeyFrame> keyframes_;
   std::vector<MapPoint> points_;
-  std::uint64_t version_{0};
+  std::uint64_t version_{0}, epoch_{0};
   double scaleFactor_;
   int levels_;
 };

@@ -15,6 +15,7 @@ int cameraIndex(const std::vector<int>& camKf, int kf) {
 void prepareMapping(const Map& map, int keyframe, const RgbdCamera& cam, const std::vector<float>& invSigma2,
                     const LocalMappingOptions& o, MappingWork& w) {
   w.keyframe = keyframe;
+  w.epoch = map.epoch();
   w.report = {};
   w.created.clear();
   w.cams.clear();
@@ -83,6 +84,10 @@ void runMapping(MappingWork& w, const RgbdCamera& cam, const std::vector<float>&
 
 LocalMappingReport applyMapping(Map& map, const MappingWork& w) {
   LocalMappingReport report = w.report;
+  if (w.epoch != map.epoch()) {
+    report.stale = true;
+    return report;
+  }
   for (std::size_t c = 0; c < w.cams.size(); ++c) {
     if (!w.cams[c].fixed) map.keyframe(w.camKf[c]).Tcw = w.cams[c].Tcw;
   }

@@ -12,6 +12,7 @@
 // (applyMapping), keeping whatever changed in the meantime (a new point is only added where both
 // of its keypoints are still free; a point that went bad stays bad).
 #include <atomic>
+#include <cstdint>
 #include <utility>
 #include <vector>
 
@@ -32,11 +33,13 @@ struct LocalMappingReport {
   int created{0};  // new points by triangulation
   int removed{0};  // observations rejected by the BA (applyMapping: those still present)
   int culledPoints{0}, culledKeyframes{0};  // by the map's owner after the merge (mapping/Culling.hpp)
+  bool stale{false};  // not merged: a loop or a global BA moved the map since the copy
   BaReport ba;
 };
 
 struct MappingWork {
   int keyframe{-1};
+  std::uint64_t epoch{0};  // the map's (Map::epoch): a window moved by a loop since is not merged
   std::vector<TriangulationView> views;  // views[0]: the keyframe
   std::vector<NewPoint> created;
   // The BA problem: cameras with their keyframe ids, points with their map ids (-1 - n: the n-th

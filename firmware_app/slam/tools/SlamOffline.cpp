@@ -1,7 +1,11 @@
 // explorb-slam-offline: the SLAM on a TUM RGB-D folder, and the TUM benchmark's absolute
 // trajectory error.
 //   explorb-slam-offline --tum DIR [--out FILE] [--ate GROUNDTRUTH] [--fx F --fy F --cx C --cy C]
+//                        [--vocabulary FILE|none] [--blank FROM TO]
 //   explorb-slam-offline --ate GROUNDTRUTH --traj ESTIMATE
+// Local mapping, loop closing and the global BA run inline after each keyframe (on the robot
+// they are tasks). The trajectory is written at the end, each frame relative to its reference
+// keyframe as the map finally has it (ORB-SLAM2's SaveTrajectoryTUM): loop corrections show.
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -11,9 +15,11 @@
 #include <cstdio>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "firmware_app/slam/eval/Ate.hpp"
+#include "firmware_app/slam/place/Vocabulary.hpp"
 #include "firmware_app/slam/tracking/Tracker.hpp"
 
 namespace {
@@ -22,11 +28,16 @@ using namespace explorb::slam;
 
 const char* kUsage =
     "usage: explorb-slam-offline --tum DIR [--out FILE] [--ate GROUNDTRUTH] [--fx F --fy F --cx C --cy C] [--verbose]\n"
+    "                            [--vocabulary FILE|none] [--loop-after N] [--blank FROM TO]\n"
     "       explorb-slam-offline --ate GROUNDTRUTH --traj ESTIMATE [--max-difference S] [--json]\n"
     "  --tum: runs the SLAM on a TUM RGB-D folder (rgb.txt + depth.txt or associations.txt, depth\n"
     "  value / 5000 = m; intrinsics from camera-intrinsics.txt or the flags), writes the camera\n"
     "  trajectory (TUM format, default ./trajectory.tum) and prints a timing table; --verbose: a line\n"
     "  per frame (state, matches, inliers, keyframe, position).\n"
+    "  --vocabulary: the ORB vocabulary for relocalisation and loop closing (default: the shipped\n"
+    "  one); none: neither. --loop-after: no loop detection within N keyframes of the start or the\n"
+    "  last loop (default 10, ORB-SLAM2's). Fault injection: --blank replaces the frames from FROM to TO s by a\n"
+    "  blank wall (uniform grey, flat depth 1.5 m).\n"
     "  --ate: absolute trajectory error against GROUNDTRUTH (associated by timestamp, closest first,\n"
     "  |dt| <= S, default 0.02 s; rigid alignment without scale), of --traj or of the --tum run.\n"
     "Exit codes: 0 ok, 1 a file could not be read or too few poses associate, 2 bad command line.\n";
@@ -50,13 +61,65 @@ Percentiles percentiles(std::vector<double> v) {
   return {v[v.size() / 2], v[std::min(v.size() - 1, v.size() * 99 / 100)], v.back()};
 }
 
+struct RunOptions {
+  std::optional<tum::Intrinsics> intrinsics;  // else the folder's
+  bool verbose{false};
+  std::string vocabulary{defaultVocabularyFile()};  // "none": no place recognition
+  double blankFrom{-1}, blankTo{-1};
+  int loopAfter{LoopDetectorOptions{}.keyframesAfterLoop};
+};
+
+// A tracked frame, kept relative to its reference keyframe until the end.
+struct TrackedFrame {
+  double stamp;
+  int keyframe;
+  SE3 Tcr;
+};
+
+struct SlamRun {
+  std::vector<tum::StampedPose> poses;              // camera to world
+  std::vector<std::pair<double, double>> loops;     // the stamps of each closed loop's two keyframes
+};
+
+// Loop closing and the global BA after a mapped keyframe, inline.
+bool closeLoops(Tracker& tracker, const RgbdCamera& cam, const std::vector<float>& invSigma2, BundleAdjuster& adjuster,
+                double stamp, std::vector<double>& loopMs, std::vector<double>& globalBaMs,
+                std::vector<std::pair<double, double>>& loops) {
+  if (!tracker.loopDue()) return false;
+  const auto t0 = std::chrono::steady_clock::now();
+  LoopWork loop;
+  tracker.prepareLoop(loop);
+  runLoop(loop, cam, invSigma2);
+  const bool closed = tracker.applyLoop(loop);
+  loopMs.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+  const LoopReport& r = loop.report;
+  if (!closed) {
+    std::printf("%.3f loop candidate for keyframe %d rejected: %d candidates, best %d word matches, %d RANSAC inliers, %d inliers\n",
+                stamp, r.keyframe, r.candidates, r.wordMatches, r.ransacInliers, r.inliers);
+    return false;
+  }
+  std::printf("%.3f loop closed: keyframe %d with keyframe %d, %d inliers; the map had drifted %.3f m and %.1f deg; "
+              "verification %.1f ms, essential graph %.1f ms (%d iterations)\n",
+              stamp, r.keyframe, r.loopKeyframe, r.inliers, r.correctionMetres, r.correctionRadians * 180 / M_PI, r.verifyMs,
+              r.optimiseMs, r.poseGraph.iterations);
+  loops.emplace_back(tracker.map().keyframe(r.keyframe).stamp, tracker.map().keyframe(r.loopKeyframe).stamp);
+  const auto t1 = std::chrono::steady_clock::now();
+  GlobalBaWork ba;
+  tracker.prepareGlobalBa(ba);
+  runGlobalBa(ba, cam, adjuster);
+  tracker.applyGlobalBa(ba);
+  globalBaMs.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t1).count());
+  std::printf("%.3f global BA: %zu keyframes, %zu points, %d iterations, %.1f ms (chi2 %.0f -> %.0f, %d outliers)\n", stamp, ba.cams.size(), ba.pts.size(),
+              ba.report.iterations, globalBaMs.back(), ba.report.initialChi2, ba.report.finalChi2, ba.report.outliers);
+  return true;
+}
+
 // Runs the SLAM over the folder; the tracked poses (camera to world), or an error.
-std::variant<std::vector<tum::StampedPose>, std::string> runSlam(const std::string& dir, std::optional<tum::Intrinsics> flags,
-                                                                bool verbose) {
+std::variant<SlamRun, std::string> runSlam(const std::string& dir, const RunOptions& ro) {
   auto loaded = tum::loadDataset(dir);
   if (auto* e = std::get_if<std::string>(&loaded)) return *e;
   const tum::Dataset& ds = std::get<tum::Dataset>(loaded);
-  const std::optional<tum::Intrinsics> k = flags ? flags : ds.intrinsics;
+  const std::optional<tum::Intrinsics> k = ro.intrinsics ? ro.intrinsics : ds.intrinsics;
   if (!k) return dir + ": no camera-intrinsics.txt; give --fx --fy --cx --cy";
   const cv::Mat first = cv::imread(ds.frames.front().rgbPath, cv::IMREAD_GRAYSCALE);
   if (first.empty()) return ds.frames.front().rgbPath + ": cannot read the image";
@@ -67,24 +130,49 @@ std::variant<std::vector<tum::StampedPose>, std::string> runSlam(const std::stri
   cam.cy = k->cy;
   cam.bf = 0.0762 * cam.fx;  // the Kinect v1's virtual baseline (TUM: bf = 40 at fx = 525)
   OrbExtractor orb(OrbOptions{}, first.cols, first.rows);
-  Tracker tracker(cam, orb.scales(), orb.invSigma2());
+  Vocabulary vocabulary;
+  if (ro.vocabulary != "none") {
+    auto loadedVoc = Vocabulary::load(ro.vocabulary);
+    if (auto* e = std::get_if<std::string>(&loadedVoc)) return *e;
+    vocabulary = std::move(std::get<Vocabulary>(loadedVoc));
+  }
+  TrackerOptions to;
+  to.loopDetection.keyframesAfterLoop = ro.loopAfter;
+  Tracker tracker(cam, orb.scales(), orb.invSigma2(), to, ro.vocabulary != "none" ? &vocabulary : nullptr);
   BundleAdjuster adjuster;
   MappingWork work;  // local mapping runs on this thread, after each keyframe (the robot has a task)
   Frame frame;
-  std::vector<tum::StampedPose> poses;
-  std::vector<double> extractMs, trackMs, mappingMs;
-  int lost = 0, keyframes = 0, culledPoints = 0, culledKeyframes = 0;
-  for (const tum::Frame& fr : ds.frames) {
-    const cv::Mat gray = cv::imread(fr.rgbPath, cv::IMREAD_GRAYSCALE);
-    const cv::Mat depth = cv::imread(fr.depthPath, cv::IMREAD_UNCHANGED);
+  SlamRun run;
+  std::vector<TrackedFrame> tracked;
+  std::vector<double> extractMs, trackMs, mappingMs, loopMs, globalBaMs;
+  int lost = 0, keyframes = 0, culledPoints = 0, culledKeyframes = 0, staleMapping = 0;
+  double maxStep = 0, maxTurn = 0;  // per frame between tracked frames, as tracked
+  std::optional<SE3> lastPose;
+  std::size_t lastIndex = 0;
+  double lastStamp = 0;
+  const double t0Stamp = ds.frames.front().rgbStamp;
+  for (std::size_t index = 0; index < ds.frames.size(); ++index) {
+    const tum::Frame& fr = ds.frames[index];
+    bool corrected = false;
+    cv::Mat gray = cv::imread(fr.rgbPath, cv::IMREAD_GRAYSCALE);
+    cv::Mat depth = cv::imread(fr.depthPath, cv::IMREAD_UNCHANGED);
     if (gray.empty() || depth.empty() || depth.type() != CV_16UC1 || depth.size() != gray.size()) {
       return fr.rgbPath + " / " + fr.depthPath + ": cannot read (expected 8-bit colour and 16-bit depth of the same size)";
+    }
+    const double t = fr.rgbStamp - t0Stamp;
+    if (t >= ro.blankFrom && t < ro.blankTo) {  // a blank wall 1.5 m ahead
+      gray.setTo(128);
+      depth.setTo(static_cast<int>(1.5 * ds.depthFactor));
     }
     const auto t0 = std::chrono::steady_clock::now();
     buildFrame(orb, gray, depth, ds.depthFactor, fr.rgbStamp, frame);
     const auto t1 = std::chrono::steady_clock::now();
     const TrackingResult r = tracker.track(frame);
     const auto t2 = std::chrono::steady_clock::now();
+    if (r.state == TrackingState::Ok) {  // relative to its reference keyframe as tracked (a keyframe: to itself)
+      const int ref = tracker.referenceKeyframe();
+      tracked.push_back({fr.rgbStamp, ref, frame.Tcw * tracker.map().keyframe(ref).Tcw.inverse()});
+    }
     extractMs.push_back(std::chrono::duration<double, std::milli>(t1 - t0).count());
     trackMs.push_back(std::chrono::duration<double, std::milli>(t2 - t1).count());
     if (r.keyframe) {
@@ -93,28 +181,80 @@ std::variant<std::vector<tum::StampedPose>, std::string> runSlam(const std::stri
       tracker.applyMapping(work);
       culledPoints += tracker.lastMapping().culledPoints;
       culledKeyframes += tracker.lastMapping().culledKeyframes;
+      staleMapping += tracker.lastMapping().stale ? 1 : 0;
       mappingMs.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t2).count());
-      frame.Tcw = tracker.map().keyframe(work.keyframe).Tcw;  // the frame is the keyframe: its adjusted pose
+      corrected = closeLoops(tracker, cam, orb.invSigma2(), adjuster, fr.rgbStamp, loopMs, globalBaMs, run.loops);
     }
-    if (verbose) {
-      const Vec3 t = frame.Tcw.inverse().translation();
-      std::printf("%.3f %s matches %d inliers %d kf %d  t %.3f %.3f %.3f\n", fr.rgbStamp, toString(r.state), r.matches, r.inliers,
-                  r.keyframe ? 1 : 0, t.x(), t.y(), t.z());
+    if (ro.verbose) {
+      const Vec3 c = frame.Tcw.inverse().translation();
+      std::printf("%.3f %s matches %d inliers %d kf %d%s  t %.3f %.3f %.3f\n", fr.rgbStamp, toString(r.state), r.matches, r.inliers,
+                  r.keyframe ? 1 : 0, r.relocalised ? " relocalised" : "", c.x(), c.y(), c.z());
     }
-    if (r.state == TrackingState::Ok) poses.push_back({fr.rgbStamp, frame.Tcw.inverse()});
-    else ++lost;
+    if (r.relocalised && lastPose) {  // how far from the last tracked pose, as a speed: a robot's, or a wild jump
+      const double metres = (frame.Tcw.inverse().translation() - lastPose->inverse().translation()).norm();
+      const double seconds = fr.rgbStamp - lastStamp;
+      std::printf("%.3f relocalised with %d inliers, %.3f m from the last tracked pose %.2f s before (%.3f m/s)\n", fr.rgbStamp,
+                  r.inliers, metres, seconds, metres / seconds);
+    }
+    if (r.state == TrackingState::Ok) {
+      if (lastPose) {  // not across a loop correction: it moves the estimate, not the camera
+        const SE3 step = frame.Tcw * lastPose->inverse();
+        const double frames = static_cast<double>(index - lastIndex);
+        maxStep = std::max(maxStep, (frame.Tcw.inverse().translation() - lastPose->inverse().translation()).norm() / frames);
+        maxTurn = std::max(maxTurn, Eigen::AngleAxisd(step.linear()).angle() / frames);
+      }
+      lastPose = frame.Tcw;
+      lastIndex = index;
+      lastStamp = fr.rgbStamp;
+    } else {
+      ++lost;
+    }
     keyframes += r.keyframe ? 1 : 0;
+    if (corrected) lastPose.reset();  // the next pose is in the corrected map
   }
-  const Percentiles e = percentiles(extractMs), t = percentiles(trackMs), m = percentiles(mappingMs);
+  std::vector<tum::StampedPose>& poses = run.poses;
+  for (const TrackedFrame& f : tracked) poses.push_back({f.stamp, (f.Tcr * tracker.map().keyframe(f.keyframe).Tcw).inverse()});
+  const Percentiles e = percentiles(extractMs), t = percentiles(trackMs), m = percentiles(mappingMs), l = percentiles(loopMs),
+                    g = percentiles(globalBaMs);
+  const PlaceCounters& pc = tracker.placeCounters();
   int points = 0;
   for (int p = 0; p < tracker.map().points(); ++p) points += tracker.map().point(p).bad ? 0 : 1;
   std::printf("%zu frames: %zu tracked, %d not (LOST or before initialisation); %d keyframes (%d culled), %d map points (%d culled)\n",
               ds.frames.size(), poses.size(), lost, keyframes, culledKeyframes, points, culledPoints);
+  std::printf("loops: %d closed, %d candidates rejected, %d global BAs, %d stale; %d relocalisations in %d LOST frames tried; "
+              "%d keyframe windows stale; %d keyframes checked for a loop\n",
+              pc.loopsClosed, pc.loopsRejected, pc.globalBas, pc.staleWork, pc.relocalisations, pc.relocalisationAttempts, staleMapping,
+              pc.loopQueries);
+  std::printf("largest step between tracked frames: %.4f m and %.2f deg per frame\n", maxStep, maxTurn * 180 / M_PI);
   std::printf("timing (ms)      p50      p99      max\n");
   std::printf("  ORB frame  %8.2f %8.2f %8.2f\n", e.p50, e.p99, e.max);
   std::printf("  tracking   %8.2f %8.2f %8.2f\n", t.p50, t.p99, t.max);
-  std::printf("  mapping    %8.2f %8.2f %8.2f   (per keyframe: triangulation, local BA)\n", m.p50, m.p99, m.max);
-  return poses;
+  std::printf("  mapping    %8.2f %8.2f %8.2f   (per keyframe: triangulation, local BA, loop detection)\n", m.p50, m.p99, m.max);
+  std::printf("  loop       %8.2f %8.2f %8.2f   (per candidate: verification, essential graph)\n", l.p50, l.p99, l.max);
+  std::printf("  global BA  %8.2f %8.2f %8.2f\n", g.p50, g.p99, g.max);
+  return run;
+}
+
+// A closed loop is true when the ground truth has its two keyframes at one place: camera centres
+// within 1.5 m and headings within 30 deg (the views then overlap).
+void checkLoops(const std::vector<std::pair<double, double>>& loops, const std::vector<tum::StampedPose>& truth) {
+  auto at = [&](double stamp) -> const tum::StampedPose* {
+    const tum::StampedPose* best = nullptr;
+    for (const tum::StampedPose& p : truth) {
+      if (std::fabs(p.stamp - stamp) <= 0.05 && (best == nullptr || std::fabs(p.stamp - stamp) < std::fabs(best->stamp - stamp))) best = &p;
+    }
+    return best;
+  };
+  int correct = 0;
+  for (const auto& [k, c] : loops) {
+    const tum::StampedPose *a = at(k), *b = at(c);
+    if (a == nullptr || b == nullptr) continue;
+    const double metres = (a->pose.translation() - b->pose.translation()).norm();
+    const double degrees = Eigen::AngleAxisd(a->pose.linear().transpose() * b->pose.linear()).angle() * 180 / M_PI;
+    correct += metres <= 1.5 && degrees <= 30 ? 1 : 0;
+    std::printf("loop %.3f - %.3f: %.2f m and %.1f deg apart in the ground truth\n", k, c, metres, degrees);
+  }
+  std::printf("loops against the ground truth: %d of %zu true\n", correct, loops.size());
 }
 
 bool number(const std::string& s, double& v) {
@@ -136,6 +276,7 @@ int main(int argc, char** argv) {
   bool json = false, verbose = false;
   tum::Intrinsics k;
   int intrinsicFlags = 0;
+  RunOptions ro;
   for (std::size_t i = 0; i < a.size(); ++i) {
     const bool hasValue = i + 1 < a.size();
     double* target = a[i] == "--fx" ? &k.fx : a[i] == "--fy" ? &k.fy : a[i] == "--cx" ? &k.cx : a[i] == "--cy" ? &k.cy : nullptr;
@@ -148,6 +289,17 @@ int main(int argc, char** argv) {
     else if (a[i] == "--out" && hasValue) out = a[++i];
     else if (a[i] == "--max-difference" && hasValue) {
       if (!number(a[++i], maxDifference) || !(maxDifference > 0 && maxDifference < 10)) return usage("--max-difference expects seconds in (0, 10)");
+    } else if (a[i] == "--vocabulary" && hasValue) {
+      ro.vocabulary = a[++i];
+    } else if (a[i] == "--loop-after" && hasValue) {
+      double n = 0;
+      if (!number(a[++i], n) || n < 1 || n > 1000 || n != std::floor(n)) return usage("--loop-after expects a whole number of keyframes in [1, 1000]");
+      ro.loopAfter = static_cast<int>(n);
+    } else if (a[i] == "--blank" && i + 2 < a.size()) {
+      if (!number(a[i + 1], ro.blankFrom) || !number(a[i + 2], ro.blankTo) || !(ro.blankFrom >= 0 && ro.blankTo > ro.blankFrom)) {
+        return usage("--blank expects FROM TO seconds with 0 <= FROM < TO");
+      }
+      i += 2;
     } else if (a[i] == "--json") json = true;
     else if (a[i] == "--verbose") verbose = true;
     else return usage("bad or incomplete argument '" + a[i] + "'");
@@ -157,10 +309,14 @@ int main(int argc, char** argv) {
   if (!dir.empty() && !estimate.empty()) return usage("--traj is for evaluating an existing trajectory, not with --tum");
 
   std::vector<tum::StampedPose> est;
+  std::vector<std::pair<double, double>> loops;
   if (!dir.empty()) {
-    auto ran = runSlam(dir, intrinsicFlags == 4 ? std::optional<tum::Intrinsics>(k) : std::nullopt, verbose);
+    ro.intrinsics = intrinsicFlags == 4 ? std::optional<tum::Intrinsics>(k) : std::nullopt;
+    ro.verbose = verbose;
+    auto ran = runSlam(dir, ro);
     if (auto* e = std::get_if<std::string>(&ran)) return fail(*e);
-    est = std::move(std::get<0>(ran));
+    est = std::move(std::get<SlamRun>(ran).poses);
+    loops = std::move(std::get<SlamRun>(ran).loops);
     if (const std::string e = tum::writeTrajectory(out, est); !e.empty()) return fail(e);
     std::printf("trajectory: %s\n", out.c_str());
   } else {
@@ -171,6 +327,7 @@ int main(int argc, char** argv) {
   if (reference.empty()) return 0;
   auto ref = tum::readTrajectory(reference);
   if (auto* e = std::get_if<std::string>(&ref)) return fail(*e);
+  if (!dir.empty()) checkLoops(loops, std::get<0>(ref));
   auto ate = eval::absoluteTrajectoryError(std::get<0>(ref), est, maxDifference);
   if (auto* e = std::get_if<std::string>(&ate)) return fail(*e);
   const eval::AteResult& r = std::get<eval::AteResult>(ate);

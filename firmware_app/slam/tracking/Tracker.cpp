@@ -1,6 +1,7 @@
 #include "firmware_app/slam/tracking/Tracker.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 
 namespace explorb::slam {
@@ -14,12 +15,15 @@ const char* toString(TrackingState s) noexcept {
   return "?";
 }
 
-Tracker::Tracker(const RgbdCamera& cam, std::vector<float> scales, std::vector<float> invSigma2, const TrackerOptions& o)
+Tracker::Tracker(const RgbdCamera& cam, std::vector<float> scales, std::vector<float> invSigma2, const TrackerOptions& o,
+                 const Vocabulary* vocabulary)
     : cam_(cam),
       scales_(std::move(scales)),
       invSigma2_(std::move(invSigma2)),
       o_(o),
-      map_(scales_.size() > 1 ? static_cast<double>(scales_[1]) : 1.2, static_cast<int>(scales_.size())) {}
+      map_(scales_.size() > 1 ? static_cast<double>(scales_[1]) : 1.2, static_cast<int>(scales_.size())),
+      vocabulary_(vocabulary),
+      detector_(o.loopDetection) {}
 
 void Tracker::initialize(Frame& f) {
   int withDepth = 0;
@@ -38,12 +42,13 @@ void Tracker::collectLocalPoints() {
   map_.covisible(referenceKf_, o_.localKeyframes, localKeyframes_);
   localKeyframes_.push_back(referenceKf_);
   for (int k = map_.keyframes() - 1; k >= 0 && k >= map_.keyframes() - 3; --k) localKeyframes_.push_back(k);  // the newest, too
+  ++searchStamp_;
   for (int k : localKeyframes_) {
     for (int p : map_.keyframe(k).points) {
       if (p < 0) continue;
       MapPoint& mp = map_.point(p);
-      if (mp.bad || mp.lastSearchFrame == frameIndex_) continue;
-      mp.lastSearchFrame = frameIndex_;
+      if (mp.bad || mp.lastSearchFrame == searchStamp_) continue;
+      mp.lastSearchFrame = searchStamp_;
       localPoints_.push_back(p);
     }
   }
@@ -144,6 +149,11 @@ void Tracker::insertKeyframe(const Frame& f) {
   }
   referenceKf_ = kf;
   lastKfFrame_ = frameIndex_;
+  if (vocabulary_ != nullptr) {
+    KeyFrame& k = map_.keyframe(kf);
+    vocabulary_->transform(k.features->descriptors, k.bow, &k.words);
+    database_.add(kf, k.bow);
+  }
 }
 
 void Tracker::prepareMapping(MappingWork& w) {
@@ -158,6 +168,15 @@ void Tracker::applyMapping(const MappingWork& w) {
   lastMapping_.culledPoints = cullRecentPoints(map_, w.keyframe, recentPoints_, o_.culling);
   lastMapping_.culledKeyframes = cullKeyFrames(map_, w.keyframe, o_.culling);
   mappingOut_ = false;
+  if (vocabulary_ != nullptr && !loopOut_ && !map_.keyframe(w.keyframe).bad) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const LoopDetection d = detector_.detect(map_, database_, w.keyframe);
+    place_.lastDetectionMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    place_.loopQueries += d.checked ? 1 : 0;
+    loopCandidates_ = d.candidates;
+    loopKeyframe_ = w.keyframe;
+    place_.loopCandidates += loopCandidates_.empty() ? 0 : 1;
+  }
   // Back before the next frame (on one thread): the last pose is the keyframe's, adjusted.
   if (w.keyframe == referenceKf_ && lastKfFrame_ == frameIndex_ && lastTrackedFrame_ == frameIndex_) {
     lastTcw_ = map_.keyframe(w.keyframe).Tcw;
@@ -209,6 +228,21 @@ TrackingResult Tracker::track(Frame& f) {
       matched_.swap(keepMatched_);
     }
   }
+  if (state_ == TrackingState::Lost && inliers < o_.minInliers) {
+    const int found = relocalise(f);
+    if (found > 0) {
+      r.relocalised = true;
+      r.inliers = found;
+      r.state = state_ = TrackingState::Ok;
+      for (int p : matched_) {
+        if (p >= 0) ++map_.point(p).found;
+      }
+      velocity_ = SE3::Identity();
+      lastTrackedFrame_ = frameIndex_;
+      lastTcw_ = f.Tcw;
+      return r;  // no keyframe on the frame that found the map again
+    }
+  }
   if (inliers >= 10) {  // the local map again, with the refined pose and a tighter window
     r.matches += searchByProjection(f, o_.refineRadius, true);
     inliers = optimize(f);
@@ -238,6 +272,43 @@ TrackingResult Tracker::track(Frame& f) {
   }
   r.state = state_;
   return r;
+}
+
+void Tracker::prepareLoop(LoopWork& w, const LoopClosingOptions& o) {
+  slam::prepareLoop(map_, loopKeyframe_, loopCandidates_, o, w);
+  loopCandidates_.clear();
+  loopOut_ = true;
+}
+
+bool Tracker::applyLoop(const LoopWork& w) {
+  const std::vector<SE3> before = slam::applyLoop(map_, w);
+  if (before.empty()) {
+    loopOut_ = false;
+    (w.report.closed ? place_.staleWork : place_.loopsRejected)++;
+    return false;
+  }
+  lastTcw_ = followKeyframe(lastTcw_, before, map_, referenceKf_);
+  detector_.closed(w.current.keyframe);
+  ++place_.loopsClosed;
+  globalBaDue_ = true;  // the loop stays out until the global BA is merged
+  return true;
+}
+
+void Tracker::prepareGlobalBa(GlobalBaWork& w) {
+  slam::prepareGlobalBa(map_, cam_, invSigma2_, w);
+  globalBaDue_ = false;
+}
+
+bool Tracker::applyGlobalBa(const GlobalBaWork& w) {
+  loopOut_ = false;
+  const std::vector<SE3> before = slam::applyGlobalBa(map_, w);
+  if (before.empty()) {
+    ++place_.staleWork;
+    return false;
+  }
+  lastTcw_ = followKeyframe(lastTcw_, before, map_, referenceKf_);
+  ++place_.globalBas;
+  return true;
 }
 
 }  // namespace explorb::slam

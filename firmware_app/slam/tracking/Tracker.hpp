@@ -15,9 +15,15 @@
 // a keyframe's work is out, no new keyframe is made (ORB-SLAM2's "local mapping idle" condition).
 //
 // When the work comes back, recent points that tracking rarely finds and redundant keyframes are
-// culled (mapping/Culling.hpp).
+// culled (mapping/Culling.hpp), and (with a vocabulary) the keyframe is checked for a loop
+// (loop/LoopDetector.hpp). A loop's work leaves and comes back the same way (prepareLoop,
+// loop/LoopClosing.hpp, applyLoop), then a global BA's (prepareGlobalBa, loop/GlobalBa.hpp,
+// applyGlobalBa); one of them is out at a time.
 #include <vector>
 
+#include "firmware_app/slam/loop/GlobalBa.hpp"
+#include "firmware_app/slam/loop/LoopClosing.hpp"
+#include "firmware_app/slam/loop/LoopDetector.hpp"
 #include "firmware_app/slam/map/Map.hpp"
 #include "firmware_app/slam/mapping/Culling.hpp"
 #include "firmware_app/slam/mapping/LocalMapping.hpp"
@@ -42,8 +48,11 @@ struct TrackerOptions {
   double maxStepTranslation{0.15};  // wrong (10 deg, 4.5 m/s at 30 Hz), and so is one moving further
   int maxFramesBetweenKeyframes{10};  // ORB-SLAM2 waits fps (30) frames; a keyframe every third
                                       // of a second measured better on 7-Scenes
+  std::size_t relocalisationCandidates{5};  // keyframes tried per LOST frame, best words first
+  int relocalisationInliers{50};            // after the local map (ORB-SLAM2's value)
   LocalMappingOptions mapping;
   CullingOptions culling;
+  LoopDetectorOptions loopDetection;
 };
 
 struct TrackingResult {
@@ -51,11 +60,22 @@ struct TrackingResult {
   int matches{0}, inliers{0};
   bool keyframe{false};
   bool keyframeWaiting{false};  // a keyframe is due but the last one's mapping work is still out
+  bool relocalised{false};      // LOST before this frame, found again by place recognition
+};
+
+struct PlaceCounters {
+  int loopQueries{0}, loopCandidates{0},  // keyframes looked up, those with a consistent candidate
+      loopsClosed{0}, loopsRejected{0}, globalBas{0}, staleWork{0};
+  int relocalisationAttempts{0}, relocalisations{0};
+  double lastDetectionMs{0};  // loop detection of the last mapped keyframe
 };
 
 class Tracker {
  public:
-  Tracker(const RgbdCamera& cam, std::vector<float> scales, std::vector<float> invSigma2, const TrackerOptions& o = {});
+  // Without a vocabulary there is no place recognition: no relocalisation, no loops. The
+  // vocabulary must outlive the tracker.
+  Tracker(const RgbdCamera& cam, std::vector<float> scales, std::vector<float> invSigma2, const TrackerOptions& o = {},
+          const Vocabulary* vocabulary = nullptr);
 
   // Tracks `f` (sets f.Tcw when tracked). With result.keyframe, the keyframe's mapping work is due.
   TrackingResult track(Frame& f);
@@ -65,6 +85,19 @@ class Tracker {
   void applyMapping(const MappingWork& w);
   [[nodiscard]] bool mappingOut() const noexcept { return mappingOut_; }
   [[nodiscard]] const LocalMappingReport& lastMapping() const noexcept { return lastMapping_; }
+
+  // Loops: a consistent candidate for the last mapped keyframe, and no loop work out.
+  [[nodiscard]] bool loopDue() const noexcept { return !loopCandidates_.empty() && !loopOut_; }
+  void prepareLoop(LoopWork& w, const LoopClosingOptions& o = {});
+  // Whether a loop was merged; then a global BA is due.
+  bool applyLoop(const LoopWork& w);
+  [[nodiscard]] bool globalBaDue() const noexcept { return globalBaDue_; }
+  void prepareGlobalBa(GlobalBaWork& w);
+  bool applyGlobalBa(const GlobalBaWork& w);
+  [[nodiscard]] bool loopOut() const noexcept { return loopOut_; }
+  [[nodiscard]] const PlaceCounters& placeCounters() const noexcept { return place_; }
+  [[nodiscard]] int referenceKeyframe() const noexcept { return referenceKf_; }
+
   [[nodiscard]] const Map& map() const noexcept { return map_; }
   [[nodiscard]] TrackingState state() const noexcept { return state_; }
   [[nodiscard]] const std::vector<float>& scales() const noexcept { return scales_; }
@@ -83,6 +116,8 @@ class Tracker {
   [[nodiscard]] bool plausible(const Frame& f) const;
   bool needKeyframe(const Frame& f, int inliers) const;
   void insertKeyframe(const Frame& f);
+  // Place recognition for a LOST frame (tracking/Relocalisation.cpp); the inliers, 0 = not found.
+  int relocalise(Frame& f);
 
   RgbdCamera cam_;
   std::vector<float> scales_, invSigma2_;
@@ -100,6 +135,18 @@ class Tracker {
   std::vector<int> poseMatchKeypoint_;
   std::vector<int> candidates_, localKeyframes_;
   std::vector<int> recentPoints_;  // created in the last few keyframes, on probation (culling)
+  int searchStamp_{0};             // collectLocalPoints' de-duplication mark
+
+  const Vocabulary* vocabulary_;
+  KeyFrameDatabase database_;
+  LoopDetector detector_;
+  std::vector<int> loopCandidates_;
+  int loopKeyframe_{-1};
+  bool loopOut_{false}, globalBaDue_{false};
+  PlaceCounters place_;
+  BowVector frameBow_;
+  FeatureVector frameWords_;
+  std::vector<int> pointOfKp_, keyframePoints_;
 };
 
 }  // namespace explorb::slam

@@ -17,6 +17,13 @@ set_tests_properties(slam_ate_of_the_reference_is_zero slam_ate_bad_file slam_of
 add_test(NAME slam_seven_scenes_ate COMMAND ${CMAKE_COMMAND} -DOFFLINE=${OFFLINE} -DDIR=${SEVEN}
          -DOUT=${CMAKE_CURRENT_BINARY_DIR}/seven-scenes.tum -DMAX_RMSE=0.02 -P ${CMAKE_CURRENT_SOURCE_DIR}/check_ate.cmake)
 set_tests_properties(slam_seven_scenes_ate PROPERTIES LABELS integration TIMEOUT 300 SKIP_REGULAR_EXPRESSION "no dataset at")
+# No false loop on 7-Scenes (issue 7): its 6 keyframes are all checked for a loop (from the
+# first on), none is closed.
+add_test(NAME slam_seven_scenes_no_false_loop COMMAND ${CMAKE_COMMAND} -DOFFLINE=${OFFLINE} -DDIR=${SEVEN}
+         -DOUT=${CMAKE_CURRENT_BINARY_DIR}/seven-scenes-loops.tum -DMAX_RMSE=0.02 -DMAX_LOOPS=0 -DMIN_LOOP_QUERIES=4
+         "-DOFFLINE_ARGS=--loop-after|1"
+         -P ${CMAKE_CURRENT_SOURCE_DIR}/check_ate.cmake)
+set_tests_properties(slam_seven_scenes_no_false_loop PROPERTIES LABELS integration TIMEOUT 300 SKIP_REGULAR_EXPRESSION "no dataset at")
 
 # Accuracy on the house (issue 6: ATE RMSE at most 3 cm, never LOST): the first 60 s of the world's
 # route, rendered by explorb-sim drive (about 70 s on 2 cores), then the SLAM (about 45 s).
@@ -27,6 +34,29 @@ add_test(NAME slam_house_route_ate COMMAND ${CMAKE_COMMAND} -DOFFLINE=${OFFLINE}
 set_tests_properties(slam_house_route_ate PROPERTIES LABELS integration TIMEOUT 900
                      SKIP_REGULAR_EXPRESSION "no AWS worlds under")
 
+# Loop closing (issue 7): a loop around the house's kitchen island, back to the start after 85 s
+# (rendered once, about 100 s on 2 cores, for the two tests below). The map drifts by about 0.6 m
+# and 5 deg on the way (the turns), more than a pose-proximity search would bridge: the loop must
+# be found by appearance, verified, corrected and followed by a global BA.
+set(LOOP_DIR ${CMAKE_CURRENT_BINARY_DIR}/house-loop)
+add_test(NAME slam_render_house_loop COMMAND ${CMAKE_COMMAND} -DSIM=$<TARGET_FILE:explorb-sim>
+         "-DDRIVE_ARGS=--world|house|--path|${CMAKE_CURRENT_SOURCE_DIR}/house_loop.txt" -DDIR=${LOOP_DIR} -DRENDER_ONLY=1
+         -P ${CMAKE_CURRENT_SOURCE_DIR}/check_ate.cmake)
+set_tests_properties(slam_render_house_loop PROPERTIES LABELS integration TIMEOUT 600 FIXTURES_SETUP house_loop
+                     SKIP_REGULAR_EXPRESSION "no AWS worlds under")
+add_test(NAME slam_house_loop_closes COMMAND ${CMAKE_COMMAND} -DOFFLINE=${OFFLINE} -DDIR=${LOOP_DIR}
+         -DOUT=${CMAKE_CURRENT_BINARY_DIR}/house-loop.tum -DMAX_RMSE=0.15 -DMIN_LOOPS=1 -DMIN_DRIFT=0.3
+         -DMAX_STEP=0.1 -P ${CMAKE_CURRENT_SOURCE_DIR}/check_ate.cmake)
+# A blank wall for 3 s (the camera's frames replaced on the way in): LOST, then relocalised when
+# the texture returns, the jump from the last tracked pose no faster than the robot can drive
+# (0.2 m/s, with margin: 0.3). Steps between tracked frames stay under 0.1 m (tracking's own
+# jitter in the turns reaches 0.06 m per frame; a robot at 0.2 m/s moves 0.007 m).
+add_test(NAME slam_house_blank_wall_relocalises COMMAND ${CMAKE_COMMAND} -DOFFLINE=${OFFLINE} -DDIR=${LOOP_DIR}
+         -DOUT=${CMAKE_CURRENT_BINARY_DIR}/house-blank.tum "-DOFFLINE_ARGS=--blank|30|33" -DMAX_LOST=100
+         -DMIN_RELOCALISATIONS=1 -DMAX_RELOCALISATION_SPEED=0.3 -DMAX_STEP=0.1 -DMAX_RMSE=0.15 -P ${CMAKE_CURRENT_SOURCE_DIR}/check_ate.cmake)
+set_tests_properties(slam_house_loop_closes slam_house_blank_wall_relocalises PROPERTIES LABELS integration TIMEOUT 600
+                     FIXTURES_REQUIRED house_loop SKIP_REGULAR_EXPRESSION "no dataset at")
+
 # Live: explorb's tracking and local_mapping tasks on explorb-sim's camera over DDS (domain 132),
 # the simulated base scripted along the house route; every frame tracked, keyframes mapped.
 set(SLAM_CONFIG ${CMAKE_CURRENT_BINARY_DIR}/explorb-slam.yaml)
@@ -36,7 +66,7 @@ add_test(NAME slam_live_explorb_on_explorb_sim
                  $<TARGET_FILE:explorb-sim> run --world house --domain 132 --rtf 0.5 --duration 300
                  --path ${PROJECT_SOURCE_DIR}/../shared/data/worlds/small-house/routes/route.yaml --
                  ${CMAKE_COMMAND} "-DCMD=$<TARGET_FILE:explorb>|--config|${SLAM_CONFIG}|--self-check|--duration|30"
-                 -DEXPECT_EXIT=0 "-DEXPECT_OUTPUT=SLAM: [1-9][0-9][0-9]+ frames, [0-9]+ tracked, 0 lost, [0-9]+ before initialisation .* [1-9][0-9]* keyframes \\([1-9][0-9]* mapped, [0-9]+ BAs cut short\\).*pose graph: [1-9][0-9]* extracted \\([1-9][0-9]* published\\), the last with [1-9][0-9]* keyframes, [1-9][0-9]* edges"
+                 -DEXPECT_EXIT=0 "-DEXPECT_OUTPUT=SLAM: [1-9][0-9][0-9]+ frames, [0-9]+ tracked, 0 lost, [0-9]+ before initialisation .* [1-9][0-9]* keyframes \\([1-9][0-9]* mapped, [0-9]+ BAs cut short\\).*place recognition: on; [0-9]+ relocalisations, [0-9]+ loops closed .*pose graph: [1-9][0-9]* extracted \\([1-9][0-9]* published\\), the last with [1-9][0-9]* keyframes, [1-9][0-9]* edges"
                  -P ${PROJECT_SOURCE_DIR}/tests/integration/expect_run.cmake)
 set_tests_properties(slam_live_explorb_on_explorb_sim PROPERTIES LABELS integration TIMEOUT 150
                      SKIP_REGULAR_EXPRESSION "no AWS worlds under")

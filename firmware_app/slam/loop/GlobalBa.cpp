@@ -1,0 +1,53 @@
+#include "firmware_app/slam/loop/GlobalBa.hpp"
+
+namespace explorb::slam {
+
+void prepareGlobalBa(const Map& map, const RgbdCamera& cam, const std::vector<float>& invSigma2, GlobalBaWork& w) {
+  w.epoch = map.epoch();
+  w.cams.clear();
+  w.camKf.clear();
+  w.camThen.clear();
+  w.pts.clear();
+  w.ptId.clear();
+  w.obs.clear();
+  w.report = {};
+  std::vector<int> camOf(static_cast<std::size_t>(map.keyframes()), -1);
+  for (int k = 0; k < map.keyframes(); ++k) {
+    const KeyFrame& kf = map.keyframe(k);
+    if (kf.bad) continue;
+    camOf[static_cast<std::size_t>(k)] = static_cast<int>(w.cams.size());
+    w.cams.push_back({kf.Tcw, k == 0});
+    w.camKf.push_back(k);
+    w.camThen.push_back(kf.Tcw);
+  }
+  for (int p = 0; p < map.points(); ++p) {
+    const MapPoint& mp = map.point(p);
+    if (mp.bad || mp.observations.size() < 2) continue;
+    const int point = static_cast<int>(w.pts.size());
+    w.pts.push_back({mp.Xw, false});
+    w.ptId.push_back(p);
+    for (const auto& [kf, kp] : mp.observations) {
+      const int c = camOf[static_cast<std::size_t>(kf)];
+      if (c < 0) continue;
+      w.obs.push_back({c, point, map.keyframe(kf).features->observation(static_cast<std::size_t>(kp), cam, invSigma2), true});
+    }
+  }
+}
+
+void runGlobalBa(GlobalBaWork& w, const RgbdCamera& cam, BundleAdjuster& adjuster, const BaOptions& o,
+                 const std::atomic<bool>* stop) {
+  if (!w.obs.empty()) w.report = adjuster.optimize(w.cams, w.pts, w.obs, cam, o, stop);
+}
+
+std::vector<SE3> applyGlobalBa(Map& map, const GlobalBaWork& w) {
+  if (w.epoch != map.epoch() || w.report.iterations == 0) return {};
+  std::vector<KeyFrameCorrection> keyframes;
+  for (std::size_t c = 0; c < w.cams.size(); ++c) keyframes.push_back({w.camKf[c], w.camThen[c], w.cams[c].Tcw});
+  std::vector<PointCorrection> points;
+  for (std::size_t i = 0; i < w.pts.size(); ++i) {
+    if (!map.point(w.ptId[i]).bad) points.push_back({w.ptId[i], w.pts[i].Xw});
+  }
+  return applyCorrection(map, keyframes, points);
+}
+
+}  // namespace explorb::slam

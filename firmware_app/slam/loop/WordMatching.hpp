@@ -1,0 +1,25 @@
+#pragma once
+// Matching by words (ORB-SLAM2's SearchByBoW): the keypoints of keyframe A that see a map point
+// against the keypoints of B, a pair compared only when both fall under the same vocabulary node
+// (FeatureVector), so that matching two views of a place costs a small fraction of all pairs
+// without any pose to project with: what loop verification and relocalisation start from.
+#include <opencv2/core.hpp>
+
+#include <vector>
+
+#include "firmware_app/slam/place/Vocabulary.hpp"
+
+namespace explorb::slam {
+
+struct WordMatchOptions {
+  int maxDistance{50};  // Hamming, ORB-SLAM2's TH_LOW
+  double ratio{0.75};   // best / second best under the node
+};
+
+// pointOfB[j]: the map point of A matched to keypoint j of B, -1 = none; each keypoint of B takes
+// its closest A keypoint. Returns the number of matched keypoints of B.
+int matchByWords(const FeatureVector& wordsA, const cv::Mat& descriptorsA, const std::vector<int>& pointsA,
+                 const FeatureVector& wordsB, const cv::Mat& descriptorsB, std::vector<int>& pointOfB,
+                 const WordMatchOptions& o = {});
+
+}  // namespace explorb::slam

@@ -1,0 +1,290 @@
+// Loop closing and its map surgery (issue 7) on synthetic scenes with known truth: a keyframe K
+// that returns to the first keyframe's place after a chain of drifted keyframes is verified,
+// corrected and fused into the first keyframe's points; corrections computed on a copy are merged
+// with keyframes and points made meanwhile; loop candidates must be consistent over keyframes.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <random>
+
+#include "firmware_app/slam/loop/LoopClosing.hpp"
+#include "firmware_app/slam/loop/LoopDetector.hpp"
+#include "firmware_app/slam/map/MapCorrection.hpp"
+
+namespace explorb::slam {
+namespace {
+
+const std::vector<float> kInvSigma2 = {1.0F, 0.694F, 0.482F, 0.335F, 0.233F, 0.162F, 0.112F, 0.078F};
+
+SE3 pose(double x, double z, double yawRad) {  // world to camera; the camera at (x, 0, z), turned about y
+  SE3 Twc = SE3::Identity();
+  Twc.linear() = Eigen::AngleAxisd(yawRad, Vec3::UnitY()).toRotationMatrix();
+  Twc.translation() = Vec3(x, 0, z);
+  return Twc.inverse();
+}
+
+// A world of points with one random descriptor each; frames see them with depth.
+struct Scene {
+  RgbdCamera cam;
+  std::vector<Vec3> points;
+  cv::Mat descriptors;
+  std::mt19937 rng{7};
+
+  int add(const Vec3& p) {
+    std::uniform_int_distribution<int> byte(0, 255);
+    cv::Mat d(1, 32, CV_8UC1);
+    for (int c = 0; c < 32; ++c) d.at<std::uint8_t>(0, c) = static_cast<std::uint8_t>(byte(rng));
+    descriptors.push_back(d);
+    points.push_back(p);
+    return static_cast<int>(points.size()) - 1;
+  }
+  // A block of points 2-4 m in front of the camera at Tcw.
+  std::vector<int> block(const SE3& Tcw, int n) {
+    std::uniform_real_distribution<double> u(-1, 1), z(2, 4);
+    std::vector<int> out;
+    for (int i = 0; i < n; ++i) {
+      const double depth = z(rng);
+      out.push_back(add(Tcw.inverse() * Vec3(u(rng) * depth * 0.5, u(rng) * depth * 0.35, depth)));
+    }
+    return out;
+  }
+  // The frame of a camera at true pose `truth` seeing `ids`, its pose set to `estimate`.
+  Frame frame(const SE3& truth, const SE3& estimate, const std::vector<int>& ids, std::vector<int>& seen) const {
+    Frame f;
+    f.width = 640;
+    f.height = 480;
+    f.Tcw = estimate;
+    seen.clear();
+    for (int id : ids) {
+      const Vec3 Xc = truth * points[static_cast<std::size_t>(id)];
+      const Vec3 uvr = cam.project(Xc);
+      if (Xc.z() < 0.3 || uvr.x() < 0 || uvr.y() < 0 || uvr.x() >= 640 || uvr.y() >= 480) continue;
+      f.keypoints.emplace_back(static_cast<float>(uvr.x()), static_cast<float>(uvr.y()), 31.0F, -1.0F, 0.0F, 0);
+      f.depth.push_back(static_cast<float>(Xc.z()));
+      f.descriptors.push_back(descriptors.row(id));
+      seen.push_back(id);
+    }
+    f.grid.build(f.keypoints, f.width, f.height);
+    return f;
+  }
+};
+
+// A small vocabulary over the scene's descriptors, in "images" of 50.
+Vocabulary trainOn(const Scene& s) {
+  std::vector<cv::Mat> images;
+  for (int r = 0; r < s.descriptors.rows; r += 50) images.push_back(s.descriptors.rowRange(r, std::min(r + 50, s.descriptors.rows)));
+  return Vocabulary::train(images, 8, 3);
+}
+
+// Adds a keyframe whose keypoints see the given map points (-1: a new point at the drifted
+// position `drift * truth`).
+int addKeyframe(Map& map, const Scene& s, const Frame& f, const std::vector<int>& seen, std::vector<int>& mapPointOf,
+                const SE3& drift) {
+  std::vector<int> matched(f.size(), -1);
+  for (std::size_t k = 0; k < seen.size(); ++k) matched[k] = mapPointOf[static_cast<std::size_t>(seen[k])];
+  const int kf = map.addKeyFrame(f, matched);
+  for (std::size_t k = 0; k < seen.size(); ++k) {
+    if (matched[k] >= 0) continue;
+    mapPointOf[static_cast<std::size_t>(seen[k])] = map.addPoint(drift * s.points[static_cast<std::size_t>(seen[k])], kf, static_cast<int>(k));
+  }
+  return kf;
+}
+
+// Every observation of a live point is its keyframe's entry, and every entry is an observation.
+void expectConsistent(const Map& map) {
+  for (int p = 0; p < map.points(); ++p) {
+    const MapPoint& mp = map.point(p);
+    if (mp.bad) {
+      EXPECT_TRUE(mp.observations.empty()) << "bad point " << p << " still observed";
+      continue;
+    }
+    for (const auto& [kf, kp] : mp.observations) EXPECT_EQ(map.keyframe(kf).points[static_cast<std::size_t>(kp)], p);
+  }
+  for (int k = 0; k < map.keyframes(); ++k) {
+    for (int p : map.keyframe(k).points) {
+      if (p < 0) continue;
+      EXPECT_FALSE(map.point(p).bad) << "keyframe " << k << " sees erased point " << p;
+    }
+  }
+}
+
+TEST(LoopClosing, ReturnAfterDriftIsVerifiedCorrectedAndFused) {
+  Scene s;
+  Map map;
+  // The place of the start, seen by keyframe A (its points mapped at the truth).
+  const SE3 startTruth = pose(0, 0, 0);
+  const std::vector<int> place = s.block(startTruth, 300);
+  std::vector<int> mapPointOf;
+  std::vector<int> seen;
+  mapPointOf.assign(400, -1);
+  const Frame a = s.frame(startTruth, startTruth, place, seen);
+  const int kfA = addKeyframe(map, s, a, seen, mapPointOf, SE3::Identity());
+  // A chain of keyframes away from it (each sharing a block with the next), drifting more and
+  // more: in the end 0.5 m and 6 deg, far more than a pose-proximity search would bridge.
+  const SE3 finalDrift = pose(0.5, 0.1, 0.1).inverse();  // a change of the world frame
+  std::vector<int> previousBlock;
+  for (int i = 1; i <= 10; ++i) {
+    const SE3 truth = pose(3.0 + 0.4 * i, 6.0, M_PI);
+    const double t = i / 11.0;
+    const SE3 drift = expSE3(t * logSE3(finalDrift));
+    std::vector<int> ids = s.block(truth, 150);
+    mapPointOf.resize(s.points.size(), -1);
+    ids.insert(ids.end(), previousBlock.begin(), previousBlock.end());
+    const Frame f = s.frame(truth, truth * drift.inverse(), ids, seen);
+    addKeyframe(map, s, f, seen, mapPointOf, drift);
+    previousBlock.assign(ids.begin(), ids.begin() + 150);
+  }
+  // K: back at the start's place (0.2 m aside), the place's points seen again but mapped anew
+  // at the drifted positions, and the last block shared with the chain.
+  const SE3 kTruth = pose(0.2, 0.1, 0.05);
+  std::vector<int> ids = place;
+  ids.insert(ids.end(), previousBlock.begin(), previousBlock.end());
+  std::vector<int> duplicateOf = mapPointOf;
+  for (int id : place) duplicateOf[static_cast<std::size_t>(id)] = -1;  // not found by tracking: new points
+  const Frame k = s.frame(kTruth, kTruth * finalDrift.inverse(), ids, seen);
+  const int kfK = addKeyframe(map, s, k, seen, duplicateOf, finalDrift);
+
+  const Vocabulary voc = trainOn(s);
+  for (int kf = 0; kf < map.keyframes(); ++kf) voc.transform(map.keyframe(kf).features->descriptors, map.keyframe(kf).bow, &map.keyframe(kf).words);
+
+  LoopWork w;
+  prepareLoop(map, kfK, {kfA}, LoopClosingOptions{}, w);
+  runLoop(w, s.cam, kInvSigma2);
+  ASSERT_TRUE(w.report.closed) << w.report.wordMatches << " word matches, " << w.report.ransacInliers << " RANSAC inliers";
+  EXPECT_EQ(w.report.loopKeyframe, kfA);
+  EXPECT_GT(w.report.correctionMetres, 0.4);  // the drift it removed
+  EXPECT_FALSE(applyLoop(map, w).empty());
+
+  // The essential graph spreads the drift along the loop (the chain's edges and the loop's
+  // share it): K keeps a small part of it, the 0.5 m and 0.1 rad it had are mostly gone.
+  const SE3 kBefore = kTruth * finalDrift.inverse(), kAfter = map.keyframe(kfK).Tcw;
+  auto metres = [&](const SE3& T) { return (T.inverse().translation() - kTruth.inverse().translation()).norm(); };
+  auto radians = [&](const SE3& T) { return Eigen::AngleAxisd(T.linear() * kTruth.linear().transpose()).angle(); };
+  EXPECT_LT(metres(kAfter), metres(kBefore) / 4);
+  EXPECT_LT(radians(kAfter), radians(kBefore) / 4);
+  // The place's duplicates are gone: K sees A's points.
+  int fused = 0;
+  for (std::size_t kp = 0; kp < map.keyframe(kfK).points.size(); ++kp) {
+    const int p = map.keyframe(kfK).points[kp];
+    fused += p >= 0 && std::any_of(map.point(p).observations.begin(), map.point(p).observations.end(),
+                                   [&](const auto& o) { return o.first == kfA; }) ? 1 : 0;
+  }
+  EXPECT_GT(fused, 200);
+  expectConsistent(map);
+  ASSERT_EQ(map.keyframe(kfK).loops.size(), 1U);
+  EXPECT_EQ(map.keyframe(kfK).loops[0], kfA);
+  // The loop moved the map: work prepared before it is stale.
+  LoopWork again;
+  prepareLoop(map, kfK, {kfA}, LoopClosingOptions{}, again);
+  runLoop(again, s.cam, kInvSigma2);
+  map.newEpoch();
+  EXPECT_TRUE(applyLoop(map, again).empty());
+}
+
+TEST(LoopClosing, AnotherPlaceIsRejected) {
+  Scene s;
+  Map map;
+  std::vector<int> seen, mapPointOf(700, -1);
+  const int kfA = addKeyframe(map, s, s.frame(pose(0, 0, 0), pose(0, 0, 0), s.block(pose(0, 0, 0), 300), seen), seen, mapPointOf,
+                              SE3::Identity());
+  const int kfK = addKeyframe(map, s, s.frame(pose(5, 5, 1), pose(5, 5, 1), s.block(pose(5, 5, 1), 300), seen), seen, mapPointOf,
+                              SE3::Identity());
+  const Vocabulary voc = trainOn(s);
+  for (int kf = 0; kf < map.keyframes(); ++kf) voc.transform(map.keyframe(kf).features->descriptors, map.keyframe(kf).bow, &map.keyframe(kf).words);
+  LoopWork w;
+  prepareLoop(map, kfK, {kfA}, LoopClosingOptions{}, w);
+  runLoop(w, s.cam, kInvSigma2);
+  EXPECT_FALSE(w.report.closed);
+  EXPECT_TRUE(applyLoop(map, w).empty());
+}
+
+TEST(MapCorrection, KeyframesAndPointsMadeMeanwhileFollowTheirParentsAndReferences) {
+  Scene s;
+  Map map;
+  std::vector<int> seen, mapPointOf(1000, -1);
+  std::vector<SE3> truth;
+  std::vector<int> previous;
+  for (int i = 0; i < 4; ++i) {
+    truth.push_back(pose(0.3 * i, 0, 0));
+    const std::vector<int> ids = s.block(truth.back(), 60);
+    std::vector<int> all = ids;
+    all.insert(all.end(), previous.begin(), previous.end());
+    addKeyframe(map, s, s.frame(truth.back(), truth.back(), all, seen), seen, mapPointOf, SE3::Identity());
+    previous = ids;
+  }
+  // A copy saw keyframes 0-2 and moved 1 and 2 by the same change of frame W; keyframe 3 (made
+  // after the copy) and its points must follow keyframe 2, its parent.
+  const SE3 W = pose(0.1, 0.2, 0.05);
+  std::vector<KeyFrameCorrection> c;
+  for (int k = 0; k < 3; ++k) c.push_back({k, map.keyframe(k).Tcw, k == 0 ? map.keyframe(k).Tcw : map.keyframe(k).Tcw * W.inverse()});
+  ASSERT_EQ(map.keyframe(3).parent, 2);
+  const SE3 before3 = map.keyframe(3).Tcw;
+  int pointOf3 = -1;
+  for (int p = 0; p < map.points(); ++p) pointOf3 = map.point(p).firstKeyframe == 3 ? p : pointOf3;
+  ASSERT_GE(pointOf3, 0);
+  const Vec3 X3 = map.point(pointOf3).Xw;
+  const auto epoch = map.epoch();
+  const std::vector<SE3> before = applyCorrection(map, c);
+  EXPECT_TRUE(before[3].isApprox(before3));
+  EXPECT_TRUE(map.keyframe(3).Tcw.isApprox(before3 * W.inverse(), 1e-9));
+  EXPECT_TRUE(map.point(pointOf3).Xw.isApprox(W * X3, 1e-9));
+  EXPECT_TRUE(map.keyframe(0).Tcw.isApprox(truth[0], 1e-12));
+  EXPECT_EQ(map.epoch(), epoch + 1);
+}
+
+TEST(Map, ReplacePointMovesEveryObservation) {
+  Scene s;
+  Map map;
+  std::vector<int> seen, mapPointOf(200, -1);
+  const std::vector<int> ids = s.block(pose(0, 0, 0), 50);
+  addKeyframe(map, s, s.frame(pose(0, 0, 0), pose(0, 0, 0), ids, seen), seen, mapPointOf, SE3::Identity());
+  std::vector<int> fresh(200, -1);  // the second keyframe maps the same places anew
+  addKeyframe(map, s, s.frame(pose(0.1, 0, 0), pose(0.1, 0, 0), ids, seen), seen, fresh, SE3::Identity());
+  addKeyframe(map, s, s.frame(pose(0.2, 0, 0), pose(0.2, 0, 0), ids, seen), seen, fresh, SE3::Identity());
+  const int from = fresh[static_cast<std::size_t>(ids[0])], to = mapPointOf[static_cast<std::size_t>(ids[0])];
+  ASSERT_EQ(map.point(from).observations.size(), 2U);
+  map.replacePoint(from, to);
+  EXPECT_TRUE(map.point(from).bad);
+  EXPECT_EQ(map.point(to).observations.size(), 3U);
+  EXPECT_GT(map.keyframe(0).covisibility.count(2), 0U);
+  expectConsistent(map);
+}
+
+TEST(LoopDetector, CandidatesMustBeConsistentOverConsecutiveKeyframes) {
+  // Keyframes 0-29 along a route, each with its own words and covisible with its neighbours;
+  // keyframes 20-25 look like keyframes 2-7 again (a return). A single look-alike is not a loop.
+  Map map;
+  KeyFrameDatabase db;
+  Frame f;
+  f.width = 640;
+  f.height = 480;
+  auto words = [](int place) {
+    BowVector b;
+    for (int w = 0; w < 20; ++w) b.words.emplace_back(static_cast<WordId>(place * 100 + w), 0.05F);
+    return b;
+  };
+  LoopDetector detector;
+  std::vector<int> found;
+  for (int k = 0; k < 30; ++k) {
+    const int kf = map.addKeyFrame(f, {});
+    if (kf > 0) {  // covisible with the previous keyframe
+      map.keyframe(kf).covisibility[kf - 1] = 30;
+      map.keyframe(kf - 1).covisibility[kf] = 30;
+    }
+    const bool returned = k >= 20 && k <= 25, lookAlike = k == 15;
+    map.keyframe(kf).bow = words(returned ? k - 18 : lookAlike ? 3 : k);
+    const LoopDetection d = detector.detect(map, db, kf);
+    if (!d.candidates.empty()) found.push_back(kf);
+    db.add(kf, map.keyframe(kf).bow);
+  }
+  // Returns from keyframe 20: candidates at 20, 21 and 22 overlap (as groups of covisible
+  // keyframes), so 22 is the first with a consistent loop; the look-alike at 15 never is.
+  ASSERT_FALSE(found.empty());
+  EXPECT_EQ(found.front(), 22);
+  EXPECT_EQ(std::count(found.begin(), found.end(), 15), 0);
+  detector.closed(25);
+  EXPECT_TRUE(detector.detect(map, db, 29).candidates.empty());  // within 10 keyframes of the loop
+}
+
+}  // namespace
+}  // namespace explorb::slam
