@@ -12,19 +12,19 @@ TrackingTask::TrackingTask(sensors::CameraInput* in, const slam::RgbdCamera& cam
       gray_(height, width, CV_8UC1),
       links_(links) {}
 
-// A loop's result merged; a closed loop's global BA sent out in the same message.
+// A loop's result merged; then the global BA's slices go out in the same message until done.
 void TrackingTask::mergeLoopWork() {
   rt::PoolPtr<LoopJob> job;
   while (links_.fromLoop.try_pop(job)) {
     if (job->globalBa) {
-      if (tracker_.applyGlobalBa(job->ba)) counters_.globalBas.fetch_add(1, std::memory_order_relaxed);
-    } else if (tracker_.applyLoop(job->loop)) {
-      counters_.loopsClosed.fetch_add(1, std::memory_order_relaxed);
+      tracker_.applyGlobalBa(job->ba);
+    } else {
+      tracker_.applyLoop(job->loop);
+    }
+    if (tracker_.globalBaDue()) {
       job->globalBa = true;
       tracker_.prepareGlobalBa(job->ba);
       if (links_.toLoop.try_push(std::move(job))) links_.loop.notify();
-    } else {
-      counters_.loopsRejected.fetch_add(1, std::memory_order_relaxed);
     }
     job.reset();
   }
@@ -36,6 +36,11 @@ void TrackingTask::mergeLoopWork() {
       if (links_.toLoop.try_push(std::move(job))) links_.loop.notify();
     }
   }
+  const slam::PlaceCounters& pc = tracker_.placeCounters();
+  counters_.relocalisations.store(static_cast<std::uint64_t>(pc.relocalisations), std::memory_order_relaxed);
+  counters_.loopsClosed.store(static_cast<std::uint64_t>(pc.loopsClosed), std::memory_order_relaxed);
+  counters_.loopsRejected.store(static_cast<std::uint64_t>(pc.loopsRejected), std::memory_order_relaxed);
+  counters_.globalBas.store(static_cast<std::uint64_t>(pc.globalBas), std::memory_order_relaxed);
 }
 
 void TrackingTask::run(const rt::TaskContext&) noexcept {
@@ -62,7 +67,6 @@ void TrackingTask::run(const rt::TaskContext&) noexcept {
       .fetch_add(1, std::memory_order_relaxed);
   counters_.state.store(static_cast<int>(r.state), std::memory_order_relaxed);
   if (r.keyframeWaiting) links_.interruptMapping.store(true, std::memory_order_relaxed);
-  if (r.relocalised) counters_.relocalisations.fetch_add(1, std::memory_order_relaxed);
   if (r.keyframe) {
     counters_.keyframes.fetch_add(1, std::memory_order_relaxed);
     // One work is out at most (the tracker waits for it), and the pool holds two.
@@ -72,7 +76,7 @@ void TrackingTask::run(const rt::TaskContext&) noexcept {
       if (links_.toMapping.try_push(std::move(work))) links_.mapping.notify();
     }
   }
-  counters_.mapPoints.store(static_cast<std::uint64_t>(tracker_.map().points()), std::memory_order_relaxed);
+  counters_.mapPoints.store(static_cast<std::uint64_t>(tracker_.map().livePoints()), std::memory_order_relaxed);
   if (snapshots_.wanted()) snapshots_.publish(slam::takeSnapshot(tracker_.map()));  // O(map), on request only
 }
 
@@ -90,7 +94,7 @@ void LoopClosingTask::run(const rt::TaskContext&) noexcept {
   rt::PoolPtr<LoopJob> job;
   while (in_.try_pop(job)) {
     if (job->globalBa) {
-      slam::runGlobalBa(job->ba, cam_, adjuster_, slam::globalBaOptions(), &interrupt_);
+      slam::runGlobalBa(job->ba, cam_, adjuster_, slam::kGlobalBaSliceMillis, &interrupt_);
     } else {
       slam::runLoop(job->loop, cam_, invSigma2_);
     }

@@ -375,6 +375,21 @@ TEST(SlamBa, InterruptedBeforeTheCallReturnsAtOnceAndNeverWorse) {
   EXPECT_GT(rep2.iterations, 5);
 }
 
+TEST(SlamBa, ATimeLimitStopsAfterTheIterationThatFits) {
+  Scene sc = makeScene({});
+  const double chi2Before = chi2All(sc).first;
+  BaOptions o;
+  o.maxMillis = 1e-6;  // nothing fits after the first iteration
+  BundleAdjuster ba;
+  const BaReport rep = ba.optimize(sc.cams, sc.pts, sc.obs, sc.cam, o);
+  EXPECT_TRUE(rep.interrupted);
+  EXPECT_EQ(rep.iterations, 1);
+  EXPECT_LE(chi2All(sc).first, chi2Before);
+  o.maxMillis = 1e6;  // all of them fit
+  const BaReport rep2 = ba.optimize(sc.cams, sc.pts, sc.obs, sc.cam, o);
+  EXPECT_FALSE(rep2.interrupted);
+}
+
 TEST(SlamBa, FixedCamerasAndPointsDoNotMove) {
   Scene sc = makeScene({});
   sc.cams[3].fixed = true;

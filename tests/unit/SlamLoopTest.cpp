@@ -243,7 +243,9 @@ TEST(Map, ReplacePointMovesEveryObservation) {
   addKeyframe(map, s, s.frame(pose(0.2, 0, 0), pose(0.2, 0, 0), ids, seen), seen, fresh, SE3::Identity());
   const int from = fresh[static_cast<std::size_t>(ids[0])], to = mapPointOf[static_cast<std::size_t>(ids[0])];
   ASSERT_EQ(map.point(from).observations.size(), 2U);
+  const int live = map.livePoints();
   map.replacePoint(from, to);
+  EXPECT_EQ(map.livePoints(), live - 1);
   EXPECT_TRUE(map.point(from).bad);
   EXPECT_EQ(map.point(to).observations.size(), 3U);
   EXPECT_GT(map.keyframe(0).covisibility.count(2), 0U);

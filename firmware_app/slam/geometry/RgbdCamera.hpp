@@ -25,6 +25,13 @@ struct RgbdCamera {
     J << fx * iz, 0, -fx * pc.x() * iz2, 0, fy * iz, -fy * pc.y() * iz2, fx * iz, 0, -fx * pc.x() * iz2 + bf * iz2;
     return J;
   }
+  // The squared 3-D error a point back-projected at depth z may have against the same point
+  // elsewhere (RANSAC on depth pairs: loop verification, relocalisation): Kinect-like noise growing
+  // with the square of the depth, 2 cm at close range.
+  [[nodiscard]] static double depthPointTolerance(double z) {
+    const double e = 0.02 + 0.005 * z * z;
+    return e * e;
+  }
   // The camera-frame point of pixel (u, v) at depth z.
   [[nodiscard]] Vec3 unproject(double u, double v, double z) const { return {(u - cx) * z / fx, (v - cy) * z / fy, z}; }
 };

@@ -2,8 +2,10 @@
 
 namespace explorb::slam {
 
-void prepareGlobalBa(const Map& map, const RgbdCamera& cam, const std::vector<float>& invSigma2, GlobalBaWork& w) {
+void prepareGlobalBa(const Map& map, const RgbdCamera& cam, const std::vector<float>& invSigma2, int iterations,
+                     GlobalBaWork& w) {
   w.epoch = map.epoch();
+  w.iterations = iterations;
   w.cams.clear();
   w.camKf.clear();
   w.camThen.clear();
@@ -34,9 +36,9 @@ void prepareGlobalBa(const Map& map, const RgbdCamera& cam, const std::vector<fl
   }
 }
 
-void runGlobalBa(GlobalBaWork& w, const RgbdCamera& cam, BundleAdjuster& adjuster, const BaOptions& o,
+void runGlobalBa(GlobalBaWork& w, const RgbdCamera& cam, BundleAdjuster& adjuster, double sliceMillis,
                  const std::atomic<bool>* stop) {
-  if (!w.obs.empty()) w.report = adjuster.optimize(w.cams, w.pts, w.obs, cam, o, stop);
+  if (!w.obs.empty()) w.report = adjuster.optimize(w.cams, w.pts, w.obs, cam, globalBaOptions(w.iterations, sliceMillis), stop);
 }
 
 std::vector<SE3> applyGlobalBa(Map& map, const GlobalBaWork& w) {

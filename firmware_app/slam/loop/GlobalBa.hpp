@@ -4,6 +4,9 @@
 // that tracking never waits; interruptible between iterations. The owner merges it with
 // map/MapCorrection (keyframes and points made meanwhile follow their parents and reference
 // keyframes), unless another correction came first (then the result is stale and dropped).
+// Sliced to the loop task's budget: a run stops starting iterations after `sliceMillis`; the
+// owner merges what it did and sends the rest of the iterations again (a fresh copy: keyframes
+// made meanwhile join), until ORB-SLAM2's 10 are done.
 #include <atomic>
 #include <cstdint>
 #include <vector>
@@ -15,6 +18,7 @@ namespace explorb::slam {
 
 struct GlobalBaWork {
   std::uint64_t epoch{0};
+  int iterations{10};  // still to do (this run does at most these)
   std::vector<BaCamera> cams;
   std::vector<int> camKf;
   std::vector<SE3> camThen;  // the poses as copied
@@ -24,16 +28,20 @@ struct GlobalBaWork {
   BaReport report;
 };
 
-// ORB-SLAM2's global BA: 10 robust iterations, no second phase.
-[[nodiscard]] inline BaOptions globalBaOptions() {
+// ORB-SLAM2's global BA: robust iterations, no second phase; `sliceMillis` per run (0: no limit).
+[[nodiscard]] inline BaOptions globalBaOptions(int iterations = 10, double sliceMillis = 0) {
   BaOptions o;
-  o.iterations = 10;
+  o.iterations = iterations;
   o.refineIterations = 0;
+  o.maxMillis = sliceMillis;
   return o;
 }
+inline constexpr double kGlobalBaSliceMillis = 1500;  // within loop_closing's 2 s budget
 
-void prepareGlobalBa(const Map& map, const RgbdCamera& cam, const std::vector<float>& invSigma2, GlobalBaWork& w);
-void runGlobalBa(GlobalBaWork& w, const RgbdCamera& cam, BundleAdjuster& adjuster, const BaOptions& o = globalBaOptions(),
+void prepareGlobalBa(const Map& map, const RgbdCamera& cam, const std::vector<float>& invSigma2, int iterations,
+                     GlobalBaWork& w);
+// w.iterations robust iterations, none started after sliceMillis (0: no limit).
+void runGlobalBa(GlobalBaWork& w, const RgbdCamera& cam, BundleAdjuster& adjuster, double sliceMillis = kGlobalBaSliceMillis,
                  const std::atomic<bool>* stop = nullptr);
 // Merges the result; returns the keyframes' poses before the merge, empty if it was stale.
 std::vector<SE3> applyGlobalBa(Map& map, const GlobalBaWork& w);

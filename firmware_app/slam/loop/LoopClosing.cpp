@@ -6,6 +6,7 @@
 #include <chrono>
 #include <optional>
 #include <unordered_map>
+#include <unordered_set>
 
 #include "firmware_app/slam/optim/PoseOptimizer.hpp"
 
@@ -31,12 +32,6 @@ LoopView viewOf(const Map& map, int kf, std::size_t neighbours) {
   return v;
 }
 
-// The squared 3-D error a depth pair may have: Kinect-like noise growing with the square of depth.
-double maxSquaredError(double z) {
-  const double e = 0.02 + 0.005 * z * z;
-  return e * e;
-}
-
 struct Verified {
   SE3 Tcw;
   std::vector<std::pair<int, int>> matches;  // (keypoint of K, map point)
@@ -48,8 +43,9 @@ void matchByProjection(const LoopWork& w, const Frame& f, const SE3& Tcw, const 
                        const LoopClosingOptions& o, std::vector<int>& pointOfKp) {
   std::vector<int> near;
   std::vector<int> distance(f.size(), 256);
+  const std::unordered_set<int> matched(pointOfKp.begin(), pointOfKp.end());
   for (std::size_t n = 0; n < w.localIds.size(); ++n) {
-    if (std::find(pointOfKp.begin(), pointOfKp.end(), w.localIds[n]) != pointOfKp.end()) continue;
+    if (matched.count(w.localIds[n]) != 0) continue;
     const Vec3 Xc = Tcw * w.localXw[n];
     if (Xc.z() < 0.1) continue;
     const Vec3 uvr = cam.project(Xc);
@@ -93,7 +89,7 @@ std::optional<Verified> verify(const LoopWork& w, const LoopView& c, const std::
     const double z = f.depth[j];
     a.push_back(w.localXw[it->second]);
     b.push_back(cam.unproject(f.keypoints[j].pt.x, f.keypoints[j].pt.y, z));
-    tolerance.push_back(maxSquaredError(z));
+    tolerance.push_back(RgbdCamera::depthPointTolerance(z));
     kps.push_back(static_cast<int>(j));
   }
   const RigidRansacResult ransac = ransacRigid(a, b, tolerance, o.ransac);

@@ -40,6 +40,7 @@ int Map::addPoint(const Vec3& Xw, int keyframe, int keypoint) {
   p.octave = kf.features->keypoints[static_cast<std::size_t>(keypoint)].octave;
   p.firstKeyframe = keyframe;
   points_.push_back(std::move(p));
+  ++livePoints_;
   const int id = static_cast<int>(points_.size()) - 1;
   addObservation(id, keyframe, keypoint);
   ++version_;
@@ -93,7 +94,7 @@ void Map::eraseObservation(int point, int keyframe) {
     auto& back = keyframes_[static_cast<std::size_t>(other)].covisibility;
     if (--back[keyframe] <= 0) back.erase(keyframe);
   }
-  if (p.observations.empty()) p.bad = true;
+  if (p.observations.empty()) markBad(p);
   ++version_;
 }
 
@@ -105,8 +106,13 @@ int Map::predictLevel(const MapPoint& p, double distance) const {
 void Map::erasePoint(int point) {
   MapPoint& p = points_[static_cast<std::size_t>(point)];
   while (!p.observations.empty()) eraseObservation(point, p.observations.back().first);
-  p.bad = true;
+  markBad(p);
   ++version_;
+}
+
+void Map::markBad(MapPoint& p) {
+  if (!p.bad) --livePoints_;
+  p.bad = true;
 }
 
 void Map::replacePoint(int from, int to) {

@@ -76,7 +76,8 @@ class Map {
   [[nodiscard]] MapPoint& point(int id) { return points_[static_cast<std::size_t>(id)]; }
   [[nodiscard]] const MapPoint& point(int id) const { return points_[static_cast<std::size_t>(id)]; }
   [[nodiscard]] int keyframes() const noexcept { return static_cast<int>(keyframes_.size()); }
-  [[nodiscard]] int points() const noexcept { return static_cast<int>(points_.size()); }
+  [[nodiscard]] int points() const noexcept { return static_cast<int>(points_.size()); }  // ids, bad ones included
+  [[nodiscard]] int livePoints() const noexcept { return livePoints_; }                   // not bad
   // Up to n keyframes sharing the most points with `kf`, best first, into `out` (no allocation
   // once `out` and this thread's scratch have grown to the map's covisibility).
   void covisible(int kf, std::size_t n, std::vector<int>& out) const;
@@ -96,7 +97,10 @@ class Map {
  private:
   std::vector<KeyFrame> keyframes_;
   std::vector<MapPoint> points_;
+  void markBad(MapPoint& p);
+
   std::uint64_t version_{0}, epoch_{0};
+  int livePoints_{0};
   double scaleFactor_;
   int levels_;
 };

@@ -101,7 +101,10 @@ BaReport BundleAdjuster::optimize(std::vector<BaCamera>& cams, std::vector<BaPoi
     double lambda = o.initialLambda;
     Cost current = evaluate(cam, Tcw, Xw, obs, active, robust, o);
     for (int it = 0; it < iterations; ++it) {
-      if (stop != nullptr && stop->load(std::memory_order_acquire)) {
+      // With a time limit: no iteration that would end after it, judged by the last one's length.
+      const double elapsed = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+      const bool late = o.maxMillis > 0 && report.iterations > 0 && elapsed + elapsed / report.iterations > o.maxMillis;
+      if (late || (stop != nullptr && stop->load(std::memory_order_acquire))) {
         report.interrupted = true;
         return;
       }

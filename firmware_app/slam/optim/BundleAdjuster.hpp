@@ -53,6 +53,7 @@ struct BaOptions {
   double initialLambda{1e-3};
   bool robust{true};          // Huber in the first phase
   bool robustRefine{false};   // Huber in the second phase too (ORB-SLAM2 drops the kernel there)
+  double maxMillis{0};        // > 0: no iteration (but the first) that would end later, by the mean so far: interrupted
 };
 
 struct BaReport {

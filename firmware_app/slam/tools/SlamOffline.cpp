@@ -105,12 +105,17 @@ bool closeLoops(Tracker& tracker, const RgbdCamera& cam, const std::vector<float
   loops.emplace_back(tracker.map().keyframe(r.keyframe).stamp, tracker.map().keyframe(r.loopKeyframe).stamp);
   const auto t1 = std::chrono::steady_clock::now();
   GlobalBaWork ba;
-  tracker.prepareGlobalBa(ba);
-  runGlobalBa(ba, cam, adjuster);
-  tracker.applyGlobalBa(ba);
+  int slices = 0, iterations = 0;
+  while (tracker.globalBaDue()) {  // in the loop task's slices, as on the robot
+    tracker.prepareGlobalBa(ba);
+    runGlobalBa(ba, cam, adjuster);
+    tracker.applyGlobalBa(ba);
+    ++slices;
+    iterations += ba.report.iterations;
+  }
   globalBaMs.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t1).count());
-  std::printf("%.3f global BA: %zu keyframes, %zu points, %d iterations, %.1f ms (chi2 %.0f -> %.0f, %d outliers)\n", stamp, ba.cams.size(), ba.pts.size(),
-              ba.report.iterations, globalBaMs.back(), ba.report.initialChi2, ba.report.finalChi2, ba.report.outliers);
+  std::printf("%.3f global BA: %zu keyframes, %zu points, %d iterations in %d slices, %.1f ms\n", stamp, ba.cams.size(), ba.pts.size(),
+              iterations, slices, globalBaMs.back());
   return true;
 }
 
@@ -144,7 +149,7 @@ std::variant<SlamRun, std::string> runSlam(const std::string& dir, const RunOpti
   Frame frame;
   SlamRun run;
   std::vector<TrackedFrame> tracked;
-  std::vector<double> extractMs, trackMs, mappingMs, loopMs, globalBaMs;
+  std::vector<double> extractMs, trackMs, mappingMs, detectMs, loopMs, globalBaMs;
   int lost = 0, keyframes = 0, culledPoints = 0, culledKeyframes = 0, staleMapping = 0;
   double maxStep = 0, maxTurn = 0;  // per frame between tracked frames, as tracked
   std::optional<SE3> lastPose;
@@ -183,6 +188,7 @@ std::variant<SlamRun, std::string> runSlam(const std::string& dir, const RunOpti
       culledKeyframes += tracker.lastMapping().culledKeyframes;
       staleMapping += tracker.lastMapping().stale ? 1 : 0;
       mappingMs.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t2).count());
+      if (ro.vocabulary != "none") detectMs.push_back(tracker.placeCounters().lastDetectionMs);
       corrected = closeLoops(tracker, cam, orb.invSigma2(), adjuster, fr.rgbStamp, loopMs, globalBaMs, run.loops);
     }
     if (ro.verbose) {
@@ -214,11 +220,11 @@ std::variant<SlamRun, std::string> runSlam(const std::string& dir, const RunOpti
   }
   std::vector<tum::StampedPose>& poses = run.poses;
   for (const TrackedFrame& f : tracked) poses.push_back({f.stamp, (f.Tcr * tracker.map().keyframe(f.keyframe).Tcw).inverse()});
-  const Percentiles e = percentiles(extractMs), t = percentiles(trackMs), m = percentiles(mappingMs), l = percentiles(loopMs),
+  const Percentiles e = percentiles(extractMs), t = percentiles(trackMs), m = percentiles(mappingMs), d = percentiles(detectMs),
+                    l = percentiles(loopMs),
                     g = percentiles(globalBaMs);
   const PlaceCounters& pc = tracker.placeCounters();
-  int points = 0;
-  for (int p = 0; p < tracker.map().points(); ++p) points += tracker.map().point(p).bad ? 0 : 1;
+  const int points = tracker.map().livePoints();
   std::printf("%zu frames: %zu tracked, %d not (LOST or before initialisation); %d keyframes (%d culled), %d map points (%d culled)\n",
               ds.frames.size(), poses.size(), lost, keyframes, culledKeyframes, points, culledPoints);
   std::printf("loops: %d closed, %d candidates rejected, %d global BAs, %d stale; %d relocalisations in %d LOST frames tried; "
@@ -230,7 +236,8 @@ std::variant<SlamRun, std::string> runSlam(const std::string& dir, const RunOpti
   std::printf("  ORB frame  %8.2f %8.2f %8.2f\n", e.p50, e.p99, e.max);
   std::printf("  tracking   %8.2f %8.2f %8.2f\n", t.p50, t.p99, t.max);
   std::printf("  mapping    %8.2f %8.2f %8.2f   (per keyframe: triangulation, local BA, loop detection)\n", m.p50, m.p99, m.max);
-  std::printf("  loop       %8.2f %8.2f %8.2f   (per candidate: verification, essential graph)\n", l.p50, l.p99, l.max);
+  std::printf("  detection  %8.2f %8.2f %8.2f   (per keyframe: loop candidates by words)\n", d.p50, d.p99, d.max);
+  std::printf("  loop       %8.2f %8.2f %8.2f   (per candidate: verification, essential graph, fusion)\n", l.p50, l.p99, l.max);
   std::printf("  global BA  %8.2f %8.2f %8.2f\n", g.p50, g.p99, g.max);
   return run;
 }

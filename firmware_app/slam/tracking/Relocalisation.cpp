@@ -38,8 +38,7 @@ int Tracker::relocalise(Frame& f) {
       const double z = f.depth[j];
       a.push_back(map_.point(pointOfKp_[j]).Xw);
       b.push_back(cam_.unproject(f.keypoints[j].pt.x, f.keypoints[j].pt.y, z));
-      const double e = 0.02 + 0.005 * z * z;
-      tolerance.push_back(e * e);
+      tolerance.push_back(RgbdCamera::depthPointTolerance(z));
       kps.push_back(static_cast<int>(j));
     }
     RigidRansacOptions ro;
