@@ -79,25 +79,17 @@ std::optional<Verified> verify(const LoopWork& w, const LoopView& c, const std::
   r.wordMatches = std::max(r.wordMatches, wordMatches);
   if (wordMatches < o.minWordMatches) return std::nullopt;
   // RANSAC on the pairs with depth: K's camera-frame point against the candidate's world point.
-  std::vector<Vec3> a, b;
-  std::vector<double> tolerance;
-  std::vector<int> kps;
-  for (std::size_t j = 0; j < pointOfKp.size(); ++j) {
-    if (pointOfKp[j] < 0 || f.depth[j] <= 0) continue;
-    const auto it = local.find(pointOfKp[j]);
-    if (it == local.end()) continue;
-    const double z = f.depth[j];
-    a.push_back(w.localXw[it->second]);
-    b.push_back(cam.unproject(f.keypoints[j].pt.x, f.keypoints[j].pt.y, z));
-    tolerance.push_back(RgbdCamera::depthPointTolerance(z));
-    kps.push_back(static_cast<int>(j));
-  }
-  const RigidRansacResult ransac = ransacRigid(a, b, tolerance, o.ransac);
+  const DepthRansac depth = ransacOnDepth(f, pointOfKp, [&](int p) -> const Vec3* {
+    const auto it = local.find(p);
+    return it == local.end() ? nullptr : &w.localXw[it->second];
+  }, cam, o.ransac);
+  const RigidRansacResult& ransac = depth.ransac;
   r.ransacInliers = std::max(r.ransacInliers, ransac.inliers);
   if (!ransac.found) return std::nullopt;
   std::vector<int> kept(pointOfKp.size(), -1);
-  for (std::size_t n = 0; n < kps.size(); ++n) {
-    if (ransac.inlier[n] != 0) kept[static_cast<std::size_t>(kps[n])] = pointOfKp[static_cast<std::size_t>(kps[n])];
+  for (std::size_t n = 0; n < depth.keypoints.size(); ++n) {
+    const auto j = static_cast<std::size_t>(depth.keypoints[n]);
+    if (ransac.inlier[n] != 0) kept[j] = pointOfKp[j];
   }
   matchByProjection(w, f, ransac.T, cam, o.projectionRadius, o, kept);
   std::vector<PoseMatch> matches;

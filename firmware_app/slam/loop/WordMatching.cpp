@@ -50,4 +50,23 @@ int matchByWords(const FeatureVector& wordsA, const cv::Mat& descriptorsA, const
   return matches;
 }
 
+DepthRansac ransacOnDepth(const Frame& f, const std::vector<int>& pointOfKp, const std::function<const Vec3*(int)>& positionOf,
+                          const RgbdCamera& cam, const RigidRansacOptions& o) {
+  DepthRansac out;
+  std::vector<Vec3> a, b;
+  std::vector<double> tolerance;
+  for (std::size_t j = 0; j < pointOfKp.size(); ++j) {
+    if (pointOfKp[j] < 0 || f.depth[j] <= 0) continue;
+    const Vec3* Xw = positionOf(pointOfKp[j]);
+    if (Xw == nullptr) continue;
+    const double z = f.depth[j];
+    a.push_back(*Xw);
+    b.push_back(cam.unproject(f.keypoints[j].pt.x, f.keypoints[j].pt.y, z));
+    tolerance.push_back(RgbdCamera::depthPointTolerance(z));
+    out.keypoints.push_back(static_cast<int>(j));
+  }
+  out.ransac = ransacRigid(a, b, tolerance, o);
+  return out;
+}
+
 }  // namespace explorb::slam

@@ -5,6 +5,13 @@
 namespace explorb::slam {
 namespace {
 
+// Triangulation pairs the keyframe with the BA window's covisible keyframes.
+TriangulationOptions triangulationOptions(const LocalMappingOptions& o) {
+  TriangulationOptions to = o.triangulation;
+  to.neighbours = o.covisibleKeyframes;
+  return to;
+}
+
 int cameraIndex(const std::vector<int>& camKf, int kf) {
   const auto it = std::find(camKf.begin(), camKf.end(), kf);
   return it == camKf.end() ? -1 : static_cast<int>(it - camKf.begin());
@@ -24,9 +31,7 @@ void prepareMapping(const Map& map, int keyframe, const RgbdCamera& cam, const s
   w.ptId.clear();
   w.obs.clear();
   w.obsKey.clear();
-  TriangulationOptions to = o.triangulation;
-  to.neighbours = o.covisibleKeyframes;
-  triangulationViews(map, keyframe, to, w.views);  // the keyframe first, then its covisible ones
+  triangulationViews(map, keyframe, triangulationOptions(o), w.views);  // the keyframe first, then its covisible ones
   for (const TriangulationView& v : w.views) {
     w.cams.push_back({v.Tcw, v.keyframe == 0});  // the first keyframe holds the gauge
     w.camKf.push_back(v.keyframe);
@@ -62,9 +67,7 @@ void prepareMapping(const Map& map, int keyframe, const RgbdCamera& cam, const s
 
 void runMapping(MappingWork& w, const RgbdCamera& cam, const std::vector<float>& scales, const std::vector<float>& invSigma2,
                 BundleAdjuster& adjuster, const LocalMappingOptions& o, const std::atomic<bool>* stop) {
-  TriangulationOptions to = o.triangulation;
-  to.neighbours = o.covisibleKeyframes;
-  triangulate(w.views, cam, scales, to, w.created);
+  triangulate(w.views, cam, scales, triangulationOptions(o), w.created);
   w.report.created = static_cast<int>(w.created.size());
   for (std::size_t n = 0; n < w.created.size(); ++n) {  // the new points join the adjustment
     const NewPoint& p = w.created[n];

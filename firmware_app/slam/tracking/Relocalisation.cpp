@@ -7,7 +7,6 @@
 // last tracked pose (the bound grows with the frames spent LOST: never a wild jump).
 #include <algorithm>
 
-#include "firmware_app/slam/geometry/RigidAlignment.hpp"
 #include "firmware_app/slam/loop/WordMatching.hpp"
 #include "firmware_app/slam/tracking/Tracker.hpp"
 
@@ -19,9 +18,6 @@ int Tracker::relocalise(Frame& f) {
   vocabulary_->transform(f.descriptors, frameBow_, &frameWords_);
   const std::vector<int> candidates = relocalisationCandidates(map_, database_, frameBow_, o_.loopDetection);
   const int keepReference = referenceKf_;
-  std::vector<Vec3> a, b;
-  std::vector<double> tolerance;
-  std::vector<int> kps;
   for (std::size_t n = 0; n < candidates.size() && n < o_.relocalisationCandidates; ++n) {
     const KeyFrame& kf = map_.keyframe(candidates[n]);
     keyframePoints_ = kf.points;
@@ -29,29 +25,19 @@ int Tracker::relocalise(Frame& f) {
       if (p >= 0 && map_.point(p).bad) p = -1;
     }
     if (matchByWords(kf.words, kf.features->descriptors, keyframePoints_, frameWords_, f.descriptors, pointOfKp_) < 15) continue;
-    a.clear();
-    b.clear();
-    tolerance.clear();
-    kps.clear();
-    for (std::size_t j = 0; j < pointOfKp_.size(); ++j) {
-      if (pointOfKp_[j] < 0 || f.depth[j] <= 0) continue;
-      const double z = f.depth[j];
-      a.push_back(map_.point(pointOfKp_[j]).Xw);
-      b.push_back(cam_.unproject(f.keypoints[j].pt.x, f.keypoints[j].pt.y, z));
-      tolerance.push_back(RgbdCamera::depthPointTolerance(z));
-      kps.push_back(static_cast<int>(j));
-    }
     RigidRansacOptions ro;
     ro.minInliers = 10;
     ro.minThickness = 0.1;  // not all on the floor: see RigidRansacOptions
-    const RigidRansacResult ransac = ransacRigid(a, b, tolerance, ro);
+    const DepthRansac depth = ransacOnDepth(f, pointOfKp_, [&](int p) { return &map_.point(p).Xw; }, cam_, ro);
+    const RigidRansacResult& ransac = depth.ransac;
     if (!ransac.found) continue;
     matched_.assign(f.size(), -1);
     matchDistance_.assign(f.size(), 256);
-    for (std::size_t k = 0; k < kps.size(); ++k) {
+    for (std::size_t k = 0; k < depth.keypoints.size(); ++k) {
       if (ransac.inlier[k] == 0) continue;
-      matched_[static_cast<std::size_t>(kps[k])] = pointOfKp_[static_cast<std::size_t>(kps[k])];
-      matchDistance_[static_cast<std::size_t>(kps[k])] = 0;  // kept against the projection search
+      const auto j = static_cast<std::size_t>(depth.keypoints[k]);
+      matched_[j] = pointOfKp_[j];
+      matchDistance_[j] = 0;  // kept against the projection search
     }
     f.Tcw = ransac.T;
     if (optimize(f) < 10) continue;

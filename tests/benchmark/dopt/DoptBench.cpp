@@ -29,6 +29,7 @@
 
 #include "firmware_app/graph/SpanningTrees.hpp"
 #include "tests/support/PinCpu.hpp"
+#include "tests/support/Percentiles.hpp"
 
 namespace explorb::bench {
 namespace {
@@ -55,16 +56,8 @@ double ms(Clock::time_point a, Clock::time_point b) { return std::chrono::durati
 const char* verdict(bool ok) { return ok ? "ok" : "MISSED"; }
 double relDiff(double a, double b) { return std::fabs(a - b) / std::max(std::fabs(b), 1e-300); }
 
-struct Stats {
-  double p50{std::numeric_limits<double>::quiet_NaN()}, p99{p50}, max{p50};
-  std::size_t runs{0};
-};
-
-Stats stats(std::vector<double> v) {
-  if (v.empty()) return {};
-  std::sort(v.begin(), v.end());
-  return {v[v.size() / 2], v[std::min(v.size() - 1, v.size() * 99 / 100)], v.back(), v.size()};
-}
+using Stats = test::Percentiles;
+Stats stats(std::vector<double> v) { return test::percentiles(std::move(v), std::numeric_limits<double>::quiet_NaN()); }
 
 // Runs f (which returns its own time in ms) until kRowSeconds have passed and kMinRuns are done, or
 // maxRuns are done.

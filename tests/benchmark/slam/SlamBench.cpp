@@ -36,12 +36,6 @@ namespace explorb::bench {
 using namespace explorb::slam;
 using Clock = std::chrono::steady_clock;
 
-Stats stats(std::vector<double> v) {
-  if (v.empty()) return {};
-  std::sort(v.begin(), v.end());
-  return {v[v.size() / 2], v[std::min(v.size() - 1, v.size() * 99 / 100)], v.back()};
-}
-
 void row(const char* name, const Stats& s, const char* goal, const char* verdict) {
   std::printf("  %-40s %9.2f %9.2f %9.2f   %-14s %s\n", name, s.p50, s.p99, s.max, goal, verdict);
 }

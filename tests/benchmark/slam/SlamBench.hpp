@@ -4,9 +4,11 @@
 
 #include <cstdint>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "firmware_app/slam/map/Map.hpp"
+#include "tests/support/Percentiles.hpp"
 
 namespace explorb::bench {
 
@@ -19,10 +21,8 @@ struct Sequence {
   double depthFactor{5000};
 };
 
-struct Stats {
-  double p50{0}, p99{0}, max{0};
-};
-Stats stats(std::vector<double> v);
+using Stats = test::Percentiles;
+inline Stats stats(std::vector<double> v) { return test::percentiles(std::move(v)); }
 
 // "  name   p50 p99 max   goal   verdict" (verdict: "ok", "MISSED" or "").
 void row(const char* name, const Stats& s, const char* goal, const char* verdict);
