@@ -1,12 +1,14 @@
 // Loop closing and its map surgery (issue 7) on synthetic scenes with known truth: a keyframe K
 // that returns to the first keyframe's place after a chain of drifted keyframes is verified,
 // corrected and fused into the first keyframe's points; corrections computed on a copy are merged
-// with keyframes and points made meanwhile; loop candidates must be consistent over keyframes.
+// with keyframes and points made meanwhile; loop candidates must be consistent over keyframes; the
+// observation fit tells true keyframe poses from shifted ones.
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <random>
 
+#include "firmware_app/slam/loop/GlobalBa.hpp"
 #include "firmware_app/slam/loop/LoopClosing.hpp"
 #include "firmware_app/slam/loop/LoopDetector.hpp"
 #include "firmware_app/slam/map/MapCorrection.hpp"
@@ -196,6 +198,29 @@ TEST(LoopClosing, AnotherPlaceIsRejected) {
   runLoop(w, s.cam, kInvSigma2);
   EXPECT_FALSE(w.report.closed);
   EXPECT_TRUE(applyLoop(map, w).empty());
+}
+
+TEST(ObservationFit, TheTruePosesFitExactObservationsAndAShiftedKeyframeDoesNot) {
+  Scene s;
+  Map map;
+  std::vector<int> seen, mapPointOf;
+  std::vector<SE3> truth;
+  const std::vector<int> shared = s.block(pose(0.6, 0, 0), 200);  // seen by every keyframe
+  for (int i = 0; i < 4; ++i) {
+    truth.push_back(pose(0.4 * i, 0, 0.05 * i));
+    std::vector<int> ids = s.block(truth.back(), 100);
+    ids.insert(ids.end(), shared.begin(), shared.end());
+    mapPointOf.resize(s.points.size(), -1);
+    addKeyframe(map, s, s.frame(truth.back(), truth.back(), ids, seen), seen, mapPointOf, SE3::Identity());
+  }
+  BundleAdjuster adjuster;
+  const ObservationFit exact = observationFit(map, s.cam, kInvSigma2, truth, adjuster);
+  std::vector<SE3> shifted = truth;
+  shifted[3] = pose(0.4 * 3 + 0.05, 0, 0.15);  // 5 cm aside
+  const ObservationFit off = observationFit(map, s.cam, kInvSigma2, shifted, adjuster);
+  EXPECT_GT(exact.inliers, 700);
+  EXPECT_LT(exact.chi2PerObservation, 0.01);  // keypoints rounded to float only
+  EXPECT_GT(off.chi2PerObservation + off.outliers, 100 * (exact.chi2PerObservation + exact.outliers) + 0.5);
 }
 
 TEST(MapCorrection, KeyframesAndPointsMadeMeanwhileFollowTheirParentsAndReferences) {

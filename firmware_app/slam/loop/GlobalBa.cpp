@@ -41,6 +41,18 @@ void runGlobalBa(GlobalBaWork& w, const RgbdCamera& cam, BundleAdjuster& adjuste
   if (!w.obs.empty()) w.report = adjuster.optimize(w.cams, w.pts, w.obs, cam, globalBaOptions(w.iterations, sliceMillis), stop);
 }
 
+ObservationFit observationFit(const Map& map, const RgbdCamera& cam, const std::vector<float>& invSigma2,
+                              const std::vector<SE3>& Tcw, BundleAdjuster& adjuster) {
+  GlobalBaWork w;
+  prepareGlobalBa(map, cam, invSigma2, 0, w);
+  for (std::size_t c = 0; c < w.cams.size(); ++c) w.cams[c] = {Tcw[static_cast<std::size_t>(w.camKf[c])], true};
+  BaOptions o;
+  o.iterations = 10;
+  o.refineIterations = 5;
+  const BaReport r = adjuster.optimize(w.cams, w.pts, w.obs, cam, o);
+  return {r.inliers > 0 ? r.finalChi2 / r.inliers : 0.0, r.inliers, r.outliers};
+}
+
 std::vector<SE3> applyGlobalBa(Map& map, const GlobalBaWork& w) {
   if (w.epoch != map.epoch() || w.report.iterations == 0) return {};
   std::vector<KeyFrameCorrection> keyframes;

@@ -28,6 +28,17 @@ struct GlobalBaWork {
   BaReport report;
 };
 
+// How well a set of keyframe poses explains the map's observations, for judging an estimate
+// against the ground truth: the keyframes held at `Tcw` (one per keyframe, bad ones ignored), the
+// points re-optimised (robust, then without the outliers, as local BA), chi-square per inlier.
+// Nearly equal fits for the estimate and the truth mean the images cannot tell them apart.
+struct ObservationFit {
+  double chi2PerObservation{0};
+  int inliers{0}, outliers{0};
+};
+ObservationFit observationFit(const Map& map, const RgbdCamera& cam, const std::vector<float>& invSigma2,
+                              const std::vector<SE3>& Tcw, BundleAdjuster& adjuster);
+
 // ORB-SLAM2's global BA: robust iterations, no second phase; `sliceMillis` per run (0: no limit).
 [[nodiscard]] inline BaOptions globalBaOptions(int iterations = 10, double sliceMillis = 0) {
   BaOptions o;

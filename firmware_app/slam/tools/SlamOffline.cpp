@@ -40,6 +40,8 @@ const char* kUsage =
     "  blank wall (uniform grey, flat depth 1.5 m).\n"
     "  --ate: absolute trajectory error against GROUNDTRUTH (associated by timestamp, closest first,\n"
     "  |dt| <= S, default 0.02 s; rigid alignment without scale), of --traj or of the --tum run.\n"
+    "  With --tum it also checks each closed loop against GROUNDTRUTH and compares how well the\n"
+    "  estimated and the true keyframe poses explain the map's observations (chi2 per inlier).\n"
     "Exit codes: 0 ok, 1 a file could not be read or too few poses associate, 2 bad command line.\n";
 
 int usage(const std::string& why) {
@@ -67,7 +69,38 @@ struct RunOptions {
   std::string vocabulary{defaultVocabularyFile()};  // "none": no place recognition
   double blankFrom{-1}, blankTo{-1};
   int loopAfter{LoopDetectorOptions{}.keyframesAfterLoop};
+  const std::vector<tum::StampedPose>* truth{nullptr};  // --ate's: the observation fits at the end
 };
+
+// The ground-truth pose within 0.05 s of `stamp`, the closest; null if none.
+const tum::StampedPose* closest(const std::vector<tum::StampedPose>& truth, double stamp) {
+  const tum::StampedPose* best = nullptr;
+  for (const tum::StampedPose& p : truth) {
+    if (std::fabs(p.stamp - stamp) <= 0.05 && (best == nullptr || std::fabs(p.stamp - stamp) < std::fabs(best->stamp - stamp))) best = &p;
+  }
+  return best;
+}
+
+// How well the estimated keyframes and the true ones explain the map's observations (the points
+// re-optimised for each): nearly equal fits mean the images cannot tell the two trajectories apart.
+void compareFits(const Map& map, const RgbdCamera& cam, const std::vector<float>& invSigma2, BundleAdjuster& adjuster,
+                 const std::vector<tum::StampedPose>& truth) {
+  std::vector<SE3> estimated, trueTcw;
+  const tum::StampedPose* origin = closest(truth, map.keyframe(0).stamp);
+  for (int k = 0; k < map.keyframes() && origin != nullptr; ++k) {
+    const tum::StampedPose* p = closest(truth, map.keyframe(k).stamp);
+    if (p == nullptr) return;
+    estimated.push_back(map.keyframe(k).Tcw);
+    // The truth in the map's frame: keyframe 0 where the map has it.
+    trueTcw.push_back((map.keyframe(0).Tcw.inverse() * origin->pose.inverse() * p->pose).inverse());
+  }
+  if (trueTcw.empty()) return;
+  const ObservationFit e = observationFit(map, cam, invSigma2, estimated, adjuster);
+  const ObservationFit g = observationFit(map, cam, invSigma2, trueTcw, adjuster);
+  std::printf("observation fit (chi2 per inlier, points re-optimised): estimated keyframes %.4f (%d inliers, %d outliers), "
+              "true keyframes %.4f (%d inliers, %d outliers)\n",
+              e.chi2PerObservation, e.inliers, e.outliers, g.chi2PerObservation, g.inliers, g.outliers);
+}
 
 // A tracked frame, kept relative to its reference keyframe until the end.
 struct TrackedFrame {
@@ -218,6 +251,7 @@ std::variant<SlamRun, std::string> runSlam(const std::string& dir, const RunOpti
     keyframes += r.keyframe ? 1 : 0;
     if (corrected) lastPose.reset();  // the next pose is in the corrected map
   }
+  if (ro.truth != nullptr) compareFits(tracker.map(), cam, orb.invSigma2(), adjuster, *ro.truth);
   std::vector<tum::StampedPose>& poses = run.poses;
   for (const TrackedFrame& f : tracked) poses.push_back({f.stamp, (f.Tcr * tracker.map().keyframe(f.keyframe).Tcw).inverse()});
   const Percentiles e = percentiles(extractMs), t = percentiles(trackMs), m = percentiles(mappingMs), d = percentiles(detectMs),
@@ -245,13 +279,7 @@ std::variant<SlamRun, std::string> runSlam(const std::string& dir, const RunOpti
 // A closed loop is true when the ground truth has its two keyframes at one place: camera centres
 // within 1.5 m and headings within 30 deg (the views then overlap).
 void checkLoops(const std::vector<std::pair<double, double>>& loops, const std::vector<tum::StampedPose>& truth) {
-  auto at = [&](double stamp) -> const tum::StampedPose* {
-    const tum::StampedPose* best = nullptr;
-    for (const tum::StampedPose& p : truth) {
-      if (std::fabs(p.stamp - stamp) <= 0.05 && (best == nullptr || std::fabs(p.stamp - stamp) < std::fabs(best->stamp - stamp))) best = &p;
-    }
-    return best;
-  };
+  auto at = [&](double stamp) { return closest(truth, stamp); };
   int correct = 0;
   for (const auto& [k, c] : loops) {
     const tum::StampedPose *a = at(k), *b = at(c);
@@ -315,7 +343,13 @@ int main(int argc, char** argv) {
   if (dir.empty() && (reference.empty() || estimate.empty())) return usage("--tum DIR, or --ate GROUNDTRUTH with --traj ESTIMATE");
   if (!dir.empty() && !estimate.empty()) return usage("--traj is for evaluating an existing trajectory, not with --tum");
 
-  std::vector<tum::StampedPose> est;
+  std::vector<tum::StampedPose> truth, est;
+  if (!reference.empty()) {  // before the run: a bad file fails at once
+    auto ref = tum::readTrajectory(reference);
+    if (auto* e = std::get_if<std::string>(&ref)) return fail(*e);
+    truth = std::move(std::get<0>(ref));
+    ro.truth = &truth;
+  }
   std::vector<std::pair<double, double>> loops;
   if (!dir.empty()) {
     ro.intrinsics = intrinsicFlags == 4 ? std::optional<tum::Intrinsics>(k) : std::nullopt;
@@ -332,10 +366,8 @@ int main(int argc, char** argv) {
     est = std::move(std::get<0>(read));
   }
   if (reference.empty()) return 0;
-  auto ref = tum::readTrajectory(reference);
-  if (auto* e = std::get_if<std::string>(&ref)) return fail(*e);
-  if (!dir.empty()) checkLoops(loops, std::get<0>(ref));
-  auto ate = eval::absoluteTrajectoryError(std::get<0>(ref), est, maxDifference);
+  if (!dir.empty()) checkLoops(loops, truth);
+  auto ate = eval::absoluteTrajectoryError(truth, est, maxDifference);
   if (auto* e = std::get_if<std::string>(&ate)) return fail(*e);
   const eval::AteResult& r = std::get<eval::AteResult>(ate);
   if (json) {
