@@ -12,7 +12,7 @@ TrackingTask::TrackingTask(sensors::CameraInput* in, const slam::RgbdCamera& cam
       gray_(height, width, CV_8UC1),
       links_(links) {}
 
-// A loop's result merged; then the global BA's slices go out in the same message until done.
+// A loop's result merged; then its global BA goes out in the same message.
 void TrackingTask::mergeLoopWork() {
   rt::PoolPtr<LoopJob> job;
   while (links_.fromLoop.try_pop(job)) {
@@ -90,15 +90,22 @@ void LocalMappingTask::run(const rt::TaskContext&) noexcept {
   }
 }
 
+// A global BA's slice that did not finish stays here and goes on in the next run (the task
+// notifies itself), so tracking merges the whole BA once.
 void LoopClosingTask::run(const rt::TaskContext&) noexcept {
-  rt::PoolPtr<LoopJob> job;
-  while (in_.try_pop(job)) {
+  rt::PoolPtr<LoopJob> job = std::move(pending_);
+  while (job || in_.try_pop(job)) {
     if (job->globalBa) {
-      slam::runGlobalBa(job->ba, cam_, adjuster_, slam::kGlobalBaSliceMillis, &interrupt_);
+      if (!slam::runGlobalBa(job->ba, cam_, adjuster_, slam::kGlobalBaSliceMillis, &interrupt_)) {
+        pending_ = std::move(job);
+        self_.notify();
+        return;
+      }
     } else {
       slam::runLoop(job->loop, cam_, invSigma2_);
     }
     if (out_.try_push(std::move(job))) tracking_.notify();
+    job.reset();
   }
 }
 

@@ -6,8 +6,8 @@
 //   local_mapping  (wq:mapping)   one run per keyframe: triangulation and local BA on its own copy
 //                                 of the keyframe's window (slam/mapping/LocalMapping.hpp);
 //   loop_closing   (wq:loop)      one run per loop candidate: verification and the essential
-//                                 graph (slam/loop/LoopClosing.hpp), then one for the global BA
-//                                 that follows a closed loop (slam/loop/GlobalBa.hpp).
+//                                 graph (slam/loop/LoopClosing.hpp), then runs of at most 1.5 s
+//                                 for the global BA that follows a closed loop (slam/loop/GlobalBa.hpp).
 // Tracking owns the map. Mapping work leaves and returns through two SPSC queues of pooled
 // MappingWork, so neither task ever waits for the other; while a keyframe's work is out the
 // tracker makes no new keyframe, and when it needs one it interrupts the local bundle adjustment
@@ -119,9 +119,10 @@ class LocalMappingTask final : public rt::Runnable {
 
 class LoopClosingTask final : public rt::Runnable {
  public:
+  // `self`: this task's own notifier (a global BA's next slice).
   LoopClosingTask(const slam::RgbdCamera& cam, std::vector<float> invSigma2, LoopQueue& in, LoopQueue& out,
-                  rt::TaskNotifier tracking)
-      : cam_(cam), invSigma2_(std::move(invSigma2)), in_(in), out_(out), tracking_(tracking) {}
+                  rt::TaskNotifier tracking, rt::TaskNotifier self)
+      : cam_(cam), invSigma2_(std::move(invSigma2)), in_(in), out_(out), tracking_(tracking), self_(self) {}
   void run(const rt::TaskContext& ctx) noexcept override;
   // Set at shutdown: a global BA stops after its current iteration.
   [[nodiscard]] std::atomic<bool>& interrupt() noexcept { return interrupt_; }
@@ -132,7 +133,8 @@ class LoopClosingTask final : public rt::Runnable {
   slam::BundleAdjuster adjuster_;
   LoopQueue& in_;
   LoopQueue& out_;
-  rt::TaskNotifier tracking_;
+  rt::TaskNotifier tracking_, self_;
+  rt::PoolPtr<LoopJob> pending_;  // a global BA between slices
   std::atomic<bool> interrupt_{false};
 };
 

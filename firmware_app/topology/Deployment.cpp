@@ -103,7 +103,8 @@ rt::StepResult Deployment::startSlam() {
   const slam::OrbExtractor pyramid(slam::OrbOptions{}, 640, 480);
   localMapping_ = std::make_unique<LocalMappingTask>(cam, pyramid.scales(), pyramid.invSigma2(), *mappingJobs_, *mappingDone_,
                                                      scheduler_->notifier("tracking"));
-  loopClosing_ = std::make_unique<LoopClosingTask>(cam, pyramid.invSigma2(), *loopJobs_, *loopDone_, scheduler_->notifier("tracking"));
+  loopClosing_ = std::make_unique<LoopClosingTask>(cam, pyramid.invSigma2(), *loopJobs_, *loopDone_, scheduler_->notifier("tracking"),
+                                                   scheduler_->notifier("loop_closing"));
   tracking_ = std::make_unique<TrackingTask>(
       camera_.get(), cam, 640, 480,
       TrackingLinks{*mappingPool_, *mappingJobs_, *mappingDone_, scheduler_->notifier("local_mapping"), localMapping_->interrupt(),

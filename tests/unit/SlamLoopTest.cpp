@@ -200,9 +200,8 @@ TEST(LoopClosing, AnotherPlaceIsRejected) {
   EXPECT_TRUE(applyLoop(map, w).empty());
 }
 
-TEST(ObservationFit, TheTruePosesFitExactObservationsAndAShiftedKeyframeDoesNot) {
-  Scene s;
-  Map map;
+// Four keyframes along a line, each seeing its own block and a shared one, mapped at the truth.
+std::vector<SE3> fourKeyframes(Scene& s, Map& map) {
   std::vector<int> seen, mapPointOf;
   std::vector<SE3> truth;
   const std::vector<int> shared = s.block(pose(0.6, 0, 0), 200);  // seen by every keyframe
@@ -213,6 +212,43 @@ TEST(ObservationFit, TheTruePosesFitExactObservationsAndAShiftedKeyframeDoesNot)
     mapPointOf.resize(s.points.size(), -1);
     addKeyframe(map, s, s.frame(truth.back(), truth.back(), ids, seen), seen, mapPointOf, SE3::Identity());
   }
+  return truth;
+}
+
+TEST(GlobalBa, SlicesGoOnWithTheSameCopyAndMergeOnce) {
+  Scene s;
+  Map map;
+  const std::vector<SE3> truth = fourKeyframes(s, map);
+  std::mt19937 rng(3);
+  std::normal_distribution<double> noise(0, 0.02);
+  for (int p = 0; p < map.points(); ++p) map.point(p).Xw += Vec3(noise(rng), noise(rng), noise(rng));
+  for (int k = 1; k < map.keyframes(); ++k) map.keyframe(k).Tcw.translation() += Vec3(0.03, 0, 0);
+  GlobalBaWork w;
+  prepareGlobalBa(map, s.cam, kInvSigma2, w, 5);
+  BundleAdjuster adjuster;
+  int runs = 0;
+  while (!runGlobalBa(w, s.cam, adjuster, 1e-6)) ++runs;  // one iteration per slice
+  EXPECT_EQ(w.slices, runs + 1);
+  EXPECT_GE(w.slices, 2);
+  EXPECT_LE(w.report.iterations, 5);
+  EXPECT_EQ(w.report.iterations, w.slices);
+  EXPECT_LT(w.report.finalChi2, 0.01 * w.report.initialChi2);
+  EXPECT_EQ(applyGlobalBa(map, w).size(), static_cast<std::size_t>(map.keyframes()));
+  for (int k = 1; k < map.keyframes(); ++k) {
+    EXPECT_LT((map.keyframe(k).Tcw.translation() - truth[static_cast<std::size_t>(k)].translation()).norm(), 0.01) << k;  // from 0.03
+  }
+  // Stopped (shutdown): finished at once, after the one iteration a run always makes.
+  GlobalBaWork again;
+  prepareGlobalBa(map, s.cam, kInvSigma2, again);
+  const std::atomic<bool> stop{true};
+  EXPECT_TRUE(runGlobalBa(again, s.cam, adjuster, 0, &stop));
+  EXPECT_TRUE(again.report.interrupted);
+}
+
+TEST(ObservationFit, TheTruePosesFitExactObservationsAndAShiftedKeyframeDoesNot) {
+  Scene s;
+  Map map;
+  const std::vector<SE3> truth = fourKeyframes(s, map);
   BundleAdjuster adjuster;
   const ObservationFit exact = observationFit(map, s.cam, kInvSigma2, truth, adjuster);
   std::vector<SE3> shifted = truth;

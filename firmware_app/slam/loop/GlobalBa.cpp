@@ -2,10 +2,11 @@
 
 namespace explorb::slam {
 
-void prepareGlobalBa(const Map& map, const RgbdCamera& cam, const std::vector<float>& invSigma2, int iterations,
-                     GlobalBaWork& w) {
+void prepareGlobalBa(const Map& map, const RgbdCamera& cam, const std::vector<float>& invSigma2, GlobalBaWork& w,
+                     int iterations) {
   w.epoch = map.epoch();
   w.iterations = iterations;
+  w.slices = 0;
   w.cams.clear();
   w.camKf.clear();
   w.camThen.clear();
@@ -36,15 +37,28 @@ void prepareGlobalBa(const Map& map, const RgbdCamera& cam, const std::vector<fl
   }
 }
 
-void runGlobalBa(GlobalBaWork& w, const RgbdCamera& cam, BundleAdjuster& adjuster, double sliceMillis,
+bool runGlobalBa(GlobalBaWork& w, const RgbdCamera& cam, BundleAdjuster& adjuster, double sliceMillis,
                  const std::atomic<bool>* stop) {
-  if (!w.obs.empty()) w.report = adjuster.optimize(w.cams, w.pts, w.obs, cam, globalBaOptions(w.iterations, sliceMillis), stop);
+  if (w.obs.empty() || w.iterations <= 0) return true;
+  for (BaObservation& o : w.obs) o.inlier = true;  // every slice robust over all, as one run would be
+  const BaReport r = adjuster.optimize(w.cams, w.pts, w.obs, cam, globalBaOptions(w.iterations, sliceMillis), stop);
+  const bool stopped = stop != nullptr && stop->load(std::memory_order_acquire);
+  if (w.slices++ == 0) w.report.initialChi2 = r.initialChi2;
+  w.report.iterations += r.iterations;
+  w.report.millis += r.millis;
+  w.report.finalChi2 = r.finalChi2;
+  w.report.inliers = r.inliers;
+  w.report.outliers = r.outliers;
+  w.report.dimensions = r.dimensions;
+  w.report.interrupted = stopped;
+  w.iterations -= r.iterations;
+  return !r.interrupted || stopped || w.iterations <= 0;
 }
 
 ObservationFit observationFit(const Map& map, const RgbdCamera& cam, const std::vector<float>& invSigma2,
                               const std::vector<SE3>& Tcw, BundleAdjuster& adjuster) {
   GlobalBaWork w;
-  prepareGlobalBa(map, cam, invSigma2, 0, w);
+  prepareGlobalBa(map, cam, invSigma2, w, 0);
   for (std::size_t c = 0; c < w.cams.size(); ++c) w.cams[c] = {Tcw[static_cast<std::size_t>(w.camKf[c])], true};
   BaOptions o;
   o.iterations = 10;

@@ -4,9 +4,8 @@
 // that tracking never waits; interruptible between iterations. The owner merges it with
 // map/MapCorrection (keyframes and points made meanwhile follow their parents and reference
 // keyframes), unless another correction came first (then the result is stale and dropped).
-// Sliced to the loop task's budget: a run stops starting iterations after `sliceMillis`; the
-// owner merges what it did and sends the rest of the iterations again (a fresh copy: keyframes
-// made meanwhile join), until ORB-SLAM2's 10 are done.
+// Sliced to the loop task's budget: a run stops starting iterations after `sliceMillis` and the
+// next run goes on with the same copy, so tracking merges once, when all are done.
 #include <atomic>
 #include <cstdint>
 #include <vector>
@@ -16,16 +15,22 @@
 
 namespace explorb::slam {
 
+// Iterations of the global BA. ORB-SLAM2 does 10; after a loop that moved the map by half a metre
+// the cost is still falling steeply there (measured on the house loop with a depth blackout: ATE
+// 4.4 cm after 10, 3.4 after 20, 3.3 after 30), and the slices cost the tracking nothing.
+inline constexpr int kGlobalBaIterations = 30;
+
 struct GlobalBaWork {
   std::uint64_t epoch{0};
-  int iterations{10};  // still to do (this run does at most these)
+  int iterations{kGlobalBaIterations};  // still to do
+  int slices{0};                        // runs so far
   std::vector<BaCamera> cams;
   std::vector<int> camKf;
   std::vector<SE3> camThen;  // the poses as copied
   std::vector<BaPoint> pts;
   std::vector<int> ptId;
   std::vector<BaObservation> obs;
-  BaReport report;
+  BaReport report;  // over all slices: iterations and millis summed, the first slice's initial cost
 };
 
 // How well a set of keyframe poses explains the map's observations, for judging an estimate
@@ -40,7 +45,7 @@ ObservationFit observationFit(const Map& map, const RgbdCamera& cam, const std::
                               const std::vector<SE3>& Tcw, BundleAdjuster& adjuster);
 
 // ORB-SLAM2's global BA: robust iterations, no second phase; `sliceMillis` per run (0: no limit).
-[[nodiscard]] inline BaOptions globalBaOptions(int iterations = 10, double sliceMillis = 0) {
+[[nodiscard]] inline BaOptions globalBaOptions(int iterations = kGlobalBaIterations, double sliceMillis = 0) {
   BaOptions o;
   o.iterations = iterations;
   o.refineIterations = 0;
@@ -49,10 +54,11 @@ ObservationFit observationFit(const Map& map, const RgbdCamera& cam, const std::
 }
 inline constexpr double kGlobalBaSliceMillis = 1500;  // within loop_closing's 2 s budget
 
-void prepareGlobalBa(const Map& map, const RgbdCamera& cam, const std::vector<float>& invSigma2, int iterations,
-                     GlobalBaWork& w);
-// w.iterations robust iterations, none started after sliceMillis (0: no limit).
-void runGlobalBa(GlobalBaWork& w, const RgbdCamera& cam, BundleAdjuster& adjuster, double sliceMillis = kGlobalBaSliceMillis,
+void prepareGlobalBa(const Map& map, const RgbdCamera& cam, const std::vector<float>& invSigma2, GlobalBaWork& w,
+                     int iterations = kGlobalBaIterations);
+// One slice: robust iterations until w.iterations are done, the cost stops falling, `stop` is
+// set or the next one would end after sliceMillis (0: no limit). True when the work is finished.
+bool runGlobalBa(GlobalBaWork& w, const RgbdCamera& cam, BundleAdjuster& adjuster, double sliceMillis = kGlobalBaSliceMillis,
                  const std::atomic<bool>* stop = nullptr);
 // Merges the result; returns the keyframes' poses before the merge, empty if it was stale.
 std::vector<SE3> applyGlobalBa(Map& map, const GlobalBaWork& w);

@@ -1,7 +1,7 @@
 // explorb-slam-offline: the SLAM on a TUM RGB-D folder, and the TUM benchmark's absolute
 // trajectory error.
 //   explorb-slam-offline --tum DIR [--out FILE] [--ate GROUNDTRUTH] [--fx F --fy F --cx C --cy C]
-//                        [--vocabulary FILE|none] [--blank FROM TO]
+//                        [--vocabulary FILE|none] [--loop-after N] [--blank FROM TO] [--no-depth FROM TO]
 //   explorb-slam-offline --ate GROUNDTRUTH --traj ESTIMATE
 // Local mapping, loop closing and the global BA run inline after each keyframe (on the robot
 // they are tasks). The trajectory is written at the end, each frame relative to its reference
@@ -28,7 +28,7 @@ using namespace explorb::slam;
 
 const char* kUsage =
     "usage: explorb-slam-offline --tum DIR [--out FILE] [--ate GROUNDTRUTH] [--fx F --fy F --cx C --cy C] [--verbose]\n"
-    "                            [--vocabulary FILE|none] [--loop-after N] [--blank FROM TO]\n"
+    "                            [--vocabulary FILE|none] [--loop-after N] [--blank FROM TO] [--no-depth FROM TO]\n"
     "       explorb-slam-offline --ate GROUNDTRUTH --traj ESTIMATE [--max-difference S] [--json]\n"
     "  --tum: runs the SLAM on a TUM RGB-D folder (rgb.txt + depth.txt or associations.txt, depth\n"
     "  value / 5000 = m; intrinsics from camera-intrinsics.txt or the flags), writes the camera\n"
@@ -36,8 +36,9 @@ const char* kUsage =
     "  per frame (state, matches, inliers, keyframe, position).\n"
     "  --vocabulary: the ORB vocabulary for relocalisation and loop closing (default: the shipped\n"
     "  one); none: neither. --loop-after: no loop detection within N keyframes of the start or the\n"
-    "  last loop (default 10, ORB-SLAM2's). Fault injection: --blank replaces the frames from FROM to TO s by a\n"
-    "  blank wall (uniform grey, flat depth 1.5 m).\n"
+    "  last loop (default 10, ORB-SLAM2's). Fault injection: --blank replaces the frames from FROM to\n"
+    "  TO s by a blank wall (uniform grey, flat depth 1.5 m); --no-depth drops their depth (a depth\n"
+    "  blackout: the colour stays, every depth pixel invalid).\n"
     "  --ate: absolute trajectory error against GROUNDTRUTH (associated by timestamp, closest first,\n"
     "  |dt| <= S, default 0.02 s; rigid alignment without scale), of --traj or of the --tum run.\n"
     "  With --tum it also checks each closed loop against GROUNDTRUTH and compares how well the\n"
@@ -68,6 +69,7 @@ struct RunOptions {
   bool verbose{false};
   std::string vocabulary{defaultVocabularyFile()};  // "none": no place recognition
   double blankFrom{-1}, blankTo{-1};
+  double noDepthFrom{-1}, noDepthTo{-1};
   int loopAfter{LoopDetectorOptions{}.keyframesAfterLoop};
   const std::vector<tum::StampedPose>* truth{nullptr};  // --ate's: the observation fits at the end
 };
@@ -138,17 +140,13 @@ bool closeLoops(Tracker& tracker, const RgbdCamera& cam, const std::vector<float
   loops.emplace_back(tracker.map().keyframe(r.keyframe).stamp, tracker.map().keyframe(r.loopKeyframe).stamp);
   const auto t1 = std::chrono::steady_clock::now();
   GlobalBaWork ba;
-  int slices = 0, iterations = 0;
-  while (tracker.globalBaDue()) {  // in the loop task's slices, as on the robot
-    tracker.prepareGlobalBa(ba);
-    runGlobalBa(ba, cam, adjuster);
-    tracker.applyGlobalBa(ba);
-    ++slices;
-    iterations += ba.report.iterations;
+  tracker.prepareGlobalBa(ba);
+  while (!runGlobalBa(ba, cam, adjuster)) {  // in the loop task's slices, as on the robot
   }
+  tracker.applyGlobalBa(ba);
   globalBaMs.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t1).count());
   std::printf("%.3f global BA: %zu keyframes, %zu points, %d iterations in %d slices, %.1f ms\n", stamp, ba.cams.size(), ba.pts.size(),
-              iterations, slices, globalBaMs.back());
+              ba.report.iterations, ba.slices, globalBaMs.back());
   return true;
 }
 
@@ -198,6 +196,7 @@ std::variant<SlamRun, std::string> runSlam(const std::string& dir, const RunOpti
       return fr.rgbPath + " / " + fr.depthPath + ": cannot read (expected 8-bit colour and 16-bit depth of the same size)";
     }
     const double t = fr.rgbStamp - t0Stamp;
+    if (t >= ro.noDepthFrom && t < ro.noDepthTo) depth.setTo(0);  // a depth blackout
     if (t >= ro.blankFrom && t < ro.blankTo) {  // a blank wall 1.5 m ahead
       gray.setTo(128);
       depth.setTo(static_cast<int>(1.5 * ds.depthFactor));
@@ -330,6 +329,11 @@ int main(int argc, char** argv) {
       double n = 0;
       if (!number(a[++i], n) || n < 1 || n > 1000 || n != std::floor(n)) return usage("--loop-after expects a whole number of keyframes in [1, 1000]");
       ro.loopAfter = static_cast<int>(n);
+    } else if (a[i] == "--no-depth" && i + 2 < a.size()) {
+      if (!number(a[i + 1], ro.noDepthFrom) || !number(a[i + 2], ro.noDepthTo) || !(ro.noDepthFrom >= 0 && ro.noDepthTo > ro.noDepthFrom)) {
+        return usage("--no-depth expects FROM TO seconds with 0 <= FROM < TO");
+      }
+      i += 2;
     } else if (a[i] == "--blank" && i + 2 < a.size()) {
       if (!number(a[i + 1], ro.blankFrom) || !number(a[i + 2], ro.blankTo) || !(ro.blankFrom >= 0 && ro.blankTo > ro.blankFrom)) {
         return usage("--blank expects FROM TO seconds with 0 <= FROM < TO");

@@ -295,26 +295,19 @@ bool Tracker::applyLoop(const LoopWork& w) {
 }
 
 void Tracker::prepareGlobalBa(GlobalBaWork& w) {
-  slam::prepareGlobalBa(map_, cam_, invSigma2_, globalBaIterations_, w);
+  slam::prepareGlobalBa(map_, cam_, invSigma2_, w);
   globalBaDue_ = false;
 }
 
 bool Tracker::applyGlobalBa(const GlobalBaWork& w) {
   const std::vector<SE3> before = slam::applyGlobalBa(map_, w);
-  globalBaIterations_ -= w.report.iterations;
-  if (before.empty() || !w.report.interrupted || globalBaIterations_ <= 0) {  // done (or stale): the loop is in
-    loopOut_ = false;
-    globalBaIterations_ = GlobalBaWork{}.iterations;
-  } else {
-    globalBaDue_ = true;  // the next slice
-  }
+  loopOut_ = false;  // done (or stale): the loop is in
   if (before.empty()) {
     ++place_.staleWork;
     return false;
   }
   lastTcw_ = followKeyframe(lastTcw_, before, map_, referenceKf_);
-  ++place_.globalBaSlices;
-  place_.globalBas += loopOut_ ? 0 : 1;
+  ++place_.globalBas;
   return true;
 }
 

@@ -65,7 +65,7 @@ struct TrackingResult {
 
 struct PlaceCounters {
   int loopQueries{0}, loopCandidates{0},  // keyframes looked up, those with a consistent candidate
-      loopsClosed{0}, loopsRejected{0}, globalBas{0}, globalBaSlices{0}, staleWork{0};
+      loopsClosed{0}, loopsRejected{0}, globalBas{0}, staleWork{0};
   int relocalisationAttempts{0}, relocalisations{0};
   double lastDetectionMs{0};  // loop detection of the last mapped keyframe
 };
@@ -91,8 +91,7 @@ class Tracker {
   void prepareLoop(LoopWork& w, const LoopClosingOptions& o = {});
   // Whether a loop was merged; then a global BA is due.
   bool applyLoop(const LoopWork& w);
-  // The global BA comes in slices (loop/GlobalBa.hpp): after each merge, globalBaDue() again until
-  // its iterations are done.
+  // After a closed loop: the global BA (loop/GlobalBa.hpp), merged once when all its slices are done.
   [[nodiscard]] bool globalBaDue() const noexcept { return globalBaDue_; }
   void prepareGlobalBa(GlobalBaWork& w);
   bool applyGlobalBa(const GlobalBaWork& w);
@@ -145,7 +144,6 @@ class Tracker {
   std::vector<int> loopCandidates_;
   int loopKeyframe_{-1};
   bool loopOut_{false}, globalBaDue_{false};
-  int globalBaIterations_{GlobalBaWork{}.iterations};  // of the loop's global BA, still to do
   PlaceCounters place_;
   BowVector frameBow_;
   FeatureVector frameWords_;

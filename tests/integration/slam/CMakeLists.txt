@@ -57,6 +57,23 @@ add_test(NAME slam_house_blank_wall_relocalises COMMAND ${CMAKE_COMMAND} -DOFFLI
 set_tests_properties(slam_house_loop_closes slam_house_blank_wall_relocalises PROPERTIES LABELS integration TIMEOUT 600
                      FIXTURES_REQUIRED house_loop SKIP_REGULAR_EXPRESSION "no dataset at")
 
+# Loop-closing accuracy: the same loop counter-clockwise (tracking alone drifts only 5 cm there),
+# with the drift injected by a depth blackout from 20 to 52 s (the Kinect's depth lost, as in
+# sunlight, for a turn and two straights): tracking goes on without depth and the map drifts about
+# 0.3 m. The loop must be found by appearance and the trajectory end within 3 cm RMSE. (The map
+# starts on the third frame.)
+set(LOOP_CCW_DIR ${CMAKE_CURRENT_BINARY_DIR}/house-loop-ccw)
+add_test(NAME slam_render_house_loop_ccw COMMAND ${CMAKE_COMMAND} -DSIM=$<TARGET_FILE:explorb-sim>
+         "-DDRIVE_ARGS=--world|house|--pose|0|0|3.14159|--path|${CMAKE_CURRENT_SOURCE_DIR}/house_loop_ccw.txt" -DDIR=${LOOP_CCW_DIR}
+         -DRENDER_ONLY=1 -P ${CMAKE_CURRENT_SOURCE_DIR}/check_ate.cmake)
+set_tests_properties(slam_render_house_loop_ccw PROPERTIES LABELS integration TIMEOUT 600 FIXTURES_SETUP house_loop_ccw
+                     SKIP_REGULAR_EXPRESSION "no AWS worlds under")
+add_test(NAME slam_house_depth_blackout_loop_within_3cm COMMAND ${CMAKE_COMMAND} -DOFFLINE=${OFFLINE} -DDIR=${LOOP_CCW_DIR}
+         -DOUT=${CMAKE_CURRENT_BINARY_DIR}/house-loop-ccw.tum "-DOFFLINE_ARGS=--no-depth|20|52" -DMAX_LOST=5 -DMAX_RMSE=0.03 -DMIN_LOOPS=1
+         -DMIN_DRIFT=0.2 -DMAX_STEP=0.1 -P ${CMAKE_CURRENT_SOURCE_DIR}/check_ate.cmake)
+set_tests_properties(slam_house_depth_blackout_loop_within_3cm PROPERTIES LABELS integration TIMEOUT 600
+                     FIXTURES_REQUIRED house_loop_ccw SKIP_REGULAR_EXPRESSION "no dataset at")
+
 # Live: explorb's tracking and local_mapping tasks on explorb-sim's camera over DDS (domain 132),
 # the simulated base scripted along the house route; every frame tracked, keyframes mapped.
 set(SLAM_CONFIG ${CMAKE_CURRENT_BINARY_DIR}/explorb-slam.yaml)
