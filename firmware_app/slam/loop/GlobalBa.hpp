@@ -15,9 +15,11 @@
 
 namespace explorb::slam {
 
-// Iterations of the global BA. ORB-SLAM2 does 10; after a loop that moved the map by half a metre
-// the cost is still falling steeply there (measured on the house loop with a depth blackout: ATE
-// 4.4 cm after 10, 3.4 after 20, 3.3 after 30), and the slices cost the tracking nothing.
+// Iterations of the global BA. ORB-SLAM2 does 10; after a loop that moved the map by a few
+// decimetres the cost is still falling there (the depth-blackout loop of the accuracy test: ATE
+// 2.5 cm after 10, 1.9 cm after 30; a 0.58 m blackout drift: 4.4 and 3.3 cm). On the clockwise
+// loop, whose turns the images hardly constrain, 30 end at 12.0 cm against 10.0 after 10. The
+// runs cost the tracking nothing but one merge.
 inline constexpr int kGlobalBaIterations = 30;
 
 struct GlobalBaWork {

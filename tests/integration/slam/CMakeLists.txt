@@ -37,7 +37,9 @@ set_tests_properties(slam_house_route_ate PROPERTIES LABELS integration TIMEOUT 
 # Loop closing (issue 7): a loop around the house's kitchen island, back to the start after 85 s
 # (rendered once, about 100 s on 2 cores, for the two tests below). The map drifts by about 0.6 m
 # and 5 deg on the way (the turns), more than a pose-proximity search would bridge: the loop must
-# be found by appearance, verified, corrected and followed by a global BA.
+# be found by appearance, verified, corrected and followed by a global BA. The trajectory then
+# stays about 12 cm off in those turns (the images there hardly tell it from the truth: see the
+# README), so this test bounds the ATE at 15 cm; the 3 cm test is the one below.
 set(LOOP_DIR ${CMAKE_CURRENT_BINARY_DIR}/house-loop)
 add_test(NAME slam_render_house_loop COMMAND ${CMAKE_COMMAND} -DSIM=$<TARGET_FILE:explorb-sim>
          "-DDRIVE_ARGS=--world|house|--path|${CMAKE_CURRENT_SOURCE_DIR}/house_loop.txt" -DDIR=${LOOP_DIR} -DRENDER_ONLY=1
