@@ -278,10 +278,9 @@ std::variant<SlamRun, std::string> runSlam(const std::string& dir, const RunOpti
 // A closed loop is true when the ground truth has its two keyframes at one place: camera centres
 // within 1.5 m and headings within 30 deg (the views then overlap).
 void checkLoops(const std::vector<std::pair<double, double>>& loops, const std::vector<tum::StampedPose>& truth) {
-  auto at = [&](double stamp) { return closest(truth, stamp); };
   int correct = 0;
   for (const auto& [k, c] : loops) {
-    const tum::StampedPose *a = at(k), *b = at(c);
+    const tum::StampedPose *a = closest(truth, k), *b = closest(truth, c);
     if (a == nullptr || b == nullptr) continue;
     const double metres = (a->pose.translation() - b->pose.translation()).norm();
     const double degrees = Eigen::AngleAxisd(a->pose.linear().transpose() * b->pose.linear()).angle() * 180 / M_PI;
@@ -329,14 +328,11 @@ int main(int argc, char** argv) {
       double n = 0;
       if (!number(a[++i], n) || n < 1 || n > 1000 || n != std::floor(n)) return usage("--loop-after expects a whole number of keyframes in [1, 1000]");
       ro.loopAfter = static_cast<int>(n);
-    } else if (a[i] == "--no-depth" && i + 2 < a.size()) {
-      if (!number(a[i + 1], ro.noDepthFrom) || !number(a[i + 2], ro.noDepthTo) || !(ro.noDepthFrom >= 0 && ro.noDepthTo > ro.noDepthFrom)) {
-        return usage("--no-depth expects FROM TO seconds with 0 <= FROM < TO");
-      }
-      i += 2;
-    } else if (a[i] == "--blank" && i + 2 < a.size()) {
-      if (!number(a[i + 1], ro.blankFrom) || !number(a[i + 2], ro.blankTo) || !(ro.blankFrom >= 0 && ro.blankTo > ro.blankFrom)) {
-        return usage("--blank expects FROM TO seconds with 0 <= FROM < TO");
+    } else if ((a[i] == "--blank" || a[i] == "--no-depth") && i + 2 < a.size()) {
+      double& from = a[i] == "--blank" ? ro.blankFrom : ro.noDepthFrom;
+      double& to = a[i] == "--blank" ? ro.blankTo : ro.noDepthTo;
+      if (!number(a[i + 1], from) || !number(a[i + 2], to) || !(from >= 0 && to > from)) {
+        return usage(a[i] + " expects FROM TO seconds with 0 <= FROM < TO");
       }
       i += 2;
     } else if (a[i] == "--json") json = true;
