@@ -1,6 +1,7 @@
 # firmware_app/: the onboard executable `explorb` and its components.
 add_subdirectory(slam)
 add_subdirectory(graph)
+add_subdirectory(nav)
 find_package(yaml-cpp REQUIRED)
 
 # Configuration: options and their YAML loader with validation.
@@ -9,9 +10,10 @@ target_include_directories(explorb_config PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(explorb_config PRIVATE yaml-cpp explorb_warnings)
 
 # Tasks: thin glue scheduled by realtime/.
-add_library(explorb_tasks STATIC tasks/DemoPipeline.cpp tasks/MotorControlTask.cpp tasks/SlamTasks.cpp tasks/GraphTask.cpp)
+add_library(explorb_tasks STATIC tasks/DemoPipeline.cpp tasks/MotorControlTask.cpp tasks/SlamTasks.cpp tasks/GraphTask.cpp
+            tasks/NavigationTask.cpp tasks/HealthTask.cpp tasks/TelemetryTask.cpp)
 target_link_libraries(explorb_tasks PUBLIC explorb_rt_queues explorb_rt_sched explorb_can_device explorb_sensors
-                      explorb_slam_tracking explorb_graph explorb_dds PRIVATE explorb_warnings)
+                      explorb_slam_tracking explorb_graph explorb_nav explorb_dds PRIVATE explorb_warnings)
 
 # Topology: the task table and the wiring.
 add_library(explorb_topology STATIC topology/Deployment.cpp)
@@ -19,8 +21,8 @@ target_link_libraries(explorb_topology PUBLIC explorb_tasks explorb_config explo
                       explorb_rt_startup explorb_dds PRIVATE explorb_warnings)
 
 # App: command line and reports of the binary (a library so tests reach them).
-add_library(explorb_app STATIC app/CommandLine.cpp app/Report.cpp)
-target_link_libraries(explorb_app PUBLIC explorb_topology PRIVATE explorb_warnings)
+add_library(explorb_app STATIC app/CommandLine.cpp app/Report.cpp app/RunFolder.cpp)
+target_link_libraries(explorb_app PUBLIC explorb_topology PRIVATE explorb_slam_eval explorb_warnings)
 
 configure_file(app/Version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/firmware_app/app/Version.hpp @ONLY)
 add_executable(explorb app/Main.cpp)

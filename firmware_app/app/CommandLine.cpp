@@ -18,7 +18,8 @@ const char* usageText() {
          "  --help              this text\n"
          "  --version           the version\n"
          "\n"
-         "Exit codes: 0 ok, 1 a self-check failed, 2 bad command line or configuration.\n";
+         "Exit codes: 0 ok, 1 a self-check failed (or the run folder could not be written), 2 bad command\n"
+         "line or configuration, 3 the mission failed (tracking lost for good, or the simulator went away).\n";
 }
 
 std::variant<CommandLine, UsageError> parseCommandLine(const std::vector<std::string>& args) {

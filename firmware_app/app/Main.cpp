@@ -1,4 +1,5 @@
 // explorb: the onboard binary. Composition root: command line, configuration, deployment, run.
+#include <algorithm>
 #include <csignal>
 #include <cstdio>
 #include <ctime>
@@ -8,6 +9,7 @@
 
 #include "firmware_app/app/CommandLine.hpp"
 #include "firmware_app/app/Report.hpp"
+#include "firmware_app/app/RunFolder.hpp"
 #include "firmware_app/app/Version.hpp"
 #include "firmware_app/config/ConfigLoader.hpp"
 #include "firmware_app/topology/Deployment.hpp"
@@ -18,17 +20,31 @@ constexpr int kExitOk = 0;
 constexpr int kExitCheckFailed = 1;
 constexpr int kExitBadInput = 2;
 
-// Waits for SIGINT/SIGTERM or until `seconds` have passed (0 = no limit). The signals are blocked
-// in every thread (the workers inherit the mask), so only this wait receives them.
-bool waitForStop(const sigset_t& signals, double seconds) {
-  const explorb::rt::Nanos end = explorb::rt::monotonicNow() + explorb::rt::fromSeconds(seconds);
+constexpr int kExitMissionFailed = 3;
+
+enum class Stop { Signal, Duration, Mission };
+
+// Waits for SIGINT/SIGTERM, until `seconds` have passed (0 = no limit) or until the mission ends,
+// printing a progress line every 5 s. The signals are blocked in every thread (the workers inherit
+// the mask), so only this wait receives them.
+Stop waitForStop(const sigset_t& signals, double seconds, const explorb::app::Deployment& d) {
+  using namespace explorb;
+  const rt::Nanos start = rt::monotonicNow();
+  const rt::Nanos end = start + rt::fromSeconds(seconds);
+  rt::Nanos nextProgress = start + 5 * rt::kNanosPerSecond;
   for (;;) {
-    explorb::rt::Nanos left = seconds > 0 ? end - explorb::rt::monotonicNow() : explorb::rt::kNanosPerSecond;
-    if (seconds > 0 && left <= 0) return false;
-    const timespec ts{static_cast<time_t>(left / explorb::rt::kNanosPerSecond),
-                      static_cast<long>(left % explorb::rt::kNanosPerSecond)};
+    const rt::Nanos now = rt::monotonicNow();
+    if (seconds > 0 && now >= end) return Stop::Duration;
+    if (d.navigation().ended() != app::MissionEnd::None) return Stop::Mission;
+    if (now >= nextProgress) {
+      app::printProgress(std::cout, d, rt::toSeconds(now - start));
+      nextProgress += 5 * rt::kNanosPerSecond;
+    }
+    rt::Nanos left = 100 * rt::kNanosPerMilli;
+    if (seconds > 0) left = std::min(left, end - now);
+    const timespec ts{0, static_cast<long>(left)};
     const int sig = sigtimedwait(&signals, nullptr, &ts);
-    if (sig == SIGINT || sig == SIGTERM) return true;
+    if (sig == SIGINT || sig == SIGTERM) return Stop::Signal;
   }
 }
 
@@ -84,7 +100,17 @@ int main(int argc, char** argv) {
   printStartup(std::cout, deployment);
   std::cout << "running " << (options.run.durationS > 0 ? std::to_string(options.run.durationS) + " s" : "until Ctrl-C")
             << "...\n" << std::flush;
-  const bool interrupted = waitForStop(signals, options.run.durationS);
+  const explorb::rt::Nanos runStart = explorb::rt::monotonicNow();
+  const Stop why = waitForStop(signals, options.run.durationS, deployment);
+  const bool interrupted = why == Stop::Signal;
+  if (interrupted) deployment.navigation().requestStop(MissionEnd::Stopped);
+  RunSummary summary;
+  summary.endReason = why == Stop::Mission ? toString(deployment.navigation().ended()) : interrupted ? "stopped" : "duration";
+  summary.wallTimeS = explorb::rt::toSeconds(explorb::rt::monotonicNow() - runStart);
+  summary.simTimeS = explorb::rt::toSeconds(deployment.missionClock().now());
+  if (options.clock.source == "monotonic") summary.simTimeS = summary.wallTimeS;
+  std::cout << "run ended: " << summary.endReason << " after " << summary.wallTimeS << " s (mission clock "
+            << summary.simTimeS << " s)\n";
   deployment.stop();
 
   printTiming(std::cout, deployment.scheduler());
@@ -98,6 +124,18 @@ int main(int argc, char** argv) {
     }
   }
   if (shown > 10) std::cout << "... and " << shown - 10 << " more budget overruns\n";
+  if (!options.run.outputDir.empty()) {
+    const auto written = writeRunFolder(options.run.outputDir, deployment, summary);
+    if (const auto* e = std::get_if<std::string>(&written)) {
+      std::cerr << "explorb: run folder: " << *e << "\n";
+      return kExitCheckFailed;
+    }
+    std::cout << "run folder " << options.run.outputDir << ":";
+    for (const std::string& f : std::get<std::vector<std::string>>(written)) std::cout << " " << f;
+    std::cout << "\n";
+  }
+  const MissionEnd end = deployment.navigation().ended();
+  if (end == MissionEnd::TrackingLost || end == MissionEnd::SimulatorLost) return kExitMissionFailed;
 
   if (!cl.selfCheck) return kExitOk;
   if (interrupted) {

@@ -49,6 +49,28 @@ void printTiming(std::ostream& os, const rt::Scheduler& s) {
   }
 }
 
+void printProgress(std::ostream& os, const Deployment& d, double wallS) {
+  const SlamCounters& c = d.tracking().counters();
+  const double simS = d.options().clock.source == "rt_clock" ? rt::toSeconds(d.missionClock().now()) : wallS;
+  std::string over;
+  const rt::Scheduler& s = d.scheduler();
+  for (std::size_t i = 0; i < s.taskCount(); ++i) {
+    const rt::TaskStatsSnapshot st = s.stats(i).snapshot();
+    if (st.budgetOverruns + st.skippedReleases == 0) continue;
+    over += (over.empty() ? "" : ", ") + std::string(s.task(i).name) + " " + std::to_string(st.budgetOverruns) + "/" +
+            std::to_string(st.runs);
+  }
+  char line[320];
+  std::snprintf(line, sizeof line,
+                "progress: sim %.1f s, wall %.1f s (rtf %.2f), distance %.1f m, waypoint %d/%d, keyframes %llu, "
+                "loops %llu, tracking %s, over budget: %s\n",
+                simS, wallS, wallS > 0 ? simS / wallS : 0.0, d.health().distance(),
+                d.navigation().waypoint(), d.navigation().waypoints(),
+                static_cast<unsigned long long>(c.keyframes.load()), static_cast<unsigned long long>(c.loopsClosed.load()),
+                slam::toString(static_cast<slam::TrackingState>(c.state.load())), over.empty() ? "none" : over.c_str());
+  os << line << std::flush;
+}
+
 void printSlam(std::ostream& os, const Deployment& d) {
   if (d.camera() == nullptr) return;
   const SlamCounters& c = d.tracking().counters();

@@ -17,6 +17,9 @@ void printStartup(std::ostream& os, const Deployment& d);
 void printTiming(std::ostream& os, const rt::Scheduler& s);
 // The SLAM's counters: frames tracked and lost, keyframes, map points, camera frames dropped.
 void printSlam(std::ostream& os, const Deployment& d);
+// One line while running: mission clock, distance, waypoint, keyframes, loops, tracking state and
+// the tasks over budget so far.
+void printProgress(std::ostream& os, const Deployment& d, double wallS);
 // The self-check's functional checks after a run of `durationS` seconds (workers stopped).
 std::vector<Check> selfChecks(const Deployment& d, double durationS);
 

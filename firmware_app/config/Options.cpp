@@ -4,7 +4,7 @@ namespace explorb::app {
 
 void Options::print(std::ostream& os) const {
   auto b = [](bool v) { return v ? "true" : "false"; };
-  os << "run:\n  duration_s: " << run.durationS << "\n"
+  os << "run:\n  duration_s: " << run.durationS << "\n  output_dir: \"" << run.outputDir << "\"\n"
      << "realtime:\n  lock_memory: " << b(realtime.lockMemory)
      << "\n  prefault_heap_mib: " << realtime.prefaultHeapMiB
      << "\n  sched_fifo: " << b(realtime.schedFifo)
@@ -17,6 +17,10 @@ void Options::print(std::ostream& os) const {
      << "\n  right_node: " << can.rightNode << "\n  counts_per_rev: " << can.countsPerRev << "\n"
      << "slam:\n  enabled: " << b(slam.enabled) << "\n  fx: " << slam.fx << "\n  fy: " << slam.fy << "\n  cx: " << slam.cx
      << "\n  cy: " << slam.cy << "\n  vocabulary: \"" << slam.vocabulary << "\"\n"
+     << "clock:\n  source: " << clock.source << "\n  lost_after_s: " << clock.lostAfterS << "\n"
+     << "mission:\n  mode: " << mission.mode << "\n  route: \"" << mission.route << "\"\n  start_x: " << mission.startX
+     << "\n  start_y: " << mission.startY << "\n  start_yaw: " << mission.startYaw << "\n  max_linear: " << mission.maxLinear
+     << "\n  max_angular: " << mission.maxAngular << "\n  lost_timeout_s: " << mission.lostTimeoutS << "\n"
      << "demo:\n  payload_kib: " << demo.payloadKiB << "\n";
 }
 

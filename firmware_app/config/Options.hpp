@@ -9,6 +9,22 @@ namespace explorb::app {
 
 struct RunOptions {
   double durationS{3.0};  // run.duration_s: how long --self-check runs (s); 0 with no --self-check = until Ctrl-C
+  std::string outputDir;  // run.output_dir: where the run folder goes (trajectory.tum, pose_graph.g2o,
+                          // timing.json, robot.json); "" = none
+};
+
+struct ClockOptions {
+  std::string source{"monotonic"};  // clock.source: monotonic (the robot) | rt_clock (follow the simulator's
+                                    // rt/clock: mission, drives' protocol and stamps in simulation time)
+  double lostAfterS{0.5};           // clock.lost_after_s: rt_clock silent this long (wall s) = the simulator is gone
+};
+
+struct MissionOptions {
+  std::string mode{"none"};  // mission.mode: none (hold still) | route (drive mission.route's waypoints)
+  std::string route;         // mission.route: a routes/route.yaml (aws route_manager) or "x y" lines, map frame
+  double startX{0}, startY{0}, startYaw{0};  // mission.start_x, _y, _yaw: the base's start pose in the map (m, rad)
+  double maxLinear{0.2}, maxAngular{0.5};    // mission.max_linear (m/s), max_angular (rad/s): the paper's limits
+  double lostTimeoutS{10};   // mission.lost_timeout_s: tracking LOST this long (sim s) ends the mission
 };
 
 struct RealtimeOptions {
@@ -53,6 +69,8 @@ struct Options {
   DdsOptions dds;
   CanOptions can;
   SlamOptions slam;
+  ClockOptions clock;
+  MissionOptions mission;
   DemoOptions demo;
 
   void print(std::ostream& os) const;

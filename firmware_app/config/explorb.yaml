@@ -2,6 +2,8 @@
 # A wrong key, type or range stops the program with exit code 2 and a message naming the entry.
 run:
   duration_s: 3.0          # how long --self-check runs, s (0..86400); without --self-check 0 = until Ctrl-C
+  output_dir: ""           # the run folder, written at the end (trajectory.tum, pose_graph.g2o, timing.json,
+                           # robot.json); "" = none. Written as DIR/NAME.part, renamed when complete
 realtime:
   lock_memory: true        # mlockall(MCL_CURRENT|MCL_FUTURE) at start-up (warns if refused)
   prefault_heap_mib: 64    # heap touched at start-up so later allocations never page-fault, MiB (0..4096)
@@ -29,5 +31,20 @@ slam:
   fy: 525
   cx: 319.5
   cy: 239.5
+clock:
+  source: monotonic        # monotonic (on the robot) | rt_clock: follow the simulator's rt/clock (ROS use_sim_time):
+                           # the mission, the drives' CANopen timing and every stamp run in simulation time;
+                           # periods and budgets stay on CLOCK_MONOTONIC
+  lost_after_s: 0.5        # rt_clock silent this long (wall s, 0.1..60): the simulator is gone, the robot stops
+mission:
+  mode: none               # none: hold still | route: drive mission.route's waypoints, planning on the lidar
+                           # (rt/scan) and the SLAM pose; the run ends when the last one is reached
+  route: ""                # a world's routes/route.yaml (aws route_manager format) or "x y" lines, map frame
+  start_x: 0               # the base's start pose in the map frame, m, m, rad: the SLAM's origin
+  start_y: 0
+  start_yaw: 0
+  max_linear: 0.2          # m/s (0.01..2): the paper's limit
+  max_angular: 0.5         # rad/s (0.01..5)
+  lost_timeout_s: 10       # tracking LOST this long (s) ends the mission with a stop (SPEC section 8)
 demo:
   payload_kib: 64          # size of each payload of the demo pipeline, KiB (1..16384)

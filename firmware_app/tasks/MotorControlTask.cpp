@@ -16,7 +16,8 @@ void MotorControlTask::cycle(rt::Nanos now) noexcept {
 void MotorControlTask::run(const rt::TaskContext& ctx) noexcept {
   if (bus_ == nullptr) return;
   const rt::Nanos start = rt::monotonicNow();
-  cycle(ctx.now);
+  const rt::Nanos now = protocol_ != nullptr ? protocol_->now() : ctx.now;
+  cycle(now);
   overrunsInARow_ = rt::monotonicNow() - start > budget_ ? overrunsInARow_ + 1 : 0;
   if (overrunsInARow_ >= kOverrunsToStop && !overrunStop_) {
     overrunStop_ = true;
@@ -24,7 +25,7 @@ void MotorControlTask::run(const rt::TaskContext& ctx) noexcept {
   }
   MotorStatus s;
   s.overrunStop = overrunStop_;
-  s.stamp = ctx.now;
+  s.stamp = now;
   s.mode = controller_.mode();
   s.left = controller_.left();
   s.right = controller_.right();
@@ -34,8 +35,9 @@ void MotorControlTask::run(const rt::TaskContext& ctx) noexcept {
   status_.publish(s);
 }
 
-void MotorControlTask::stopDrives(rt::Nanos now) noexcept {
+void MotorControlTask::stopDrives() noexcept {
   if (bus_ == nullptr) return;
+  const rt::Nanos now = protocol_ != nullptr ? protocol_->now() : rt::monotonicNow();
   controller_.disable();
   command_ = {};
   cycle(now);

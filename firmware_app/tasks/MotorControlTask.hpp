@@ -13,6 +13,7 @@
 #include "drivers/can/transport/Transport.hpp"
 #include "realtime/queues/Mailbox.hpp"
 #include "realtime/sched/Task.hpp"
+#include "realtime/time/Clock.hpp"
 
 namespace explorb::app {
 
@@ -31,8 +32,11 @@ class MotorControlTask final : public rt::Runnable {
   static constexpr int kMaxFramesPerCycle = 64;  // a flooded bus cannot stretch a cycle
   static constexpr int kOverrunsToStop = 3;
 
-  MotorControlTask(can::Transport* bus, const can::BaseControllerOptions& o, rt::Nanos budget = rt::kNanosPerMilli)
-      : bus_(bus), controller_(o), budget_(budget) {}
+  // `protocol`: the clock of the drives' CANopen timing (heartbeat timeouts, command ages, ramps):
+  // simulation time when the drives are emulated by a simulator that may run slower than real time.
+  MotorControlTask(can::Transport* bus, const can::BaseControllerOptions& o, rt::Nanos budget = rt::kNanosPerMilli,
+                   const rt::Clock* protocol = nullptr)
+      : bus_(bus), controller_(o), budget_(budget), protocol_(protocol) {}
 
   // Any thread: the newest command wins.
   void command(const can::VelocityCommand& c) noexcept { commands_.publish(c); }
@@ -42,7 +46,7 @@ class MotorControlTask final : public rt::Runnable {
 
   void run(const rt::TaskContext& ctx) noexcept override;
   // After the workers stopped (main thread): zero velocity and shutdown to both drives.
-  void stopDrives(rt::Nanos now) noexcept;
+  void stopDrives() noexcept;
 
  private:
   void cycle(rt::Nanos now) noexcept;
@@ -54,6 +58,7 @@ class MotorControlTask final : public rt::Runnable {
   can::VelocityCommand command_;
   can::FrameBuffer out_;
   rt::Nanos budget_;
+  const rt::Clock* protocol_;  // null: the trigger clock
   int overrunsInARow_{0};
   bool overrunStop_{false};
 };

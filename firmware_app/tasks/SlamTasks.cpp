@@ -10,7 +10,21 @@ TrackingTask::TrackingTask(sensors::CameraInput* in, const slam::RgbdCamera& cam
       orb_(slam::OrbOptions{}, width, height),
       tracker_(cam, orb_.scales(), orb_.invSigma2(), slam::TrackerOptions{}, vocabulary),
       gray_(height, width, CV_8UC1),
-      links_(links) {}
+      links_(links) {
+  recorded_.reserve(kMaxRecordedFrames);
+}
+
+std::vector<std::pair<double, slam::SE3>> TrackingTask::trajectory() const {
+  std::vector<std::pair<double, slam::SE3>> out;
+  out.reserve(recorded_.size());
+  for (const TrackedFrame& f : recorded_) {
+    slam::SE3 Tcr = slam::SE3::Identity();
+    Tcr.linear() = f.qcr.cast<double>().toRotationMatrix();
+    Tcr.translation() = f.tcr.cast<double>();
+    out.emplace_back(f.stamp, (Tcr * tracker_.map().keyframe(f.keyframe).Tcw).inverse());
+  }
+  return out;
+}
 
 // A loop's result merged; then its global BA goes out in the same message.
 void TrackingTask::mergeLoopWork() {
@@ -66,6 +80,16 @@ void TrackingTask::run(const rt::TaskContext&) noexcept {
                                           : counters_.waiting)
       .fetch_add(1, std::memory_order_relaxed);
   counters_.state.store(static_cast<int>(r.state), std::memory_order_relaxed);
+  pose_.publish(PoseEstimate{rt::fromSeconds(frame_.stamp), frame_.Tcw.inverse(), static_cast<int>(r.state)});
+  if (r.state == slam::TrackingState::Ok) {
+    const int ref = tracker_.referenceKeyframe();
+    const slam::SE3 Tcr = frame_.Tcw * tracker_.map().keyframe(ref).Tcw.inverse();
+    if (recorded_.size() < recorded_.capacity()) {
+      recorded_.push_back({frame_.stamp, ref, Eigen::Quaternionf(Tcr.rotation().cast<float>()), Tcr.translation().cast<float>()});
+    } else {
+      ++notRecorded_;
+    }
+  }
   if (r.keyframeWaiting) links_.interruptMapping.store(true, std::memory_order_relaxed);
   if (r.keyframe) {
     counters_.keyframes.fetch_add(1, std::memory_order_relaxed);

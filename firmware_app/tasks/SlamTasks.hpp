@@ -22,6 +22,7 @@
 #include "drivers/sensors/CameraInput.hpp"
 #include "firmware_app/slam/map/MapSnapshot.hpp"
 #include "firmware_app/slam/tracking/Tracker.hpp"
+#include "realtime/queues/Mailbox.hpp"
 #include "realtime/queues/ObjectPool.hpp"
 #include "realtime/queues/SpscQueue.hpp"
 #include "realtime/sched/Scheduler.hpp"
@@ -61,6 +62,23 @@ struct SlamCounters {
   std::atomic<int> state{0};  // slam::TrackingState
 };
 
+// The newest tracked camera pose, for the one reader that steers by it (navigation).
+struct PoseEstimate {
+  rt::Nanos stamp{0};  // the frame's stamp (sensor time)
+  slam::SE3 Twc{slam::SE3::Identity()};  // camera (optical frame) in the SLAM's world: its first keyframe
+  int state{0};        // slam::TrackingState of that frame
+};
+
+// Each tracked frame relative to its reference keyframe (ORB-SLAM2's SaveTrajectoryTUM), recorded
+// into storage reserved at start-up, so the trajectory written at the end follows every loop
+// correction the map received. Frames beyond the capacity are counted, not kept.
+struct TrackedFrame {
+  double stamp{0};
+  int keyframe{-1};
+  Eigen::Quaternionf qcr{Eigen::Quaternionf::Identity()};
+  Eigen::Vector3f tcr{Eigen::Vector3f::Zero()};
+};
+
 class CameraInputTask final : public rt::Runnable {
  public:
   CameraInputTask(sensors::CameraInput* in, rt::TaskNotifier tracking) : in_(in), tracking_(tracking) {}
@@ -82,6 +100,11 @@ class TrackingTask final : public rt::Runnable {
   [[nodiscard]] const SlamCounters& counters() const noexcept { return counters_; }
   [[nodiscard]] const slam::Tracker& tracker() const noexcept { return tracker_; }  // after the workers stopped
   [[nodiscard]] slam::SnapshotChannel& snapshots() noexcept { return snapshots_; }  // for one reader task
+  [[nodiscard]] bool latestPose(PoseEstimate& out) noexcept { return pose_.take(out); }  // for one reader task
+  // After the workers stopped: every recorded frame's camera pose in the SLAM's world as the map has it now.
+  [[nodiscard]] std::vector<std::pair<double, slam::SE3>> trajectory() const;
+  [[nodiscard]] std::uint64_t framesNotRecorded() const noexcept { return notRecorded_; }
+  static constexpr std::size_t kMaxRecordedFrames = 2 * 3600 * 30;  // two hours at 30 Hz, about 10 MB
 
  private:
   void mergeLoopWork();
@@ -94,6 +117,9 @@ class TrackingTask final : public rt::Runnable {
   TrackingLinks links_;
   SlamCounters counters_;
   slam::SnapshotChannel snapshots_;
+  rt::Mailbox<PoseEstimate> pose_;
+  std::vector<TrackedFrame> recorded_;  // capacity reserved at construction
+  std::uint64_t notRecorded_{0};
 };
 
 class LocalMappingTask final : public rt::Runnable {

@@ -1,10 +1,14 @@
 #include "firmware_app/topology/Deployment.hpp"
 
 #include <cstdlib>
+#include <ctime>
+#include <type_traits>
 
 #include "drivers/can/device/DriveSetup.hpp"
 #include "drivers/can/transport/SocketCanTransport.hpp"
 #include "drivers/can/transport/UdpTransport.hpp"
+#include "drivers/dds/Topics.hpp"
+#include "firmware_app/nav/RouteFile.hpp"
 
 namespace explorb::app {
 
@@ -31,7 +35,13 @@ std::string Deployment::start() {
   processSteps_.push_back(startDds());
   processSteps_.push_back(startCan());
   processSteps_.push_back(startSlam());
+  const rt::StepResult mission = startMission();
+  if (options_.mission.mode != "none" && !mission.ok && navigation_ == nullptr) return mission.message;
+  processSteps_.push_back(mission);
+  startTelemetry();
   if (!scheduler_->bind("motor_control", *motor_) || !scheduler_->bind("heartbeat", heartbeat_) ||
+      !scheduler_->bind("sensor_input", *sensorInput_) || !scheduler_->bind("navigation", *navigation_) ||
+      !scheduler_->bind("health", *health_) || !scheduler_->bind("telemetry", *telemetry_) ||
       !scheduler_->bind("camera_input", *cameraTask_) || !scheduler_->bind("tracking", *tracking_) ||
       !scheduler_->bind("local_mapping", *localMapping_) || !scheduler_->bind("graph_extraction", *graph_) ||
       !scheduler_->bind("loop_closing", *loopClosing_) ||
@@ -55,7 +65,86 @@ rt::StepResult Deployment::startDds() {
   r.message = options_.dds.deploymentXml.empty() ? "embedded localhost-only configuration"
                                                  : "embedded configuration + dds.deployment_xml";
   if (std::getenv("CYCLONEDDS_URI") != nullptr) r.message += " + CYCLONEDDS_URI";
+  if (options_.clock.source == "rt_clock") {
+    auto clock = sensors::ClockInput::create(*participant_, simClock_);
+    if (auto* s = std::get_if<dds::Status>(&clock)) {
+      r.ok = false;
+      r.message += "; rt/clock reader refused: " + s->message();
+    } else {
+      clockInput_ = std::move(std::get<std::unique_ptr<sensors::ClockInput>>(clock));
+      r.message += "; the mission clock follows rt/clock";
+    }
+  }
   return r;
+}
+
+const rt::Clock& Deployment::missionClock() const noexcept {
+  if (options_.clock.source == "rt_clock") return simClock_;
+  return rt::MonotonicClock::instance();
+}
+
+// The mission: the lidar from DDS and the route follower (mission.mode route), the navigation and
+// health tasks. A route that cannot be read stops the start-up (a configuration error).
+rt::StepResult Deployment::startMission() {
+  const MissionOptions& m = options_.mission;
+  rt::StepResult r{"mission (" + m.mode + ")", true, {}};
+  std::unique_ptr<nav::RouteFollower> follower;
+  if (m.mode == "route") {
+    auto route = nav::loadRoute(m.route);
+    if (auto* e = std::get_if<std::string>(&route)) {
+      r.ok = false;
+      r.message = "mission.route: " + *e;
+      return r;
+    }
+    nav::RouteFollowerOptions o;
+    o.tracker.maxLinear = m.maxLinear;
+    o.tracker.maxAngular = m.maxAngular;
+    const auto& points = std::get<std::vector<nav::Point>>(route);
+    follower = std::make_unique<nav::RouteFollower>(points, o);
+    r.message = std::to_string(points.size()) + " waypoints from " + m.route;
+    if (participant_) {
+      auto created = sensors::ScanInput::create(*participant_);
+      if (auto* s = std::get_if<dds::Status>(&created)) {
+        r.ok = false;
+        r.message += "; rt/scan reader refused: " + s->message() + ": the base is held still";
+      } else {
+        scans_ = std::move(std::get<std::unique_ptr<sensors::ScanInput>>(created));
+        r.message += "; lidar rt/scan";
+      }
+    } else {
+      r.ok = false;
+      r.message += "; no DDS participant, no lidar: the base is held still";
+    }
+    if (!camera_) {
+      r.ok = false;
+      r.message += "; no SLAM camera (slam.enabled): the base is held still";
+    }
+  } else {
+    r.message = "not configured (mission.mode none): the base is held still";
+  }
+  sensorInput_ = std::make_unique<SensorInputTask>(scans_.get(), clockInput_.get());
+  navigation_ = std::make_unique<NavigationTask>(*tracking_, scans_.get(), missionClock(), *motor_, std::move(follower),
+                                                 nav::Pose2{m.startX, m.startY, m.startYaw}, m.lostTimeoutS);
+  health_ = std::make_unique<HealthTask>(*motor_, *navigation_, clockInput_.get(), scans_.get(), *tracking_, missionClock(),
+                                         options_.clock.lostAfterS);
+  return r;
+}
+
+// Telemetry: state, timing and health over DDS when there is a participant (else the task idles).
+void Deployment::startTelemetry() {
+  TelemetryWriters w;
+  if (participant_) {
+    auto make = [&](auto& slot, std::string_view topic) {
+      using W = typename std::remove_reference_t<decltype(slot)>::value_type;
+      auto created = W::create(*participant_, topic, dds::qosOf(topic));
+      if (auto* ok = std::get_if<W>(&created)) slot.emplace(std::move(*ok));
+    };
+    make(w.state, "rt/explorb/state");
+    make(w.timing, "rt/explorb/timing");
+    make(w.health, "rt/explorb/health");
+  }
+  telemetry_ = std::make_unique<TelemetryTask>(std::move(w), *scheduler_, *navigation_, *health_, *tracking_, camera_.get(),
+                                               scans_.get());
 }
 
 // The SLAM: the camera from DDS when slam.enabled, and its three tasks (idle without a camera).
@@ -78,7 +167,7 @@ rt::StepResult Deployment::startSlam() {
       r.message = "rt/camera/{color,depth}/image_raw, 640x480, fx " + std::to_string(o.fx);
     }
   }
-  slam::RgbdCamera cam;
+  slam::RgbdCamera& cam = cam_;
   cam.fx = o.fx;
   cam.fy = o.fy;
   cam.cx = o.cx;
@@ -160,15 +249,25 @@ rt::StepResult Deployment::startCan() {
   for (const rt::TaskSpec& t : table::kTasks) {
     if (t.name == "motor_control") spec = &t;
   }
-  motor_ = std::make_unique<MotorControlTask>(canBus_.get(), o, spec != nullptr ? spec->budget : rt::kNanosPerMilli);
+  motor_ = std::make_unique<MotorControlTask>(canBus_.get(), o, spec != nullptr ? spec->budget : rt::kNanosPerMilli,
+                                              &missionClock());
   return r;
 }
 
 void Deployment::stop() noexcept {
+  if (navigation_ && scheduler_->running() && motor_->active()) {
+    // Zero velocity through the normal path first, then the workers stop and the drives are disabled.
+    navigation_->requestStop(MissionEnd::Stopped);
+    timespec settle{0, 200 * 1000 * 1000};  // two motor_control watchdog periods
+    nanosleep(&settle, nullptr);
+  }
   if (localMapping_) localMapping_->interrupt().store(true);  // a BA in progress ends after its iteration
   if (loopClosing_) loopClosing_->interrupt().store(true);
   scheduler_->stop();
-  if (motor_) motor_->stopDrives(rt::monotonicNow());  // zero and shutdown before the bus closes
+  if (motor_ && motor_->active()) {  // zero and shutdown before the bus closes
+    motor_->stopDrives();
+    drivesStopped_ = true;
+  }
   // End of stream: the workers are joined, so the consumer drains what is still queued here, and
   // every payload is back in its pool before anything is destroyed.
   consumer_->run(rt::TaskContext{rt::monotonicNow(), rt::monotonicNow()});

@@ -12,9 +12,13 @@
 #include "firmware_app/config/Options.hpp"
 #include "firmware_app/tasks/DemoPipeline.hpp"
 #include "firmware_app/tasks/GraphTask.hpp"
+#include "firmware_app/tasks/HealthTask.hpp"
 #include "firmware_app/tasks/HeartbeatTask.hpp"
 #include "firmware_app/tasks/MotorControlTask.hpp"
+#include "firmware_app/tasks/NavigationTask.hpp"
+#include "firmware_app/tasks/SensorInputTask.hpp"
 #include "firmware_app/tasks/SlamTasks.hpp"
+#include "firmware_app/tasks/TelemetryTask.hpp"
 #include "firmware_app/topology/TaskTable.hpp"
 #include "realtime/queues/MpmcQueue.hpp"
 #include "realtime/sched/Scheduler.hpp"
@@ -39,6 +43,8 @@ class Deployment {
   // Process start-up steps, then the workers. Returns an error text, empty on success.
   [[nodiscard]] std::string start();
   void stop() noexcept;
+  // After stop(): whether the drives were commanded to zero and disabled (false without drives).
+  [[nodiscard]] bool drivesStopped() const noexcept { return drivesStopped_; }
 
   [[nodiscard]] const rt::Scheduler& scheduler() const noexcept { return *scheduler_; }
   [[nodiscard]] const std::vector<rt::StepResult>& processSteps() const noexcept { return processSteps_; }
@@ -51,7 +57,17 @@ class Deployment {
   [[nodiscard]] const LocalMappingTask& localMapping() const noexcept { return *localMapping_; }
   [[nodiscard]] bool placeRecognition() const noexcept { return vocabulary_ != nullptr; }
   [[nodiscard]] const GraphTask& graph() const noexcept { return *graph_; }
+  [[nodiscard]] const slam::RgbdCamera& rgbdCamera() const noexcept { return cam_; }
+  [[nodiscard]] const Options& options() const noexcept { return options_; }
   [[nodiscard]] const sensors::CameraInput* camera() const noexcept { return camera_.get(); }
+  [[nodiscard]] const sensors::ScanInput* scans() const noexcept { return scans_.get(); }
+  [[nodiscard]] const sensors::ClockInput* clockInput() const noexcept { return clockInput_.get(); }
+  [[nodiscard]] NavigationTask& navigation() noexcept { return *navigation_; }
+  [[nodiscard]] const NavigationTask& navigation() const noexcept { return *navigation_; }
+  [[nodiscard]] const HealthTask& health() const noexcept { return *health_; }
+  [[nodiscard]] const TelemetryTask& telemetry() const noexcept { return *telemetry_; }
+  // The mission's clock: the simulator's under clock.source rt_clock, else CLOCK_MONOTONIC.
+  [[nodiscard]] const rt::Clock& missionClock() const noexcept;
   // Overrun events not yet collected (main thread).
   bool nextOverrun(OverrunEvent& out) noexcept { return overruns_.try_pop(out); }
   [[nodiscard]] std::uint64_t overrunsLost() const noexcept { return overrunsLost_.load(std::memory_order_relaxed); }
@@ -60,12 +76,14 @@ class Deployment {
   rt::StepResult startDds();
   rt::StepResult startCan();
   rt::StepResult startSlam();
+  rt::StepResult startMission();
+  void startTelemetry();
   static void onOverrun(void* self, const rt::TaskSpec& task, rt::Nanos exec) noexcept;
 
   Options options_;
   std::array<rt::WorkerSpec, std::size(table::kWorkers)> workers_{};
   std::vector<rt::StepResult> processSteps_;
-  std::optional<dds::Participant> participant_;  // telemetry and sensors will use it (later issues)
+  std::optional<dds::Participant> participant_;  // sensors, telemetry, the pose graph
   std::unique_ptr<can::Transport> canBus_;        // the wheel drives' bus, when configured and answering
   std::unique_ptr<MotorControlTask> motor_;
   std::unique_ptr<sensors::CameraInput> camera_;  // when slam.enabled and DDS is up
@@ -79,6 +97,14 @@ class Deployment {
   std::unique_ptr<TrackingTask> tracking_;
   std::unique_ptr<LocalMappingTask> localMapping_;
   std::unique_ptr<GraphTask> graph_;
+  slam::RgbdCamera cam_;
+  rt::SimClock simClock_;                          // follows rt/clock (clock.source rt_clock)
+  std::unique_ptr<sensors::ClockInput> clockInput_;
+  std::unique_ptr<sensors::ScanInput> scans_;
+  std::unique_ptr<SensorInputTask> sensorInput_;
+  std::unique_ptr<NavigationTask> navigation_;
+  std::unique_ptr<HealthTask> health_;
+  std::unique_ptr<TelemetryTask> telemetry_;
   std::unique_ptr<rt::Scheduler> scheduler_;
   std::unique_ptr<DemoPool> pool_;
   std::unique_ptr<DemoQueue> samples_;
@@ -87,6 +113,7 @@ class Deployment {
   std::unique_ptr<DemoConsumerTask> consumer_;
   rt::MpmcQueue<OverrunEvent> overruns_{64};
   std::atomic<std::uint64_t> overrunsLost_{0};
+  bool drivesStopped_{false};
 };
 
 }  // namespace explorb::app

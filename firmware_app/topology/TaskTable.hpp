@@ -19,6 +19,7 @@ inline constexpr rt::WorkerSpec kWorkers[] = {
     // name            prio  cpu  stack
     {"wq:rate_ctrl",     80,   1, 256 * 1024},  // fast periodic control
     {"wq:tracking",      50,   0, 1024 * 1024}, // the camera's frames, one at a time
+    {"wq:nav",           40,  -1, 512 * 1024},  // the mission's velocity: route follower (grid, A*, tracker)
     {"wq:dds_io",        30,  -1, 512 * 1024},  // DDS readers: sensor samples into pooled frames
     {"wq:lp_default",    10,  -1, 512 * 1024},  // low-priority housekeeping and pipelines
     {"wq:mapping",        5,  -1, 1024 * 1024}, // long jobs (bundle adjustment), interruptible
@@ -30,10 +31,15 @@ inline constexpr rt::TaskSpec kTasks[] = {
     {"motor_control",    "wq:rate_ctrl",   Trigger::Periodic, 10 * kNanosPerMilli,  1 * kNanosPerMilli,  90},
     {"tracking",         "wq:tracking",    Trigger::Data,     0,                    33 * kNanosPerMilli, 50},
     {"camera_input",     "wq:dds_io",      Trigger::Periodic, 10 * kNanosPerMilli,  5 * kNanosPerMilli,  30},
+    {"sensor_input",     "wq:dds_io",      Trigger::Periodic, 10 * kNanosPerMilli,  2 * kNanosPerMilli,  25},
+    // 20 Hz, not SPEC's 10: two commands always fall inside motor_control's 100 ms command watchdog.
+    {"navigation",       "wq:nav",         Trigger::Periodic, 50 * kNanosPerMilli,  20 * kNanosPerMilli, 40},
     {"local_mapping",    "wq:mapping",     Trigger::Data,     0,                    300 * kNanosPerMilli, 10},
     {"graph_extraction", "wq:mapping",     Trigger::Periodic, 500 * kNanosPerMilli, 100 * kNanosPerMilli, 20},
     {"loop_closing",     "wq:loop",        Trigger::Data,     0,                    2000 * kNanosPerMilli, 5},
+    {"health",           "wq:lp_default",  Trigger::Periodic, 100 * kNanosPerMilli, 1 * kNanosPerMilli,  30},
     {"heartbeat",        "wq:lp_default",  Trigger::Periodic, 100 * kNanosPerMilli, 1 * kNanosPerMilli,  20},
+    {"telemetry",        "wq:lp_default",  Trigger::Periodic, 200 * kNanosPerMilli, 10 * kNanosPerMilli, 15},
     {"demo_producer",    "wq:rate_ctrl",   Trigger::Periodic, 10 * kNanosPerMilli,  1 * kNanosPerMilli,  10},
     {"demo_consumer",    "wq:lp_default",  Trigger::Data,     0,                    5 * kNanosPerMilli,  10},
 };
@@ -56,5 +62,10 @@ inline constexpr QueueSpec kMappingDone{"mapping_done", 2, "never full: one work
 inline constexpr QueueSpec kLoopWorkPool{"loop_work_pool", 2, "never empty: one job out at a time"};
 inline constexpr QueueSpec kLoopJobs{"loop_jobs", 2, "never full: one job out at a time"};
 inline constexpr QueueSpec kLoopDone{"loop_done", 2, "never full: one job out at a time"};
+// Latest wins between the tasks of the closed loop (each a triple buffer, one writer, one reader).
+inline constexpr QueueSpec kScans{"scans", 1, "latest wins (sensor_input -> navigation), overwritten scans counted"};
+inline constexpr QueueSpec kPoses{"poses", 1, "latest wins (tracking -> navigation)"};
+inline constexpr QueueSpec kVelocity{"velocity", 1, "latest wins (navigation -> motor_control), stale after 100 ms"};
+inline constexpr QueueSpec kMotorStatus{"motor_status", 1, "latest wins (motor_control -> health)"};
 
 }  // namespace explorb::app::table

@@ -87,6 +87,13 @@ class Scheduler {
   [[nodiscard]] const WorkerSpec& worker(std::size_t i) const noexcept { return workers_[i]; }
   // Kernel thread id of worker i (0 before start), e.g. for per-thread allocation counting.
   [[nodiscard]] pid_t workerThreadId(std::size_t i) const noexcept;
+  // Whether any worker thread is running (between start() and stop()). Main thread.
+  [[nodiscard]] bool running() const noexcept {
+    for (const Worker& w : workerState_) {
+      if (w.running) return true;
+    }
+    return false;
+  }
   // Start-up step results of every worker (after start()).
   [[nodiscard]] std::vector<WorkerReport> workerReports() const;
 

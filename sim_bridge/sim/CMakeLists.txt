@@ -10,7 +10,7 @@ add_library(explorb_sim_core STATIC
 target_include_directories(explorb_sim_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(explorb_sim_core
   PUBLIC explorb_sim_world explorb_sim_render explorb_sim_motion explorb_rt_time
-  PRIVATE opencv_imgproc opencv_imgcodecs Eigen3::Eigen yaml-cpp explorb_warnings)
+  PRIVATE explorb_nav opencv_imgproc opencv_imgcodecs Eigen3::Eigen yaml-cpp explorb_warnings)
 
 # The DDS side: the robot's sensor topics out, rt/cmd_vel in.
 add_library(explorb_sim_dds STATIC SensorMessages.cpp DdsBridge.cpp)

@@ -58,7 +58,7 @@ TEST(Config, ShippedFileIsValidAndHoldsTheDefaults) {
 
 TEST(Config, UnknownSectionAndKeyAreNamedWithTheAlternatives) {
   EXPECT_EQ(errorOf("rum: {duration_s: 1}\n"),
-            "test.yaml: unknown section 'rum'; expected one of: run, realtime, dds, can, slam, demo");
+            "test.yaml: unknown section 'rum'; expected one of: run, realtime, dds, can, slam, clock, mission, demo");
   EXPECT_EQ(errorOf("realtime: {lock_memroy: true}\n"),
             "test.yaml: unknown key 'realtime.lock_memroy'; realtime accepts: lock_memory, "
             "prefault_heap_mib, sched_fifo, cpu_affinity, cpu_latency_qos");
@@ -74,9 +74,9 @@ TEST(Config, WrongTypesAreNamed) {
   EXPECT_EQ(errorOf("demo: {payload_kib: [1, 2]}\n"),
             "test.yaml: demo.payload_kib: expected an integer in 1..16384 (KiB), got a list");
   EXPECT_EQ(errorOf("run: 5\n"),
-            "test.yaml: run: expected a mapping of keys (duration_s), got \"5\"");
+            "test.yaml: run: expected a mapping of keys (duration_s, output_dir), got \"5\"");
   EXPECT_EQ(errorOf("- a\n- b\n"),
-            "test.yaml: expected a mapping of sections (run, realtime, dds, can, slam, demo), got a list");
+            "test.yaml: expected a mapping of sections (run, realtime, dds, can, slam, clock, mission, demo), got a list");
 }
 
 TEST(Config, OutOfRangeAndNonIntegerAreNamed) {
@@ -105,6 +105,21 @@ TEST(Config, CanEntriesAreChecked) {
   ASSERT_TRUE(std::holds_alternative<Options>(ok));
   EXPECT_EQ(std::get<Options>(ok).can.transport, "udp");
   EXPECT_EQ(std::get<Options>(ok).can.udpRemotePort, 21001u);
+}
+
+TEST(Config, MissionAndClockEntriesAreChecked) {
+  EXPECT_EQ(errorOf("mission: {mode: explore}\n"), "test.yaml: mission.mode: expected one of none, route, got \"explore\"");
+  EXPECT_EQ(errorOf("clock: {source: gps}\n"), "test.yaml: clock.source: expected one of monotonic, rt_clock, got \"gps\"");
+  EXPECT_EQ(errorOf("mission: {max_linear: 3}\n"), "test.yaml: mission.max_linear: expected a number in 0.01..2 (m/s), got \"3\"");
+  const auto ok = parseConfig("run: {output_dir: /tmp/r}\nclock: {source: rt_clock}\n"
+                              "mission: {mode: route, route: r.yaml, start_yaw: 3.14159}\n", "test.yaml");
+  ASSERT_TRUE(std::holds_alternative<Options>(ok));
+  const Options& o = std::get<Options>(ok);
+  EXPECT_EQ(o.run.outputDir, "/tmp/r");
+  EXPECT_EQ(o.clock.source, "rt_clock");
+  EXPECT_EQ(o.mission.mode, "route");
+  EXPECT_EQ(o.mission.route, "r.yaml");
+  EXPECT_DOUBLE_EQ(o.mission.startYaw, 3.14159);
 }
 
 TEST(Config, SlamEntriesAreChecked) {

@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <thread>
@@ -60,6 +61,34 @@ TEST(Deployment, PipelineIsIntactAndWorkersDoNotAllocate) {
     if (c.what.find("released") != std::string::npos) continue;  // release counts: see the timing tests
     EXPECT_TRUE(c.ok) << c.what;
   }
+}
+
+TEST(Deployment, AMissionRouteThatCannotBeReadStopsTheStartUp) {
+  Options o = quietOptions();
+  o.mission.mode = "route";
+  o.mission.route = "/nonexistent/route.yaml";
+  Deployment d(o);
+  const std::string err = d.start();
+  EXPECT_NE(err.find("mission.route: /nonexistent/route.yaml: cannot open"), std::string::npos) << err;
+  EXPECT_FALSE(d.scheduler().running()) << "nothing started";
+}
+
+TEST(Deployment, BasePoseFollowsTheCameraMount) {
+  const CameraMount mount;
+  const nav::Pose2 start{1.0, 2.0, M_PI / 2};  // facing +y
+  nav::Pose2 b = basePose(slam::SE3::Identity(), mount, start);  // the first camera frame: the start
+  EXPECT_NEAR(b.x, 1.0, 1e-12);
+  EXPECT_NEAR(b.y, 2.0, 1e-12);
+  EXPECT_NEAR(b.yaw, M_PI / 2, 1e-12);
+  // The camera 1 m further along its optical axis (map +y: from (1, 2.2) to (1, 3.2)), then turned
+  // 90 deg to the left (about the optical -y, which is up): the base is 0.2 m behind it, facing -x.
+  slam::SE3 Twc = slam::SE3::Identity();
+  Twc.translation() = Eigen::Vector3d(0, 0, 1);
+  Twc.linear() = Eigen::AngleAxisd(-M_PI / 2, Eigen::Vector3d::UnitY()).toRotationMatrix();
+  b = basePose(Twc, mount, start);
+  EXPECT_NEAR(b.x, 1.2, 1e-9);
+  EXPECT_NEAR(b.y, 3.2, 1e-9);
+  EXPECT_NEAR(std::abs(b.yaw), M_PI, 1e-9);
 }
 
 TEST(Deployment, PayloadsAreVerified) {

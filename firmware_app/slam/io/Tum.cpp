@@ -139,11 +139,11 @@ std::variant<std::vector<StampedPose>, std::string> readTrajectory(const std::st
   return out;
 }
 
-std::string writeTrajectory(const std::string& path, const std::vector<StampedPose>& poses) {
+std::string writeTrajectory(const std::string& path, const std::vector<StampedPose>& poses, const char* what) {
   const std::string part = path + ".part";
   std::FILE* f = std::fopen(part.c_str(), "w");
   if (f == nullptr) return "cannot create " + part;
-  std::fputs("# timestamp tx ty tz qx qy qz qw (camera to world)\n", f);
+  std::fprintf(f, "# timestamp tx ty tz qx qy qz qw (%s)\n", what);
   for (const StampedPose& p : poses) {
     const Eigen::Quaterniond q(p.pose.linear());
     const Eigen::Vector3d t = p.pose.translation();

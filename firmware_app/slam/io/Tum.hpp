@@ -39,7 +39,9 @@ struct StampedPose {
 };
 
 std::variant<std::vector<StampedPose>, std::string> readTrajectory(const std::string& path);
-// Written as path.part, then renamed: complete or absent. Empty string on success.
-std::string writeTrajectory(const std::string& path, const std::vector<StampedPose>& poses);
+// Written as path.part, then renamed: complete or absent. Empty string on success. `what` names
+// the frames in the header comment.
+std::string writeTrajectory(const std::string& path, const std::vector<StampedPose>& poses,
+                            const char* what = "camera to world");
 
 }  // namespace explorb::slam::tum

@@ -138,7 +138,7 @@ class Master {
     const std::lock_guard<std::mutex> lock(mutex_);
     return status_;
   }
-  void stopDrives() { task_.stopDrives(rt::monotonicNow()); }
+  void stopDrives() { task_.stopDrives(); }
   // Median start-to-start interval of the cycles so far (ms), and how many were longer than 1.5 periods.
   std::pair<double, std::size_t> period() {
     stop();

@@ -1,0 +1,140 @@
+#include "firmware_app/app/RunFolder.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "firmware_app/graph/Extraction.hpp"
+#include "firmware_app/graph/G2o.hpp"
+#include "firmware_app/slam/io/Tum.hpp"
+
+namespace explorb::app {
+namespace {
+
+namespace fs = std::filesystem;
+
+// Writes `text` to dir/name through name.part; the error names the file.
+std::string writeFile(const fs::path& dir, const std::string& name, const std::string& text) {
+  const fs::path part = dir / (name + ".part");
+  {
+    std::ofstream out(part);
+    out << text;
+    if (!out.flush()) return "cannot write " + part.string();
+  }
+  std::error_code ec;
+  fs::rename(part, dir / name, ec);
+  return ec ? "cannot move " + part.string() + " to " + name + ": " + ec.message() : std::string();
+}
+
+std::string ms(rt::Nanos t) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.3f", rt::toMillis(t));
+  return b;
+}
+
+std::string timingJson(const rt::Scheduler& s) {
+  std::string out = "{\n  \"tasks\": [\n";
+  for (std::size_t i = 0; i < s.taskCount(); ++i) {
+    const rt::TaskSpec& t = s.task(i);
+    const rt::TaskStatsSnapshot st = s.stats(i).snapshot();
+    out += "    {\"name\": \"" + std::string(t.name) + "\", \"worker\": \"" + std::string(t.worker) +
+           "\", \"runs\": " + std::to_string(st.runs) + ", \"budget_ms\": " + ms(t.budget) + ", \"mean_ms\": " +
+           ms(st.meanExec) + ", \"p50_ms\": " + ms(st.p50Exec) + ", \"p99_ms\": " + ms(st.p99Exec) +
+           ", \"max_ms\": " + ms(st.maxExec) + ", \"overruns\": " + std::to_string(st.budgetOverruns) +
+           ", \"deadline_misses\": " + std::to_string(st.deadlineMisses) + ", \"skipped\": " +
+           std::to_string(st.skippedReleases) + ", \"jitter_p99_ms\": " + ms(st.p99AbsJitter) + "}" +
+           (i + 1 < s.taskCount() ? ",\n" : "\n");
+  }
+  return out + "  ]\n}\n";
+}
+
+std::string number(double v) {
+  if (!std::isfinite(v)) return "null";
+  char b[32];
+  std::snprintf(b, sizeof b, "%.6g", v);
+  return b;
+}
+
+std::string robotJson(const Deployment& d, const RunSummary& r) {
+  const SlamCounters& c = d.tracking().counters();
+  const sensors::CameraInputCounters cam = d.camera() != nullptr ? d.camera()->counters() : sensors::CameraInputCounters{};
+  std::string out = "{\n";
+  auto field = [&](const char* k, const std::string& v, bool last = false) {
+    out += std::string("  \"") + k + "\": " + v + (last ? "\n" : ",\n");
+  };
+  field("end_reason", "\"" + r.endReason + "\"");
+  field("wall_time_s", number(r.wallTimeS));
+  field("sim_time_s", number(r.simTimeS));
+  field("frames", std::to_string(c.frames.load()));
+  field("frames_tracked", std::to_string(c.tracked.load()));
+  field("frames_lost", std::to_string(c.lost.load()));
+  field("tracking_lost_ever", c.lost.load() > 0 ? "true" : "false");
+  field("frames_dropped", std::to_string(cam.overwritten + cam.poolEmpty));
+  field("frames_unpaired", std::to_string(cam.unpaired));
+  field("frames_not_recorded", std::to_string(d.tracking().framesNotRecorded()));
+  field("keyframes", std::to_string(c.keyframes.load()));
+  field("map_points", std::to_string(c.mapPoints.load()));
+  field("loop_closures", std::to_string(c.loopsClosed.load()));
+  field("loops_rejected", std::to_string(c.loopsRejected.load()));
+  field("global_bas", std::to_string(c.globalBas.load()));
+  field("relocalisations", std::to_string(c.relocalisations.load()));
+  field("distance_m", number(d.health().distance()));
+  field("scans", std::to_string(d.scans() != nullptr ? d.scans()->received() : 0));
+  field("drives_stopped", d.drivesStopped() ? "true" : "false");
+  field("faults_at_end", std::to_string(d.health().faults()));
+  field("telemetry_published", std::to_string(d.telemetry().published()));
+  const nav::RouteFollower* f = d.navigation().follower();
+  field("waypoints", std::to_string(f != nullptr ? f->route().size() : 0));
+  field("waypoints_reached", std::to_string(f != nullptr ? f->counters().reached : 0));
+  field("waypoints_skipped", std::to_string(f != nullptr ? f->counters().skipped : 0));
+  field("replans", std::to_string(f != nullptr ? f->counters().replans : 0));
+  field("blocked_s", number(f != nullptr ? f->counters().blocked_s : 0.0));
+  std::string events = "[";
+  for (const nav::Event& e : d.navigation().events()) {
+    events += std::string(events.size() > 1 ? ",\n    " : "\n    ") + "{\"t_s\": " + number(e.t_s) + ", \"event\": \"" +
+              nav::toString(e.kind) + "\", \"waypoint\": " + std::to_string(e.waypoint) +
+              (e.kind == nav::EventKind::Skipped ? std::string(", \"reason\": \"") + nav::toString(e.reason) + "\"" : "") +
+              ", \"x\": " + number(e.where.x) + ", \"y\": " + number(e.where.y) + "}";
+  }
+  field("events", events + (events.size() > 1 ? "\n  ]" : "]"), true);
+  return out + "}\n";
+}
+
+}  // namespace
+
+std::variant<std::vector<std::string>, std::string> writeRunFolder(const std::string& dirName, Deployment& d,
+                                                                   const RunSummary& summary) {
+  const fs::path dir(dirName);
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec) return "cannot create the run folder " + dirName + ": " + ec.message();
+  std::vector<std::string> written;
+
+  const MissionOptions& m = d.options().mission;
+  std::vector<slam::tum::StampedPose> base;
+  for (const auto& [stamp, Twc] : d.tracking().trajectory()) {
+    base.push_back({stamp, baseInMap(Twc, CameraMount{}, nav::Pose2{m.startX, m.startY, m.startYaw})});
+  }
+  if (std::string e = slam::tum::writeTrajectory((dir / "trajectory.tum").string(), base, "base_link in map"); !e.empty()) {
+    return e;
+  }
+  written.push_back("trajectory.tum");
+
+  if (d.camera() != nullptr) {
+    const graph::PoseGraph g = graph::extractPoseGraph(*slam::takeSnapshot(d.tracking().tracker().map()), d.rgbdCamera(),
+                                                       d.tracking().tracker().invSigma2());
+    std::ostringstream text;
+    graph::writeG2o(text, g);
+    if (std::string e = writeFile(dir, "pose_graph.g2o", text.str()); !e.empty()) return e;
+    written.push_back("pose_graph.g2o");
+  }
+  if (std::string e = writeFile(dir, "timing.json", timingJson(d.scheduler())); !e.empty()) return e;
+  written.push_back("timing.json");
+  if (std::string e = writeFile(dir, "robot.json", robotJson(d, summary)); !e.empty()) return e;
+  written.push_back("robot.json");
+  return written;
+}
+
+}  // namespace explorb::app

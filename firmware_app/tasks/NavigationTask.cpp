@@ -1,0 +1,90 @@
+#include "firmware_app/tasks/NavigationTask.hpp"
+
+#include <cmath>
+
+namespace explorb::app {
+
+const char* toString(MissionEnd e) noexcept {
+  switch (e) {
+    case MissionEnd::None: return "none";
+    case MissionEnd::RouteDone: return "route_done";
+    case MissionEnd::TrackingLost: return "tracking_lost";
+    case MissionEnd::SimulatorLost: return "simulator_lost";
+    case MissionEnd::Stopped: return "stopped";
+  }
+  return "?";
+}
+
+slam::SE3 baseInMap(const slam::SE3& Twc, const CameraMount& mount, const nav::Pose2& start) noexcept {
+  // The optical frame's axes in the base frame: x right = -y, y down = -z, z forward = x (REP 103).
+  slam::SE3 Tbc = slam::SE3::Identity();
+  Tbc.linear() << 0, 0, 1, -1, 0, 0, 0, -1, 0;
+  Tbc.translation() = Eigen::Vector3d(mount.forward, 0, mount.height);
+  slam::SE3 Tmb0 = slam::SE3::Identity();  // the start pose: the SLAM's world is the first camera frame there
+  Tmb0.linear() = Eigen::AngleAxisd(start.yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  Tmb0.translation() = Eigen::Vector3d(start.x, start.y, 0);
+  return Tmb0 * Tbc * Twc * Tbc.inverse();
+}
+
+nav::Pose2 basePose(const slam::SE3& Twc, const CameraMount& mount, const nav::Pose2& start) noexcept {
+  const slam::SE3 Tmb = baseInMap(Twc, mount, start);
+  return {Tmb.translation().x(), Tmb.translation().y(), std::atan2(Tmb.linear()(1, 0), Tmb.linear()(0, 0))};
+}
+
+void NavigationTask::finish(MissionEnd why) noexcept {
+  if (ended() == MissionEnd::None) end_.store(static_cast<std::uint8_t>(why), std::memory_order_release);
+}
+
+void NavigationTask::run(const rt::TaskContext&) noexcept {
+  const rt::Nanos now = clock_.now();
+  if (tracking_.latestPose(pose_)) havePose_ = true;
+  if (scans_ != nullptr && scans_->latest(scan_)) haveScan_ = true;
+  if (const auto stop = static_cast<MissionEnd>(stopRequest_.load(std::memory_order_relaxed)); stop != MissionEnd::None) {
+    finish(stop);
+  }
+
+  const bool ok = havePose_ && pose_.state == static_cast<int>(slam::TrackingState::Ok);
+  if (havePose_ && pose_.state == static_cast<int>(slam::TrackingState::Lost)) {
+    if (lostSince_ < 0) lostSince_ = now;
+    if (lostTimeout_ > 0 && now - lostSince_ > lostTimeout_) finish(MissionEnd::TrackingLost);
+  } else if (ok) {
+    lostSince_ = -1;
+  }
+  const rt::Nanos stale = rt::fromSeconds(kStaleS);
+  const bool fresh = ok && now - pose_.stamp <= stale && haveScan_ && now - scan_.stamp <= stale;
+
+  nav::Velocity cmd{0, 0};
+  out_.state = MissionState::Idle;
+  if (ended() != MissionEnd::None) {
+    out_.state = ended() == MissionEnd::RouteDone ? MissionState::Done
+                 : ended() == MissionEnd::Stopped ? MissionState::Stopped
+                                                  : MissionState::Fault;
+  } else if (follower_ != nullptr) {
+    out_.state = lostSince_ >= 0 ? MissionState::Recovering : MissionState::Exploring;
+    if (ok) out_.base = basePose(pose_.Twc, CameraMount{}, start_);
+    if (fresh) {
+      const nav::Scan scan{scan_.angleMin, scan_.angleIncrement, scan_.rangeMin, scan_.rangeMax, scan_.ranges.data(),
+                           scan_.count};
+      cmd = follower_->update(rt::toSeconds(now), out_.base, &scan);
+      if (follower_->state() == nav::RouteFollower::State::Done) finish(MissionEnd::RouteDone);
+    }
+  }
+  motor_.command(can::VelocityCommand{cmd.v, cmd.w, now});
+  out_.stamp = now;
+  out_.v = cmd.v;
+  out_.w = cmd.w;
+  if (follower_ != nullptr) {
+    nav::Event e;
+    while (follower_->nextEvent(e)) {
+      if (events_ < kMaxEvents) log_[events_++] = e;
+    }
+    out_.waypoint = follower_->currentWaypoint();
+    waypoint_.store(out_.waypoint, std::memory_order_relaxed);
+    out_.waypoints = static_cast<int>(follower_->route().size());
+    out_.reached = follower_->counters().reached;
+    out_.skipped = follower_->counters().skipped;
+  }
+  status_.publish(MissionStatus(out_));
+}
+
+}  // namespace explorb::app

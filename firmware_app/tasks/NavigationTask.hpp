@@ -1,0 +1,89 @@
+#pragma once
+// navigation (SPEC section 3: 10 Hz, budget 20 ms, wq:nav): the mission's velocity. Takes the
+// newest SLAM pose (converted from the camera to the base), the newest lidar scan and the mission
+// clock (simulation time under clock.source rt_clock), runs the route follower (nav/RouteFollower:
+// an occupancy grid from the scans, A*, a path tracker) and commands motor_control. It stops the
+// base whenever it cannot see: the pose or the scan older than kStaleS, tracking not OK, or health
+// asking for a stop; tracking LOST longer than the mission's timeout ends the mission (SPEC
+// section 8: never wander blind). Thin glue: the algorithms are nav/.
+#include <array>
+#include <atomic>
+#include <span>
+#include <cstdint>
+#include <memory>
+
+#include "drivers/sensors/ScanInput.hpp"
+#include "firmware_app/nav/RouteFollower.hpp"
+#include "firmware_app/tasks/MotorControlTask.hpp"
+#include "firmware_app/tasks/SlamTasks.hpp"
+#include "realtime/queues/Mailbox.hpp"
+#include "realtime/time/Clock.hpp"
+
+namespace explorb::app {
+
+// State.msg's mission states.
+enum class MissionState : std::uint8_t { Idle = 0, Exploring = 1, Recovering = 3, Done = 5, Stopped = 6, Fault = 7 };
+enum class MissionEnd : std::uint8_t { None, RouteDone, TrackingLost, SimulatorLost, Stopped };
+[[nodiscard]] const char* toString(MissionEnd e) noexcept;
+
+struct MissionStatus {
+  rt::Nanos stamp{0};  // mission clock
+  MissionState state{MissionState::Idle};
+  nav::Pose2 base;     // base_link in map (from the SLAM)
+  double v{0}, w{0};   // commanded
+  int waypoint{0}, waypoints{0}, reached{0}, skipped{0};
+};
+
+// Camera (optical frame) to base: mounted level, `forward` ahead of and `height` above the base centre.
+struct CameraMount {
+  double forward{0.20}, height{0.21};
+};
+// base_link in map from the SLAM's camera pose (its world is the first camera frame, at `start`).
+[[nodiscard]] slam::SE3 baseInMap(const slam::SE3& Twc, const CameraMount& mount, const nav::Pose2& start) noexcept;
+[[nodiscard]] nav::Pose2 basePose(const slam::SE3& Twc, const CameraMount& mount, const nav::Pose2& start) noexcept;
+
+class NavigationTask final : public rt::Runnable {
+ public:
+  static constexpr double kStaleS = 0.3;  // the stream stops: the robot stops within 0.3 s + one period (SPEC: 200 ms of sim time after it is noticed)
+
+  // `follower` null: mission.mode none, the base is held still.
+  NavigationTask(TrackingTask& tracking, sensors::ScanInput* scans, const rt::Clock& clock, MotorControlTask& motor,
+                 std::unique_ptr<nav::RouteFollower> follower, const nav::Pose2& start, double lostTimeoutS)
+      : tracking_(tracking), scans_(scans), clock_(clock), motor_(motor), follower_(std::move(follower)), start_(start),
+        lostTimeout_(rt::fromSeconds(lostTimeoutS)) {}
+  void run(const rt::TaskContext& ctx) noexcept override;
+
+  // Any thread.
+  void requestStop(MissionEnd why) noexcept { stopRequest_.store(static_cast<std::uint8_t>(why), std::memory_order_relaxed); }
+  [[nodiscard]] MissionEnd ended() const noexcept { return static_cast<MissionEnd>(end_.load(std::memory_order_acquire)); }
+  [[nodiscard]] bool status(MissionStatus& out) noexcept { return status_.take(out); }  // one reader (telemetry)
+  [[nodiscard]] int waypoint() const noexcept { return waypoint_.load(std::memory_order_relaxed); }  // any thread
+  [[nodiscard]] int waypoints() const noexcept { return follower_ != nullptr ? static_cast<int>(follower_->route().size()) : 0; }
+  [[nodiscard]] const nav::RouteFollower* follower() const noexcept { return follower_.get(); }  // after the workers stopped
+  // The route's events (waypoints reached, skipped, nudged), after the workers stopped.
+  [[nodiscard]] std::span<const nav::Event> events() const noexcept { return {log_.data(), events_}; }
+  static constexpr std::size_t kMaxEvents = 256;
+
+ private:
+  void finish(MissionEnd why) noexcept;
+
+  TrackingTask& tracking_;
+  sensors::ScanInput* scans_;
+  const rt::Clock& clock_;
+  MotorControlTask& motor_;
+  std::unique_ptr<nav::RouteFollower> follower_;
+  nav::Pose2 start_;
+  rt::Nanos lostTimeout_;
+  PoseEstimate pose_;
+  sensors::LaserScan scan_;
+  bool havePose_{false}, haveScan_{false};
+  rt::Nanos lostSince_{-1};
+  MissionStatus out_;
+  std::array<nav::Event, kMaxEvents> log_{};
+  std::size_t events_{0};
+  rt::Mailbox<MissionStatus> status_;
+  std::atomic<std::uint8_t> stopRequest_{0}, end_{0};
+  std::atomic<int> waypoint_{0};
+};
+
+}  // namespace explorb::app
