@@ -34,6 +34,7 @@ EmulatedDrive::EmulatedDrive(const DriveParams& params, rt::Nanos start) noexcep
       motor_(params.timeConstant, params.initialPosition),
       bootAt_(start),
       lastUpdate_(start),
+      lastMasterAt_(start),
       heartbeatMs_(params.heartbeatMs),
       modeOfOperation_(params.modeOfOperation),
       profileAcceleration_(profileAccelerationOf(params.maxAcceleration)),
@@ -44,18 +45,34 @@ EmulatedDrive::EmulatedDrive(const DriveParams& params, rt::Nanos start) noexcep
 
 // --- time -------------------------------------------------------------------------------------
 
+// The motor runs to the watchdog's deadline first, so where it stops does not depend on when the
+// drive is polled.
 void EmulatedDrive::advance(rt::Nanos now) noexcept {
-  if (now > lastUpdate_) {
-    const double dt = rt::toSeconds(now - lastUpdate_);
-    const bool following = power_.operationEnabled() && modeOfOperation_ == cia402::kProfileVelocityMode && !silent_;
-    if (following) {
-      motor_.follow(dt, static_cast<double>(targetVelocity_), static_cast<double>(profileAcceleration_));
-    } else {
-      motor_.stop(dt, params_.quickStopDeceleration);
-    }
-    lastUpdate_ = now;
+  if (const rt::Nanos lossAt = commLossAt(); lossAt <= now) {
+    moveMotor(lossAt);
+    ++counters_.commLoss;
+    targetVelocity_ = 0;
+    power_.connectionLost();
   }
+  moveMotor(now);
   settle();
+}
+
+void EmulatedDrive::moveMotor(rt::Nanos to) noexcept {
+  if (to <= lastUpdate_) return;
+  const double dt = rt::toSeconds(to - lastUpdate_);
+  const bool following = power_.operationEnabled() && modeOfOperation_ == cia402::kProfileVelocityMode && !silent_;
+  if (following) {
+    motor_.follow(dt, static_cast<double>(targetVelocity_), static_cast<double>(profileAcceleration_));
+  } else {
+    motor_.stop(dt, params_.quickStopDeceleration);
+  }
+  lastUpdate_ = to;
+}
+
+rt::Nanos EmulatedDrive::commLossAt() const noexcept {
+  if (params_.commLossMs == 0 || !power_.operationEnabled() || silent_) return rt::kNever;
+  return lastMasterAt_ + rt::Nanos{params_.commLossMs} * rt::kNanosPerMilli;
 }
 
 void EmulatedDrive::settle() noexcept {
@@ -78,7 +95,7 @@ rt::Nanos EmulatedDrive::poll(rt::Nanos now, FrameBuffer& out) noexcept {
   }
   produceHeartbeat(now, out);
 
-  rt::Nanos wake = nextHeartbeat_;
+  rt::Nanos wake = std::min(nextHeartbeat_, commLossAt());
   if (emergencyPending_ || garbagePending_) wake = now;
   if (power_.state() == State::FaultReactionActive) {
     const double t = motor_.timeToStop(params_.quickStopDeceleration);
@@ -201,6 +218,7 @@ void EmulatedDrive::onSync(const can::CanFrame& f, FrameBuffer& out) noexcept {
     ++counters_.malformed;
     return;
   }
+  heardMaster();
   if (nmt_ != NmtState::Operational) {
     ++counters_.ignored;
     return;
@@ -220,13 +238,17 @@ void EmulatedDrive::onRpdo1(const can::CanFrame& f, FrameBuffer& out) noexcept {
     ++counters_.malformed;
     return;
   }
+  heardMaster();
   ++counters_.rpdos;
   targetVelocity_ = pdo->targetVelocity;
   applyControlword(pdo->controlword, out);
 }
 
 void EmulatedDrive::applyControlword(std::uint16_t cw, FrameBuffer& out) noexcept {
-  if (power_.apply(cw) == PowerStateMachine::Event::FaultReset && errorActive_) {
+  const bool wasEnabled = power_.operationEnabled();
+  const PowerStateMachine::Event event = power_.apply(cw);
+  if (!wasEnabled && power_.operationEnabled()) heardMaster();  // the watchdog starts afresh (also by SDO)
+  if (event == PowerStateMachine::Event::FaultReset && errorActive_) {
     errorActive_ = false;
     if (canSendEmergency()) sendEmergency(kEmcyErrorReset, 0x00, out);
   }

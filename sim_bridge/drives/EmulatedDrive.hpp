@@ -8,6 +8,8 @@
 //   - Operational: RPDO1 (controlword + target velocity) in; on every SYNC TPDO1 (statusword +
 //     velocity actual) then TPDO2 (position actual) out.
 //   - The CiA 402 power state machine (PowerStateMachine) and the motor (MotorModel).
+//   - Communication loss (0x6007 abort connection option code 3, quick stop): in operation enabled,
+//     when neither RPDO1 nor SYNC arrived for commLossMs, the drive quick-stops on its own.
 //   - Fault injection for tests of the master (Fault).
 // Pure: no I/O, the clock injected (rt::Nanos on every call), frames out through a FrameBuffer;
 // nothing allocates after construction, nothing throws.
@@ -45,6 +47,12 @@ struct DriveParams {
   // Boot value of 0x6060. 0 = no mode: the drive enables but holds the motor at 0 until the
   // master writes 3 (profile velocity), as SPEC section 4 says it does at start-up.
   std::int8_t modeOfOperation{0};
+  // Communication-loss watchdog, ms of drive time (0: off). In operation enabled, when neither an
+  // RPDO1 nor a SYNC arrived for this long (counted from the last of them, or from entering
+  // operation enabled), the drive does what a real one does on a lost master (0x6007 = 3): target
+  // velocity 0 and quick stop active, counted as commLoss; the master's enable operation recovers it.
+  // 250 ms: 25 periods of the master's 100 Hz SYNC, as long as the master waits for a heartbeat.
+  std::uint16_t commLossMs{250};
 };
 
 enum class Fault : std::uint8_t {
@@ -71,6 +79,7 @@ struct DriveCounters {
   std::uint64_t heartbeats{0};   // heartbeats produced (boot-up included)
   std::uint64_t emergencies{0};  // EMCY frames produced (error resets included)
   std::uint64_t garbage{0};      // malformed frames produced on purpose
+  std::uint64_t commLoss{0};     // quick stops for want of RPDO1 and SYNC (DriveParams::commLossMs)
 };
 
 class EmulatedDrive {
@@ -108,6 +117,10 @@ class EmulatedDrive {
 
  private:
   void advance(rt::Nanos now) noexcept;
+  void moveMotor(rt::Nanos to) noexcept;
+  // When the communication-loss watchdog fires (rt::kNever when it is not armed).
+  [[nodiscard]] rt::Nanos commLossAt() const noexcept;
+  void heardMaster() noexcept { lastMasterAt_ = lastUpdate_; }
   void settle() noexcept;  // fault reaction active -> fault once the motor stands still
   void boot(rt::Nanos now, FrameBuffer& out) noexcept;
   void resetApplication() noexcept;
@@ -135,6 +148,7 @@ class EmulatedDrive {
   rt::Nanos bootAt_;
   rt::Nanos lastUpdate_;
   rt::Nanos nextHeartbeat_{rt::kNever};
+  rt::Nanos lastMasterAt_;  // the last RPDO1 or SYNC, or entering operation enabled
   std::uint16_t heartbeatMs_;
   std::int32_t targetVelocity_{0};
   std::int8_t modeOfOperation_;

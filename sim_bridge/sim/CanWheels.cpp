@@ -14,11 +14,21 @@ CanWheels::CanWheels(std::unique_ptr<can::UdpTransport> link, const DriveLimits&
   (void)drives_.add({.node = 2});
 }
 
+void CanWheels::step(rt::Nanos now) noexcept {
+  const std::uint64_t before = drives_.counters().framesIn;
+  (void)drives_.step(now);
+  if (drives_.counters().framesIn != before) lastHeard_ = WallClock::now();
+}
+
 void CanWheels::velocity(double& v, double& w) const noexcept {
   const double r = base_.wheelDiameter / 2;
   const double left = drives_.drive(1)->wheelVelocity(), right = drives_.drive(2)->wheelVelocity();
   v = r * (left + right) / 2;
   w = r * (right - left) / base_.wheelSeparation;
+}
+
+std::uint64_t CanWheels::commLossStops() const noexcept {
+  return drives_.drive(1)->counters().commLoss + drives_.drive(2)->counters().commLoss;
 }
 
 }  // namespace explorb::sim

@@ -1,10 +1,16 @@
 #pragma once
 // The robot's wheels as the onboard binary sees them over CAN: two emulated CiA 402 drives (node 1
 // left, node 2 right) on a cannelloni UDP link; the base moves at the wheel speeds they reach.
-// Replaces rt/cmd_vel when explorb-sim runs with --can-udp. Drive time is simulation time: until
-// the onboard binary follows rt/clock (issue 9), run at a real-time factor near 1 so that the
-// drives' 100 ms heartbeats stay inside the master's 250 ms timeout.
+// Replaces rt/cmd_vel when explorb-sim runs with --can-udp. Drive time is simulation time, the
+// time the onboard binary's CAN protocol runs on when it follows rt/clock: the drives' 100 ms
+// heartbeats and their 250 ms communication-loss watchdog (a quick stop when neither RPDO1 nor
+// SYNC came) then hold at any --rtf.
+// lastHeard() is in wall time, for the run's robot-loss check: a master that went away sends
+// nothing, whatever the simulation's pace.
+#include <chrono>
+#include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 #include <variant>
 
@@ -16,17 +22,26 @@ namespace explorb::sim {
 
 class CanWheels {
  public:
+  using WallClock = std::chrono::steady_clock;
+
   static std::variant<std::unique_ptr<CanWheels>, std::string> open(const can::UdpConfig& link, const DriveLimits& base);
 
-  void step(rt::Nanos now) noexcept { (void)drives_.step(now); }
+  // Takes the master's frames and runs the drives to `now` (sim time).
+  void step(rt::Nanos now) noexcept;
   // The base velocity the two wheels give (m/s, rad/s).
   void velocity(double& v, double& w) const noexcept;
+  // The wall time of the last step that received a frame from the master; nullopt until the first.
+  [[nodiscard]] std::optional<WallClock::time_point> lastHeard() const noexcept { return lastHeard_; }
+  [[nodiscard]] const drives::DriveBusCounters& counters() const noexcept { return drives_.counters(); }
+  // Quick stops of both drives for want of the master's RPDO1 and SYNC.
+  [[nodiscard]] std::uint64_t commLossStops() const noexcept;
 
  private:
   CanWheels(std::unique_ptr<can::UdpTransport> link, const DriveLimits& base);
   std::unique_ptr<can::UdpTransport> link_;
   drives::DriveBus drives_;
   DriveLimits base_;
+  std::optional<WallClock::time_point> lastHeard_;
 };
 
 }  // namespace explorb::sim

@@ -1,5 +1,5 @@
 #pragma once
-// explorb-sim's command line: one command (render, run, drive) and the options it takes. Each
+// explorb-sim's command line: one command (render, run, drive, route) and the options it takes. Each
 // command accepts only its own options; a bad or misplaced one is a usage error (exit 2) that
 // names it and the expected form.
 #include <optional>
@@ -12,7 +12,7 @@
 
 namespace explorb::sim {
 
-enum class SimCommand { Render, Run, Drive };
+enum class SimCommand { Render, Run, Drive, Route };
 
 struct SimOptions {
   SimCommand command{SimCommand::Render};
@@ -28,6 +28,8 @@ struct SimOptions {
   // cannelloni UDP link to the onboard binary (rt/cmd_vel is then ignored); 0 = off.
   std::uint16_t canLocalPort{0}, canRemotePort{0};
   std::string canHost{"127.0.0.1"};
+  // run --run-dir DIR: the simulator's part of a run folder (ground_truth.tum, sim.json); empty = none.
+  std::string runDir;
   // drive
   std::string path;            // waypoints file (route.yaml or "x y" lines); empty = figure-eight
 };

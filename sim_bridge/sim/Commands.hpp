@@ -8,5 +8,6 @@ namespace explorb::sim {
 int renderCommand(const SimOptions& options, const LoadedWorld& world);
 int runCommand(const SimOptions& options, const LoadedWorld& world);
 int driveCommand(const SimOptions& options, const LoadedWorld& world);
+int routeCommand(const SimOptions& options, const LoadedWorld& world);
 
 }  // namespace explorb::sim

@@ -15,15 +15,52 @@ namespace {
 
 constexpr double kStuckAfterS = 20;  // sim seconds without getting closer to the goal
 
+PathPlanner plannerFor(const LoadedWorld& world, const SimSettings& settings) {
+  return PathPlanner(rasteriseCollision(world.world, {0.05F, 0.15F, 0.25F, 0.35F, 0.45F}, 0.05F),
+                     PlannerOptions{settings.limits.footprintRadius});
+}
+
 }  // namespace
+
+// The waypoints only (not the planned legs: the robot plans its own), written through FILE.part.
+int routeCommand(const SimOptions& o, const LoadedWorld& world) {
+  std::vector<Point2> waypoints;
+  if (o.path.empty()) {
+    waypoints = figureEight(o.sim.start, plannerFor(world, o.sim));
+    if (waypoints.empty()) {
+      std::fprintf(stderr, "explorb-sim: no figure-eight fits around the start (%.2f, %.2f)\n", o.sim.start.x, o.sim.start.y);
+      return 1;
+    }
+  } else {
+    auto loaded = loadWaypoints(o.path);
+    if (auto* e = std::get_if<std::string>(&loaded)) {
+      std::fprintf(stderr, "explorb-sim: %s\n", e->c_str());
+      return 1;
+    }
+    waypoints = std::get<std::vector<Point2>>(loaded);
+  }
+  const std::string part = o.out + ".part";
+  std::FILE* f = std::fopen(part.c_str(), "w");
+  if (f == nullptr) {
+    std::fprintf(stderr, "explorb-sim: cannot create %s\n", part.c_str());
+    return 1;
+  }
+  std::fprintf(f, "# waypoints (x y, m, map = world frame) from explorb-sim route\n");
+  for (const Point2& p : waypoints) std::fprintf(f, "%.3f %.3f\n", p.x, p.y);
+  if (std::fclose(f) != 0 || std::rename(part.c_str(), o.out.c_str()) != 0) {
+    std::fprintf(stderr, "explorb-sim: cannot write %s\n", o.out.c_str());
+    return 1;
+  }
+  std::printf("%zu waypoints written to %s\n", waypoints.size(), o.out.c_str());
+  return 0;
+}
 
 int driveCommand(const SimOptions& o, const LoadedWorld& world) {
   const auto wallStart = std::chrono::steady_clock::now();
   SimSettings settings = o.sim;
   settings.scanHz = 0;       // the dataset is the camera's
   settings.clockHz = 100;    // the path follower's rate
-  const PathPlanner planner(rasteriseCollision(world.world, {0.05F, 0.15F, 0.25F, 0.35F, 0.45F}, 0.05F),
-                            PlannerOptions{settings.limits.footprintRadius});
+  const PathPlanner planner = plannerFor(world, settings);
   const BasePose& start = settings.start;
   auto planned = scriptedRoute(o.path, start, planner);
   if (auto* e = std::get_if<std::string>(&planned)) {

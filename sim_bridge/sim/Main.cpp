@@ -1,6 +1,6 @@
 // explorb-sim: the simulator bridge. Loads a world and, by command, renders one view (render),
 // runs it live over DDS for the onboard binary (run), or records a scripted drive as a TUM RGB-D
-// dataset (drive).
+// dataset (drive), or writes the waypoints of a drive as a route file for the robot (route).
 #include <cstdio>
 #include <string>
 #include <vector>
@@ -30,6 +30,7 @@ int main(int argc, char** argv) {
     case SimCommand::Render: return renderCommand(options, world);
     case SimCommand::Run: return runCommand(options, world);
     case SimCommand::Drive: return driveCommand(options, world);
+    case SimCommand::Route: return routeCommand(options, world);
   }
   return 1;
 }

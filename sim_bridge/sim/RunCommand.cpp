@@ -3,11 +3,23 @@
 // the same simulation slower and the robot, which follows rt/clock, never notices. When rendering
 // cannot keep the pace, the lag grows instead of frames being skipped, and the run never races to
 // catch up (a burst would overrun the robot's keep-last-1 readers); the printed rtf is the one achieved.
+//
+// The run ends on a signal, at --duration, at the end of the --path route, or (--can-udp) when the
+// robot went away: once the master was heard, 0.5 s of wall time without a CAN frame from it. That
+// silence is counted from the first rt/clock tick published after its last frame, so a stall of the
+// simulation itself (a long render, during which a master on rt/clock has nothing to answer) is not
+// taken for a lost robot. With --run-dir the simulator's part of the run folder is written
+// (RunFolder): ground_truth.tum during the run, sim.json at the end, whatever ended it.
+#include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <csignal>
 #include <cstdio>
-#include <thread>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <system_error>
 
 #include "sim_bridge/motion/PathFollower.hpp"
 #include "sim_bridge/sim/CanWheels.hpp"
@@ -18,31 +30,287 @@
 namespace explorb::sim {
 namespace {
 
+namespace fs = std::filesystem;
+
 std::atomic<bool> gStop{false};
 extern "C" void onSignal(int) { gStop.store(true); }
 
 using WallClock = std::chrono::steady_clock;
+constexpr auto kRobotLostAfter = std::chrono::milliseconds(500);  // wall time without a CAN frame
 
 double secondsSince(WallClock::time_point t0) {
   return std::chrono::duration<double>(WallClock::now() - t0).count();
 }
 
-void printProgress(const Simulation& sim, const DdsBridge& bridge, double wallS, const char* what) {
-  const DriveState& d = sim.drive();
-  const BridgeCounters& c = bridge.counters();
-  const double simS = rt::toSeconds(sim.now());
-  std::printf("%s sim %.1f s, wall %.1f s (rtf %.2f), pose (%.2f, %.2f, %.2f rad), frames %llu, scans %llu, "
-              "cmd_vel %llu (rejected %llu), bumps %llu\n",
-              what, simS, wallS, wallS > 0 ? simS / wallS : 0.0, d.pose.x, d.pose.y, d.pose.yaw,
-              static_cast<unsigned long long>(c.frames), static_cast<unsigned long long>(c.scans),
-              static_cast<unsigned long long>(c.commands), static_cast<unsigned long long>(c.rejectedCommands),
-              static_cast<unsigned long long>(sim.bumps()));
-  std::fflush(stdout);
+enum class EndReason { Signal, Duration, RouteDone, RobotLost };
+
+const char* nameOf(EndReason r) {
+  switch (r) {
+    case EndReason::Signal: return "signal";
+    case EndReason::Duration: return "duration";
+    case EndReason::RouteDone: return "route_done";
+    case EndReason::RobotLost: return "robot_lost";
+  }
+  return "?";
+}
+
+// What sim.json records about a finished run.
+struct RunSummary {
+  std::string world;
+  double simS{0}, wallS{0}, rtfRequested{0};  // rtf 0: as fast as possible
+  std::uint64_t collisions{0}, frames{0}, scans{0};
+  double distanceM{0};                        // length of the true path of base_link
+  EndReason end{EndReason::Duration};
+  std::optional<double> robotLostAtS;         // sim seconds
+};
+
+std::string jsonString(const std::string& s) {
+  std::string r = "\"";
+  for (const char c : s) {
+    if (c == '"' || c == '\\') {
+      r += '\\';
+      r += c;
+    } else if (static_cast<unsigned char>(c) < 0x20) {
+      char buf[8];
+      std::snprintf(buf, sizeof buf, "\\u%04x", static_cast<unsigned>(c));
+      r += buf;
+    } else {
+      r += c;
+    }
+  }
+  return r + "\"";
+}
+
+// The simulator's files in a run folder (the robot writes its own beside them). Each file is
+// written as NAME.part and renamed to NAME once complete, so a reader never sees half a file.
+class RunFolder {
+ public:
+  static std::variant<std::unique_ptr<RunFolder>, std::string> open(const fs::path& dir) {
+    std::error_code ec;
+    fs::create_directories(dir, ec);
+    if (ec) return "cannot create the run folder " + dir.string() + ": " + ec.message();
+    auto folder = std::unique_ptr<RunFolder>(new RunFolder(dir));
+    folder->truth_.reset(std::fopen(partOf(folder->truthPath()).c_str(), "w"));
+    if (!folder->truth_) return "cannot write " + partOf(folder->truthPath()).string();
+    std::fprintf(folder->truth_.get(),
+                 "# base_link in world (explorb-sim ground truth, exact): t x y z qx qy qz qw, t in sim seconds\n");
+    return folder;
+  }
+
+  // base_link at a camera frame (buffered; a failed write shows at finish()).
+  void addPose(rt::Nanos t, const BasePose& p) noexcept {
+    std::fprintf(truth_.get(), "%.6f %.6f %.6f %.6f %.7f %.7f %.7f %.7f\n", rt::toSeconds(t), p.x, p.y, 0.0, 0.0, 0.0,
+                 std::sin(p.yaw / 2), std::cos(p.yaw / 2));
+  }
+
+  // Closes ground_truth.tum, writes sim.json and renames both into place. Empty on success, else the error.
+  std::string finish(const RunSummary& s) {
+    std::FILE* truth = truth_.release();
+    const bool truthOk = std::ferror(truth) == 0;
+    if (std::fclose(truth) != 0 || !truthOk) return "writing " + partOf(truthPath()).string() + " failed";
+    if (std::string e = moveIntoPlace(truthPath()); !e.empty()) return e;
+
+    const fs::path json = dir_ / "sim.json";
+    File f(std::fopen(partOf(json).c_str(), "w"));
+    if (!f) return "cannot write " + partOf(json).string();
+    char lostAt[32] = "null";
+    if (s.robotLostAtS) std::snprintf(lostAt, sizeof lostAt, "%.3f", *s.robotLostAtS);
+    std::fprintf(f.get(),
+                 "{\n  \"world\": %s,\n  \"sim_time_s\": %.3f,\n  \"wall_time_s\": %.3f,\n  \"rtf\": %.3f,\n"
+                 "  \"rtf_requested\": %.3f,\n  \"collisions\": %llu,\n  \"distance_m\": %.3f,\n  \"frames\": %llu,\n"
+                 "  \"scans\": %llu,\n  \"end_reason\": \"%s\",\n  \"robot_lost_at_s\": %s\n}\n",
+                 jsonString(s.world).c_str(), s.simS, s.wallS, s.wallS > 0 ? s.simS / s.wallS : 0.0, s.rtfRequested,
+                 static_cast<unsigned long long>(s.collisions), s.distanceM, static_cast<unsigned long long>(s.frames),
+                 static_cast<unsigned long long>(s.scans), nameOf(s.end), lostAt);
+    const bool jsonOk = std::ferror(f.get()) == 0;
+    if (std::fclose(f.release()) != 0 || !jsonOk) return "writing " + partOf(json).string() + " failed";
+    return moveIntoPlace(json);
+  }
+
+  [[nodiscard]] const fs::path& dir() const noexcept { return dir_; }
+
+ private:
+  struct FileCloser {
+    void operator()(std::FILE* f) const noexcept { std::fclose(f); }
+  };
+  using File = std::unique_ptr<std::FILE, FileCloser>;
+
+  explicit RunFolder(fs::path dir) : dir_(std::move(dir)) {}
+  [[nodiscard]] fs::path truthPath() const { return dir_ / "ground_truth.tum"; }
+  static fs::path partOf(const fs::path& p) { return fs::path(p.string() + ".part"); }
+  static std::string moveIntoPlace(const fs::path& p) {
+    std::error_code ec;
+    fs::rename(partOf(p), p, ec);
+    return ec ? "cannot rename " + partOf(p).string() + ": " + ec.message() : std::string{};
+  }
+
+  fs::path dir_;
+  File truth_;
+};
+
+// Robot loss over CAN (see the header): fed with the wheels' last frame and the clock ticks.
+class MasterWatch {
+ public:
+  void onTick(WallClock::time_point now) noexcept {
+    if (!awaitingTick_) return;
+    awaitingTick_ = false;
+    counting_ = true;
+    silentFrom_ = now;
+  }
+  [[nodiscard]] bool lost(std::optional<WallClock::time_point> lastHeard, WallClock::time_point now) noexcept {
+    if (!lastHeard) return false;  // never heard: no master yet, nothing to lose
+    if (!everHeard_ || *lastHeard != heard_) {
+      everHeard_ = true;
+      heard_ = *lastHeard;
+      awaitingTick_ = true;
+      counting_ = false;
+    }
+    return counting_ && now - silentFrom_ > kRobotLostAfter;
+  }
+
+ private:
+  // Plain members rather than optionals: GCC 12 warns of maybe-uninitialised optional time points.
+  WallClock::time_point heard_{}, silentFrom_{};
+  bool everHeard_{false};
+  bool awaitingTick_{false};  // a frame came: the silence starts at the next tick
+  bool counting_{false};      // silentFrom_ holds that tick
+};
+
+// One run: the event loop and what it keeps for the summary.
+class LiveRun {
+ public:
+  LiveRun(const SimOptions& o, Simulation& sim, DdsBridge& bridge, CanWheels* wheels, PathFollower* script, RunFolder* folder)
+      : o_(o), sim_(sim), bridge_(bridge), wheels_(wheels), script_(script), folder_(folder),
+        cmdTimeout_(rt::fromSeconds(o.cmdTimeoutS)), lastCommandAt_(-cmdTimeout_) {}  // no command yet: stopped
+
+  EndReason run() {
+    const rt::Nanos end = o_.durationS > 0 ? rt::fromSeconds(o_.durationS) : rt::kNever;
+    while (!gStop.load() && sim_.now() < end && !routeDone_) {
+      const BasePose before = sim_.drive().pose;
+      const Due due = sim_.advance();
+      distanceM_ += std::hypot(sim_.drive().pose.x - before.x, sim_.drive().pose.y - before.y);
+      if (!serveUntilDue()) {
+        lostAtS_ = rt::toSeconds(sim_.now());
+        std::fprintf(stderr, "robot lost: no CAN traffic from the master for 0.5 s at sim t=%.3f s\n", *lostAtS_);
+        sim_.command(0, 0);  // the drives' watchdog stops the wheels too
+        return EndReason::RobotLost;
+      }
+      commandBase(due);
+      publish(due);
+    }
+    if (routeDone_) return EndReason::RouteDone;
+    return gStop.load() ? EndReason::Signal : EndReason::Duration;
+  }
+
+  [[nodiscard]] double distanceM() const noexcept { return distanceM_; }
+  [[nodiscard]] std::optional<double> lostAtS() const noexcept { return lostAtS_; }
+  [[nodiscard]] WallClock::time_point wallStart() const noexcept { return wallStart_; }
+
+  void printProgress(const char* what) const {
+    const DriveState& d = sim_.drive();
+    const BridgeCounters& c = bridge_.counters();
+    const double simS = rt::toSeconds(sim_.now()), wallS = secondsSince(wallStart_);
+    std::printf("%s sim %.1f s, wall %.1f s (rtf %.2f), pose (%.2f, %.2f, %.2f rad), frames %llu, scans %llu, "
+                "cmd_vel %llu (rejected %llu), bumps %llu\n",
+                what, simS, wallS, wallS > 0 ? simS / wallS : 0.0, d.pose.x, d.pose.y, d.pose.yaw,
+                static_cast<unsigned long long>(c.frames), static_cast<unsigned long long>(c.scans),
+                static_cast<unsigned long long>(c.commands), static_cast<unsigned long long>(c.rejectedCommands),
+                static_cast<unsigned long long>(sim_.bumps()));
+    std::fflush(stdout);
+  }
+
+ private:
+  // Until the current event's wall time comes, takes velocity commands as they arrive (with CAN
+  // wheels the drives answer the bus at least every millisecond). False when the robot was lost.
+  bool serveUntilDue() {
+    for (;;) {
+      double aheadS = 0;
+      if (o_.realTimeFactor > 0) {
+        aheadS = rt::toSeconds(sim_.now()) / o_.realTimeFactor + lagS_ - secondsSince(wallStart_);
+        if (aheadS < 0) lagS_ -= aheadS;  // late: shift the schedule rather than catch up
+      }
+      auto timeout = static_cast<dds_duration_t>(aheadS * 1e9);
+      if (wheels_) timeout = std::min<dds_duration_t>(timeout, DDS_MSECS(1));
+      if (auto cmd = bridge_.takeCommand(timeout > 0 ? timeout : 0); cmd && !wheels_ && !script_) {
+        sim_.command(cmd->v, cmd->w);
+        lastCommandAt_ = sim_.now();
+      }
+      if (wheels_) {
+        wheels_->step(sim_.now() - rt::fromSeconds(std::max(0.0, aheadS) * o_.realTimeFactor));
+        if (watch_.lost(wheels_->lastHeard(), WallClock::now())) return false;
+      }
+      if (timeout <= 0 || gStop.load()) return true;
+    }
+  }
+
+  void commandBase(const Due& due) {
+    if (wheels_) {
+      double v = 0, w = 0;
+      wheels_->velocity(v, w);
+      sim_.command(v, w);
+    } else if (script_) {
+      if (due.clock) {
+        const VelocityCmd cmd = script_->done() ? VelocityCmd{} : script_->update(sim_.drive().pose);
+        sim_.command(cmd.v, cmd.w);
+      }
+      const DriveState& d = sim_.drive();
+      routeDone_ = script_->done() && std::abs(d.v) < 1e-3 && std::abs(d.w) < 1e-3;  // stopped at the end
+    } else if (sim_.now() - lastCommandAt_ > cmdTimeout_) {
+      sim_.command(0, 0);  // the robot went quiet: stop the base
+    }
+  }
+
+  void publish(const Due& due) {
+    if (due.clock) {
+      bridge_.publishClock(sim_.now());
+      watch_.onTick(WallClock::now());
+    }
+    if (sim_.now() >= nextInfo_) {
+      bridge_.publishCameraInfo(o_.sim.camera, sim_.now());
+      nextInfo_ += rt::kNanosPerSecond;
+    }
+    if (due.camera) {
+      bridge_.publishFrame(sim_.renderCamera(), sim_.drive().pose, sim_.now());
+      if (folder_) folder_->addPose(sim_.now(), sim_.drive().pose);
+    }
+    if (due.scan) bridge_.publishScan(o_.sim.lidar, o_.sim.scanHz, sim_.castLidar(), sim_.now());
+    if (sim_.now() >= nextProgress_) {
+      printProgress("progress:");
+      nextProgress_ += 5 * rt::kNanosPerSecond;
+    }
+  }
+
+  const SimOptions& o_;
+  Simulation& sim_;
+  DdsBridge& bridge_;
+  CanWheels* wheels_;
+  PathFollower* script_;
+  RunFolder* folder_;
+  MasterWatch watch_;
+  const rt::Nanos cmdTimeout_;
+  rt::Nanos lastCommandAt_;
+  rt::Nanos nextInfo_{0}, nextProgress_{5 * rt::kNanosPerSecond};
+  const WallClock::time_point wallStart_{WallClock::now()};
+  double lagS_{0}, distanceM_{0};
+  bool routeDone_{false};
+  std::optional<double> lostAtS_;
+};
+
+std::variant<std::unique_ptr<PathFollower>, std::string> openScript(const SimOptions& o, const LoadedWorld& world) {
+  const PathPlanner planner(rasteriseCollision(world.world, {0.05F, 0.15F, 0.25F, 0.35F, 0.45F}, 0.05F),
+                            PlannerOptions{o.sim.limits.footprintRadius});
+  auto planned = scriptedRoute(o.path, o.sim.start, planner);
+  if (auto* e = std::get_if<std::string>(&planned)) return *e;
+  return std::make_unique<PathFollower>(std::get<std::vector<Point2>>(planned),
+                                        FollowerOptions{o.sim.limits.maxLinear, o.sim.limits.maxAngular});
 }
 
 }  // namespace
 
 int runCommand(const SimOptions& o, const LoadedWorld& world) {
+  // Handlers first: a signal from here on ends the run through the loop, and the run folder is finished.
+  std::signal(SIGINT, onSignal);
+  std::signal(SIGTERM, onSignal);
   auto created = DdsBridge::create(o.domain);
   if (auto* s = std::get_if<dds::Status>(&created)) {
     std::fprintf(stderr, "explorb-sim: DDS: %s\n", s->message().c_str());
@@ -63,78 +331,59 @@ int runCommand(const SimOptions& o, const LoadedWorld& world) {
   }
   std::unique_ptr<PathFollower> script;  // --path: the base follows the planned route
   if (!o.path.empty()) {
-    const PathPlanner planner(rasteriseCollision(world.world, {0.05F, 0.15F, 0.25F, 0.35F, 0.45F}, 0.05F),
-                              PlannerOptions{o.sim.limits.footprintRadius});
-    auto planned = scriptedRoute(o.path, o.sim.start, planner);
-    if (auto* e = std::get_if<std::string>(&planned)) {
+    auto opened = openScript(o, world);
+    if (auto* e = std::get_if<std::string>(&opened)) {
       std::fprintf(stderr, "explorb-sim: %s\n", e->c_str());
       return 1;
     }
-    script = std::make_unique<PathFollower>(std::get<std::vector<Point2>>(planned),
-                                            FollowerOptions{o.sim.limits.maxLinear, o.sim.limits.maxAngular});
+    script = std::move(std::get<std::unique_ptr<PathFollower>>(opened));
     std::printf("base: scripted along the route of %s (rt/cmd_vel ignored)\n", o.path.c_str());
   }
-  std::signal(SIGINT, onSignal);
-  std::signal(SIGTERM, onSignal);
+  std::unique_ptr<RunFolder> folder;
+  if (!o.runDir.empty()) {
+    auto opened = RunFolder::open(o.runDir);
+    if (auto* e = std::get_if<std::string>(&opened)) {
+      std::fprintf(stderr, "explorb-sim: %s\n", e->c_str());
+      return 1;
+    }
+    folder = std::move(std::get<std::unique_ptr<RunFolder>>(opened));
+  }
   std::printf("running on DDS domain %u at real-time factor %.2f%s\n", o.domain, o.realTimeFactor,
               o.realTimeFactor == 0 ? " (as fast as possible)" : "");
   std::fflush(stdout);
 
-  const rt::Nanos end = o.durationS > 0 ? rt::fromSeconds(o.durationS) : rt::kNever;
-  const rt::Nanos cmdTimeout = rt::fromSeconds(o.cmdTimeoutS);
-  rt::Nanos lastCommandAt = -cmdTimeout;  // no command yet: stopped
-  rt::Nanos nextInfo = 0, nextProgress = 5 * rt::kNanosPerSecond;
-  const auto wallStart = WallClock::now();
-  double lagS = 0;
-  while (!gStop.load() && sim.now() < end) {
-    const Due due = sim.advance();
-    // Until this event's wall time comes, take velocity commands as they arrive.
-    for (;;) {
-      double aheadS = 0;
-      if (o.realTimeFactor > 0) {
-        aheadS = rt::toSeconds(sim.now()) / o.realTimeFactor + lagS - secondsSince(wallStart);
-        if (aheadS < 0) lagS -= aheadS;  // late: shift the schedule rather than catch up
-      }
-      // With CAN wheels the drives answer the bus at least every millisecond while we wait.
-      auto timeout = static_cast<dds_duration_t>(aheadS * 1e9);
-      if (wheels) timeout = std::min<dds_duration_t>(timeout, DDS_MSECS(1));
-      if (auto cmd = bridge.takeCommand(timeout > 0 ? timeout : 0); cmd && !wheels && !script) {
-        sim.command(cmd->v, cmd->w);
-        lastCommandAt = sim.now();
-      }
-      if (wheels) wheels->step(sim.now() - rt::fromSeconds(std::max(0.0, aheadS) * o.realTimeFactor));
-      if (timeout <= 0 || gStop.load()) break;
-    }
-    if (wheels) {
-      double v = 0, w = 0;
-      wheels->velocity(v, w);
-      sim.command(v, w);
-    } else if (script) {
-      if (due.clock) {
-        const VelocityCmd cmd = script->done() ? VelocityCmd{} : script->update(sim.drive().pose);
-        sim.command(cmd.v, cmd.w);
-      }
-    } else if (sim.now() - lastCommandAt > cmdTimeout) {
-      sim.command(0, 0);  // the robot went quiet: stop the base
-    }
-    if (due.clock) bridge.publishClock(sim.now());
-    if (sim.now() >= nextInfo) {
-      bridge.publishCameraInfo(o.sim.camera, sim.now());
-      nextInfo += rt::kNanosPerSecond;
-    }
-    if (due.camera) bridge.publishFrame(sim.renderCamera(), sim.drive().pose, sim.now());
-    if (due.scan) bridge.publishScan(o.sim.lidar, o.sim.scanHz, sim.castLidar(), sim.now());
-    if (sim.now() >= nextProgress) {
-      printProgress(sim, bridge, secondsSince(wallStart), "progress:");
-      nextProgress += 5 * rt::kNanosPerSecond;
+  LiveRun run(o, sim, bridge, wheels.get(), script.get(), folder.get());
+  const EndReason end = run.run();
+  const double wallS = secondsSince(run.wallStart());
+  run.printProgress(end == EndReason::Signal      ? "stopped by signal:"
+                    : end == EndReason::RouteDone ? "route done:"
+                    : end == EndReason::RobotLost ? "robot lost:"
+                                                  : "finished:");
+  if (wheels) {
+    const auto& c = wheels->counters();
+    std::printf("wheels: %llu CAN frames in, %llu out (%llu dropped), %llu communication-loss stops\n",
+                static_cast<unsigned long long>(c.framesIn), static_cast<unsigned long long>(c.framesOut),
+                static_cast<unsigned long long>(c.sendDropped), static_cast<unsigned long long>(wheels->commLossStops()));
+  }
+  int rc = end == EndReason::RobotLost ? 3 : 0;
+  if (folder) {
+    const BridgeCounters& c = bridge.counters();
+    const RunSummary summary{.world = world.world.name, .simS = rt::toSeconds(sim.now()), .wallS = wallS,
+                             .rtfRequested = o.realTimeFactor, .collisions = sim.bumps(), .frames = c.frames,
+                             .scans = c.scans, .distanceM = run.distanceM(), .end = end, .robotLostAtS = run.lostAtS()};
+    if (std::string e = folder->finish(summary); !e.empty()) {
+      std::fprintf(stderr, "explorb-sim: run folder: %s\n", e.c_str());
+      rc = 1;
+    } else {
+      std::printf("run folder: %s (ground_truth.tum, sim.json; end: %s)\n", folder->dir().c_str(), nameOf(end));
     }
   }
-  printProgress(sim, bridge, secondsSince(wallStart), gStop.load() ? "stopped by signal:" : "finished:");
+  std::fflush(stdout);
   if (bridge.counters().writeErrors > 0) {
     std::fprintf(stderr, "explorb-sim: %llu DDS writes failed\n", static_cast<unsigned long long>(bridge.counters().writeErrors));
-    return 1;
+    rc = 1;
   }
-  return 0;
+  return rc;
 }
 
 }  // namespace explorb::sim

@@ -1,7 +1,8 @@
 // The emulated CANopen wheel drives (sim_bridge/drives): boot-up and heartbeat, the SDO server
 // and its aborts, NMT states, the CiA 402 enable sequence seen through TPDO1, the motor's step
 // response, acceleration limit and position wrap-around, quick stop, every injected fault, the
-// DriveBus on a VirtualBus, and no allocation after construction. Time is driven by hand.
+// communication-loss watchdog, the DriveBus on a VirtualBus, and no allocation after construction.
+// Time is driven by hand.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -38,7 +39,9 @@ SdoRequest writeOf(std::uint16_t index, std::uint32_t value, std::uint8_t size, 
   return {SdoRequest::Kind::Download, {index, sub}, value, size};
 }
 
-// One drive and a fake clock. Every call returns what the drive sent in it.
+// One drive and a fake clock. Every call returns what the drive sent in it. Tests that leave the
+// drive enabled for over 250 ms without an RPDO1 or SYNC set commLossMs = 0: no master feeds the
+// communication-loss watchdog there.
 class Rig {
  public:
   explicit Rig(DriveParams p = {}) : drive(p, 0) {}
@@ -397,7 +400,7 @@ TEST(EmulatedDrive, EnableSequenceSeenThroughTpdo1) {
 // --- the motor ---------------------------------------------------------------------------------
 
 TEST(EmulatedDrive, VelocityStepResponseIsFirstOrder) {
-  Rig rig(DriveParams{.node = 1, .modeOfOperation = 3});
+  Rig rig(DriveParams{.node = 1, .modeOfOperation = 3, .commLossMs = 0});
   rig.bootToEnabled();
   const double target = 1000;  // counts/s: target / tau = 20000 < 30000, the limit stays out of it
   rig.rpdo(cia402::kEnableOperation, static_cast<std::int32_t>(target));
@@ -430,7 +433,7 @@ TEST(EmulatedDrive, MotorResultDoesNotDependOnPollRate) {
 }
 
 TEST(EmulatedDrive, AccelerationLimitedAndReaches02MetresPerSecondIn03s) {
-  Rig rig(DriveParams{.node = 1, .modeOfOperation = 3});
+  Rig rig(DriveParams{.node = 1, .modeOfOperation = 3, .commLossMs = 0});
   rig.bootToEnabled();
   const double target = 0.2 / 0.035 / (2 * std::numbers::pi) * 4096;  // 0.2 m/s at a 0.035 m wheel: 3725 counts/s
   rig.rpdo(cia402::kEnableOperation, static_cast<std::int32_t>(std::lround(target)));
@@ -466,7 +469,7 @@ TEST(EmulatedDrive, NoMotionWithoutProfileVelocityMode) {
 
 TEST(EmulatedDrive, PositionExactAcrossInt32WrapAround) {
   constexpr std::int32_t start = std::numeric_limits<std::int32_t>::max() - 1000;
-  Rig rig(DriveParams{.node = 1, .timeConstant = 0, .initialPosition = start, .modeOfOperation = 3});
+  Rig rig(DriveParams{.node = 1, .timeConstant = 0, .initialPosition = start, .modeOfOperation = 3, .commLossMs = 0});
   rig.bootToEnabled();
   rig.rpdo(cia402::kEnableOperation, 10000);
   const double angle0 = rig.drive.wheelAngle();
@@ -487,7 +490,7 @@ TEST(EmulatedDrive, PositionExactAcrossInt32WrapAround) {
 }
 
 TEST(EmulatedDrive, QuickStopDeceleratesToZeroAndReenables) {
-  Rig rig(DriveParams{.node = 1, .modeOfOperation = 3});
+  Rig rig(DriveParams{.node = 1, .modeOfOperation = 3, .commLossMs = 0});
   rig.bootToEnabled();
   rig.rpdo(cia402::kEnableOperation, 3000);
   rig.runTo(ms(500), ms(10));
@@ -514,7 +517,7 @@ TEST(EmulatedDrive, QuickStopDeceleratesToZeroAndReenables) {
 }
 
 TEST(EmulatedDrive, DisabledMotorCoastsDown) {
-  Rig rig(DriveParams{.node = 1, .modeOfOperation = 3});
+  Rig rig(DriveParams{.node = 1, .modeOfOperation = 3, .commLossMs = 0});
   rig.bootToEnabled();
   rig.rpdo(cia402::kEnableOperation, -3000);
   rig.runTo(ms(500), ms(10));
@@ -528,7 +531,7 @@ TEST(EmulatedDrive, DisabledMotorCoastsDown) {
 // --- fault injection ---------------------------------------------------------------------------
 
 TEST(EmulatedDrive, EmergencyFaultAndFaultReset) {
-  Rig rig(DriveParams{.node = 2, .modeOfOperation = 3});
+  Rig rig(DriveParams{.node = 2, .modeOfOperation = 3, .commLossMs = 0});
   rig.bootToEnabled();
   rig.rpdo(cia402::kEnableOperation, 2000);
   rig.runTo(ms(50), ms(10));  // between heartbeats
@@ -582,7 +585,7 @@ TEST(EmulatedDrive, FaultResetNeedsAnEdgeAfterTheFault) {
 }
 
 TEST(EmulatedDrive, StopHeartbeatKeepsEverythingElse) {
-  Rig rig(DriveParams{.node = 1, .modeOfOperation = 3});
+  Rig rig(DriveParams{.node = 1, .modeOfOperation = 3, .commLossMs = 0});
   rig.bootToEnabled();
   rig.drive.inject(Fault::StopHeartbeat);
   std::size_t heartbeats = 0;
@@ -628,7 +631,7 @@ TEST(EmulatedDrive, SilentDriveIsOffTheBus) {
 }
 
 TEST(EmulatedDrive, SilentThenRecoverNeedsReenable) {
-  Rig rig(DriveParams{.node = 1, .modeOfOperation = 3});
+  Rig rig(DriveParams{.node = 1, .modeOfOperation = 3, .commLossMs = 0});
   rig.bootToEnabled();
   rig.rpdo(cia402::kEnableOperation, 3000);
   rig.runTo(ms(300), ms(10));
@@ -641,6 +644,95 @@ TEST(EmulatedDrive, SilentThenRecoverNeedsReenable) {
   rig.rpdo(cia402::kEnableOperation, 3000);
   rig.runTo(ms(1100), ms(10));
   EXPECT_NEAR(rig.drive.motor().velocity(), 3000, 15) << "0.5 %";
+}
+
+// --- communication loss (0x6007 = 3: quick stop) ------------------------------------------------
+
+TEST(EmulatedDrive, CommLossQuickStopsWithin250msOfTheLastRpdo) {
+  Rig rig(DriveParams{.node = 1, .modeOfOperation = 3});
+  Rig coarse(DriveParams{.node = 1, .modeOfOperation = 3});
+  rig.bootToEnabled();
+  coarse.bootToEnabled();
+  for (rt::Nanos t = ms(10); t <= ms(500); t += ms(10)) {
+    for (Rig* r : {&rig, &coarse}) {
+      r->pollAt(t);
+      r->rpdo(cia402::kEnableOperation, 3000);
+    }
+  }
+  ASSERT_NEAR(rig.drive.motor().velocity(), 3000, 1);
+  rig.runTo(ms(749));
+  EXPECT_EQ(rig.drive.state(), State::OperationEnabled) << "not before 250 ms";
+  EXPECT_EQ(rig.drive.counters().commLoss, 0u);
+  EXPECT_EQ(rig.lastWake, ms(750)) << "the watchdog's deadline, before the heartbeat at 800 ms";
+  rig.pollAt(ms(750));
+  EXPECT_EQ(rig.drive.state(), State::QuickStopActive) << "250 ms after the last RPDO1";
+  EXPECT_EQ(rig.drive.counters().commLoss, 1u);
+  EXPECT_EQ(rig.drive.targetVelocity(), 0);
+  EXPECT_EQ(cia402::stateOf(rig.sync().t1->statusword), State::QuickStopActive);
+  rig.runTo(ms(780));
+  // Polled once, 30 ms after the deadline: the motor followed until 750 ms, then decelerated.
+  coarse.pollAt(ms(780));
+  EXPECT_EQ(coarse.drive.state(), State::QuickStopActive);
+  EXPECT_NEAR(coarse.drive.motor().velocity(), 3000 - 60000 * 0.030, 1);
+  EXPECT_NEAR(coarse.drive.motor().velocity(), rig.drive.motor().velocity(), 1e-6);
+  rig.runTo(ms(801));
+  EXPECT_EQ(rig.drive.motor().velocity(), 0) << "3000 / 60000 = 50 ms";
+  rig.runTo(ms(2000), ms(10));
+  EXPECT_EQ(rig.drive.counters().commLoss, 1u) << "one event per loss";
+}
+
+TEST(EmulatedDrive, CommLossFedBySyncAloneAndOffAtZero) {
+  Rig synced(DriveParams{.node = 1, .modeOfOperation = 3});
+  Rig off(DriveParams{.node = 1, .modeOfOperation = 3, .commLossMs = 0});
+  synced.bootToEnabled();
+  off.bootToEnabled();
+  synced.rpdo(cia402::kEnableOperation, 1000);
+  off.rpdo(cia402::kEnableOperation, 1000);
+  for (rt::Nanos t = ms(10); t <= ms(1000); t += ms(10)) {
+    synced.pollAt(t);
+    synced.sync();
+    off.pollAt(t);
+  }
+  EXPECT_EQ(synced.drive.state(), State::OperationEnabled) << "SYNC keeps it alive";
+  EXPECT_EQ(off.drive.state(), State::OperationEnabled) << "commLossMs = 0: no watchdog";
+  EXPECT_NEAR(off.drive.motor().velocity(), 1000, 5);
+  EXPECT_EQ(synced.drive.counters().commLoss + off.drive.counters().commLoss, 0u);
+  EXPECT_EQ(off.lastWake, ms(1100)) << "only the heartbeat";
+}
+
+TEST(EmulatedDrive, CommLossRecoversAfterTheEnableSequence) {
+  Rig rig(DriveParams{.node = 2, .modeOfOperation = 3});
+  rig.bootToEnabled();
+  rig.rpdo(cia402::kEnableOperation, 2000);
+  rig.runTo(ms(400));
+  ASSERT_EQ(rig.drive.state(), State::QuickStopActive);
+  ASSERT_EQ(rig.drive.counters().commLoss, 1u);
+  // The master is back: disable voltage, shutdown, switch on, enable operation, then its 100 Hz
+  // cycle (SYNC and RPDO1).
+  for (std::uint16_t cw : {cia402::kDisableVoltage, cia402::kShutdown, cia402::kSwitchOn}) rig.rpdo(cw, 0);
+  rig.rpdo(cia402::kEnableOperation, 2000);
+  EXPECT_EQ(rig.drive.state(), State::OperationEnabled);
+  EXPECT_EQ(rig.drive.targetVelocity(), 2000);
+  for (rt::Nanos t = ms(410); t <= ms(1000); t += ms(10)) {
+    rig.pollAt(t);
+    rig.sync();
+    rig.rpdo(cia402::kEnableOperation, 2000);
+  }
+  EXPECT_EQ(rig.drive.state(), State::OperationEnabled);
+  EXPECT_NEAR(rig.drive.motor().velocity(), 2000, 10) << "0.5 %";
+  EXPECT_EQ(rig.drive.counters().commLoss, 1u);
+
+  // Enabled again through SDO 0x6040 (no RPDO1): the watchdog counts from entering operation enabled.
+  rig.rpdo(cia402::kQuickStop, 0);
+  rig.runTo(ms(1100));
+  ASSERT_EQ(rig.drive.state(), State::QuickStopActive);
+  ASSERT_EQ(rig.sdo(writeOf(cia402::kControlword, cia402::kEnableOperation, 2))->kind, SdoResponse::Kind::Downloaded);
+  ASSERT_EQ(rig.drive.state(), State::OperationEnabled);
+  rig.runTo(ms(1349));
+  EXPECT_EQ(rig.drive.state(), State::OperationEnabled);
+  rig.runTo(ms(1350));
+  EXPECT_EQ(rig.drive.state(), State::QuickStopActive);
+  EXPECT_EQ(rig.drive.counters().commLoss, 2u);
 }
 
 TEST(EmulatedDrive, GarbageIsMalformedForEveryDecoder) {

@@ -49,3 +49,18 @@ add_test(NAME sim_drive_house_route COMMAND ${CMAKE_COMMAND}
 set_tests_properties(sim_drive_deterministic_tum sim_drive_bad_path sim_drive_existing_out sim_drive_house_route
                      PROPERTIES LABELS integration TIMEOUT 600)
 set_tests_properties(sim_drive_house_route PROPERTIES SKIP_REGULAR_EXPRESSION "no AWS worlds under")
+
+# explorb-sim run --run-dir: 3 sim s of the procedural world as fast as possible (domain 171) leave
+# ground_truth.tum (a pose per camera frame: 90 or 91 at 30 Hz) and sim.json (end_reason duration).
+add_test(NAME sim_run_dir_written COMMAND ${CMAKE_COMMAND} -DSIM=${SIM}
+         "-DARGS=--world|procedural|--duration|3|--rtf|0|--domain|171" -DDIR=${SCRATCH}/run-dir
+         -DFRAMES_MIN=85 -DFRAMES_MAX=95 -DEND_REASON=duration -P ${CMAKE_CURRENT_SOURCE_DIR}/check_run_dir.cmake)
+# The robot goes away: a stub master on CAN over UDP (ports 24310/24311) falls silent 2 s after the
+# drives answered it; explorb-sim says so, exits 3 and still writes the run folder (domain 172).
+add_executable(can_master_stub CanMasterStub.cpp)
+target_include_directories(can_master_stub PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(can_master_stub PRIVATE explorb_can_protocol explorb_can_transport explorb_warnings)
+add_test(NAME sim_robot_lost_exit_3
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_robot_lost.sh ${SIM} $<TARGET_FILE:can_master_stub> 172 24310 24311
+                 ${SCRATCH}/robot-lost)
+set_tests_properties(sim_run_dir_written sim_robot_lost_exit_3 PROPERTIES LABELS integration TIMEOUT 120)
