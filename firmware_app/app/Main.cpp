@@ -48,6 +48,21 @@ Stop waitForStop(const sigset_t& signals, double seconds, const explorb::app::De
   }
 }
 
+// After the route: waits (the base held still) until no loop work is out, at most `seconds`.
+// True when a signal came meanwhile.
+bool finishLoopWork(const sigset_t& signals, const explorb::app::Deployment& d, double seconds) {
+  using namespace explorb;
+  const rt::Nanos end = rt::monotonicNow() + rt::fromSeconds(seconds);
+  if (d.tracking().counters().loopWorkOut.load()) std::cout << "route done; waiting for the loop's global BA\n" << std::flush;
+  while (d.tracking().counters().loopWorkOut.load() && rt::monotonicNow() < end) {
+    const timespec ts{0, 100 * 1000 * 1000};
+    const int sig = sigtimedwait(&signals, nullptr, &ts);
+    if (sig == SIGINT || sig == SIGTERM) return true;
+  }
+  if (d.tracking().counters().loopWorkOut.load()) std::cout << "the global BA did not finish within " << seconds << " s\n";
+  return false;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -102,7 +117,11 @@ int main(int argc, char** argv) {
             << "...\n" << std::flush;
   const explorb::rt::Nanos runStart = explorb::rt::monotonicNow();
   const Stop why = waitForStop(signals, options.run.durationS, deployment);
-  const bool interrupted = why == Stop::Signal;
+  bool interrupted = why == Stop::Signal;
+  if (why == Stop::Mission && deployment.navigation().ended() == MissionEnd::RouteDone) {
+    // As ORB-SLAM2 at shutdown: a closed loop's global BA finishes and is merged before the map is written.
+    interrupted = finishLoopWork(signals, deployment, options.run.finishTimeoutS);
+  }
   if (interrupted) deployment.navigation().requestStop(MissionEnd::Stopped);
   RunSummary summary;
   summary.endReason = why == Stop::Mission ? toString(deployment.navigation().ended()) : interrupted ? "stopped" : "duration";

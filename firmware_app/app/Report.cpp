@@ -58,17 +58,17 @@ void printProgress(std::ostream& os, const Deployment& d, double wallS) {
     const rt::TaskStatsSnapshot st = s.stats(i).snapshot();
     if (st.budgetOverruns + st.skippedReleases == 0) continue;
     over += (over.empty() ? "" : ", ") + std::string(s.task(i).name) + " " + std::to_string(st.budgetOverruns) + "/" +
-            std::to_string(st.runs);
+            std::to_string(st.runs) + (st.skippedReleases > 0 ? " (" + std::to_string(st.skippedReleases) + " skipped)" : "");
   }
-  char line[320];
+  char line[256];
   std::snprintf(line, sizeof line,
                 "progress: sim %.1f s, wall %.1f s (rtf %.2f), distance %.1f m, waypoint %d/%d, keyframes %llu, "
-                "loops %llu, tracking %s, over budget: %s\n",
+                "loops %llu, tracking %s, over budget (runs over/runs): ",
                 simS, wallS, wallS > 0 ? simS / wallS : 0.0, d.health().distance(),
                 d.navigation().waypoint(), d.navigation().waypoints(),
                 static_cast<unsigned long long>(c.keyframes.load()), static_cast<unsigned long long>(c.loopsClosed.load()),
-                slam::toString(static_cast<slam::TrackingState>(c.state.load())), over.empty() ? "none" : over.c_str());
-  os << line << std::flush;
+                slam::toString(static_cast<slam::TrackingState>(c.state.load())));
+  os << line << (over.empty() ? "none" : over) << std::endl;
 }
 
 void printSlam(std::ostream& os, const Deployment& d) {

@@ -82,6 +82,8 @@ std::string robotJson(const Deployment& d, const RunSummary& r) {
   field("relocalisations", std::to_string(c.relocalisations.load()));
   field("distance_m", number(d.health().distance()));
   field("scans", std::to_string(d.scans() != nullptr ? d.scans()->received() : 0));
+  const nav::Pose2& origin = d.navigation().origin();
+  field("slam_origin", "{\"x\": " + number(origin.x) + ", \"y\": " + number(origin.y) + ", \"yaw\": " + number(origin.yaw) + "}");
   field("drives_stopped", d.drivesStopped() ? "true" : "false");
   field("faults_at_end", std::to_string(d.health().faults()));
   field("telemetry_published", std::to_string(d.telemetry().published()));
@@ -112,10 +114,9 @@ std::variant<std::vector<std::string>, std::string> writeRunFolder(const std::st
   if (ec) return "cannot create the run folder " + dirName + ": " + ec.message();
   std::vector<std::string> written;
 
-  const MissionOptions& m = d.options().mission;
   std::vector<slam::tum::StampedPose> base;
   for (const auto& [stamp, Twc] : d.tracking().trajectory()) {
-    base.push_back({stamp, baseInMap(Twc, CameraMount{}, nav::Pose2{m.startX, m.startY, m.startYaw})});
+    base.push_back({stamp, baseInMap(Twc, CameraMount{}, d.navigation().origin())});
   }
   if (std::string e = slam::tum::writeTrajectory((dir / "trajectory.tum").string(), base, "base_link in map"); !e.empty()) {
     return e;
@@ -123,8 +124,12 @@ std::variant<std::vector<std::string>, std::string> writeRunFolder(const std::st
   written.push_back("trajectory.tum");
 
   if (d.camera() != nullptr) {
-    const graph::PoseGraph g = graph::extractPoseGraph(*slam::takeSnapshot(d.tracking().tracker().map()), d.rgbdCamera(),
-                                                       d.tracking().tracker().invSigma2());
+    graph::PoseGraph g = graph::extractPoseGraph(*slam::takeSnapshot(d.tracking().tracker().map()), d.rgbdCamera(),
+                                                 d.tracking().tracker().invSigma2());
+    // Vertices from the SLAM's world (its first camera frame) into the map; the edges are relative.
+    const slam::SE3 mapFromSlam = baseInMap(slam::SE3::Identity(), CameraMount{}, d.navigation().origin()) *
+                                  cameraInBase(CameraMount{});
+    for (graph::Vertex& v : g.vertices) v.Twc = mapFromSlam * v.Twc;
     std::ostringstream text;
     graph::writeG2o(text, g);
     if (std::string e = writeFile(dir, "pose_graph.g2o", text.str()); !e.empty()) return e;

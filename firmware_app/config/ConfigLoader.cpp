@@ -32,6 +32,7 @@ const std::vector<Entry>& schema() {
        [](Options& o, double v) { o.run.durationS = v; }},
       {"run", "output_dir", Kind::Text, 0, 4096, "characters (a folder)", nullptr,
        [](Options& o, const std::string& v) { o.run.outputDir = v; }},
+      {"run", "finish_timeout_s", Kind::Number, 0, 3600, "s", [](Options& o, double v) { o.run.finishTimeoutS = v; }},
       {"realtime", "lock_memory", Kind::Bool, 0, 1, "",
        [](Options& o, double v) { o.realtime.lockMemory = v != 0.0; }},
       {"realtime", "prefault_heap_mib", Kind::Integer, 0, 4096, "MiB",

@@ -4,7 +4,7 @@ namespace explorb::app {
 
 void Options::print(std::ostream& os) const {
   auto b = [](bool v) { return v ? "true" : "false"; };
-  os << "run:\n  duration_s: " << run.durationS << "\n  output_dir: \"" << run.outputDir << "\"\n"
+  os << "run:\n  duration_s: " << run.durationS << "\n  output_dir: \"" << run.outputDir << "\"\n  finish_timeout_s: " << run.finishTimeoutS << "\n"
      << "realtime:\n  lock_memory: " << b(realtime.lockMemory)
      << "\n  prefault_heap_mib: " << realtime.prefaultHeapMiB
      << "\n  sched_fifo: " << b(realtime.schedFifo)

@@ -11,6 +11,7 @@ struct RunOptions {
   double durationS{3.0};  // run.duration_s: how long --self-check runs (s); 0 with no --self-check = until Ctrl-C
   std::string outputDir;  // run.output_dir: where the run folder goes (trajectory.tum, pose_graph.g2o,
                           // timing.json, robot.json); "" = none
+  double finishTimeoutS{120};  // run.finish_timeout_s: after the route, how long a loop's global BA may take to finish
 };
 
 struct ClockOptions {

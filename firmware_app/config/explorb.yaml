@@ -4,6 +4,8 @@ run:
   duration_s: 3.0          # how long --self-check runs, s (0..86400); without --self-check 0 = until Ctrl-C
   output_dir: ""           # the run folder, written at the end (trajectory.tum, pose_graph.g2o, timing.json,
                            # robot.json); "" = none. Written as DIR/NAME.part, renamed when complete
+  finish_timeout_s: 120    # after the route (0..3600 s): a closed loop's global BA finishes and is merged before
+                           # the map is written (ORB-SLAM2 waits for it at shutdown too), for at most this long
 realtime:
   lock_memory: true        # mlockall(MCL_CURRENT|MCL_FUTURE) at start-up (warns if refused)
   prefault_heap_mib: 64    # heap touched at start-up so later allocations never page-fault, MiB (0..4096)

@@ -32,7 +32,8 @@ void MotorControlTask::run(const rt::TaskContext& ctx) noexcept {
   s.odometry = controller_.odometry();
   s.counters = controller_.counters();
   s.bus = bus_->status();
-  status_.publish(s);
+  odometry_.publish(StampedOdometry{now, s.odometry});
+  status_.publish(std::move(s));
 }
 
 void MotorControlTask::stopDrives() noexcept {

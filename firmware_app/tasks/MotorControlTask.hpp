@@ -27,6 +27,11 @@ struct MotorStatus {
   bool overrunStop{false};  // stopped for good: the cycle overran its budget kOverrunsToStop times in a row
 };
 
+struct StampedOdometry {
+  rt::Nanos stamp{0};
+  can::Odometry odometry;
+};
+
 class MotorControlTask final : public rt::Runnable {
  public:
   static constexpr int kMaxFramesPerCycle = 64;  // a flooded bus cannot stretch a cycle
@@ -42,6 +47,8 @@ class MotorControlTask final : public rt::Runnable {
   void command(const can::VelocityCommand& c) noexcept { commands_.publish(c); }
   // Any one reader thread: the newest status since the last call.
   [[nodiscard]] bool status(MotorStatus& out) noexcept { return status_.take(out); }
+  // Another reader thread (navigation): the newest wheel odometry, stamped with the protocol clock.
+  [[nodiscard]] bool odometry(StampedOdometry& out) noexcept { return odometry_.take(out); }
   [[nodiscard]] bool active() const noexcept { return bus_ != nullptr; }
 
   void run(const rt::TaskContext& ctx) noexcept override;
@@ -55,6 +62,7 @@ class MotorControlTask final : public rt::Runnable {
   can::BaseController controller_;
   rt::Mailbox<can::VelocityCommand> commands_;
   rt::Mailbox<MotorStatus> status_;
+  rt::Mailbox<StampedOdometry> odometry_;
   can::VelocityCommand command_;
   can::FrameBuffer out_;
   rt::Nanos budget_;

@@ -15,11 +15,16 @@ const char* toString(MissionEnd e) noexcept {
   return "?";
 }
 
-slam::SE3 baseInMap(const slam::SE3& Twc, const CameraMount& mount, const nav::Pose2& start) noexcept {
+slam::SE3 cameraInBase(const CameraMount& mount) noexcept {
   // The optical frame's axes in the base frame: x right = -y, y down = -z, z forward = x (REP 103).
   slam::SE3 Tbc = slam::SE3::Identity();
   Tbc.linear() << 0, 0, 1, -1, 0, 0, 0, -1, 0;
   Tbc.translation() = Eigen::Vector3d(mount.forward, 0, mount.height);
+  return Tbc;
+}
+
+slam::SE3 baseInMap(const slam::SE3& Twc, const CameraMount& mount, const nav::Pose2& start) noexcept {
+  const slam::SE3 Tbc = cameraInBase(mount);
   slam::SE3 Tmb0 = slam::SE3::Identity();  // the start pose: the SLAM's world is the first camera frame there
   Tmb0.linear() = Eigen::AngleAxisd(start.yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
   Tmb0.translation() = Eigen::Vector3d(start.x, start.y, 0);
@@ -35,9 +40,73 @@ void NavigationTask::finish(MissionEnd why) noexcept {
   if (ended() == MissionEnd::None) end_.store(static_cast<std::uint8_t>(why), std::memory_order_release);
 }
 
+bool NavigationTask::odometryAt(rt::Nanos t, can::Odometry& out) const noexcept {
+  if (odometryCount_ == 0) return false;
+  const auto at = [&](std::size_t i) -> const StampedOdometry& { return odometry_[i % kOdometryHistory]; };
+  const std::size_t first = odometryCount_ > kOdometryHistory ? odometryCount_ - kOdometryHistory : 0;
+  out = at(odometryCount_ - 1).odometry;  // newer than the history: the newest
+  for (std::size_t i = odometryCount_ - 1; i > first; --i) {
+    const StampedOdometry& b = at(i);
+    const StampedOdometry& a = at(i - 1);
+    if (t > b.stamp) break;
+    if (t >= a.stamp) {  // between two samples: linear (yaw unwrapped across +-pi)
+      const double f = b.stamp > a.stamp ? static_cast<double>(t - a.stamp) / static_cast<double>(b.stamp - a.stamp) : 0.0;
+      const double dyaw = std::remainder(b.odometry.yaw - a.odometry.yaw, 2 * M_PI);
+      out = a.odometry;
+      out.x += f * (b.odometry.x - a.odometry.x);
+      out.y += f * (b.odometry.y - a.odometry.y);
+      out.yaw += f * dyaw;
+      return true;
+    }
+    out = a.odometry;  // older than the history: the oldest
+  }
+  return true;
+}
+
+nav::Velocity NavigationTask::lookAround(rt::Nanos now) noexcept {
+  const bool ok = havePose_ && pose_.state == static_cast<int>(slam::TrackingState::Ok);
+  can::Odometry o0, o;
+  if (ok) {
+    initialised_ = true;
+    if (odometryAt(pose_.stamp, o)) {
+      o0 = firstOdometry_.odometry;
+      // The start pose moved by the odometry from the first sample (standing still) to the frame.
+      const double c0 = std::cos(o0.yaw), s0 = std::sin(o0.yaw);
+      const double dx = c0 * (o.x - o0.x) + s0 * (o.y - o0.y), dy = -s0 * (o.x - o0.x) + c0 * (o.y - o0.y);
+      const double c = std::cos(start_.yaw), s = std::sin(start_.yaw);
+      origin_ = {start_.x + c * dx - s * dy, start_.y + s * dx + c * dy,
+                 std::remainder(start_.yaw + o.yaw - o0.yaw, 2 * M_PI)};
+    }
+    return {0, 0};
+  }
+  if (odometryCount_ == 0) return {0, 0};
+  const double yaw = odometry_[(odometryCount_ - 1) % kOdometryHistory].odometry.yaw;
+  if (turning_) {
+    const double step = std::abs(std::remainder(yaw - turnFrom_, 2 * M_PI));
+    if (step < kLookStep) return {0, kLookSpeed};
+    turning_ = false;
+    turned_ += step;
+    pauseUntil_ = now + rt::fromSeconds(kLookPause);
+    if (turned_ > 4 * M_PI) finish(MissionEnd::TrackingLost);  // two turns and still no map
+    return {0, 0};
+  }
+  if (now < pauseUntil_) return {0, 0};
+  if (pauseUntil_ == 0) {  // the first look: after a pause at the start
+    pauseUntil_ = now + rt::fromSeconds(kLookPause);
+    return {0, 0};
+  }
+  turning_ = true;
+  turnFrom_ = yaw;
+  return {0, kLookSpeed};
+}
+
 void NavigationTask::run(const rt::TaskContext&) noexcept {
   const rt::Nanos now = clock_.now();
   if (tracking_.latestPose(pose_)) havePose_ = true;
+  if (StampedOdometry o; motor_.odometry(o)) {
+    if (odometryCount_ == 0) firstOdometry_ = o;
+    odometry_[odometryCount_++ % kOdometryHistory] = o;
+  }
   if (scans_ != nullptr && scans_->latest(scan_)) haveScan_ = true;
   if (const auto stop = static_cast<MissionEnd>(stopRequest_.load(std::memory_order_relaxed)); stop != MissionEnd::None) {
     finish(stop);
@@ -59,9 +128,12 @@ void NavigationTask::run(const rt::TaskContext&) noexcept {
     out_.state = ended() == MissionEnd::RouteDone ? MissionState::Done
                  : ended() == MissionEnd::Stopped ? MissionState::Stopped
                                                   : MissionState::Fault;
+  } else if (follower_ != nullptr && !initialised_) {
+    out_.state = MissionState::Exploring;
+    cmd = lookAround(now);
   } else if (follower_ != nullptr) {
     out_.state = lostSince_ >= 0 ? MissionState::Recovering : MissionState::Exploring;
-    if (ok) out_.base = basePose(pose_.Twc, CameraMount{}, start_);
+    if (ok) out_.base = basePose(pose_.Twc, CameraMount{}, origin_);
     if (fresh) {
       const nav::Scan scan{scan_.angleMin, scan_.angleIncrement, scan_.rangeMin, scan_.rangeMax, scan_.ranges.data(),
                            scan_.count};

@@ -6,6 +6,12 @@
 // base whenever it cannot see: the pose or the scan older than kStaleS, tracking not OK, or health
 // asking for a stop; tracking LOST longer than the mission's timeout ends the mission (SPEC
 // section 8: never wander blind). Thin glue: the algorithms are nav/.
+//
+// Before the map exists (a start facing far walls has too few keypoints with depth), the robot
+// looks around: it turns in place in steps of kLookStep, holding still kLookPause between them, for
+// at most two turns. The SLAM's world is the camera frame where tracking started, so that frame's
+// base pose in the map is the start pose moved by the wheel odometry up to that frame's stamp
+// (interpolated in a short history: the robot may have been turning).
 #include <array>
 #include <atomic>
 #include <span>
@@ -38,12 +44,15 @@ struct MissionStatus {
 struct CameraMount {
   double forward{0.20}, height{0.21};
 };
+// The camera's optical frame in base_link.
+[[nodiscard]] slam::SE3 cameraInBase(const CameraMount& mount) noexcept;
 // base_link in map from the SLAM's camera pose (its world is the first camera frame, at `start`).
 [[nodiscard]] slam::SE3 baseInMap(const slam::SE3& Twc, const CameraMount& mount, const nav::Pose2& start) noexcept;
 [[nodiscard]] nav::Pose2 basePose(const slam::SE3& Twc, const CameraMount& mount, const nav::Pose2& start) noexcept;
 
 class NavigationTask final : public rt::Runnable {
  public:
+  static constexpr double kLookStep = 0.52, kLookPause = 1.5, kLookSpeed = 0.3;  // rad, s, rad/s
   static constexpr double kStaleS = 0.3;  // the stream stops: the robot stops within 0.3 s + one period (SPEC: 200 ms of sim time after it is noticed)
 
   // `follower` null: mission.mode none, the base is held still.
@@ -57,6 +66,8 @@ class NavigationTask final : public rt::Runnable {
   void requestStop(MissionEnd why) noexcept { stopRequest_.store(static_cast<std::uint8_t>(why), std::memory_order_relaxed); }
   [[nodiscard]] MissionEnd ended() const noexcept { return static_cast<MissionEnd>(end_.load(std::memory_order_acquire)); }
   [[nodiscard]] bool status(MissionStatus& out) noexcept { return status_.take(out); }  // one reader (telemetry)
+  // base_link in the map at the SLAM's origin (the start pose until tracking started), after the workers stopped.
+  [[nodiscard]] const nav::Pose2& origin() const noexcept { return origin_; }
   [[nodiscard]] int waypoint() const noexcept { return waypoint_.load(std::memory_order_relaxed); }  // any thread
   [[nodiscard]] int waypoints() const noexcept { return follower_ != nullptr ? static_cast<int>(follower_->route().size()) : 0; }
   [[nodiscard]] const nav::RouteFollower* follower() const noexcept { return follower_.get(); }  // after the workers stopped
@@ -66,14 +77,24 @@ class NavigationTask final : public rt::Runnable {
 
  private:
   void finish(MissionEnd why) noexcept;
+  // Before the first tracked frame: the look-around turn's command; sets origin_ once tracking started.
+  nav::Velocity lookAround(rt::Nanos now) noexcept;
+  [[nodiscard]] bool odometryAt(rt::Nanos t, can::Odometry& out) const noexcept;
 
   TrackingTask& tracking_;
   sensors::ScanInput* scans_;
   const rt::Clock& clock_;
   MotorControlTask& motor_;
   std::unique_ptr<nav::RouteFollower> follower_;
-  nav::Pose2 start_;
+  nav::Pose2 start_, origin_{start_};
   rt::Nanos lostTimeout_;
+  bool initialised_{false}, turning_{false};
+  double turnFrom_{0}, turned_{0};
+  rt::Nanos pauseUntil_{0};
+  static constexpr std::size_t kOdometryHistory = 64;  // 3 s at 20 Hz
+  std::array<StampedOdometry, kOdometryHistory> odometry_{};
+  std::size_t odometryCount_{0};
+  StampedOdometry firstOdometry_;  // standing still at the start pose
   PoseEstimate pose_;
   sensors::LaserScan scan_;
   bool havePose_{false}, haveScan_{false};

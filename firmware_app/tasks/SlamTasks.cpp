@@ -55,6 +55,7 @@ void TrackingTask::mergeLoopWork() {
   counters_.loopsClosed.store(static_cast<std::uint64_t>(pc.loopsClosed), std::memory_order_relaxed);
   counters_.loopsRejected.store(static_cast<std::uint64_t>(pc.loopsRejected), std::memory_order_relaxed);
   counters_.globalBas.store(static_cast<std::uint64_t>(pc.globalBas), std::memory_order_relaxed);
+  counters_.loopWorkOut.store(tracker_.loopOut(), std::memory_order_relaxed);
 }
 
 void TrackingTask::run(const rt::TaskContext&) noexcept {

@@ -60,6 +60,7 @@ struct SlamCounters {
   std::atomic<std::uint64_t> keyframes{0}, mapped{0}, mapPoints{0};
   std::atomic<std::uint64_t> relocalisations{0}, loopsClosed{0}, loopsRejected{0}, globalBas{0};
   std::atomic<int> state{0};  // slam::TrackingState
+  std::atomic<bool> loopWorkOut{false};  // a loop's verification or its global BA is out (not merged yet)
 };
 
 // The newest tracked camera pose, for the one reader that steers by it (navigation).

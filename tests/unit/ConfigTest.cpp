@@ -74,7 +74,7 @@ TEST(Config, WrongTypesAreNamed) {
   EXPECT_EQ(errorOf("demo: {payload_kib: [1, 2]}\n"),
             "test.yaml: demo.payload_kib: expected an integer in 1..16384 (KiB), got a list");
   EXPECT_EQ(errorOf("run: 5\n"),
-            "test.yaml: run: expected a mapping of keys (duration_s, output_dir), got \"5\"");
+            "test.yaml: run: expected a mapping of keys (duration_s, output_dir, finish_timeout_s), got \"5\"");
   EXPECT_EQ(errorOf("- a\n- b\n"),
             "test.yaml: expected a mapping of sections (run, realtime, dds, can, slam, clock, mission, demo), got a list");
 }

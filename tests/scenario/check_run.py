@@ -1,0 +1,108 @@
+"""Checks one scenario's run folder (tests/scenario/scenario.sh): every assertion names the file and
+the value it found. Usage: check_run.py RUN_DIR loop|kill_simulator|kill_robot MISSION_RC BIN_DIR [KILLED_AT NOTICED_AT]"""
+import json
+import math
+import os
+import subprocess
+import sys
+
+run, what, rc, bin_dir = sys.argv[1], sys.argv[2], int(sys.argv[3]), sys.argv[4]
+failures = []
+
+
+def check(ok, text):
+    print(("ok   " if ok else "FAIL ") + text)
+    if not ok:
+        failures.append(text)
+
+
+def path(name):
+    return os.path.join(run, name)
+
+
+def load_json(name):
+    try:
+        with open(path(name)) as f:
+            return json.load(f)
+    except (OSError, ValueError) as e:
+        check(False, f"{name} is valid JSON ({e})")
+        return None
+
+
+def tum_lines(name):
+    rows = []
+    try:
+        with open(path(name)) as f:
+            for n, line in enumerate(f, 1):
+                if line.startswith("#") or not line.strip():
+                    continue
+                v = [float(x) for x in line.split()]
+                if len(v) != 8 or not all(math.isfinite(x) for x in v):
+                    check(False, f"{name}:{n} has 8 finite numbers")
+                    return rows
+                rows.append(v)
+    except (OSError, ValueError) as e:
+        check(False, f"{name} readable TUM ({e})")
+    return rows
+
+
+leftovers = [f for f in os.listdir(run) if f.endswith(".part")] if os.path.isdir(run) else []
+robot = load_json("robot.json") if what != "kill_robot" else None
+sim = load_json("sim.json") if what != "kill_simulator" else None
+metrics = load_json("metrics.json")
+
+if what == "loop":
+    check(rc == 0, f"mission exit code 0 (got {rc})")
+    check(not leftovers, f"no half-written .part file ({leftovers})")
+    for name in ["trajectory.tum", "ground_truth.tum", "pose_graph.g2o", "timing.json", "metrics.json", "robot.json",
+                 "sim.json", "map.png"]:
+        check(os.path.isfile(path(name)) and os.path.getsize(path(name)) > 0, f"{name} present")
+    est, gt = tum_lines("trajectory.tum"), tum_lines("ground_truth.tum")
+    check(len(est) > 1000 and len(gt) > 1000, f"trajectories of more than 1000 poses ({len(est)} estimated, {len(gt)} true)")
+    with open(path("map.png"), "rb") as f:
+        check(f.read(8) == b"\x89PNG\r\n\x1a\n", "map.png is a PNG")
+    dopt = subprocess.run([os.path.join(bin_dir, "explorb-dopt"), path("pose_graph.g2o")], capture_output=True, text=True)
+    check(dopt.returncode == 0, f"pose_graph.g2o reads back (explorb-dopt: {dopt.stdout.strip().splitlines()[:1]} {dopt.stderr.strip()})")
+    if robot:
+        check(robot["end_reason"] == "route_done", f"robot.json end_reason route_done (got {robot['end_reason']})")
+        check(robot["frames_lost"] == 0, f"tracking never LOST (frames_lost {robot['frames_lost']})")
+        check(robot["waypoints_reached"] == robot["waypoints"], f"every waypoint reached ({robot['waypoints_reached']} of {robot['waypoints']})")
+        check(robot["loop_closures"] >= 1, f"at least one loop closed (got {robot['loop_closures']})")
+    if sim:
+        check(sim["collisions"] == 0, f"no collision (sim.json collisions {sim['collisions']})")
+    if metrics:
+        ate = (metrics.get("ate") or {}).get("rmse_m")
+        check(ate is not None and ate < 0.05, f"ATE RMSE under 5 cm (got {ate})")
+    timing = load_json("timing.json")
+    if timing:
+        mc = [t for t in timing["tasks"] if t["name"] == "motor_control"][0]
+        check(mc["runs"] > 1000 and mc["deadline_misses"] == 0 and mc["overruns"] == 0 and mc["skipped"] == 0,
+              f"motor_control: no deadline miss, overrun or skipped release ({mc})")
+else:
+    killed_at, noticed_at = float(sys.argv[5]), float(sys.argv[6])
+    delay = noticed_at - killed_at
+    check(delay <= 1.0, f"noticed within a second of the kill ({delay:.2f} s)")
+    if what == "kill_simulator":
+        check(rc == 3, f"mission exit code 3, the mission failed (got {rc})")
+        if robot:
+            check(robot["end_reason"] == "simulator_lost", f"robot.json end_reason simulator_lost (got {robot['end_reason']})")
+            check(robot.get("drives_stopped") is True, f"robot.json: drives commanded to zero and disabled ({robot.get('drives_stopped')})")
+        check(os.path.isfile(path("trajectory.tum")), "trajectory.tum written")
+    else:
+        check(rc == 1, f"mission exit code 1, explorb was killed (got {rc})")
+        if sim:
+            check(sim["end_reason"] == "robot_lost", f"sim.json end_reason robot_lost (got {sim['end_reason']})")
+        gt = tum_lines("ground_truth.tum")
+        lost_at = sim.get("robot_lost_at_s") if sim else None
+        check(lost_at is not None, f"sim.json robot_lost_at_s ({lost_at})")
+        if gt and lost_at is not None:
+            after = [r for r in gt if r[0] >= lost_at]  # the drives stop within 250 ms of the last command
+            moved = math.hypot(after[-1][1] - after[0][1], after[-1][2] - after[0][2]) if after else None
+            check(moved is not None and moved < 0.05, f"the base stopped: {moved} m moved after the robot was lost")
+    if metrics:
+        files = metrics.get("files", {})
+        gone = "robot.json" if what == "kill_robot" else "sim.json"
+        check(files.get(gone) == "missing", f"metrics.json says {gone} is missing ({files.get(gone)})")
+
+print("PASS" if not failures else f"{len(failures)} check(s) failed")
+sys.exit(0 if not failures else 1)
