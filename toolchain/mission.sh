@@ -140,6 +140,11 @@ if [[ -n "$robot_pid" ]]; then
   wait "$robot_pid"; robot_rc=$?; robot_pid=""
 fi
 if [[ -n "$sim_pid" ]]; then
+  # explorb ended: its drives were disabled (or, if it died, they stop by themselves and the
+  # simulator notices the silent bus within 0.5 s and ends on its own, saying so in sim.json).
+  if ((robot_rc > 128)); then
+    for _ in $(seq 1 30); do kill -0 "$sim_pid" 2>/dev/null || break; sleep 0.1; done
+  fi
   kill -INT "$sim_pid" 2>/dev/null
   wait "$sim_pid"; sim_rc=$?; sim_pid=""
 fi

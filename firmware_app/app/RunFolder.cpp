@@ -1,5 +1,7 @@
 #include "firmware_app/app/RunFolder.hpp"
 
+#include <sys/resource.h>
+
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -67,6 +69,10 @@ std::string robotJson(const Deployment& d, const RunSummary& r) {
   field("end_reason", "\"" + r.endReason + "\"");
   field("wall_time_s", number(r.wallTimeS));
   field("sim_time_s", number(r.simTimeS));
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  field("cpu_s", number(static_cast<double>(u.ru_utime.tv_sec + u.ru_stime.tv_sec) +
+                        1e-6 * static_cast<double>(u.ru_utime.tv_usec + u.ru_stime.tv_usec)));
   field("frames", std::to_string(c.frames.load()));
   field("frames_tracked", std::to_string(c.tracked.load()));
   field("frames_lost", std::to_string(c.lost.load()));

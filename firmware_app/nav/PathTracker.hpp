@@ -28,11 +28,11 @@ struct TrackerOptions {
   double maxLinearAccel{0.7};    // m/s^2, both ways in normal tracking (stops for safety are immediate)
   double maxAngularAccel{0.7};   // rad/s^2
   double lookahead{0.4};         // m of path ahead of the progress point
-  // Corners are driven as arcs, turning in place only for a heading error above 75 deg: a robot
+  // Corners are driven as arcs, turning in place only for a heading error above 100 deg: a robot
   // that stopped and turned on the spot next to a white wall (the house's route) gave the visual
   // SLAM too little to track and it slipped 13 cm (ATE 6-8 cm over the loop); arcs keep texture
   // and parallax in view (ATE 0.9 cm).
-  double turnInPlace{1.3};       // rad of heading error above which v = 0 ...
+  double turnInPlace{1.75};      // rad of heading error above which v = 0 (100 deg: a 90 deg corner is an arc) ...
   double turnInPlaceExit{0.6};   // ... until it is below this (hysteresis)
   double headingGain{1.5};       // rad/s per rad when turning in place
   double goalTolerance{0.28};    // m

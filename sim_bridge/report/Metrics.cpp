@@ -1,7 +1,6 @@
 #include "sim_bridge/report/Metrics.hpp"
 
 #include <algorithm>
-#include <cassert>
 #include <cmath>
 #include <limits>
 #include <utility>
@@ -10,37 +9,6 @@
 namespace explorb::report {
 namespace {
 
-using slam::tum::StampedPose;
-
-// The position pairs (reference, estimate) absoluteTrajectoryError associates, by its rule:
-// every pair within maxDifference, closest first, each pose used once. Repeated here because
-// Ate.hpp returns only the statistics after alignment; the pair counts are asserted to agree.
-std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>> associate(std::vector<StampedPose> reference,
-                                                                   const std::vector<StampedPose>& estimate,
-                                                                   double maxDifference) {
-  std::sort(reference.begin(), reference.end(), [](const auto& a, const auto& b) { return a.stamp < b.stamp; });
-  struct Candidate {
-    double dt;
-    std::size_t ref, est;
-  };
-  std::vector<Candidate> candidates;
-  for (std::size_t e = 0; e < estimate.size(); ++e) {
-    const auto lo = std::lower_bound(reference.begin(), reference.end(), estimate[e].stamp - maxDifference,
-                                     [](const StampedPose& p, double t) { return p.stamp < t; });
-    for (auto it = lo; it != reference.end() && it->stamp <= estimate[e].stamp + maxDifference; ++it) {
-      candidates.push_back({std::fabs(it->stamp - estimate[e].stamp), static_cast<std::size_t>(it - reference.begin()), e});
-    }
-  }
-  std::sort(candidates.begin(), candidates.end(), [](const Candidate& a, const Candidate& b) { return a.dt < b.dt; });
-  std::vector<bool> refUsed(reference.size()), estUsed(estimate.size());
-  std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>> pairs;
-  for (const Candidate& c : candidates) {
-    if (refUsed[c.ref] || estUsed[c.est]) continue;
-    refUsed[c.ref] = estUsed[c.est] = true;
-    pairs.emplace_back(reference[c.ref].pose.translation(), estimate[c.est].pose.translation());
-  }
-  return pairs;
-}
 
 json::Value count(std::size_t n) { return json::Value::number(static_cast<double>(n)); }
 
@@ -66,11 +34,7 @@ TrajectoryErrors trajectoryErrors(const RunFolder& run) {
     return out;
   }
   out.ate = std::get<slam::eval::AteResult>(ate);
-  const auto pairs = associate(run.groundTruth, run.estimate, kMaxStampDifference);
-  double sum2 = 0;
-  for (const auto& [r, e] : pairs) sum2 += (r - e).squaredNorm();
-  assert(pairs.size() == out.ate->pairs && "the association here must stay Ate.cpp's");
-  out.unalignedRmse = std::sqrt(sum2 / static_cast<double>(pairs.size()));
+  out.unalignedRmse = out.ate->unalignedRmse;
   return out;
 }
 

@@ -10,6 +10,8 @@
 // simulation itself (a long render, during which a master on rt/clock has nothing to answer) is not
 // taken for a lost robot. With --run-dir the simulator's part of the run folder is written
 // (RunFolder): ground_truth.tum during the run, sim.json at the end, whatever ended it.
+#include <sys/resource.h>
+
 #include <algorithm>
 #include <atomic>
 #include <chrono>
@@ -37,6 +39,7 @@ extern "C" void onSignal(int) { gStop.store(true); }
 
 using WallClock = std::chrono::steady_clock;
 constexpr auto kRobotLostAfter = std::chrono::milliseconds(500);  // wall time without a CAN frame
+constexpr double kAfterLossS = 1.0;  // sim seconds the world runs on after the robot was lost
 
 double secondsSince(WallClock::time_point t0) {
   return std::chrono::duration<double>(WallClock::now() - t0).count();
@@ -55,6 +58,13 @@ const char* nameOf(EndReason r) {
 }
 
 // What sim.json records about a finished run.
+// CPU time of this process so far (user + system), s.
+double processCpuSeconds() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return static_cast<double>(u.ru_utime.tv_sec + u.ru_stime.tv_sec) + 1e-6 * static_cast<double>(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
+}
+
 struct RunSummary {
   std::string world;
   double simS{0}, wallS{0}, rtfRequested{0};  // rtf 0: as fast as possible
@@ -118,10 +128,10 @@ class RunFolder {
     std::fprintf(f.get(),
                  "{\n  \"world\": %s,\n  \"sim_time_s\": %.3f,\n  \"wall_time_s\": %.3f,\n  \"rtf\": %.3f,\n"
                  "  \"rtf_requested\": %.3f,\n  \"collisions\": %llu,\n  \"distance_m\": %.3f,\n  \"frames\": %llu,\n"
-                 "  \"scans\": %llu,\n  \"end_reason\": \"%s\",\n  \"robot_lost_at_s\": %s\n}\n",
+                 "  \"scans\": %llu,\n  \"end_reason\": \"%s\",\n  \"robot_lost_at_s\": %s,\n  \"cpu_s\": %.1f\n}\n",
                  jsonString(s.world).c_str(), s.simS, s.wallS, s.wallS > 0 ? s.simS / s.wallS : 0.0, s.rtfRequested,
                  static_cast<unsigned long long>(s.collisions), s.distanceM, static_cast<unsigned long long>(s.frames),
-                 static_cast<unsigned long long>(s.scans), nameOf(s.end), lostAt);
+                 static_cast<unsigned long long>(s.scans), nameOf(s.end), lostAt, processCpuSeconds());
     const bool jsonOk = std::ferror(f.get()) == 0;
     if (std::fclose(f.release()) != 0 || !jsonOk) return "writing " + partOf(json).string() + " failed";
     return moveIntoPlace(json);
@@ -192,9 +202,10 @@ class LiveRun {
       if (!serveUntilDue()) {
         lostAtS_ = rt::toSeconds(sim_.now());
         std::fprintf(stderr, "robot lost: no CAN traffic from the master for 0.5 s at sim t=%.3f s\n", *lostAtS_);
-        sim_.command(0, 0);  // the drives' watchdog stops the wheels too
-        return EndReason::RobotLost;
       }
+      // After the loss the world runs on for kAfterLossS, so the run folder shows the drives'
+      // own watchdog stopping the wheels (250 ms after the master's last frame).
+      if (lostAtS_ && rt::toSeconds(sim_.now()) >= *lostAtS_ + kAfterLossS) return EndReason::RobotLost;
       commandBase(due);
       publish(due);
     }
@@ -237,7 +248,7 @@ class LiveRun {
       }
       if (wheels_) {
         wheels_->step(sim_.now() - rt::fromSeconds(std::max(0.0, aheadS) * o_.realTimeFactor));
-        if (watch_.lost(wheels_->lastHeard(), WallClock::now())) return false;
+        if (!lostAtS_ && watch_.lost(wheels_->lastHeard(), WallClock::now())) return false;
       }
       if (timeout <= 0 || gStop.load()) return true;
     }

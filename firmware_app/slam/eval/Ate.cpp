@@ -50,8 +50,9 @@ std::variant<AteResult, std::string> absoluteTrajectoryError(const std::vector<t
   out.alignment = fitRigid(est, ref).T;
   std::vector<double> errors;
   errors.reserve(pairs.size());
-  double sum = 0, sum2 = 0;
+  double sum = 0, sum2 = 0, unaligned2 = 0;
   for (const auto& [r, e] : pairs) {
+    unaligned2 += (r - e).squaredNorm();
     const double err = (r - out.alignment * e).norm();
     errors.push_back(err);
     sum += err;
@@ -60,6 +61,7 @@ std::variant<AteResult, std::string> absoluteTrajectoryError(const std::vector<t
   std::sort(errors.begin(), errors.end());
   out.pairs = pairs.size();
   out.rmse = std::sqrt(sum2 / static_cast<double>(errors.size()));
+  out.unalignedRmse = std::sqrt(unaligned2 / static_cast<double>(errors.size()));
   out.mean = sum / static_cast<double>(errors.size());
   out.median = errors[errors.size() / 2];
   out.max = errors.back();
