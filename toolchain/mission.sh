@@ -19,7 +19,7 @@ root="$(cd "$(dirname "$0")/.." && pwd)"
 
 world="" rtf="" route="" out="" domain="${EXPLORB_DOMAIN:-0}" bin="$root/build/bin" watch=auto duration=0
 pose=(0 0 0) ports=(20000 20001)
-usage() { sed -n '6,8p' "$0" | sed 's/^# \{0,3\}//'; }
+usage() { sed -n '6,9p' "$0" | sed 's/^# \{0,3\}//'; }
 while (($#)); do
   case "$1" in
     house|bookstore|procedural) world="$1" ;;
@@ -89,7 +89,7 @@ echo "run folder: $out"
 
 sim_pid="" robot_pid="" watch_pid="" tail_pid=""
 stop_helpers() {  # the watch, and the progress pipe with its children
-  for p in $watch_pid $tail_pid; do pkill -P "$p" 2>/dev/null; kill "$p" 2>/dev/null; wait "$p" 2>/dev/null; done
+  for p in $watch_pid $tail_pid; do pkill -P "$p" 2>/dev/null; kill "$p" 2>/dev/null; { wait "$p"; } 2>/dev/null; done
   watch_pid="" tail_pid=""
 }
 cleanup() {

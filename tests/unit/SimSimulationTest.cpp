@@ -127,13 +127,15 @@ TEST(SimCommandLine, OptionsAndTheirErrors) {
   EXPECT_EQ(o.sim.camera.noiseA, 0.0) << "--noise off holds whatever order --camera comes in";
   EXPECT_EQ(o.sim.lidar.sigma, 0.0);
 
-  EXPECT_EQ(parseError({}), "a command is required (render, run or drive)");
-  EXPECT_EQ(parseError({"fly"}), "unknown command 'fly' (expected render, run or drive)");
+  EXPECT_EQ(parseError({}), "a command is required (render, run, drive or route)");
+  EXPECT_EQ(parseError({"fly"}), "unknown command 'fly' (expected render, run, drive or route)");
   EXPECT_EQ(parseError({"render", "--pose", "1", "two", "3", "--out", "x"}), "bad value for --pose: expected --pose X Y YAW (m, m, rad)");
   EXPECT_EQ(parseError({"render", "--rtf", "1", "--out", "x"}), "--rtf does not apply to render");
   EXPECT_EQ(parseError({"run", "--rtf", "-1"}), "bad value for --rtf: expected --rtf R (0.01..100, or 0 for as fast as possible)");
   EXPECT_EQ(parseError({"run", "--domain"}), "--domain expects a value: --domain N (0..232)");
   EXPECT_EQ(parseError({"drive"}), "--out DIR is required for drive");
+  EXPECT_EQ(parseError({"route"}), "--out DIR is required for route");
+  EXPECT_EQ(parseError({"route", "--rtf", "1", "--out", "r.txt"}), "--rtf does not apply to route");
   EXPECT_EQ(parseError({"run", "--bogus"}), "unknown option '--bogus'");
 }
 

@@ -19,6 +19,11 @@ add_test(NAME sim_render_outputs COMMAND ${CMAKE_COMMAND} -DDIR=${SCRATCH}/proce
 set_tests_properties(sim_render_outputs PROPERTIES DEPENDS sim_render_procedural)
 set_tests_properties(sim_render_procedural sim_render_house sim_render_missing_world sim_render_bad_pose sim_render_outputs
                      PROPERTIES LABELS integration TIMEOUT 120)
+# explorb-sim route: the procedural world's mission route (the figure-eight's 16 waypoints).
+add_test(NAME sim_route_procedural COMMAND ${CMAKE_COMMAND}
+         "-DCMD=${SIM}|route|--world|procedural|--out|${CMAKE_CURRENT_BINARY_DIR}/eight.txt" -DEXPECT_EXIT=0
+         "-DEXPECT_OUTPUT=16 waypoints written to .*eight.txt" -P ${EXPECT})
+set_tests_properties(sim_route_procedural PROPERTIES LABELS integration TIMEOUT 60)
 # A clone without ../shared has no AWS worlds: the house test says so and is skipped, not failed.
 set_tests_properties(sim_render_house PROPERTIES SKIP_REGULAR_EXPRESSION "no AWS worlds under")
 
