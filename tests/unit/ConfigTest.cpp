@@ -56,6 +56,16 @@ TEST(Config, ShippedFileIsValidAndHoldsTheDefaults) {
   EXPECT_EQ(o.demo.payloadKiB, d.demo.payloadKiB);
 }
 
+TEST(Config, ShippedSimulationFileIsValid) {
+  const auto r = loadConfigFile(std::string(EXPLORB_SOURCE_DIR) + "/firmware_app/config/explorb-sim.yaml");
+  ASSERT_TRUE(std::holds_alternative<Options>(r)) << std::get<ConfigError>(r).message;
+  const Options& o = std::get<Options>(r);
+  EXPECT_EQ(o.can.transport, "udp");
+  EXPECT_TRUE(o.slam.enabled);
+  EXPECT_EQ(o.clock.source, "rt_clock");
+  EXPECT_EQ(o.mission.mode, "route");
+}
+
 TEST(Config, UnknownSectionAndKeyAreNamedWithTheAlternatives) {
   EXPECT_EQ(errorOf("rum: {duration_s: 1}\n"),
             "test.yaml: unknown section 'rum'; expected one of: run, realtime, dds, can, slam, clock, mission, demo");
