@@ -163,7 +163,7 @@ int main(int argc, char** argv) {
   }
   bool pass = true;
   std::cout << "checks:\n";
-  for (const Check& c : selfChecks(deployment, options.run.durationS)) {
+  for (const Check& c : selfChecks(deployment, deployment.ranSeconds())) {
     std::cout << "  " << (c.ok ? "[ ok ] " : "[FAIL] ") << c.what << "\n";
     pass = pass && c.ok;
   }

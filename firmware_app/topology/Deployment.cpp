@@ -50,7 +50,9 @@ std::string Deployment::start() {
     return "the task table lacks a task the deployment binds";
   }
   scheduler_->setOverrunHook({&Deployment::onOverrun, this});
-  return scheduler_->start();
+  std::string err = scheduler_->start();
+  startedAt_ = rt::monotonicNow();
+  return err;
 }
 
 rt::StepResult Deployment::startDds() {
@@ -263,6 +265,7 @@ void Deployment::stop() noexcept {
   }
   if (localMapping_) localMapping_->interrupt().store(true);  // a BA in progress ends after its iteration
   if (loopClosing_) loopClosing_->interrupt().store(true);
+  if (scheduler_->running()) stoppedAt_ = rt::monotonicNow();
   scheduler_->stop();
   if (motor_ && motor_->active()) {  // zero and shutdown before the bus closes
     motor_->stopDrives();

@@ -43,6 +43,8 @@ class Deployment {
   // Process start-up steps, then the workers. Returns an error text, empty on success.
   [[nodiscard]] std::string start();
   void stop() noexcept;
+  // After stop(): how long the workers ran (s), from start() to stop() (which lets the base settle first).
+  [[nodiscard]] double ranSeconds() const noexcept { return rt::toSeconds(stoppedAt_ - startedAt_); }
   // After stop(): whether the drives were commanded to zero and disabled (false without drives).
   [[nodiscard]] bool drivesStopped() const noexcept { return drivesStopped_; }
 
@@ -114,6 +116,7 @@ class Deployment {
   rt::MpmcQueue<OverrunEvent> overruns_{64};
   std::atomic<std::uint64_t> overrunsLost_{0};
   bool drivesStopped_{false};
+  rt::Nanos startedAt_{0}, stoppedAt_{0};
 };
 
 }  // namespace explorb::app
