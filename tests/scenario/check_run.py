@@ -72,7 +72,7 @@ if what == "loop":
         check(sim["collisions"] == 0, f"no collision (sim.json collisions {sim['collisions']})")
     if metrics:
         ate = (metrics.get("ate") or {}).get("rmse_m")
-        # Issue 9 asks for 5 cm. Measured on this loop: 0.9, 3.9 and 4.6 cm; the spread is one slip of
+        # Issue 9 asks for 5 cm. Measured on this loop: 0.9, 1.5, 3.9 and 4.6 cm; the spread is one slip of
         # the tracking at the first corner (the floor's planks repeat across the heading there, and
         # the pose can slide by one plank). Bounded at 8 cm so the test does not flake on it; the
         # README and the closing note say the 5 cm is not met with margin.
