@@ -15,18 +15,13 @@ namespace {
 
 constexpr double kStuckAfterS = 20;  // sim seconds without getting closer to the goal
 
-PathPlanner plannerFor(const LoadedWorld& world, const SimSettings& settings) {
-  return PathPlanner(rasteriseCollision(world.world, {0.05F, 0.15F, 0.25F, 0.35F, 0.45F}, 0.05F),
-                     PlannerOptions{settings.limits.footprintRadius});
-}
-
 }  // namespace
 
 // The waypoints only (not the planned legs: the robot plans its own), written through FILE.part.
 int routeCommand(const SimOptions& o, const LoadedWorld& world) {
   std::vector<Point2> waypoints;
   if (o.path.empty()) {
-    waypoints = figureEight(o.sim.start, plannerFor(world, o.sim));
+    waypoints = figureEight(o.sim.start, scriptPlanner(world.world, o.sim.limits.footprintRadius));
     if (waypoints.empty()) {
       std::fprintf(stderr, "explorb-sim: no figure-eight fits around the start (%.2f, %.2f)\n", o.sim.start.x, o.sim.start.y);
       return 1;
@@ -60,7 +55,7 @@ int driveCommand(const SimOptions& o, const LoadedWorld& world) {
   SimSettings settings = o.sim;
   settings.scanHz = 0;       // the dataset is the camera's
   settings.clockHz = 100;    // the path follower's rate
-  const PathPlanner planner = plannerFor(world, settings);
+  const PathPlanner planner = scriptPlanner(world.world, settings.limits.footprintRadius);
   const BasePose& start = settings.start;
   auto planned = scriptedRoute(o.path, start, planner);
   if (auto* e = std::get_if<std::string>(&planned)) {

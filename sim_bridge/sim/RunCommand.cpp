@@ -190,8 +190,7 @@ class LiveRun {
 };
 
 std::variant<std::unique_ptr<PathFollower>, std::string> openScript(const SimOptions& o, const LoadedWorld& world) {
-  const PathPlanner planner(rasteriseCollision(world.world, {0.05F, 0.15F, 0.25F, 0.35F, 0.45F}, 0.05F),
-                            PlannerOptions{o.sim.limits.footprintRadius});
+  const PathPlanner planner = scriptPlanner(world.world, o.sim.limits.footprintRadius);
   auto planned = scriptedRoute(o.path, o.sim.start, planner);
   if (auto* e = std::get_if<std::string>(&planned)) return *e;
   return std::make_unique<PathFollower>(std::get<std::vector<Point2>>(planned),

@@ -16,6 +16,10 @@ std::variant<std::vector<Point2>, std::string> loadWaypoints(const std::string& 
   return out;
 }
 
+PathPlanner scriptPlanner(const World& world, double footprintRadius) {
+  return PathPlanner(rasteriseCollision(world, {0.05F, 0.15F, 0.25F, 0.35F, 0.45F}, 0.05F), PlannerOptions{footprintRadius});
+}
+
 std::vector<Point2> figureEight(const BasePose& start, const PathPlanner& planner) {
   const double c = std::cos(start.yaw), s = std::sin(start.yaw);
   for (const double a : {1.2, 0.9, 0.6}) {  // half the length of the eight, m

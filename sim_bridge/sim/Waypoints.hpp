@@ -8,6 +8,7 @@
 
 #include "sim_bridge/motion/PathPlanner.hpp"
 #include "sim_bridge/world/BasePose.hpp"
+#include "sim_bridge/world/FreeSpace.hpp"
 
 namespace explorb::sim {
 
@@ -20,6 +21,9 @@ std::variant<std::vector<Point2>, std::string> loadWaypoints(const std::string& 
 std::variant<std::vector<Point2>, std::string> scriptedRoute(const std::string& path, const BasePose& start,
                                                              const PathPlanner& planner);
 double routeLength(const std::vector<Point2>& route);
+
+// The scripted drives' planner: the world's collision geometry cut at the base's heights, 5 cm cells.
+PathPlanner scriptPlanner(const World& world, double footprintRadius);
 
 // Two loops, left then right, through the start, along its heading: the largest of a few sizes
 // whose every waypoint keeps a safe clearance; empty when not even the smallest fits.
