@@ -71,6 +71,8 @@ const std::vector<Entry>& schema() {
       {"slam", "cy", Kind::Number, 0, 1e5, "px", [](Options& o, double v) { o.slam.cy = v; }},
       {"slam", "vocabulary", Kind::Text, 0, 4096, "characters (a file path, or none)", nullptr,
        [](Options& o, const std::string& v) { o.slam.vocabulary = v; }},
+      {"slam", "wheel_odometry", Kind::Bool, 0, 1, "",
+       [](Options& o, double v) { o.slam.wheelOdometry = v != 0.0; }},
       {"clock", "source", Kind::Choice, 0, 16, "monotonic|rt_clock", nullptr,
        [](Options& o, const std::string& v) { o.clock.source = v; }},
       {"clock", "lost_after_s", Kind::Number, 0.1, 60, "s", [](Options& o, double v) { o.clock.lostAfterS = v; }},

@@ -58,6 +58,8 @@ struct SlamOptions {
   double fx{525}, fy{525}, cx{319.5}, cy{239.5};  // slam.fx, .fy, .cx, .cy: the camera's pinhole (px)
   std::string vocabulary;  // slam.vocabulary: the ORB vocabulary file; empty: the shipped one; none: no
                            // place recognition (no relocalisation, no loop closing)
+  bool wheelOdometry{true};  // slam.wheel_odometry: the drives' odometry predicts, constrains and gates
+                             // tracking (slam/tracking/OdometryPrior.hpp) when the drives run
 };
 
 struct DemoOptions {

@@ -33,6 +33,9 @@ slam:
   fy: 525
   cx: 319.5
   cy: 239.5
+  wheel_odometry: true     # the drives' wheel odometry predicts each frame's pose, constrains it in the pose
+                           # optimisation and refuses a visual pose that disagrees; a view that does not
+                           # track coasts on it for 1 s before LOST (only when the drives run)
 clock:
   source: monotonic        # monotonic (on the robot) | rt_clock: follow the simulator's rt/clock (ROS use_sim_time):
                            # the mission, the drives' CANopen timing and every stamp run in simulation time;

@@ -32,7 +32,7 @@ void MotorControlTask::run(const rt::TaskContext& ctx) noexcept {
   s.odometry = controller_.odometry();
   s.counters = controller_.counters();
   s.bus = bus_->status();
-  odometry_.publish(StampedOdometry{now, s.odometry});
+  for (auto& m : odometry_) m.publish(StampedOdometry{now, s.odometry});
   status_.publish(std::move(s));
 }
 

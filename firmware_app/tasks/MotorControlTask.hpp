@@ -7,10 +7,13 @@
 // Without a bus (can.transport none, or the drives not configured) it idles. If its own cycle
 // overruns the budget `kOverrunsToStop` times in a row, it holds a quick stop for good (SPEC
 // section 8: repeated overruns of motor_control stop the robot); a restart releases it.
+#include <array>
 #include <atomic>
+#include <cstdint>
 
 #include "drivers/can/device/BaseController.hpp"
 #include "drivers/can/transport/Transport.hpp"
+#include "firmware_app/tasks/OdometryHistory.hpp"
 #include "realtime/queues/Mailbox.hpp"
 #include "realtime/sched/Task.hpp"
 #include "realtime/time/Clock.hpp"
@@ -27,10 +30,8 @@ struct MotorStatus {
   bool overrunStop{false};  // stopped for good: the cycle overran its budget kOverrunsToStop times in a row
 };
 
-struct StampedOdometry {
-  rt::Nanos stamp{0};
-  can::Odometry odometry;
-};
+// The tasks that read the wheel odometry, each through its own latest-wins mailbox.
+enum class OdometryReader : std::uint8_t { Navigation, Tracking };
 
 class MotorControlTask final : public rt::Runnable {
  public:
@@ -47,8 +48,10 @@ class MotorControlTask final : public rt::Runnable {
   void command(const can::VelocityCommand& c) noexcept { commands_.publish(c); }
   // Any one reader thread: the newest status since the last call.
   [[nodiscard]] bool status(MotorStatus& out) noexcept { return status_.take(out); }
-  // Another reader thread (navigation): the newest wheel odometry, stamped with the protocol clock.
-  [[nodiscard]] bool odometry(StampedOdometry& out) noexcept { return odometry_.take(out); }
+  // One thread per reader: the newest wheel odometry since its last call, stamped with the protocol clock.
+  [[nodiscard]] bool odometry(OdometryReader r, StampedOdometry& out) noexcept {
+    return odometry_[static_cast<std::size_t>(r)].take(out);
+  }
   [[nodiscard]] bool active() const noexcept { return bus_ != nullptr; }
 
   void run(const rt::TaskContext& ctx) noexcept override;
@@ -62,7 +65,7 @@ class MotorControlTask final : public rt::Runnable {
   can::BaseController controller_;
   rt::Mailbox<can::VelocityCommand> commands_;
   rt::Mailbox<MotorStatus> status_;
-  rt::Mailbox<StampedOdometry> odometry_;
+  std::array<rt::Mailbox<StampedOdometry>, 2> odometry_;
   can::VelocityCommand command_;
   can::FrameBuffer out_;
   rt::Nanos budget_;

@@ -40,36 +40,13 @@ void NavigationTask::finish(MissionEnd why) noexcept {
   if (ended() == MissionEnd::None) end_.store(static_cast<std::uint8_t>(why), std::memory_order_release);
 }
 
-bool NavigationTask::odometryAt(rt::Nanos t, can::Odometry& out) const noexcept {
-  if (odometryCount_ == 0) return false;
-  const auto at = [&](std::size_t i) -> const StampedOdometry& { return odometry_[i % kOdometryHistory]; };
-  const std::size_t first = odometryCount_ > kOdometryHistory ? odometryCount_ - kOdometryHistory : 0;
-  out = at(odometryCount_ - 1).odometry;  // newer than the history: the newest
-  for (std::size_t i = odometryCount_ - 1; i > first; --i) {
-    const StampedOdometry& b = at(i);
-    const StampedOdometry& a = at(i - 1);
-    if (t > b.stamp) break;
-    if (t >= a.stamp) {  // between two samples: linear (yaw unwrapped across +-pi)
-      const double f = b.stamp > a.stamp ? static_cast<double>(t - a.stamp) / static_cast<double>(b.stamp - a.stamp) : 0.0;
-      const double dyaw = std::remainder(b.odometry.yaw - a.odometry.yaw, 2 * M_PI);
-      out = a.odometry;
-      out.x += f * (b.odometry.x - a.odometry.x);
-      out.y += f * (b.odometry.y - a.odometry.y);
-      out.yaw += f * dyaw;
-      return true;
-    }
-    out = a.odometry;  // older than the history: the oldest
-  }
-  return true;
-}
-
 nav::Velocity NavigationTask::lookAround(rt::Nanos now) noexcept {
   const bool ok = havePose_ && pose_.state == static_cast<int>(slam::TrackingState::Ok);
   can::Odometry o0, o;
   if (ok) {
     initialised_ = true;
-    if (odometryAt(pose_.stamp, o)) {
-      o0 = firstOdometry_.odometry;
+    if (odometry_.at(pose_.stamp, o)) {
+      o0 = odometry_.first().odometry;
       // The start pose moved by the odometry from the first sample (standing still) to the frame.
       const double c0 = std::cos(o0.yaw), s0 = std::sin(o0.yaw);
       const double dx = c0 * (o.x - o0.x) + s0 * (o.y - o0.y), dy = -s0 * (o.x - o0.x) + c0 * (o.y - o0.y);
@@ -79,8 +56,8 @@ nav::Velocity NavigationTask::lookAround(rt::Nanos now) noexcept {
     }
     return {0, 0};
   }
-  if (odometryCount_ == 0) return {0, 0};
-  const double yaw = odometry_[(odometryCount_ - 1) % kOdometryHistory].odometry.yaw;
+  if (odometry_.empty()) return {0, 0};
+  const double yaw = odometry_.newest().odometry.yaw;
   if (turning_) {
     const double step = std::abs(std::remainder(yaw - turnFrom_, 2 * M_PI));
     if (step < kLookStep) return {0, kLookSpeed};
@@ -103,10 +80,7 @@ nav::Velocity NavigationTask::lookAround(rt::Nanos now) noexcept {
 void NavigationTask::run(const rt::TaskContext&) noexcept {
   const rt::Nanos now = clock_.now();
   if (tracking_.latestPose(pose_)) havePose_ = true;
-  if (StampedOdometry o; motor_.odometry(o)) {
-    if (odometryCount_ == 0) firstOdometry_ = o;
-    odometry_[odometryCount_++ % kOdometryHistory] = o;
-  }
+  if (StampedOdometry o; motor_.odometry(OdometryReader::Navigation, o)) odometry_.push(o);
   if (scans_ != nullptr && scans_->latest(scan_)) haveScan_ = true;
   if (const auto stop = static_cast<MissionEnd>(stopRequest_.load(std::memory_order_relaxed)); stop != MissionEnd::None) {
     finish(stop);

@@ -21,6 +21,7 @@
 #include "drivers/sensors/ScanInput.hpp"
 #include "firmware_app/nav/RouteFollower.hpp"
 #include "firmware_app/tasks/MotorControlTask.hpp"
+#include "firmware_app/tasks/OdometryHistory.hpp"
 #include "firmware_app/tasks/SlamTasks.hpp"
 #include "realtime/queues/Mailbox.hpp"
 #include "realtime/time/Clock.hpp"
@@ -79,7 +80,6 @@ class NavigationTask final : public rt::Runnable {
   void finish(MissionEnd why) noexcept;
   // Before the first tracked frame: the look-around turn's command; sets origin_ once tracking started.
   nav::Velocity lookAround(rt::Nanos now) noexcept;
-  [[nodiscard]] bool odometryAt(rt::Nanos t, can::Odometry& out) const noexcept;
 
   TrackingTask& tracking_;
   sensors::ScanInput* scans_;
@@ -91,10 +91,7 @@ class NavigationTask final : public rt::Runnable {
   bool initialised_{false}, turning_{false};
   double turnFrom_{0}, turned_{0};
   rt::Nanos pauseUntil_{0};
-  static constexpr std::size_t kOdometryHistory = 64;  // 3 s at 20 Hz
-  std::array<StampedOdometry, kOdometryHistory> odometry_{};
-  std::size_t odometryCount_{0};
-  StampedOdometry firstOdometry_;  // standing still at the start pose
+  OdometryHistory odometry_;  // its first sample: standing still at the start pose
   PoseEstimate pose_;
   sensors::LaserScan scan_;
   bool havePose_{false}, haveScan_{false};

@@ -5,10 +5,12 @@
 namespace explorb::app {
 
 TrackingTask::TrackingTask(sensors::CameraInput* in, const slam::RgbdCamera& cam, int width, int height, const TrackingLinks& links,
-                           const slam::Vocabulary* vocabulary)
+                           const slam::Vocabulary* vocabulary, const slam::TrackerOptions& options,
+                           MotorControlTask* odometry)
     : in_(in),
+      motor_(odometry),
       orb_(slam::OrbOptions{}, width, height),
-      tracker_(cam, orb_.scales(), orb_.invSigma2(), slam::TrackerOptions{}, vocabulary),
+      tracker_(cam, orb_.scales(), orb_.invSigma2(), options, vocabulary),
       gray_(height, width, CV_8UC1),
       links_(links) {
   recorded_.reserve(kMaxRecordedFrames);
@@ -24,6 +26,16 @@ std::vector<std::pair<double, slam::SE3>> TrackingTask::trajectory() const {
     out.emplace_back(f.stamp, (Tcr * tracker_.map().keyframe(f.keyframe).Tcw).inverse());
   }
   return out;
+}
+
+bool TrackingTask::odometryAt(rt::Nanos stamp, slam::SE3& Twb) noexcept {
+  if (motor_ == nullptr) return false;
+  for (StampedOdometry o; motor_->odometry(OdometryReader::Tracking, o);) odometry_.push(o);
+  can::Odometry at;
+  // A frame further than 0.1 s from the odometry (the drives silent, a stale frame) goes without.
+  if (!odometry_.at(stamp, at, rt::fromSeconds(0.1))) return false;
+  Twb = slam::planarPose(at.x, at.y, at.yaw);
+  return true;
 }
 
 // A loop's result merged; then its global BA goes out in the same message.
@@ -73,15 +85,20 @@ void TrackingTask::run(const rt::TaskContext&) noexcept {
   const cv::Mat depth(h, w, CV_16UC1, f->depth.data());
   cv::cvtColor(rgb, gray_, cv::COLOR_RGB2GRAY);
   slam::buildFrame(orb_, gray_, depth, 1000.0, rt::toSeconds(f->stamp), frame_);  // depth in mm
+  const rt::Nanos stamp = f->stamp;
   f.reset();  // the camera's frame back to its pool before the tracking proper
-  const slam::TrackingResult r = tracker_.track(frame_);
+  slam::SE3 Twb;
+  const bool haveOdometry = odometryAt(stamp, Twb);
+  const slam::TrackingResult r = tracker_.track(frame_, haveOdometry ? &Twb : nullptr);
   counters_.frames.fetch_add(1, std::memory_order_relaxed);
+  if (r.coasting) counters_.coasted.fetch_add(1, std::memory_order_relaxed);
+  if (r.rejected) counters_.rejected.fetch_add(1, std::memory_order_relaxed);
   (r.state == slam::TrackingState::Ok     ? counters_.tracked
    : r.state == slam::TrackingState::Lost ? counters_.lost
                                           : counters_.waiting)
       .fetch_add(1, std::memory_order_relaxed);
   counters_.state.store(static_cast<int>(r.state), std::memory_order_relaxed);
-  pose_.publish(PoseEstimate{rt::fromSeconds(frame_.stamp), frame_.Tcw.inverse(), static_cast<int>(r.state)});
+  pose_.publish(PoseEstimate{stamp, frame_.Tcw.inverse(), static_cast<int>(r.state), r.coasting});
   if (r.state == slam::TrackingState::Ok) {
     const int ref = tracker_.referenceKeyframe();
     const slam::SE3 Tcr = frame_.Tcw * tracker_.map().keyframe(ref).Tcw.inverse();

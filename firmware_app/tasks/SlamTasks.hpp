@@ -1,8 +1,9 @@
 #pragma once
 // The SLAM's tasks (SPEC section 3), thin glue over the slam/ libraries:
 //   camera_input   (wq:dds_io)    DDS colour + depth paired into pooled frames, latest wins;
-//   tracking       (wq:tracking)  one run per frame: ORB features, Tracker::track, the keyframe
-//                                 decision; merges finished mapping work first;
+//   tracking       (wq:tracking)  one run per frame: ORB features, Tracker::track with the wheel
+//                                 odometry at the frame's stamp, the keyframe decision; merges
+//                                 finished mapping work first;
 //   local_mapping  (wq:mapping)   one run per keyframe: triangulation and local BA on its own copy
 //                                 of the keyframe's window (slam/mapping/LocalMapping.hpp);
 //   loop_closing   (wq:loop)      one run per loop candidate: verification and the essential
@@ -22,6 +23,8 @@
 #include "drivers/sensors/CameraInput.hpp"
 #include "firmware_app/slam/map/MapSnapshot.hpp"
 #include "firmware_app/slam/tracking/Tracker.hpp"
+#include "firmware_app/tasks/MotorControlTask.hpp"
+#include "firmware_app/tasks/OdometryHistory.hpp"
 #include "realtime/queues/Mailbox.hpp"
 #include "realtime/queues/ObjectPool.hpp"
 #include "realtime/queues/SpscQueue.hpp"
@@ -57,6 +60,7 @@ struct TrackingLinks {
 
 struct SlamCounters {
   std::atomic<std::uint64_t> frames{0}, tracked{0}, lost{0}, waiting{0};  // waiting: before initialisation
+  std::atomic<std::uint64_t> coasted{0}, rejected{0};  // tracked on the odometry alone; visual poses refused
   std::atomic<std::uint64_t> keyframes{0}, mapped{0}, mapPoints{0};
   std::atomic<std::uint64_t> relocalisations{0}, loopsClosed{0}, loopsRejected{0}, globalBas{0};
   std::atomic<int> state{0};  // slam::TrackingState
@@ -68,6 +72,7 @@ struct PoseEstimate {
   rt::Nanos stamp{0};  // the frame's stamp (sensor time)
   slam::SE3 Twc{slam::SE3::Identity()};  // camera (optical frame) in the SLAM's world: its first keyframe
   int state{0};        // slam::TrackingState of that frame
+  bool coasting{false};  // OK on the wheel odometry alone (LOST with odometry: Twc is its dead reckoning)
 };
 
 // Each tracked frame relative to its reference keyframe (ORB-SLAM2's SaveTrajectoryTUM), recorded
@@ -94,9 +99,11 @@ class CameraInputTask final : public rt::Runnable {
 
 class TrackingTask final : public rt::Runnable {
  public:
-  // Without a vocabulary: no relocalisation and no loops (the loop task then idles).
+  // Without a vocabulary: no relocalisation and no loops (the loop task then idles). `odometry`:
+  // the drives whose wheel odometry tracking uses (options.odometry), null: none.
   TrackingTask(sensors::CameraInput* in, const slam::RgbdCamera& cam, int width, int height, const TrackingLinks& links,
-               const slam::Vocabulary* vocabulary);
+               const slam::Vocabulary* vocabulary, const slam::TrackerOptions& options = {},
+               MotorControlTask* odometry = nullptr);
   void run(const rt::TaskContext& ctx) noexcept override;
   [[nodiscard]] const SlamCounters& counters() const noexcept { return counters_; }
   [[nodiscard]] const slam::Tracker& tracker() const noexcept { return tracker_; }  // after the workers stopped
@@ -110,7 +117,12 @@ class TrackingTask final : public rt::Runnable {
  private:
   void mergeLoopWork();
 
+  // base_link in the odometry frame at `stamp`, from the drives' recent odometry.
+  [[nodiscard]] bool odometryAt(rt::Nanos stamp, slam::SE3& Twb) noexcept;
+
   sensors::CameraInput* in_;
+  MotorControlTask* motor_;
+  OdometryHistory odometry_;
   slam::OrbExtractor orb_;
   slam::Tracker tracker_;
   slam::Frame frame_;

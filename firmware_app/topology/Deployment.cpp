@@ -196,11 +196,15 @@ rt::StepResult Deployment::startSlam() {
                                                      scheduler_->notifier("tracking"));
   loopClosing_ = std::make_unique<LoopClosingTask>(cam, pyramid.invSigma2(), *loopJobs_, *loopDone_, scheduler_->notifier("tracking"),
                                                    scheduler_->notifier("loop_closing"));
+  slam::TrackerOptions trackerOptions;
+  trackerOptions.odometry.Tbc = cameraInBase(CameraMount{});
+  const bool odometry = o.wheelOdometry && motor_->active();
+  if (camera_) r.message += odometry ? "; wheel odometry in tracking" : "; no wheel odometry in tracking";
   tracking_ = std::make_unique<TrackingTask>(
       camera_.get(), cam, 640, 480,
       TrackingLinks{*mappingPool_, *mappingJobs_, *mappingDone_, scheduler_->notifier("local_mapping"), localMapping_->interrupt(),
                     *loopPool_, *loopJobs_, *loopDone_, scheduler_->notifier("loop_closing")},
-      vocabulary_.get());
+      vocabulary_.get(), trackerOptions, odometry ? motor_.get() : nullptr);
   cameraTask_ = std::make_unique<CameraInputTask>(camera_.get(), scheduler_->notifier("tracking"));
   std::optional<dds::Writer<dds::PoseGraph>> graphWriter;
   if (camera_ && participant_) {

@@ -12,8 +12,13 @@ double chi2Of(const ReprojectionTerms& t, const PoseMatch& m) {
 
 }  // namespace
 
+double priorChi2(const PosePrior& p, const SE3& Tcw) noexcept {
+  const Vec6 r = logSE3(Tcw * p.Tcw.inverse());
+  return r.dot(p.information * r);
+}
+
 PoseResult optimizePose(const RgbdCamera& cam, const SE3& initialTcw, std::span<PoseMatch> matches,
-                        const PoseOptimizerOptions& o) noexcept {
+                        const PoseOptimizerOptions& o, const PosePrior* prior) noexcept {
   PoseResult result;
   result.Tcw = initialTcw;
   for (int round = 0; round < o.rounds; ++round) {
@@ -35,6 +40,10 @@ PoseResult optimizePose(const RgbdCamera& cam, const SE3& initialTcw, std::span<
         ++used;
       }
       if (used < 3) break;  // under-determined: keep the pose, the caller sees few inliers
+      if (prior != nullptr) {  // r = log(Tcw Tprior^-1), dr/dxi = I to first order
+        H += prior->information;
+        b.noalias() += prior->information * logSE3(result.Tcw * prior->Tcw.inverse());
+      }
       const Vec6 step = -H.ldlt().solve(b);
       if (!step.allFinite()) break;
       result.Tcw = leftUpdate(step, result.Tcw);

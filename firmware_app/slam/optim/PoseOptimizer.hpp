@@ -3,6 +3,8 @@
 // map points (Gauss-Newton on SE(3), Huber-weighted, information 1/sigma^2 per octave), in rounds
 // that re-classify outliers by the chi-square test (ORB-SLAM2's thresholds: 7.815 for 3-dof
 // observations, 5.991 for 2-dof). Works in place on caller-owned storage: no allocation.
+// An optional prior on the pose (a prediction from wheel odometry, with its information) adds
+// the residual log(Tcw Tprior^-1) in the same left-perturbation tangent as the reprojections.
 #include <span>
 
 #include "firmware_app/slam/optim/Reprojection.hpp"
@@ -22,6 +24,13 @@ struct PoseOptimizerOptions {
   double chi2Mono{5.991};    // 95 %, 2 dof
 };
 
+struct PosePrior {
+  SE3 Tcw{SE3::Identity()};
+  Mat6 information{Mat6::Zero()};  // (omega, v) of the camera frame
+};
+// The prior's chi-square at `Tcw`.
+[[nodiscard]] double priorChi2(const PosePrior& p, const SE3& Tcw) noexcept;
+
 struct PoseResult {
   SE3 Tcw{SE3::Identity()};
   int inliers{0};
@@ -29,6 +38,6 @@ struct PoseResult {
 };
 
 [[nodiscard]] PoseResult optimizePose(const RgbdCamera& cam, const SE3& initialTcw, std::span<PoseMatch> matches,
-                                      const PoseOptimizerOptions& o = {}) noexcept;
+                                      const PoseOptimizerOptions& o = {}, const PosePrior* prior = nullptr) noexcept;
 
 }  // namespace explorb::slam

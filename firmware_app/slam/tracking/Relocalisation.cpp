@@ -40,12 +40,12 @@ int Tracker::relocalise(Frame& f) {
       matchDistance_[j] = 0;  // kept against the projection search
     }
     f.Tcw = ransac.T;
-    if (optimize(f) < 10) continue;
+    if (optimize(f, nullptr) < 10) continue;
     referenceKf_ = candidates[n];
     collectLocalPoints();
     searchByProjection(f, 2 * o_.refineRadius, true);
-    const int inliers = optimize(f);
-    if (inliers >= o_.relocalisationInliers && plausible(f)) {
+    const int inliers = optimize(f, nullptr);  // no odometry prior: the pose comes from the place
+    if (inliers >= o_.relocalisationInliers && plausible(f, nullptr)) {
       ++place_.relocalisations;
       return inliers;
     }

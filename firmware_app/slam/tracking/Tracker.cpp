@@ -97,7 +97,7 @@ int Tracker::searchByProjection(const Frame& f, double radius, bool countVisible
   return count;
 }
 
-int Tracker::optimize(Frame& f) {
+int Tracker::optimize(Frame& f, const PosePrior* prior) {
   poseMatches_.clear();
   poseMatchKeypoint_.clear();
   for (std::size_t i = 0; i < matched_.size(); ++i) {
@@ -106,7 +106,7 @@ int Tracker::optimize(Frame& f) {
     poseMatchKeypoint_.push_back(static_cast<int>(i));
   }
   if (poseMatches_.size() < 10) return 0;
-  const PoseResult r = optimizePose(cam_, f.Tcw, poseMatches_);
+  const PoseResult r = optimizePose(cam_, f.Tcw, poseMatches_, {}, prior);
   f.Tcw = r.Tcw;
   for (std::size_t k = 0; k < poseMatches_.size(); ++k) {
     if (!poseMatches_[k].inlier) matched_[static_cast<std::size_t>(poseMatchKeypoint_[k])] = -1;
@@ -183,11 +183,12 @@ void Tracker::applyMapping(const MappingWork& w) {
   }
 }
 
-bool Tracker::plausible(const Frame& f) const {
+bool Tracker::plausible(const Frame& f, const PosePrior* prior) const {
   const SE3 step = f.Tcw * lastTcw_.inverse();
   const double frames = std::max(1, frameIndex_ - lastTrackedFrame_);
   return Eigen::AngleAxisd(step.linear()).angle() <= o_.maxStepRotation * frames &&
-         step.translation().norm() <= o_.maxStepTranslation * frames;
+         step.translation().norm() <= o_.maxStepTranslation * frames &&
+         (prior == nullptr || priorChi2(*prior, f.Tcw) <= o_.odometry.gateChi2);
 }
 
 int Tracker::trackFrom(Frame& f, const SE3& predicted, double radius, int& matches) {
@@ -196,36 +197,71 @@ int Tracker::trackFrom(Frame& f, const SE3& predicted, double radius, int& match
   f.Tcw = predicted;
   matches = searchByProjection(f, radius);
   if (matches < 20) matches += searchByProjection(f, 2 * radius);
-  const int inliers = optimize(f);
-  return plausible(f) ? inliers : 0;
+  const int inliers = optimize(f, framePrior_);
+  if (plausible(f, framePrior_)) return inliers;
+  rejected_ = rejected_ || inliers >= o_.minInliers;
+  return 0;
 }
 
-TrackingResult Tracker::track(Frame& f) {
+void Tracker::takeOdometry(const SE3* Twb) {
+  framePrior_ = nullptr;
+  haveTwb_ = Twb != nullptr;
+  if (Twb == nullptr) return;
+  Twb_ = *Twb;
+  // Path length and rotation since the anchor, summed frame by frame (a turn and back is not zero).
+  if (haveAnchor_) {
+    const SE3 d = (haveLastTwb_ ? lastTwb_ : anchorTwb_).inverse() * Twb_;
+    driven_ += d.translation().norm();
+    turned_ += Eigen::AngleAxisd(d.linear()).angle();
+    prior_ = odometryPrior(lastTcw_, anchorTwb_, Twb_, driven_, turned_, o_.odometry);
+    framePrior_ = &prior_;
+  }
+  lastTwb_ = Twb_;
+  haveLastTwb_ = true;
+}
+
+void Tracker::anchorOdometry() {
+  haveAnchor_ = haveTwb_;
+  anchorTwb_ = Twb_;
+  driven_ = turned_ = 0;
+  coasted_ = 0;
+}
+
+TrackingResult Tracker::track(Frame& f, const SE3* Twb) {
   TrackingResult r;
   ++frameIndex_;
+  rejected_ = false;
+  takeOdometry(Twb);
   if (state_ == TrackingState::NotInitialized) {
     initialize(f);
+    if (state_ == TrackingState::Ok) anchorOdometry();
     r.state = state_;
     r.keyframe = state_ == TrackingState::Ok;
     return r;
   }
   collectLocalPoints();
-  // The motion model first; when it explains the matches poorly (a hand-held camera's jerk, a
-  // blurred frame), the last pose with a wider window; the better of the two is kept. Lost: the
-  // last good pose only.
   int inliers = 0;
-  if (state_ == TrackingState::Ok) inliers = trackFrom(f, orthonormalised(velocity_ * lastTcw_), o_.searchRadius, r.matches);
-  if (state_ != TrackingState::Ok || inliers < o_.minInliers * 3 || inliers < r.matches / 2) {
-    const SE3 keepTcw = f.Tcw;
-    keepMatched_ = matched_;
-    int matches = 0;
-    const int still = trackFrom(f, lastTcw_, 2 * o_.searchRadius, matches);
-    if (still > inliers) {
-      inliers = still;
-      r.matches = matches;
-    } else {
-      f.Tcw = keepTcw;
-      matched_.swap(keepMatched_);
+  if (framePrior_ != nullptr) {
+    // The odometry's prediction, with a wider window after frames that did not track.
+    const double radius = state_ == TrackingState::Ok && coasted_ == 0 ? o_.searchRadius : 2 * o_.searchRadius;
+    inliers = trackFrom(f, framePrior_->Tcw, radius, r.matches);
+  } else {
+    // The motion model first; when it explains the matches poorly (a hand-held camera's jerk, a
+    // blurred frame), the last pose with a wider window; the better of the two is kept. Lost: the
+    // last good pose only.
+    if (state_ == TrackingState::Ok) inliers = trackFrom(f, orthonormalised(velocity_ * lastTcw_), o_.searchRadius, r.matches);
+    if (state_ != TrackingState::Ok || inliers < o_.minInliers * 3 || inliers < r.matches / 2) {
+      const SE3 keepTcw = f.Tcw;
+      keepMatched_ = matched_;
+      int matches = 0;
+      const int still = trackFrom(f, lastTcw_, 2 * o_.searchRadius, matches);
+      if (still > inliers) {
+        inliers = still;
+        r.matches = matches;
+      } else {
+        f.Tcw = keepTcw;
+        matched_.swap(keepMatched_);
+      }
     }
   }
   if (state_ == TrackingState::Lost && inliers < o_.minInliers) {
@@ -240,17 +276,28 @@ TrackingResult Tracker::track(Frame& f) {
       velocity_ = SE3::Identity();
       lastTrackedFrame_ = frameIndex_;
       lastTcw_ = f.Tcw;
+      anchorOdometry();
       return r;  // no keyframe on the frame that found the map again
     }
   }
   if (inliers >= 10) {  // the local map again, with the refined pose and a tighter window
     r.matches += searchByProjection(f, o_.refineRadius, true);
-    inliers = optimize(f);
-    if (!plausible(f)) inliers = 0;
+    inliers = optimize(f, framePrior_);
+    if (!plausible(f, framePrior_)) {
+      rejected_ = rejected_ || inliers >= o_.minInliers;
+      inliers = 0;
+    }
   }
   r.inliers = inliers;
+  r.rejected = rejected_;
   if (inliers < o_.minInliers) {
-    state_ = TrackingState::Lost;
+    if (framePrior_ != nullptr) f.Tcw = framePrior_->Tcw;  // dead reckoning from the last tracked pose
+    if (framePrior_ != nullptr && state_ == TrackingState::Ok && coasted_ < o_.odometry.coastFrames) {
+      ++coasted_;
+      r.coasting = true;
+    } else {
+      state_ = TrackingState::Lost;
+    }
     r.state = state_;
     return r;
   }
@@ -262,6 +309,7 @@ TrackingResult Tracker::track(Frame& f) {
   velocity_ = lastTrackedFrame_ == frameIndex_ - 1 ? orthonormalised(f.Tcw * lastTcw_.inverse()) : SE3::Identity();
   lastTrackedFrame_ = frameIndex_;
   lastTcw_ = f.Tcw;
+  anchorOdometry();
   if (needKeyframe(f, inliers)) {
     if (mappingOut_) {
       r.keyframeWaiting = true;

@@ -1,13 +1,18 @@
 #pragma once
 // Tracking (SPEC section 3, issue 6): each frame's camera pose against the map. The pose is
-// predicted by a constant-velocity motion model, map points of the local map (the reference
+// predicted by the wheel odometry when the frame carries it (tracking/OdometryPrior.hpp: the
+// prediction is also a prior in the pose optimisation and gates its result), else by a
+// constant-velocity motion model; map points of the local map (the reference
 // keyframe and its most covisible keyframes) are projected and matched by descriptor within a
 // window, and motion-only bundle adjustment refines the pose (twice: after the first search and
 // after a tighter one with the refined pose). Keyframes follow ORB-SLAM2's RGB-D decision; a new
 // keyframe adds map points for its untracked close keypoints; its far ones are triangulated by
 // local mapping. A pose that would be a physically impossible step from the last one is rejected
-// (it is a wrong solution in a low-texture view, not motion). LOST is reported honestly (part 1 has
-// no relocalisation); tracking retries from the last good pose on every frame.
+// (it is a wrong solution in a low-texture view, not motion). With odometry, a frame that does
+// not track visually keeps the odometry's prediction for up to coastFrames frames (ORB-SLAM3's
+// "recently lost", reported as coasting); after that the state is LOST, the frame's pose is still
+// the odometry's dead reckoning from the last tracked pose, and every frame is tried from there
+// and by relocalisation. Without odometry, LOST frames are tried from the last good pose.
 //
 // The tracker owns the map. After a keyframe, its owner takes the keyframe's mapping work
 // (prepareMapping), has it run wherever local mapping runs (mapping/LocalMapping.hpp: on the same
@@ -28,6 +33,7 @@
 #include "firmware_app/slam/mapping/Culling.hpp"
 #include "firmware_app/slam/mapping/LocalMapping.hpp"
 #include "firmware_app/slam/optim/PoseOptimizer.hpp"
+#include "firmware_app/slam/tracking/OdometryPrior.hpp"
 
 namespace explorb::slam {
 
@@ -50,6 +56,7 @@ struct TrackerOptions {
                                       // of a second measured better on 7-Scenes
   std::size_t relocalisationCandidates{5};  // keyframes tried per LOST frame, best words first
   int relocalisationInliers{50};            // after the local map (ORB-SLAM2's value)
+  OdometryOptions odometry;
   LocalMappingOptions mapping;
   CullingOptions culling;
   LoopDetectorOptions loopDetection;
@@ -61,6 +68,8 @@ struct TrackingResult {
   bool keyframe{false};
   bool keyframeWaiting{false};  // a keyframe is due but the last one's mapping work is still out
   bool relocalised{false};      // LOST before this frame, found again by place recognition
+  bool coasting{false};         // OK on the odometry's prediction alone: the view did not track
+  bool rejected{false};         // a visual solution was refused: an impossible step or outside the odometry's gate
 };
 
 struct PlaceCounters {
@@ -77,8 +86,10 @@ class Tracker {
   Tracker(const RgbdCamera& cam, std::vector<float> scales, std::vector<float> invSigma2, const TrackerOptions& o = {},
           const Vocabulary* vocabulary = nullptr);
 
-  // Tracks `f` (sets f.Tcw when tracked). With result.keyframe, the keyframe's mapping work is due.
-  TrackingResult track(Frame& f);
+  // Tracks `f` (sets f.Tcw when tracked, and when LOST with odometry: its dead reckoning). `Twb`:
+  // base_link in the odometry frame at f's stamp (planarPose), null when there is none. With
+  // result.keyframe, the keyframe's mapping work is due.
+  TrackingResult track(Frame& f, const SE3* Twb = nullptr);
   // The newest keyframe's mapping work, into `w` (its buffers are reused); the tracker then waits
   // for it: no keyframe until applyMapping.
   void prepareMapping(MappingWork& w);
@@ -110,11 +121,16 @@ class Tracker {
   // Matches local points into f within `radius` px (octave 0); `countVisible`: the final search of
   // the frame, which counts the points that project into it (for culling).
   int searchByProjection(const Frame& f, double radius, bool countVisible = false);
-  int optimize(Frame& f);
+  // Motion-only BA of the matches (with the frame's odometry prior when `prior`); the inliers.
+  int optimize(Frame& f, const PosePrior* prior);
   // Search and optimisation from a predicted pose; the inliers (matches: the search's count).
   int trackFrom(Frame& f, const SE3& predicted, double radius, int& matches);
-  // Whether f.Tcw is a physically possible step from the last tracked pose.
-  [[nodiscard]] bool plausible(const Frame& f) const;
+  // Whether f.Tcw is a physically possible step from the last tracked pose and (with `prior`)
+  // within the odometry's gate.
+  [[nodiscard]] bool plausible(const Frame& f, const PosePrior* prior) const;
+  // The odometry since the last tracked frame, summed; the frame's prior when there is odometry.
+  void takeOdometry(const SE3* Twb);
+  void anchorOdometry();
   bool needKeyframe(const Frame& f, int inliers) const;
   void insertKeyframe(const Frame& f);
   // Place recognition for a LOST frame (tracking/Relocalisation.cpp); the inliers, 0 = not found.
@@ -128,6 +144,14 @@ class Tracker {
   SE3 lastTcw_{SE3::Identity()}, velocity_{SE3::Identity()};
   int referenceKf_{-1}, lastKfFrame_{0}, frameIndex_{0}, lastTrackedFrame_{0};
   bool mappingOut_{false};
+  // The odometry: at the last tracked frame (the anchor) and the last frame; driven and turned since the anchor.
+  SE3 anchorTwb_{SE3::Identity()}, lastTwb_{SE3::Identity()}, Twb_{SE3::Identity()};
+  bool haveAnchor_{false}, haveLastTwb_{false}, haveTwb_{false};
+  double driven_{0}, turned_{0};
+  int coasted_{0};        // frames in a row on the prediction alone
+  bool rejected_{false};  // this frame's
+  PosePrior prior_;
+  const PosePrior* framePrior_{nullptr};  // &prior_ when this frame has one
   LocalMappingReport lastMapping_;
   std::vector<int> localPoints_;
   std::vector<int> matched_, keepMatched_;  // map point per keypoint of the current frame, -1 = none
