@@ -76,6 +76,8 @@ std::string robotJson(const Deployment& d, const RunSummary& r) {
   field("frames", std::to_string(c.frames.load()));
   field("frames_tracked", std::to_string(c.tracked.load()));
   field("frames_lost", std::to_string(c.lost.load()));
+  field("frames_coasted", std::to_string(c.coasted.load()));    // OK on the wheel odometry alone
+  field("visual_poses_rejected", std::to_string(c.rejected.load()));  // against the odometry or an impossible step
   field("tracking_lost_ever", c.lost.load() > 0 ? "true" : "false");
   field("frames_dropped", std::to_string(cam.overwritten + cam.poolEmpty));
   field("frames_unpaired", std::to_string(cam.unpaired));

@@ -77,6 +77,22 @@ nav::Velocity NavigationTask::lookAround(rt::Nanos now) noexcept {
   return {0, kLookSpeed};
 }
 
+nav::Velocity NavigationTask::recover(rt::Nanos now) noexcept {
+  if (odometry_.empty()) return {0, 0};
+  const double yaw = odometry_.newest().odometry.yaw;
+  if (now == lostSince_) {  // the first run LOST
+    recoveryYaw_ = yaw;
+    recoveryTurned_ = 0;
+    recoveryTurnedAt_ = -1;
+  }
+  recoveryTurned_ += std::abs(std::remainder(yaw - recoveryYaw_, 2 * M_PI));
+  recoveryYaw_ = yaw;
+  if (recoveryTurned_ < kRecoveryTurn) return {0, kRecoverySpeed};
+  if (recoveryTurnedAt_ < 0) recoveryTurnedAt_ = now;
+  if (lostTimeout_ > 0 && now - recoveryTurnedAt_ > lostTimeout_) finish(MissionEnd::TrackingLost);
+  return {0, 0};
+}
+
 void NavigationTask::run(const rt::TaskContext&) noexcept {
   const rt::Nanos now = clock_.now();
   if (tracking_.latestPose(pose_)) havePose_ = true;
@@ -87,14 +103,12 @@ void NavigationTask::run(const rt::TaskContext&) noexcept {
   }
 
   const bool ok = havePose_ && pose_.state == static_cast<int>(slam::TrackingState::Ok);
-  if (havePose_ && pose_.state == static_cast<int>(slam::TrackingState::Lost)) {
-    if (lostSince_ < 0) lostSince_ = now;
-    if (lostTimeout_ > 0 && now - lostSince_ > lostTimeout_) finish(MissionEnd::TrackingLost);
-  } else if (ok) {
-    lostSince_ = -1;
-  }
+  const bool lost = havePose_ && pose_.state == static_cast<int>(slam::TrackingState::Lost);
+  if (lost && lostSince_ < 0) lostSince_ = now;
+  if (ok) lostSince_ = -1;
   const rt::Nanos stale = rt::fromSeconds(kStaleS);
-  const bool fresh = ok && now - pose_.stamp <= stale && haveScan_ && now - scan_.stamp <= stale;
+  const bool poseFresh = havePose_ && now - pose_.stamp <= stale;
+  const bool fresh = ok && poseFresh && haveScan_ && now - scan_.stamp <= stale;
 
   nav::Velocity cmd{0, 0};
   out_.state = MissionState::Idle;
@@ -107,8 +121,11 @@ void NavigationTask::run(const rt::TaskContext&) noexcept {
     cmd = lookAround(now);
   } else if (follower_ != nullptr) {
     out_.state = lostSince_ >= 0 ? MissionState::Recovering : MissionState::Exploring;
-    if (ok) out_.base = basePose(pose_.Twc, CameraMount{}, origin_);
-    if (fresh) {
+    if (ok || lost) out_.base = basePose(pose_.Twc, CameraMount{}, origin_);  // LOST: the dead reckoning
+    if (lostSince_ >= 0) {
+      const nav::Velocity turn = recover(now);
+      if (poseFresh) cmd = turn;  // frames still arrive: tracking can see what the turn shows it
+    } else if (fresh) {
       const nav::Scan scan{scan_.angleMin, scan_.angleIncrement, scan_.rangeMin, scan_.rangeMax, scan_.ranges.data(),
                            scan_.count};
       cmd = follower_->update(rt::toSeconds(now), out_.base, &scan);

@@ -4,8 +4,11 @@
 // clock (simulation time under clock.source rt_clock), runs the route follower (nav/RouteFollower:
 // an occupancy grid from the scans, A*, a path tracker) and commands motor_control. It stops the
 // base whenever it cannot see: the pose or the scan older than kStaleS, tracking not OK, or health
-// asking for a stop; tracking LOST longer than the mission's timeout ends the mission (SPEC
-// section 8: never wander blind). Thin glue: the algorithms are nav/.
+// asking for a stop. Tracking LOST starts the recovery (SPEC section 5): a half turn in place on
+// the wheel odometry, so the camera sees another side (tracking tries every frame from the
+// odometry's dead reckoning, and by relocalisation); still LOST the mission's timeout after the
+// turn, the mission ends (SPEC section 8: never wander blind). SPEC's second recovery step, driving
+// to the nearby keyframe with the most map points, is not built. Thin glue: the algorithms are nav/.
 //
 // Before the map exists (a start facing far walls has too few keypoints with depth), the robot
 // looks around: it turns in place in steps of kLookStep, holding still kLookPause between them, for
@@ -13,6 +16,7 @@
 // base pose in the map is the start pose moved by the wheel odometry up to that frame's stamp
 // (interpolated in a short history: the robot may have been turning).
 #include <array>
+#include <cmath>
 #include <atomic>
 #include <span>
 #include <cstdint>
@@ -54,6 +58,7 @@ struct CameraMount {
 class NavigationTask final : public rt::Runnable {
  public:
   static constexpr double kLookStep = 0.52, kLookPause = 1.5, kLookSpeed = 0.3;  // rad, s, rad/s
+  static constexpr double kRecoveryTurn = M_PI, kRecoverySpeed = 0.4;  // rad, rad/s
   static constexpr double kStaleS = 0.3;  // the stream stops: the robot stops within 0.3 s + one period (SPEC: 200 ms of sim time after it is noticed)
 
   // `follower` null: mission.mode none, the base is held still.
@@ -80,6 +85,8 @@ class NavigationTask final : public rt::Runnable {
   void finish(MissionEnd why) noexcept;
   // Before the first tracked frame: the look-around turn's command; sets origin_ once tracking started.
   nav::Velocity lookAround(rt::Nanos now) noexcept;
+  // While LOST: the recovery turn's command; ends the mission when it did not help.
+  nav::Velocity recover(rt::Nanos now) noexcept;
 
   TrackingTask& tracking_;
   sensors::ScanInput* scans_;
@@ -96,6 +103,8 @@ class NavigationTask final : public rt::Runnable {
   sensors::LaserScan scan_;
   bool havePose_{false}, haveScan_{false};
   rt::Nanos lostSince_{-1};
+  double recoveryYaw_{0}, recoveryTurned_{0};  // the odometry's yaw last seen in the turn, turned so far
+  rt::Nanos recoveryTurnedAt_{-1};             // the turn is done
   MissionStatus out_;
   std::array<nav::Event, kMaxEvents> log_{};
   std::size_t events_{0};

@@ -72,11 +72,9 @@ if what == "loop":
         check(sim["collisions"] == 0, f"no collision (sim.json collisions {sim['collisions']})")
     if metrics:
         ate = (metrics.get("ate") or {}).get("rmse_m")
-        # Issue 9 asks for 5 cm. Measured on this loop: 0.9, 1.5, 3.9 and 4.6 cm; the spread is one slip of
-        # the tracking at the first corner (the floor's planks repeat across the heading there, and
-        # the pose can slide by one plank). Bounded at 8 cm so the test does not flake on it; the
-        # README and the closing note say the 5 cm is not met with margin.
-        check(ate is not None and ate < 0.08, f"ATE RMSE under 8 cm (got {ate})")
+        # Issue 9's bound. Without wheel odometry in tracking this loop measured 0.9-4.6 cm (the pose
+        # slid by one plank of the floor at the first corner); with it, the slide is refused.
+        check(ate is not None and ate < 0.05, f"ATE RMSE under 5 cm (got {ate})")
     timing = load_json("timing.json")
     if timing:
         mc = [t for t in timing["tasks"] if t["name"] == "motor_control"][0]

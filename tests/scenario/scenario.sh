@@ -3,7 +3,7 @@
 #   scenario.sh loop|kill_simulator|kill_robot MISSION_SH BIN_DIR ROUTE OUT_DIR
 # loop: the counter-clockwise loop around the house's kitchen island (100 s of sim time, about
 #   4 minutes at the 2-core real-time factor 0.5): ends with route_done, no collision, tracking
-#   never LOST, ATE RMSE under 8 cm (check_run.py says why not 5), at least one loop closed (the
+#   never LOST, ATE RMSE under 5 cm, at least one loop closed (the
 #   route returns to its start), every run-folder file present and well-formed, no motor_control
 #   deadline miss.
 # kill_simulator / kill_robot: SIGKILL one program 20 s of sim time into the same route; the other

@@ -3,6 +3,8 @@
 // hand-driven clock: the drives step between the task's runs on an in-process bus.
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "drivers/can/protocol/Cia301.hpp"
 #include "drivers/can/transport/VirtualBus.hpp"
 #include "firmware_app/tasks/MotorControlTask.hpp"
@@ -52,6 +54,33 @@ TEST(MotorControl, RunningCyclesAllocateNothingAndDriveTheWheels) {
   ASSERT_TRUE(task.status(s));
   EXPECT_NEAR(s.odometry.x - x0, 0.1, 0.01) << "1 s at 0.1 m/s";
   EXPECT_GT(rig.drives.drive(1)->velocityCounts(), 0);
+  // Each odometry reader has its own mailbox: both see the newest sample.
+  StampedOdometry nav, tracking;
+  ASSERT_TRUE(task.odometry(OdometryReader::Navigation, nav));
+  ASSERT_TRUE(task.odometry(OdometryReader::Tracking, tracking));
+  EXPECT_EQ(nav.stamp, tracking.stamp);
+  EXPECT_DOUBLE_EQ(nav.odometry.x, s.odometry.x);
+  EXPECT_FALSE(task.odometry(OdometryReader::Tracking, tracking)) << "taken";
+}
+
+TEST(OdometryHistory, InterpolatesInsideExtrapolatesAfterAndRefusesFarStamps) {
+  OdometryHistory h;
+  can::Odometry o;
+  EXPECT_FALSE(h.at(0, o));
+  // Turning through +-pi at 1 rad/s while driving at 0.2 m/s, a sample every 30 ms.
+  for (int k = 0; k <= 10; ++k) {
+    const double yaw = std::remainder(3.0 + 0.03 * k, 2 * M_PI);
+    h.push({ms(30 * k), {0.006 * k, 0, yaw, 0.2, 1.0}});
+  }
+  ASSERT_TRUE(h.at(ms(45), o));
+  EXPECT_NEAR(o.x, 0.009, 1e-12);
+  EXPECT_NEAR(std::remainder(o.yaw - (3.0 + 0.045), 2 * M_PI), 0, 1e-12) << "unwrapped across pi";
+  ASSERT_TRUE(h.at(ms(310), o, ms(100)));  // 10 ms after the newest sample: at its velocity
+  EXPECT_NEAR(std::remainder(o.yaw - (3.0 + 0.31), 2 * M_PI), 0, 1e-12);
+  EXPECT_NEAR(o.x, 0.06 + 0.2 * std::cos(h.newest().odometry.yaw) * 0.01, 1e-12);
+  EXPECT_FALSE(h.at(ms(450), o, ms(100))) << "further than the gap after the newest";
+  EXPECT_TRUE(h.at(ms(450), o)) << "no gap given: extrapolated";
+  EXPECT_DOUBLE_EQ(h.first().odometry.x, 0);
 }
 
 // A bus whose sends take 0.5 ms each (four frames a cycle): every cycle overruns a 1 ms budget.

@@ -291,7 +291,7 @@ TrackingResult Tracker::track(Frame& f, const SE3* Twb) {
   r.inliers = inliers;
   r.rejected = rejected_;
   if (inliers < o_.minInliers) {
-    if (framePrior_ != nullptr) f.Tcw = framePrior_->Tcw;  // dead reckoning from the last tracked pose
+    f.Tcw = framePrior_ != nullptr ? framePrior_->Tcw : lastTcw_;  // dead reckoning, or the last tracked pose
     if (framePrior_ != nullptr && state_ == TrackingState::Ok && coasted_ < o_.odometry.coastFrames) {
       ++coasted_;
       r.coasting = true;

@@ -86,7 +86,8 @@ class Tracker {
   Tracker(const RgbdCamera& cam, std::vector<float> scales, std::vector<float> invSigma2, const TrackerOptions& o = {},
           const Vocabulary* vocabulary = nullptr);
 
-  // Tracks `f` (sets f.Tcw when tracked, and when LOST with odometry: its dead reckoning). `Twb`:
+  // Tracks `f`: f.Tcw is its pose when tracked; LOST, the odometry's dead reckoning, or without
+  // odometry the last tracked pose. `Twb`:
   // base_link in the odometry frame at f's stamp (planarPose), null when there is none. With
   // result.keyframe, the keyframe's mapping work is due.
   TrackingResult track(Frame& f, const SE3* Twb = nullptr);
