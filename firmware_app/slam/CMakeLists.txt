@@ -9,7 +9,7 @@ target_link_libraries(explorb_slam_features PUBLIC opencv_core opencv_imgproc op
 # Geometry and optimisation: SE(3), the RGB-D camera, reprojection residuals with analytic
 # Jacobians, motion-only bundle adjustment.
 find_package(Eigen3 REQUIRED NO_MODULE)
-add_library(explorb_slam_optim STATIC optim/PoseOptimizer.cpp geometry/RigidAlignment.cpp)
+add_library(explorb_slam_optim STATIC optim/PoseOptimizer.cpp optim/OdometryPrior.cpp geometry/RigidAlignment.cpp)
 target_include_directories(explorb_slam_optim PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(explorb_slam_optim PUBLIC Eigen3::Eigen PRIVATE explorb_warnings)
 
@@ -20,7 +20,7 @@ target_link_libraries(explorb_slam_eval PUBLIC Eigen3::Eigen PRIVATE explorb_sla
 
 # Frames, the map and tracking (issue 6, part 1 in progress).
 find_package(OpenCV REQUIRED COMPONENTS imgcodecs)
-add_library(explorb_slam_tracking STATIC frame/Frame.cpp map/Map.cpp map/MapSnapshot.cpp tracking/Tracker.cpp tracking/OdometryPrior.cpp mapping/LocalMapping.cpp mapping/Triangulation.cpp mapping/Culling.cpp
+add_library(explorb_slam_tracking STATIC frame/Frame.cpp map/Map.cpp map/MapSnapshot.cpp tracking/Tracker.cpp mapping/LocalMapping.cpp mapping/Triangulation.cpp mapping/Culling.cpp
             map/MapCorrection.cpp tracking/Relocalisation.cpp loop/WordMatching.cpp loop/LoopDetector.cpp loop/LoopClosing.cpp loop/GlobalBa.cpp)
 target_include_directories(explorb_slam_tracking PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(explorb_slam_tracking PUBLIC explorb_slam_features explorb_slam_optim explorb_slam_ba explorb_slam_place PRIVATE explorb_warnings)

@@ -424,6 +424,45 @@ TEST(SlamBa, NothingFixedHoldsTheGaugeWithCameraZero) {
 // No thread may start after start-up. A dense 300 x 300 system is one CHOLMOD would factorise
 // supernodally, with OpenMP threads (CHOLMOD_AUTO did, on the first BA of 20 keyframes): held
 // simplicial, it starts none. (Small on purpose: this also runs under the sanitizers.)
+// Mono observations only: the scene's scale is free, and a window shrunk by 10 % about the fixed
+// camera fits them as well as the truth. Relative-pose terms between consecutive cameras (what the
+// wheel odometry gives the local BA) bring the scale back; without them it stays shrunk.
+TEST(SlamBa, RelativePoseTermsHoldTheScaleMonoObservationsCannot) {
+  SceneSpec spec;
+  spec.stereoFraction = 0;
+  Scene sc = makeScene(spec, 0, 0, 0);
+  const Vec3 C0 = centre(sc.truthCams[0].Tcw);
+  for (std::size_t i = 1; i < sc.cams.size(); ++i) {
+    const SE3& T = sc.truthCams[i].Tcw;
+    sc.cams[i].Tcw.translation() = -T.linear() * (C0 + 0.9 * (centre(T) - C0));
+  }
+  for (std::size_t j = 0; j < sc.pts.size(); ++j) sc.pts[j].Xw = C0 + 0.9 * (sc.truthPts[j].Xw - C0);
+  std::vector<PoseGraphEdge> odometry;
+  Vec6 sigma;
+  sigma << 0.005, 0.005, 0.005, 0.003, 0.003, 0.003;
+  for (std::size_t i = 0; i + 1 < sc.cams.size(); ++i) {
+    odometry.push_back({static_cast<int>(i), static_cast<int>(i + 1), sc.truthCams[i].Tcw * sc.truthCams[i + 1].Tcw.inverse(),
+                        sigma.cwiseAbs2().cwiseInverse().asDiagonal()});
+  }
+  const auto scale = [&](const std::vector<BaCamera>& cams) {  // mean distance from camera 0, against the truth
+    double ratio = 0;
+    for (std::size_t i = 1; i < cams.size(); ++i) ratio += (centre(cams[i].Tcw) - C0).norm() / (centre(sc.truthCams[i].Tcw) - C0).norm();
+    return ratio / static_cast<double>(cams.size() - 1);
+  };
+  BundleAdjuster ba;
+  std::vector<BaCamera> cams = sc.cams;
+  std::vector<BaPoint> pts = sc.pts;
+  std::vector<BaObservation> obs = sc.obs;
+  ba.optimize(cams, pts, obs, sc.cam, {}, nullptr, &odometry);
+  EXPECT_NEAR(scale(cams), 1.0, 0.01);
+  // Control: the same window without the terms keeps its wrong scale.
+  cams = sc.cams;
+  pts = sc.pts;
+  obs = sc.obs;
+  ba.optimize(cams, pts, obs, sc.cam);
+  EXPECT_LT(scale(cams), 0.95);
+}
+
 TEST(SlamCholmod, StartsNoThread) {
   auto threads = [] {
     std::size_t n = 0;

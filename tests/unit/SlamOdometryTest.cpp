@@ -3,7 +3,8 @@
 // mount's lever arm), the prior holding the directions the matches cannot see, and the tracker on
 // a synthetic scene: a view that does not track coasts on the odometry and then goes LOST with the
 // dead reckoning as its pose, tracking comes back where the odometry says, and a visual solution
-// that disagrees with the odometry is refused. Each tracker test has its control without odometry.
+// that disagrees with the odometry is refused (each with its control without odometry); and the
+// keyframes keep their odometry, which ties consecutive ones in the local BA's window.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -211,6 +212,32 @@ TEST(TrackerOdometry, AViewThatJumpsAgainstTheOdometryIsRefused) {
   EXPECT_EQ(without.results[20].state, TrackingState::Ok);
   EXPECT_FALSE(without.results[20].rejected);
   EXPECT_GT(without.errors[20], 0.05);
+}
+
+TEST(TrackerOdometry, KeyframesKeepTheirOdometryAndTheLocalBaWindowTiesConsecutiveOnes) {
+  const Scene s;
+  TrackerOptions o;
+  o.odometry = options();
+  Tracker tracker(s.cam, kScales, kInvSigma2, o);
+  for (int k = 0; k < 25; ++k) {
+    Frame f = s.frame(cameraTcw(baseAt(k)), k / 30.0);
+    const SE3 Twb = baseAt(k);
+    (void)tracker.track(f, &Twb);
+  }
+  const Map& map = tracker.map();
+  ASSERT_GE(map.keyframes(), 3);
+  for (int k = 0; k < map.keyframes(); ++k) EXPECT_TRUE(map.keyframe(k).hasOdometry) << k;
+  MappingWork w;
+  tracker.prepareMapping(w);
+  ASSERT_FALSE(w.odometry.empty());
+  EXPECT_EQ(w.report.odometryTerms, static_cast<int>(w.odometry.size()));
+  for (const PoseGraphEdge& e : w.odometry) {
+    const int ki = w.camKf[static_cast<std::size_t>(e.i)], kj = w.camKf[static_cast<std::size_t>(e.j)];
+    EXPECT_EQ(kj, ki + 1) << "consecutive keyframes";
+    // The measured motion is the true one between them (the odometry here is exact).
+    const SE3 truth = map.keyframe(ki).Tcw * map.keyframe(kj).Tcw.inverse();
+    EXPECT_LT((e.Tij.inverse() * truth).translation().norm(), 1e-3);
+  }
 }
 
 }  // namespace

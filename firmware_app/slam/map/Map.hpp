@@ -44,6 +44,11 @@ struct KeyFrame {
   BowVector bow;                    // its words (place recognition), empty without a vocabulary
   FeatureVector words;              // its keypoints by vocabulary node (matching by words)
   bool bad{false};                  // culled as redundant: no observations, out of every graph
+  // The wheel odometry when it was made (optim/OdometryPrior.hpp), when the frame had it: base_link
+  // in the odometry frame, and the path length and rotation driven since tracking started.
+  bool hasOdometry{false};
+  SE3 Twb{SE3::Identity()};
+  double driven{0}, turned{0};
 };
 
 class Map {

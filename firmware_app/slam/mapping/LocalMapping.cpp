@@ -17,10 +17,28 @@ int cameraIndex(const std::vector<int>& camKf, int kf) {
   return it == camKf.end() ? -1 : static_cast<int>(it - camKf.begin());
 }
 
+// Each free keyframe of the window and the live keyframe made before it, when that one is in the
+// window and both have odometry, get a relative-pose term.
+void tieByOdometry(const Map& map, const OdometryOptions& odometry, MappingWork& w) {
+  for (std::size_t c = 0; c < w.cams.size(); ++c) {
+    if (w.cams[c].fixed) continue;
+    const KeyFrame& kj = map.keyframe(w.camKf[c]);
+    int before = w.camKf[c] - 1;
+    while (before >= 0 && map.keyframe(before).bad) --before;
+    if (before < 0 || !kj.hasOdometry) continue;
+    const KeyFrame& ki = map.keyframe(before);
+    const int i = cameraIndex(w.camKf, before);
+    if (i < 0 || !ki.hasOdometry || kj.driven - ki.driven > odometry.maxKeyframeGap) continue;
+    const OdometryStep s = odometryStep(ki.Twb, kj.Twb, kj.driven - ki.driven, kj.turned - ki.turned, odometry);
+    w.odometry.push_back({i, static_cast<int>(c), s.Tij, s.information});
+  }
+  w.report.odometryTerms = static_cast<int>(w.odometry.size());
+}
+
 }  // namespace
 
 void prepareMapping(const Map& map, int keyframe, const RgbdCamera& cam, const std::vector<float>& invSigma2,
-                    const LocalMappingOptions& o, MappingWork& w) {
+                    const LocalMappingOptions& o, MappingWork& w, const OdometryOptions* odometry) {
   w.keyframe = keyframe;
   w.epoch = map.epoch();
   w.report = {};
@@ -31,6 +49,7 @@ void prepareMapping(const Map& map, int keyframe, const RgbdCamera& cam, const s
   w.ptId.clear();
   w.obs.clear();
   w.obsKey.clear();
+  w.odometry.clear();
   triangulationViews(map, keyframe, triangulationOptions(o), w.views);  // the keyframe first, then its covisible ones
   for (const TriangulationView& v : w.views) {
     w.cams.push_back({v.Tcw, v.keyframe == 0});  // the first keyframe holds the gauge
@@ -63,6 +82,7 @@ void prepareMapping(const Map& map, int keyframe, const RgbdCamera& cam, const s
       w.obsKey.emplace_back(w.ptId[i], kf);
     }
   }
+  if (odometry != nullptr) tieByOdometry(map, *odometry, w);
 }
 
 void runMapping(MappingWork& w, const RgbdCamera& cam, const std::vector<float>& scales, const std::vector<float>& invSigma2,
@@ -82,7 +102,9 @@ void runMapping(MappingWork& w, const RgbdCamera& cam, const std::vector<float>&
   }
   w.report.points = static_cast<int>(w.pts.size());
   w.report.observations = static_cast<int>(w.obs.size());
-  if (!w.obs.empty()) w.report.ba = adjuster.optimize(w.cams, w.pts, w.obs, cam, o.ba, stop);
+  if (!w.obs.empty()) {
+    w.report.ba = adjuster.optimize(w.cams, w.pts, w.obs, cam, o.ba, stop, w.odometry.empty() ? nullptr : &w.odometry);
+  }
 }
 
 LocalMappingReport applyMapping(Map& map, const MappingWork& w) {

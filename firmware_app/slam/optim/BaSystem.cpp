@@ -11,6 +11,8 @@ namespace {
 
 constexpr double kMinDiagonal = 1e-6;
 
+bool validCamera(int i, size_t ncams) { return i >= 0 && static_cast<size_t>(i) < ncams; }
+
 // Marquardt: H_ii += lambda * max(H_ii, kMinDiagonal).
 template <typename M>
 void damp(M& H, double lambda) {
@@ -20,7 +22,9 @@ void damp(M& H, double lambda) {
 }  // namespace
 
 void BaSystem::setup(const std::vector<BaCamera>& cams, const std::vector<BaPoint>& pts,
-                     const std::vector<BaObservation>& obs, const std::vector<char>& active, int gaugeCamera) {
+                     const std::vector<BaObservation>& obs, const std::vector<char>& active, int gaugeCamera,
+                     const std::vector<PoseGraphEdge>* relative) {
+  rel_ = relative;
   camVar_.assign(cams.size(), -1);
   ptVar_.assign(pts.size(), -1);
   camList_.clear();
@@ -85,6 +89,21 @@ void BaSystem::setup(const std::vector<BaCamera>& cams, const std::vector<BaPoin
     }
     pairStart_[p + 1] = static_cast<int>(pairs_.size());
   }
+  relBlock_.assign(rel_ != nullptr ? rel_->size() : 0, -1);
+  for (size_t r = 0; r < relBlock_.size(); ++r) {
+    const PoseGraphEdge& e = (*rel_)[r];
+    const int ci = validCamera(e.i, cams.size()) ? camVar_[static_cast<size_t>(e.i)] : -1;
+    const int cj = validCamera(e.j, cams.size()) ? camVar_[static_cast<size_t>(e.j)] : -1;
+    if (ci < 0 || cj < 0 || ci == cj) continue;
+    const long long key = static_cast<long long>(std::min(ci, cj)) * nc() + std::max(ci, cj);
+    auto [it, inserted] = blockOf.try_emplace(key, static_cast<int>(blockRow_.size()));
+    if (inserted) {
+      blockRow_.push_back(std::min(ci, cj));
+      blockCol_.push_back(std::max(ci, cj));
+    }
+    relBlock_[r] = it->second;
+  }
+  relCoupling_.resize(relBlock_.size());
 
   // The CSC pattern of S's upper triangle and where each block's columns start in it.
   std::vector<Eigen::Triplet<double, int>> t;
@@ -141,6 +160,24 @@ int BaSystem::linearize(const RgbdCamera& cam, const std::vector<SE3>& Tcw, cons
     }
     if (actEdge_[a] >= 0) W_[actEdge_[a]].noalias() += weight * t.dPose.transpose() * t.dPoint;
   }
+  for (size_t r = 0; r < relBlock_.size(); ++r) {
+    const PoseGraphEdge& e = (*rel_)[r];
+    if (!validCamera(e.i, Tcw.size()) || !validCamera(e.j, Tcw.size()) || e.i == e.j) continue;
+    const PoseGraphEdgeTerms t = poseGraphEdgeTerms(Tcw[static_cast<size_t>(e.i)], Tcw[static_cast<size_t>(e.j)], e.Tij);
+    const int ci = camVar_[static_cast<size_t>(e.i)], cj = camVar_[static_cast<size_t>(e.j)];
+    if (ci >= 0) {
+      U_[ci].noalias() += t.dI.transpose() * e.information * t.dI;
+      gc_.segment<6>(6 * ci).noalias() += t.dI.transpose() * e.information * t.error;
+    }
+    if (cj >= 0) {
+      U_[cj].noalias() += t.dJ.transpose() * e.information * t.dJ;
+      gc_.segment<6>(6 * cj).noalias() += t.dJ.transpose() * e.information * t.error;
+    }
+    if (relBlock_[r] >= 0) {  // the block (row, column) = (smaller, larger) free index
+      relCoupling_[r].noalias() = ci < cj ? Mat6(t.dI.transpose() * e.information * t.dJ)
+                                          : Mat6(t.dJ.transpose() * e.information * t.dI);
+    }
+  }
   return used;
 }
 
@@ -168,6 +205,9 @@ void BaSystem::assemble(double lambda) {
       const Pair& pr = pairs_[q];
       blocks_[pr.block].noalias() -= Y_[pr.a] * W_[pr.b].transpose();
     }
+  }
+  for (size_t r = 0; r < relBlock_.size(); ++r) {
+    if (relBlock_[r] >= 0) blocks_[static_cast<size_t>(relBlock_[r])] += relCoupling_[r];
   }
   double* x = S_.valuePtr();
   for (size_t b = 0; b < blocks_.size(); ++b) {
@@ -207,6 +247,12 @@ void BaSystem::dense(Eigen::MatrixXd& H, Eigen::VectorXd& b) const {
       H.block<6, 3>(6 * edgeCam_[e], pp) = W_[e];
       H.block<3, 6>(pp, 6 * edgeCam_[e]) = W_[e].transpose();
     }
+  }
+  for (size_t r = 0; r < relBlock_.size(); ++r) {
+    if (relBlock_[r] < 0) continue;
+    const int row = blockRow_[static_cast<size_t>(relBlock_[r])], col = blockCol_[static_cast<size_t>(relBlock_[r])];
+    H.block<6, 6>(6 * row, 6 * col) += relCoupling_[r];
+    H.block<6, 6>(6 * col, 6 * row) += relCoupling_[r].transpose();
   }
 }
 

@@ -24,8 +24,9 @@ class BaSystem {
  public:
   // Indexes the free variables (a camera is free unless fixed or == gaugeCamera) and the active
   // observations (active[k] != 0, indices valid), and builds the pattern of S.
+  // `relative` (may be null, must outlive the calls): relative-pose terms between cameras.
   void setup(const std::vector<BaCamera>& cams, const std::vector<BaPoint>& pts, const std::vector<BaObservation>& obs,
-             const std::vector<char>& active, int gaugeCamera);
+             const std::vector<char>& active, int gaugeCamera, const std::vector<PoseGraphEdge>* relative = nullptr);
   // U, V, W, g at the estimates Tcw / Xw (indexed as cams / pts). Observations behind their
   // camera contribute nothing. Returns how many contributed.
   int linearize(const RgbdCamera& cam, const std::vector<SE3>& Tcw, const std::vector<Vec3>& Xw,
@@ -62,6 +63,9 @@ class BaSystem {
   std::vector<int> pairStart_;
   std::vector<int> blockRow_, blockCol_;  // blocks of S: the nc diagonal ones first
   std::vector<int> blockOffset_;          // per block and column k: index of its first value in S_
+  const std::vector<PoseGraphEdge>* rel_{nullptr};
+  std::vector<int> relBlock_;             // per relative term between two free cameras: its block of S, else -1
+  std::vector<Mat6> relCoupling_;         // its (row camera, column camera) block dR^T Info dC
   SparseMatrixd S_;
 
   // Linearisation and assembly.

@@ -44,6 +44,18 @@ Cost evaluate(const RgbdCamera& cam, const std::vector<SE3>& Tcw, const std::vec
   return c;
 }
 
+// The relative-pose terms' cost, e^T Info e each.
+double relativeCost(const std::vector<SE3>& Tcw, const std::vector<PoseGraphEdge>* relative) {
+  if (relative == nullptr) return 0;
+  double c = 0;
+  for (const PoseGraphEdge& e : *relative) {
+    if (e.i < 0 || e.j < 0 || e.i == e.j || static_cast<size_t>(std::max(e.i, e.j)) >= Tcw.size()) continue;
+    const Vec6 r = logSE3(e.Tij.inverse() * Tcw[static_cast<size_t>(e.i)] * Tcw[static_cast<size_t>(e.j)].inverse());
+    c += r.dot(e.information * r);
+  }
+  return c;
+}
+
 bool indicesValid(const BaObservation& o, size_t ncams, size_t npts) {
   return o.camera >= 0 && static_cast<size_t>(o.camera) < ncams && o.point >= 0 && static_cast<size_t>(o.point) < npts;
 }
@@ -80,7 +92,8 @@ BundleAdjuster::~BundleAdjuster() = default;
 int BundleAdjuster::analyses() const noexcept { return system_->analyses(); }
 
 BaReport BundleAdjuster::optimize(std::vector<BaCamera>& cams, std::vector<BaPoint>& pts, std::vector<BaObservation>& obs,
-                                  const RgbdCamera& cam, const BaOptions& o, const std::atomic<bool>* stop) {
+                                  const RgbdCamera& cam, const BaOptions& o, const std::atomic<bool>* stop,
+                                  const std::vector<PoseGraphEdge>* relative) {
   const auto t0 = std::chrono::steady_clock::now();
   BaReport report;
   BaSystem& sys = *system_;
@@ -96,10 +109,11 @@ BaReport BundleAdjuster::optimize(std::vector<BaCamera>& cams, std::vector<BaPoi
   Eigen::VectorXd dc, dp;
   auto phase = [&](int iterations, bool robust) {
     if (iterations <= 0) return;
-    sys.setup(cams, pts, obs, active, gauge);
+    sys.setup(cams, pts, obs, active, gauge, relative);
     const BaWeights weights{robust, o.chi2Stereo, o.chi2Mono};
     double lambda = o.initialLambda;
     Cost current = evaluate(cam, Tcw, Xw, obs, active, robust, o);
+    current.value += relativeCost(Tcw, relative);
     for (int it = 0; it < iterations; ++it) {
       // With a time limit: no iteration that would end after it, judged by the last one's length.
       const double elapsed = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
@@ -122,7 +136,8 @@ BaReport BundleAdjuster::optimize(std::vector<BaCamera>& cams, std::vector<BaPoi
           }
           for (size_t i = 0; i < sys.points().size(); ++i)
             XwTry[static_cast<size_t>(sys.points()[i])] += dp.segment<3>(static_cast<Eigen::Index>(3 * i));
-          const Cost next = evaluate(cam, TcwTry, XwTry, obs, active, robust, o);
+          Cost next = evaluate(cam, TcwTry, XwTry, obs, active, robust, o);
+          next.value += relativeCost(TcwTry, relative);
           if (next.behind <= current.behind && next.value < current.value) {
             decrease = (current.value - next.value) / std::max(current.value, 1e-300);
             std::swap(Tcw, TcwTry);

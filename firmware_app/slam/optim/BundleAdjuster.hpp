@@ -17,6 +17,11 @@
 // Hessian layout (shared with the weighted pose graph): free cameras first (6 each, in the order
 // of `cams`), free points after (3 each, in the order of `pts`).
 //
+// Relative-pose terms (optional): a measured motion between two cameras (the wheel odometry
+// between consecutive keyframes: OdometryPrior.hpp) with its information adds the pose graph's
+// edge error log(T_ij^-1 T_cw,i T_cw,j^-1) and its exact Jacobians (PoseGraphOptimizer.hpp) to
+// the cost, U and the (i, j) block of S; no robust kernel on them.
+//
 // Gauge: fixed cameras (and fixed points) are the caller's choice. If nothing at all is fixed,
 // camera 0 is held fixed for the call (its `fixed` flag is left as it is).
 #include <atomic>
@@ -24,6 +29,7 @@
 #include <vector>
 
 #include "firmware_app/slam/optim/Cholmod.hpp"
+#include "firmware_app/slam/optim/PoseGraphOptimizer.hpp"
 #include "firmware_app/slam/optim/Reprojection.hpp"
 
 namespace explorb::slam {
@@ -90,9 +96,11 @@ class BundleAdjuster {
   // Optimises the free cameras and points in place and sets every observation's `inlier` flag
   // (observations given with inlier = false, or with an out-of-range index, are ignored).
   // `stop` (may be null) is polled before every iteration: set, the call returns at once with
-  // the best estimate so far (never worse than the input) and interrupted = true.
+  // the best estimate so far (never worse than the input) and interrupted = true. `relative`
+  // (may be null): relative-pose terms between cameras (indices into cams).
   BaReport optimize(std::vector<BaCamera>& cams, std::vector<BaPoint>& pts, std::vector<BaObservation>& obs,
-                    const RgbdCamera& cam, const BaOptions& o = {}, const std::atomic<bool>* stop = nullptr);
+                    const RgbdCamera& cam, const BaOptions& o = {}, const std::atomic<bool>* stop = nullptr,
+                    const std::vector<PoseGraphEdge>* relative = nullptr);
 
   // The Gauss-Newton Hessian over the inlier observations at the current estimate: information
   // weights only (robust = true adds the Huber weights of o's thresholds), no damping.

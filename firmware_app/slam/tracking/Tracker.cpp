@@ -135,6 +135,13 @@ bool Tracker::needKeyframe(const Frame& f, int inliers) const {
 
 void Tracker::insertKeyframe(const Frame& f) {
   const int kf = map_.addKeyFrame(f, matched_);
+  if (haveTwb_) {
+    KeyFrame& k = map_.keyframe(kf);
+    k.hasOdometry = true;
+    k.Twb = Twb_;
+    k.driven = drivenTotal_;
+    k.turned = turnedTotal_;
+  }
   // Map points for the close keypoints that tracked nothing (at least the 100 nearest).
   std::vector<std::pair<float, int>> fresh;
   for (std::size_t i = 0; i < f.size(); ++i) {
@@ -157,7 +164,7 @@ void Tracker::insertKeyframe(const Frame& f) {
 }
 
 void Tracker::prepareMapping(MappingWork& w) {
-  slam::prepareMapping(map_, referenceKf_, cam_, invSigma2_, o_.mapping, w);
+  slam::prepareMapping(map_, referenceKf_, cam_, invSigma2_, o_.mapping, w, &o_.odometry);
   mappingOut_ = true;
 }
 
@@ -208,11 +215,17 @@ void Tracker::takeOdometry(const SE3* Twb) {
   haveTwb_ = Twb != nullptr;
   if (Twb == nullptr) return;
   Twb_ = *Twb;
-  // Path length and rotation since the anchor, summed frame by frame (a turn and back is not zero).
+  // Path length and rotation, summed frame by frame (a turn and back is not zero): since tracking
+  // started (the keyframes') and since the anchor (the prior's).
+  if (haveLastTwb_) {
+    const SE3 d = lastTwb_.inverse() * Twb_;
+    const double dt = d.translation().norm(), dr = Eigen::AngleAxisd(d.linear()).angle();
+    drivenTotal_ += dt;
+    turnedTotal_ += dr;
+    driven_ += dt;
+    turned_ += dr;
+  }
   if (haveAnchor_) {
-    const SE3 d = (haveLastTwb_ ? lastTwb_ : anchorTwb_).inverse() * Twb_;
-    driven_ += d.translation().norm();
-    turned_ += Eigen::AngleAxisd(d.linear()).angle();
     prior_ = odometryPrior(lastTcw_, anchorTwb_, Twb_, driven_, turned_, o_.odometry);
     framePrior_ = &prior_;
   }

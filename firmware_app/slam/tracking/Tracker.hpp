@@ -1,6 +1,6 @@
 #pragma once
 // Tracking (SPEC section 3, issue 6): each frame's camera pose against the map. The pose is
-// predicted by the wheel odometry when the frame carries it (tracking/OdometryPrior.hpp: the
+// predicted by the wheel odometry when the frame carries it (optim/OdometryPrior.hpp: the
 // prediction is also a prior in the pose optimisation and gates its result), else by a
 // constant-velocity motion model; map points of the local map (the reference
 // keyframe and its most covisible keyframes) are projected and matched by descriptor within a
@@ -33,7 +33,7 @@
 #include "firmware_app/slam/mapping/Culling.hpp"
 #include "firmware_app/slam/mapping/LocalMapping.hpp"
 #include "firmware_app/slam/optim/PoseOptimizer.hpp"
-#include "firmware_app/slam/tracking/OdometryPrior.hpp"
+#include "firmware_app/slam/optim/OdometryPrior.hpp"
 
 namespace explorb::slam {
 
@@ -149,6 +149,7 @@ class Tracker {
   SE3 anchorTwb_{SE3::Identity()}, lastTwb_{SE3::Identity()}, Twb_{SE3::Identity()};
   bool haveAnchor_{false}, haveLastTwb_{false}, haveTwb_{false};
   double driven_{0}, turned_{0};
+  double drivenTotal_{0}, turnedTotal_{0};  // since tracking started (kept on the keyframes)
   int coasted_{0};        // frames in a row on the prediction alone
   bool rejected_{false};  // this frame's
   PosePrior prior_;

@@ -1,4 +1,4 @@
-#include "firmware_app/slam/tracking/OdometryPrior.hpp"
+#include "firmware_app/slam/optim/OdometryPrior.hpp"
 
 namespace explorb::slam {
 
@@ -9,13 +9,9 @@ SE3 planarPose(double x, double y, double yaw) noexcept {
   return T;
 }
 
-PosePrior odometryPrior(const SE3& lastTcw, const SE3& lastTwb, const SE3& Twb, double driven, double turned,
-                        const OdometryOptions& o) noexcept {
-  const SE3 Tcb = o.Tbc.inverse();
-  // The camera's motion from the last tracked frame to this one, in the last camera's frame.
-  const SE3 step = Tcb * lastTwb.inverse() * Twb * o.Tbc;
-  PosePrior p;
-  p.Tcw = orthonormalised(step.inverse() * lastTcw);
+OdometryStep odometryStep(const SE3& Twb_i, const SE3& Twb_j, double driven, double turned, const OdometryOptions& o) noexcept {
+  OdometryStep s;
+  s.Tij = orthonormalised(o.Tbc.inverse() * Twb_i.inverse() * Twb_j * o.Tbc);
   // The base's covariance in base_link, twist order (omega, v): roll, pitch, yaw, x, y, z.
   const double st = o.sigmaTranslation + o.translationRate * driven;
   const double sr = o.sigmaRotation + o.rotationRate * turned;
@@ -25,8 +21,14 @@ PosePrior odometryPrior(const SE3& lastTcw, const SE3& lastTwb, const SE3& Twb, 
   // A base perturbation Twb exp(xi_b) is the camera's exp(-Ad_Tcb xi_b) Tcw, so
   // Sigma_c = Ad_Tcb Sigma_b Ad_Tcb^T and its inverse is Ad_Tbc^T Sigma_b^-1 Ad_Tbc.
   const Mat6 A = adjointSE3(o.Tbc);
-  p.information = A.transpose() * informationBase * A;
-  return p;
+  s.information = A.transpose() * informationBase * A;
+  return s;
+}
+
+PosePrior odometryPrior(const SE3& lastTcw, const SE3& lastTwb, const SE3& Twb, double driven, double turned,
+                        const OdometryOptions& o) noexcept {
+  const OdometryStep s = odometryStep(lastTwb, Twb, driven, turned, o);
+  return {orthonormalised(s.Tij.inverse() * lastTcw), s.information};
 }
 
 }  // namespace explorb::slam
