@@ -98,6 +98,13 @@ ReducedCameraHessian reducedCameraHessian(const slam::MapSnapshot& map, const sl
   return h;
 }
 
+Mat6 edgeInformation(const Mat6& block, const SE3& Tciw, const SE3& Tcjw) {
+  // Camera j's twist in camera i's frame: xi_j = Ad(T_ji) eta, T_ji = T_cj T_ci^-1.
+  const Mat6 coupling = -block * adjoint(Tcjw * Tciw.inverse());
+  const Eigen::SelfAdjointEigenSolver<Mat6> eig(0.5 * (coupling + coupling.transpose()));
+  return eig.eigenvectors() * eig.eigenvalues().cwiseMax(0.0).asDiagonal() * eig.eigenvectors().transpose();
+}
+
 PoseGraph extractPoseGraph(const slam::MapSnapshot& map, const slam::RgbdCamera& cam, const std::vector<float>& invSigma2,
                            const ExtractionOptions& o) {
   PoseGraph g;
@@ -107,11 +114,8 @@ PoseGraph extractPoseGraph(const slam::MapSnapshot& map, const slam::RgbdCamera&
     const int shared = h.shared.at(key);
     if (shared < o.minShared) continue;
     const auto [i, j] = key;
-    // Camera j's twist in camera i's frame: xi_j = Ad(T_ji) eta, T_ji = T_cj T_ci^-1.
-    const SE3 Tji = map.keyframes[static_cast<std::size_t>(j)].Tcw * map.keyframes[static_cast<std::size_t>(i)].Tcw.inverse();
-    const Mat6 coupling = -block * adjoint(Tji);
-    const Eigen::SelfAdjointEigenSolver<Mat6> eig(0.5 * (coupling + coupling.transpose()));
-    const Mat6 information = eig.eigenvectors() * eig.eigenvalues().cwiseMax(0.0).asDiagonal() * eig.eigenvectors().transpose();
+    const Mat6 information =
+        edgeInformation(block, map.keyframes[static_cast<std::size_t>(i)].Tcw, map.keyframes[static_cast<std::size_t>(j)].Tcw);
     Edge e;
     e.from = i;
     e.to = j;

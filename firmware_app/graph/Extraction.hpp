@@ -38,8 +38,13 @@ struct ReducedCameraHessian {
 [[nodiscard]] ReducedCameraHessian reducedCameraHessian(const slam::MapSnapshot& map, const slam::RgbdCamera& cam,
                                                         const std::vector<float>& invSigma2, int minShared = 0);
 
+// The reference: a full rebuild from the snapshot (IncrementalExtraction.hpp keeps it up to date).
 [[nodiscard]] PoseGraph extractPoseGraph(const slam::MapSnapshot& map, const slam::RgbdCamera& cam,
                                          const std::vector<float>& invSigma2, const ExtractionOptions& o = {});
+
+// An edge's information from its off-diagonal block (i, j) of H_c' and the two cameras' poses
+// (see above): the symmetric part of -block Ad(T_ji), negative eigenvalues set to zero.
+[[nodiscard]] Mat6 edgeInformation(const Mat6& block, const SE3& Tciw, const SE3& Tcjw);
 
 // The twist adjoint of T for (omega, v): exp(Ad_T xi) = T exp(xi) T^-1.
 [[nodiscard]] Mat6 adjoint(const SE3& T);

@@ -38,7 +38,8 @@ struct PoseGraph {
 };
 
 // gamma of a 6x6 information: exp(mean log eigenvalue) of its symmetric part (a Cholesky-free
-// determinant^(1/6)); 0 when it is not positive definite (an edge that informs nothing).
+// determinant^(1/6)); 0 when it is not positive definite (an edge that informs nothing), also
+// numerically (smallest eigenvalue <= 1e-10 of the largest), so that gamma does not depend on rounding.
 [[nodiscard]] double dOptimality(const Mat6& information);
 
 }  // namespace explorb::graph

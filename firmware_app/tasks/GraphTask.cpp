@@ -3,7 +3,6 @@
 #include <Eigen/Geometry>
 #include <cmath>
 
-#include "firmware_app/graph/Extraction.hpp"
 #include "firmware_app/graph/SpanningTrees.hpp"
 
 namespace explorb::app {
@@ -15,7 +14,7 @@ void GraphTask::run(const rt::TaskContext& ctx) noexcept {
   if (!got || !snapshot || snapshot->version == lastVersion_) return;
   lastVersion_ = snapshot->version;
   auto scored = std::make_shared<ScoredGraph>();
-  scored->graph = graph::extractPoseGraph(*snapshot, cam_, invSigma2_);
+  scored->graph = extractor_.extract(snapshot);
   scored->mapVersion = snapshot->version;
   std::vector<graph::WeightedEdge> weighted;
   for (const graph::Edge& e : scored->graph.edges) {
@@ -25,6 +24,8 @@ void GraphTask::run(const rt::TaskContext& ctx) noexcept {
   scored->logTrees = graph::logSpanningTrees(n, weighted);
   scored->dOptimality = std::isfinite(scored->logTrees) ? std::exp(graph::logDOptimality(n, scored->logTrees)) : 0.0;
   counters_.graphs.fetch_add(1, std::memory_order_relaxed);
+  if (extractor_.lastWasFullRebuild()) counters_.fullRebuilds.fetch_add(1, std::memory_order_relaxed);
+  counters_.pointsRecomputed.fetch_add(static_cast<std::uint64_t>(extractor_.pointsRecomputed()), std::memory_order_relaxed);
   counters_.vertices.store(static_cast<std::uint64_t>(n), std::memory_order_relaxed);
   counters_.edges.store(scored->graph.edges.size(), std::memory_order_relaxed);
   counters_.logTrees.store(scored->logTrees, std::memory_order_relaxed);

@@ -1,8 +1,10 @@
 #pragma once
 // graph_extraction (SPEC section 3: 2 Hz, budget 100 ms, wq:mapping): asks the tracking task for a
 // map snapshot, turns the one that arrived since the last run into the weighted pose graph
-// (graph/Extraction.hpp), scores it (log t(G), D-opt) and publishes rt/explorb/pose_graph; the
-// latest graph is kept for the decision task (latest()). Thin glue: the algorithms are graph/.
+// (graph/Extraction.hpp, kept up to date from the previous snapshot by graph/IncrementalExtraction.hpp:
+// usually only the local-BA window changed), scores it (log t(G), D-opt) and publishes
+// rt/explorb/pose_graph; the latest graph is kept for the decision task (latest()). Thin glue: the
+// algorithms are graph/.
 #include <atomic>
 #include <cstdint>
 #include <memory>
@@ -11,6 +13,7 @@
 
 #include "drivers/dds/Endpoint.hpp"
 #include "drivers/dds/Types.hpp"
+#include "firmware_app/graph/IncrementalExtraction.hpp"
 #include "firmware_app/graph/PoseGraph.hpp"
 #include "firmware_app/slam/map/MapSnapshot.hpp"
 #include "realtime/queues/Mailbox.hpp"
@@ -26,6 +29,7 @@ struct ScoredGraph {
 
 struct GraphCounters {
   std::atomic<std::uint64_t> graphs{0}, published{0}, vertices{0}, edges{0};
+  std::atomic<std::uint64_t> fullRebuilds{0}, pointsRecomputed{0};  // of the extractions; points: the total
   std::atomic<double> logTrees{0}, dOptimality{0};
 };
 
@@ -33,7 +37,7 @@ class GraphTask final : public rt::Runnable {
  public:
   GraphTask(slam::SnapshotChannel& snapshots, const slam::RgbdCamera& cam, std::vector<float> invSigma2,
             std::optional<dds::Writer<dds::PoseGraph>> writer)
-      : snapshots_(snapshots), cam_(cam), invSigma2_(std::move(invSigma2)), writer_(std::move(writer)) {}
+      : snapshots_(snapshots), extractor_(cam, std::move(invSigma2)), writer_(std::move(writer)) {}
   void run(const rt::TaskContext& ctx) noexcept override;
   [[nodiscard]] const GraphCounters& counters() const noexcept { return counters_; }
   // For the decision task (one reader): the newest graph since its last call.
@@ -43,8 +47,7 @@ class GraphTask final : public rt::Runnable {
   void publish(const ScoredGraph& g, rt::Nanos now);
 
   slam::SnapshotChannel& snapshots_;
-  slam::RgbdCamera cam_;
-  std::vector<float> invSigma2_;
+  graph::IncrementalExtractor extractor_;  // holds the previous snapshot between runs
   std::optional<dds::Writer<dds::PoseGraph>> writer_;  // none without DDS
   rt::Mailbox<std::shared_ptr<const ScoredGraph>> latest_;
   std::uint64_t lastVersion_{~std::uint64_t{0}};

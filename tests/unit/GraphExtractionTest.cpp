@@ -1,12 +1,19 @@
 // The weighted pose graph from a map (issue 8): the reduced camera Hessian against a dense Schur
 // complement built here from the same Jacobians, edges exactly where the covisibility threshold
-// says, and edge weights that grow with the shared points and shrink with their distance.
+// says, and edge weights that grow with the shared points and shrink with their distance. The
+// incremental extractor (IncrementalExtraction.hpp) against the full rebuild over a sequence of
+// snapshots: first, a few keyframes and points moved, a new keyframe with new points, a culled
+// keyframe with erased points, everything moved.
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
+#include <algorithm>
+#include <cmath>
+#include <memory>
 #include <random>
 
 #include "firmware_app/graph/Extraction.hpp"
+#include "firmware_app/graph/IncrementalExtraction.hpp"
 #include "firmware_app/slam/optim/Reprojection.hpp"
 
 namespace explorb::graph {
@@ -146,6 +153,188 @@ TEST(PoseGraphExtraction, AdjointMatchesConjugation) {
   xi << 0.01, -0.02, 0.03, 0.1, 0.2, -0.1;
   const SE3 lhs = slam::expSE3(adjoint(T) * xi), rhs = T * slam::expSE3(xi) * T.inverse();
   EXPECT_LT((lhs.matrix() - rhs.matrix()).norm(), 1e-12);
+}
+
+
+TEST(PoseGraphExtraction, ANumericallySingularInformationWeighsNothing) {
+  // An edge whose coupling had a negative eigenvalue: clipped to zero, the information comes back
+  // with +-1e-16 of its norm there, and gamma must not depend on which.
+  Eigen::Matrix<double, 6, 6> V = Eigen::HouseholderQR<Mat6>(Mat6::Random()).householderQ();
+  slam::Vec6 lambda;
+  lambda << 1e6, 5e5, 2e5, 1e5, 3e4, 0;
+  EXPECT_EQ(dOptimality(V * lambda.asDiagonal() * V.transpose()), 0);
+  lambda(5) = 1e-6;  // 1e-12 of the largest: still rounding
+  EXPECT_EQ(dOptimality(V * lambda.asDiagonal() * V.transpose()), 0);
+  lambda(5) = 1;  // 1e-6 of the largest: information
+  EXPECT_NEAR(dOptimality(V * lambda.asDiagonal() * V.transpose()), std::pow(1e6 * 5e5 * 2e5 * 1e5 * 3e4, 1.0 / 6), 1e-6);
+}
+
+// --- The incremental extractor against the full rebuild.
+
+using SnapshotPtr = std::shared_ptr<const slam::MapSnapshot>;
+constexpr int kWorldKeyframes = 13, kPerKeyframe = 70, kNewPoints = 60;
+
+// 13 keyframes (ids 0, 10, ..., 120) 0.15 m apart; 70 points made at each keyframe, seen by it and
+// the next three; then 60 points seen by the last two only (what keyframe 120 triangulates with 110).
+slam::MapSnapshot world() {
+  std::vector<double> xs;
+  for (int k = 0; k < kWorldKeyframes; ++k) xs.push_back(0.15 * k);
+  std::vector<unsigned> seenBy;
+  const unsigned all = (1U << kWorldKeyframes) - 1;
+  for (int k = 0; k < kWorldKeyframes; ++k) seenBy.insert(seenBy.end(), kPerKeyframe, (0xFU << k) & all);
+  seenBy.insert(seenBy.end(), kNewPoints, 0b11U << (kWorldKeyframes - 2));
+  return makeMap(xs, seenBy, 3.0, 3);
+}
+
+// Keyframe `id` gone (culled, or not made yet): out of the keyframes and every point's observations.
+void dropKeyframe(slam::MapSnapshot& s, int id) {
+  std::erase_if(s.keyframes, [id](const slam::MapSnapshot::KeyFrameView& k) { return k.id == id; });
+  for (slam::MapSnapshot::PointView& p : s.points) std::erase_if(p.observations, [id](const auto& o) { return o.first == id; });
+}
+
+void erasePoints(slam::MapSnapshot& s, std::size_t first, std::size_t count) {
+  for (std::size_t p = first; p < first + count; ++p) s.points[p].observations.clear();
+}
+
+void moveKeyframe(slam::MapSnapshot& s, std::size_t index, double by) {
+  slam::Vec6 xi;
+  xi << 0.01 * by, -0.02 * by, 0.005 * by, 0.03 * by, 0.01 * by, -0.02 * by;
+  s.keyframes[index].Tcw = slam::expSE3(xi) * s.keyframes[index].Tcw;
+}
+
+void movePoint(slam::MapSnapshot& s, std::size_t p, double by) { s.points[p].Xw += Vec3(0.02, -0.01, 0.03) * by; }
+
+// The first snapshot: the world before keyframe 120 and its new points.
+slam::MapSnapshot before120() {
+  slam::MapSnapshot s = world();
+  dropKeyframe(s, 10 * (kWorldKeyframes - 1));
+  erasePoints(s, static_cast<std::size_t>(kWorldKeyframes * kPerKeyframe), kNewPoints);
+  return s;
+}
+
+// Incremental == full: the same vertices, edges (ends, shared points) and, to rounding, information
+// and weights; and every block of H_c' (all pairs, minShared 0) as reducedCameraHessian has it.
+void expectSameAsFull(const IncrementalExtractor& x, const PoseGraph& incremental, const slam::MapSnapshot& s) {
+  const PoseGraph full = extractPoseGraph(s, slam::RgbdCamera{}, kInvSigma2);
+  ASSERT_EQ(incremental.vertices.size(), full.vertices.size());
+  for (std::size_t v = 0; v < full.vertices.size(); ++v) {
+    EXPECT_EQ(incremental.vertices[v].id, full.vertices[v].id);
+    EXPECT_TRUE(incremental.vertices[v].Twc.isApprox(full.vertices[v].Twc, 1e-12));
+  }
+  ASSERT_EQ(incremental.edges.size(), full.edges.size());
+  ASSERT_GT(full.edges.size(), 10U);
+  for (std::size_t k = 0; k < full.edges.size(); ++k) {
+    const Edge &a = incremental.edges[k], &b = full.edges[k];
+    EXPECT_EQ(a.from, b.from);
+    EXPECT_EQ(a.to, b.to);
+    EXPECT_EQ(a.sharedObservations, b.sharedObservations);
+    EXPECT_LE((a.information - b.information).norm(), 1e-9 * b.information.norm()) << b.from << "-" << b.to;
+    EXPECT_NEAR(a.weight, b.weight, 1e-9 * b.weight) << b.from << "-" << b.to;
+  }
+  const ReducedCameraHessian h = reducedCameraHessian(s, slam::RgbdCamera{}, kInvSigma2);
+  for (const auto& [key, block] : h.offDiagonal) {
+    int shared = -1;
+    const int a = s.keyframes[static_cast<std::size_t>(key.first)].id, b = s.keyframes[static_cast<std::size_t>(key.second)].id;
+    const Mat6* mine = x.block(a, b, &shared);
+    ASSERT_NE(mine, nullptr) << key.first << "-" << key.second;
+    EXPECT_EQ(shared, h.shared.at(key));
+    EXPECT_LE((*mine - block).norm(), 1e-9 * block.norm()) << key.first << "-" << key.second;
+  }
+}
+
+IncrementalExtractor extractor(int fullRebuildEvery = 1000) {
+  IncrementalOptions o;
+  o.fullRebuildEvery = fullRebuildEvery;
+  return IncrementalExtractor(slam::RgbdCamera{}, kInvSigma2, o);
+}
+
+TEST(IncrementalExtraction, EqualsTheFullRebuildThroughMovesNewAndCulledKeyframes) {
+  IncrementalExtractor x = extractor();
+  // (a) The first snapshot: a full rebuild.
+  slam::MapSnapshot s = before120();
+  PoseGraph g = x.extract(std::make_shared<const slam::MapSnapshot>(s));
+  EXPECT_TRUE(x.lastWasFullRebuild());
+  const int allPoints = x.pointsRecomputed();
+  EXPECT_EQ(allPoints, (kWorldKeyframes - 1) * kPerKeyframe);
+  expectSameAsFull(x, g, s);
+
+  // (b) Local BA: keyframes 90 and 100 and ten points moved.
+  moveKeyframe(s, 9, 1);
+  moveKeyframe(s, 10, -1);
+  for (std::size_t p = 0; p < 10; ++p) movePoint(s, 8 * kPerKeyframe + 7 * p, 1);  // made at 80 and 90
+  g = x.extract(std::make_shared<const slam::MapSnapshot>(s));
+  EXPECT_FALSE(x.lastWasFullRebuild());
+  expectSameAsFull(x, g, s);
+  // Keyframes 90 and 100 see the points made at 60..100 (350; the moved ones among them).
+  EXPECT_LT(x.pointsRecomputed(), allPoints / 2);
+  EXPECT_GE(x.pointsRecomputed(), 5 * kPerKeyframe);
+  EXPECT_LT(x.edgesRecomputed(), static_cast<int>(g.edges.size()));
+  std::printf("[ incremental ] (b) %d of %d points, %d of %zu edges recomputed\n", x.pointsRecomputed(), allPoints,
+              x.edgesRecomputed(), g.edges.size());
+
+  // (c) Keyframe 120 with its new points (and new observations of old points).
+  slam::MapSnapshot w = world();
+  for (std::size_t k = 0; k + 1 < w.keyframes.size(); ++k) w.keyframes[k] = s.keyframes[k];  // (b)'s poses, the same features
+  for (std::size_t p = 0; p < s.points.size(); ++p) w.points[p].Xw = s.points[p].Xw;
+  s = w;
+  g = x.extract(std::make_shared<const slam::MapSnapshot>(s));
+  EXPECT_FALSE(x.lastWasFullRebuild());
+  EXPECT_EQ(g.vertices.size(), static_cast<std::size_t>(kWorldKeyframes));
+  expectSameAsFull(x, g, s);
+
+  // (d) Keyframe 60 culled (the vertices after it shift down), the points made at 30 erased.
+  dropKeyframe(s, 60);
+  erasePoints(s, 3 * kPerKeyframe, kPerKeyframe);
+  g = x.extract(std::make_shared<const slam::MapSnapshot>(s));
+  EXPECT_FALSE(x.lastWasFullRebuild());
+  EXPECT_EQ(g.vertices[6].id, 70);
+  EXPECT_EQ(x.block(50, 60), nullptr);
+  expectSameAsFull(x, g, s);
+
+  // (e) A global BA: everything moved, a full rebuild.
+  for (std::size_t k = 0; k < s.keyframes.size(); ++k) moveKeyframe(s, k, 0.3);
+  for (std::size_t p = 0; p < s.points.size(); ++p) movePoint(s, p, -0.2);
+  g = x.extract(std::make_shared<const slam::MapSnapshot>(s));
+  EXPECT_TRUE(x.lastWasFullRebuild());
+  expectSameAsFull(x, g, s);
+
+  // And the same snapshot again: nothing to recompute.
+  g = x.extract(std::make_shared<const slam::MapSnapshot>(s));
+  EXPECT_FALSE(x.lastWasFullRebuild());
+  EXPECT_EQ(x.pointsRecomputed(), 0);
+  EXPECT_EQ(x.edgesRecomputed(), 0);
+  expectSameAsFull(x, g, s);
+}
+
+TEST(IncrementalExtraction, RebuildsInFullEveryNthRun) {
+  IncrementalExtractor x = extractor(3);
+  slam::MapSnapshot s = before120();
+  std::vector<bool> full;
+  for (int run = 0; run < 7; ++run) {
+    moveKeyframe(s, 4, 0.5);
+    const PoseGraph g = x.extract(std::make_shared<const slam::MapSnapshot>(s));
+    full.push_back(x.lastWasFullRebuild());
+    expectSameAsFull(x, g, s);
+  }
+  EXPECT_EQ(full, (std::vector<bool>{true, false, false, true, false, false, true}));
+}
+
+TEST(IncrementalExtraction, KeyframesOutOfIdOrderFallBackToTheFullRebuild) {
+  IncrementalExtractor x = extractor();
+  slam::MapSnapshot s = before120();
+  (void)x.extract(std::make_shared<const slam::MapSnapshot>(s));
+  slam::MapSnapshot reversed = s;
+  std::reverse(reversed.keyframes.begin(), reversed.keyframes.end());
+  const PoseGraph g = x.extract(std::make_shared<const slam::MapSnapshot>(reversed));
+  EXPECT_TRUE(x.lastWasFullRebuild());
+  const PoseGraph full = extractPoseGraph(reversed, slam::RgbdCamera{}, kInvSigma2);
+  ASSERT_EQ(g.edges.size(), full.edges.size());
+  for (std::size_t k = 0; k < full.edges.size(); ++k) EXPECT_EQ(g.edges[k].weight, full.edges[k].weight);
+  // Ordered again: rebuilt, then incremental.
+  moveKeyframe(s, 2, 1);
+  const PoseGraph h = x.extract(std::make_shared<const slam::MapSnapshot>(s));
+  EXPECT_TRUE(x.lastWasFullRebuild());
+  expectSameAsFull(x, h, s);
 }
 
 }  // namespace

@@ -8,8 +8,10 @@
 //   2. candidate branches: BaseGraph::factorize once per decision, then logTreesWith per candidate
 //      (k = 8 new vertices, 0-3 loop closures into old vertices; goal: <= 1 ms at 10,000), with a
 //      full logSpanningTrees of base + branch (and a dense LLT up to 1,000) as the peer; incremental
-//      and full must agree (relative 1e-9).
-//   explorb-bench-dopt [--max-vertices N] [--candidates N] [--no-dense-10000]
+//      and full must agree (relative 1e-9);
+//   3. graph_extraction (ExtractionBench.hpp): the pose graph from a synthetic map of --keyframes
+//      keyframes (100 points made at each), full rebuild next to the incremental extractor.
+//   explorb-bench-dopt [--max-vertices N] [--candidates N] [--no-dense-10000] [--keyframes N] [--only-extraction]
 // Goals missed still exit 0; a disagreement (or a failed factorisation) exits 1; bad arguments exit 2.
 #include <sched.h>
 #include <sys/resource.h>
@@ -28,6 +30,7 @@
 #include <vector>
 
 #include "firmware_app/graph/SpanningTrees.hpp"
+#include "tests/benchmark/dopt/ExtractionBench.hpp"
 #include "tests/support/PinCpu.hpp"
 #include "tests/support/Percentiles.hpp"
 
@@ -47,9 +50,11 @@ constexpr double kSpeedupGoal = 100, kCandidateGoalMs = 1;
 constexpr double kDenseTol = 1e-8, kIncrementalTol = 1e-9;
 
 const char* kUsage =
-    "usage: explorb-bench-dopt [--max-vertices N] [--candidates N] [--no-dense-10000]\n"
+    "usage: explorb-bench-dopt [--max-vertices N] [--candidates N] [--no-dense-10000] [--keyframes N] [--only-extraction]\n"
     "  --max-vertices: the sizes 100, 1000, 10000 up to N (default 10000); --candidates: branches per\n"
-    "  size (default 100); --no-dense-10000: skip the dense baseline at 10,000 (minutes on one core).\n"
+    "  size (default 100); --no-dense-10000: skip the dense baseline at 10,000 (minutes on one core);\n"
+    "  --keyframes: the extraction map's keyframes, 100 points made at each (default 600);\n"
+    "  --only-extraction: the graph_extraction section only.\n"
     "Exit codes: 0 measured (goals missed or not), 1 a result disagreed or failed, 2 bad command line.\n";
 
 double ms(Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double, std::milli>(b - a).count(); }
@@ -318,8 +323,8 @@ bool positive(const std::string& s, int& v) {
 int main(int argc, char** argv) {
   using namespace explorb::bench;
   const std::vector<std::string> a(argv + 1, argv + argc);
-  int maxVertices = 10000, candidates = 100;
-  bool dense10000 = true;
+  int maxVertices = 10000, candidates = 100, keyframes = 600;
+  bool dense10000 = true, onlyExtraction = false;
   for (std::size_t i = 0; i < a.size(); ++i) {
     const bool hasValue = i + 1 < a.size();
     if (a[i] == "--help" || a[i] == "-h") {
@@ -327,6 +332,10 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (a[i] == "--no-dense-10000") dense10000 = false;
+    else if (a[i] == "--only-extraction") onlyExtraction = true;
+    else if (a[i] == "--keyframes" && hasValue) {
+      if (!positive(a[++i], keyframes) || keyframes < 30) return usage("--keyframes expects 30..1000000, got '" + a[i] + "'");
+    }
     else if (a[i] == "--max-vertices" && hasValue) {
       if (!positive(a[++i], maxVertices) || maxVertices < 100) return usage("--max-vertices expects 100..1000000, got '" + a[i] + "'");
     } else if (a[i] == "--candidates" && hasValue) {
@@ -349,8 +358,9 @@ int main(int argc, char** argv) {
     std::fclose(f);
   }
   std::printf("  graphs: chain 0..n-1 (odometry weight 1 + v %% 7) + n/20 loop closures (weight U(0.2, 2), >= 20 apart), seed 8\n");
-  const bool ok1 = evaluationRows(sizes, dense10000);
-  const bool ok2 = candidateRows(sizes, candidates);
-  if (!ok1 || !ok2) std::printf("\nexplorb-bench-dopt: a result DISAGREED (see the rows marked DISAGREE)\n");
-  return ok1 && ok2 ? 0 : 1;
+  const bool ok1 = onlyExtraction || evaluationRows(sizes, dense10000);
+  const bool ok2 = onlyExtraction || candidateRows(sizes, candidates);
+  const bool ok3 = extractionRows(keyframes, 100);
+  if (!ok1 || !ok2 || !ok3) std::printf("\nexplorb-bench-dopt: a result DISAGREED (see the rows marked DISAGREE)\n");
+  return ok1 && ok2 && ok3 ? 0 : 1;
 }

@@ -1,0 +1,12 @@
+#pragma once
+// explorb-bench-dopt's third section: graph_extraction's budget (100 ms at 2 Hz) on a synthetic map
+// like a live run's (~600 keyframes, ~60k points): the full rebuild (graph::extractPoseGraph) next
+// to graph::IncrementalExtractor after a local BA (the last 20 keyframes and their points moved)
+// and after a global BA (everything moved: its full-rebuild fallback).
+
+namespace explorb::bench {
+
+// Prints the rows; false when incremental and full disagree (relative 1e-9 on information and weights).
+bool extractionRows(int keyframes, int pointsPerKeyframe);
+
+}  // namespace explorb::bench
