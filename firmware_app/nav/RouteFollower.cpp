@@ -154,6 +154,11 @@ Velocity RouteFollower::update(double t_s, const Pose2* poseOrNull, const Scan* 
   havePose_ = true;
   grid_.integrate(pose, *scanOrNull);
 
+  if (detouring_) {  // back on the route after a detour: a fresh plan and a fresh timeout
+    detouring_ = false;
+    active_ = false;
+    tracker_.clearPath();
+  }
   if (!active_) activate(t_s);
   if (distance({pose.x, pose.y}, target_) < options_.tracker.goalTolerance) {
     finishWaypoint(t_s, EventKind::Reached, SkipReason::None);
@@ -170,6 +175,41 @@ Velocity RouteFollower::update(double t_s, const Pose2* poseOrNull, const Scan* 
   const Velocity cmd = tracker_.update(pose, scanOrNull, dt);
   if (tracker_.blocked()) counters_.blocked_s += dt;
   return cmd;
+}
+
+Velocity RouteFollower::detour(double t_s, const Pose2& pose, const Scan& scan, Point goal, bool& arrived) {
+  const double dt = started_ ? std::clamp(t_s - lastT_, 0.0, options_.maxDt) : 0.0;
+  started_ = true;
+  lastT_ = t_s;
+  pose_ = pose;
+  havePose_ = true;
+  grid_.integrate(pose, scan);
+  arrived = distance({pose.x, pose.y}, goal) < options_.tracker.goalTolerance;
+  if (arrived) {
+    tracker_.stop();
+    tracker_.clearPath();
+    return {};
+  }
+  const bool newGoal = !detouring_ || distance(goal, detourGoal_) > planner_.resolution();
+  if (newGoal || t_s - lastPlanAt_ >= options_.replanPeriod || (tracker_.hasPath() && tracker_.done())) {
+    detouring_ = true;
+    detourGoal_ = goal;
+    lastPlanAt_ = t_s;
+    ++counters_.replans;
+    planner_.refresh();
+    lastPlan_ = planner_.plan({pose.x, pose.y}, goal, path_);
+    if (lastPlan_ == PlanStatus::Ok) {
+      tracker_.setPath(path_);
+    } else {
+      tracker_.clearPath();
+      ++counters_.noPath;
+    }
+  }
+  if (!tracker_.hasPath()) {
+    tracker_.stop();
+    return {};
+  }
+  return tracker_.update(pose, &scan, dt);
 }
 
 }  // namespace explorb::nav

@@ -68,6 +68,11 @@ class RouteFollower {
   // the pose or the scan is missing.
   [[nodiscard]] Velocity update(double t_s, const Pose2& pose, const Scan* scanOrNull);
   [[nodiscard]] Velocity update(double t_s, const Pose2* poseOrNull, const Scan* scanOrNull);
+  // A detour (the recovery when tracking is lost): drives to `goal` on the same grid, planner and
+  // tracker instead of the current waypoint, which is neither reached nor skipped meanwhile (its
+  // timeout starts again when update() resumes the route). `arrived`: within the goal tolerance
+  // (the command is then zero); a goal without a path gives zero too (`arrived` false).
+  [[nodiscard]] Velocity detour(double t_s, const Pose2& pose, const Scan& scan, Point goal, bool& arrived);
 
   // The oldest event not yet polled; false when there is none.
   [[nodiscard]] bool nextEvent(Event& out) noexcept;
@@ -104,6 +109,8 @@ class RouteFollower {
   int current_{0};
   bool active_{false};   // current_ has been set up (start time, target)
   bool planned_{false};  // a plan was tried for current_
+  bool detouring_{false};  // the last command was a detour's: the route replans when it resumes
+  Point detourGoal_{};
   bool nudged_{false};
   Point target_{};
   double activatedAt_{0};

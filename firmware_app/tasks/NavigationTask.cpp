@@ -77,19 +77,43 @@ nav::Velocity NavigationTask::lookAround(rt::Nanos now) noexcept {
   return {0, kLookSpeed};
 }
 
-nav::Velocity NavigationTask::recover(rt::Nanos now) noexcept {
+nav::Velocity NavigationTask::recover(rt::Nanos now, const nav::Scan* scan) noexcept {
   if (odometry_.empty()) return {0, 0};
   const double yaw = odometry_.newest().odometry.yaw;
   if (now == lostSince_) {  // the first run LOST
+    recovery_ = Recovery::Turn;
     recoveryYaw_ = yaw;
     recoveryTurned_ = 0;
-    recoveryTurnedAt_ = -1;
+    recoveryStepAt_ = now;
   }
-  recoveryTurned_ += std::abs(std::remainder(yaw - recoveryYaw_, 2 * M_PI));
-  recoveryYaw_ = yaw;
-  if (recoveryTurned_ < kRecoveryTurn) return {0, kRecoverySpeed};
-  if (recoveryTurnedAt_ < 0) recoveryTurnedAt_ = now;
-  if (lostTimeout_ > 0 && now - recoveryTurnedAt_ > lostTimeout_) finish(MissionEnd::TrackingLost);
+  const auto next = [&](Recovery r) {
+    recovery_ = r;
+    recoveryStepAt_ = now;
+    return nav::Velocity{0, 0};
+  };
+  const nav::Pose2 keyframe = basePose(pose_.recoveryTwc, CameraMount{}, origin_);
+  switch (recovery_) {
+    case Recovery::Turn:
+      recoveryTurned_ += std::abs(std::remainder(yaw - recoveryYaw_, 2 * M_PI));
+      recoveryYaw_ = yaw;
+      if (recoveryTurned_ < kRecoveryTurn) return {0, kRecoverySpeed};
+      return next(pose_.haveRecovery ? Recovery::Approach : Recovery::Wait);
+    case Recovery::Approach: {
+      if (!pose_.haveRecovery || now - recoveryStepAt_ > rt::fromSeconds(kRecoveryApproachS)) return next(Recovery::Wait);
+      if (scan == nullptr) return {0, 0};
+      bool arrived = false;
+      const nav::Velocity v = follower_->detour(rt::toSeconds(now), out_.base, *scan, {keyframe.x, keyframe.y}, arrived);
+      return arrived ? next(Recovery::Face) : v;
+    }
+    case Recovery::Face: {
+      const double error = std::remainder(keyframe.yaw - out_.base.yaw, 2 * M_PI);
+      if (std::abs(error) < kRecoveryHeading) return next(Recovery::Wait);
+      return {0, std::copysign(kRecoverySpeed, error)};
+    }
+    case Recovery::Wait:
+      if (lostTimeout_ > 0 && now - recoveryStepAt_ > lostTimeout_) finish(MissionEnd::TrackingLost);
+      return {0, 0};
+  }
   return {0, 0};
 }
 
@@ -108,7 +132,9 @@ void NavigationTask::run(const rt::TaskContext&) noexcept {
   if (ok) lostSince_ = -1;
   const rt::Nanos stale = rt::fromSeconds(kStaleS);
   const bool poseFresh = havePose_ && now - pose_.stamp <= stale;
-  const bool fresh = ok && poseFresh && haveScan_ && now - scan_.stamp <= stale;
+  const bool scanFresh = haveScan_ && now - scan_.stamp <= stale;
+  const bool fresh = ok && poseFresh && scanFresh;
+  const nav::Scan scan{scan_.angleMin, scan_.angleIncrement, scan_.rangeMin, scan_.rangeMax, scan_.ranges.data(), scan_.count};
 
   nav::Velocity cmd{0, 0};
   out_.state = MissionState::Idle;
@@ -123,11 +149,9 @@ void NavigationTask::run(const rt::TaskContext&) noexcept {
     out_.state = lostSince_ >= 0 ? MissionState::Recovering : MissionState::Exploring;
     if (ok || lost) out_.base = basePose(pose_.Twc, CameraMount{}, origin_);  // LOST: the dead reckoning
     if (lostSince_ >= 0) {
-      const nav::Velocity turn = recover(now);
-      if (poseFresh) cmd = turn;  // frames still arrive: tracking can see what the turn shows it
+      const nav::Velocity recovery = recover(now, scanFresh ? &scan : nullptr);
+      if (poseFresh) cmd = recovery;  // frames still arrive: tracking can see what the recovery shows it
     } else if (fresh) {
-      const nav::Scan scan{scan_.angleMin, scan_.angleIncrement, scan_.rangeMin, scan_.rangeMax, scan_.ranges.data(),
-                           scan_.count};
       cmd = follower_->update(rt::toSeconds(now), out_.base, &scan);
       if (follower_->state() == nav::RouteFollower::State::Done) finish(MissionEnd::RouteDone);
     }

@@ -4,11 +4,12 @@
 // clock (simulation time under clock.source rt_clock), runs the route follower (nav/RouteFollower:
 // an occupancy grid from the scans, A*, a path tracker) and commands motor_control. It stops the
 // base whenever it cannot see: the pose or the scan older than kStaleS, tracking not OK, or health
-// asking for a stop. Tracking LOST starts the recovery (SPEC section 5): a half turn in place on
-// the wheel odometry, so the camera sees another side (tracking tries every frame from the
-// odometry's dead reckoning, and by relocalisation); still LOST the mission's timeout after the
-// turn, the mission ends (SPEC section 8: never wander blind). SPEC's second recovery step, driving
-// to the nearby keyframe with the most map points, is not built. Thin glue: the algorithms are nav/.
+// asking for a stop. Tracking LOST starts the recovery (SPEC section 5) on the odometry's dead
+// reckoning (tracking tries every frame from it, and by relocalisation): a half turn in place, so
+// the camera sees another side; then a detour to the keyframe within 2 m that sees the most map
+// points (Tracker::recoveryKeyframe) and a turn to its heading, so the camera sees what it saw;
+// still LOST the mission's timeout after that, the mission ends (SPEC section 8: never wander
+// blind). Thin glue: the algorithms are nav/.
 //
 // Before the map exists (a start facing far walls has too few keypoints with depth), the robot
 // looks around: it turns in place in steps of kLookStep, holding still kLookPause between them, for
@@ -59,6 +60,7 @@ class NavigationTask final : public rt::Runnable {
  public:
   static constexpr double kLookStep = 0.52, kLookPause = 1.5, kLookSpeed = 0.3;  // rad, s, rad/s
   static constexpr double kRecoveryTurn = M_PI, kRecoverySpeed = 0.4;  // rad, rad/s
+  static constexpr double kRecoveryApproachS = 30, kRecoveryHeading = 0.1;  // s to reach the keyframe, rad
   static constexpr double kStaleS = 0.3;  // the stream stops: the robot stops within 0.3 s + one period (SPEC: 200 ms of sim time after it is noticed)
 
   // `follower` null: mission.mode none, the base is held still.
@@ -85,8 +87,8 @@ class NavigationTask final : public rt::Runnable {
   void finish(MissionEnd why) noexcept;
   // Before the first tracked frame: the look-around turn's command; sets origin_ once tracking started.
   nav::Velocity lookAround(rt::Nanos now) noexcept;
-  // While LOST: the recovery turn's command; ends the mission when it did not help.
-  nav::Velocity recover(rt::Nanos now) noexcept;
+  // While LOST: the recovery's command (`scan`: null when not fresh); ends the mission when it did not help.
+  nav::Velocity recover(rt::Nanos now, const nav::Scan* scan) noexcept;
 
   TrackingTask& tracking_;
   sensors::ScanInput* scans_;
@@ -103,8 +105,10 @@ class NavigationTask final : public rt::Runnable {
   sensors::LaserScan scan_;
   bool havePose_{false}, haveScan_{false};
   rt::Nanos lostSince_{-1};
+  enum class Recovery : std::uint8_t { Turn, Approach, Face, Wait };
+  Recovery recovery_{Recovery::Turn};
   double recoveryYaw_{0}, recoveryTurned_{0};  // the odometry's yaw last seen in the turn, turned so far
-  rt::Nanos recoveryTurnedAt_{-1};             // the turn is done
+  rt::Nanos recoveryStepAt_{-1};               // the current step began
   MissionStatus out_;
   std::array<nav::Event, kMaxEvents> log_{};
   std::size_t events_{0};

@@ -98,7 +98,12 @@ void TrackingTask::run(const rt::TaskContext&) noexcept {
                                           : counters_.waiting)
       .fetch_add(1, std::memory_order_relaxed);
   counters_.state.store(static_cast<int>(r.state), std::memory_order_relaxed);
-  pose_.publish(PoseEstimate{stamp, frame_.Tcw.inverse(), static_cast<int>(r.state), r.coasting});
+  PoseEstimate pose{stamp, frame_.Tcw.inverse(), static_cast<int>(r.state), r.coasting};
+  if (const int k = tracker_.recoveryKeyframe(); k >= 0) {
+    pose.haveRecovery = true;
+    pose.recoveryTwc = tracker_.map().keyframe(k).Tcw.inverse();
+  }
+  pose_.publish(pose);
   if (r.state == slam::TrackingState::Ok) {
     const int ref = tracker_.referenceKeyframe();
     const slam::SE3 Tcr = frame_.Tcw * tracker_.map().keyframe(ref).Tcw.inverse();

@@ -515,6 +515,34 @@ TEST(RouteFollower, VisitsWaypointsOnBothSidesOfAWallThroughItsDoorway) {
   EXPECT_EQ(follower.update(run.t + 1, Pose2{}, nullptr).v, 0.0);
 }
 
+TEST(RouteFollower, ADetourGoesThroughTheDoorwayAndTheRouteResumesUntouched) {
+  // The recovery's detour: from the left half to a point in the right half, then the route.
+  const World world = roomWithDoorway();
+  RouteFollower follower({{-2.0, -2.0}});
+  Lidar lidar;
+  Pose2 pose{-2.0, 1.5, 0.0};
+  bool arrived = false;
+  double t = 0, lowest = kInf;
+  for (; t < 120 && !arrived; t += 0.1) {
+    const Scan scan = lidar.scan(world, pose);
+    const Velocity cmd = follower.detour(t, pose, scan, {2.0, 1.0}, arrived);
+    if (arrived) {
+      EXPECT_EQ(cmd.v, 0.0);
+      break;
+    }
+    lowest = std::min(lowest, move(pose, cmd, 0.1, world));
+  }
+  ASSERT_TRUE(arrived) << "at (" << pose.x << ", " << pose.y << ") after " << t << " s";
+  EXPECT_GT(pose.x, 1.5);
+  EXPECT_GT(lowest, 0.15);
+  EXPECT_EQ(follower.reached() + follower.skipped(), 0) << "a detour reaches or skips no waypoint";
+  Event e;
+  EXPECT_FALSE(follower.nextEvent(e));
+  const DriveResult run = drive(follower, world, pose, 200.0);  // back through the doorway to the waypoint
+  EXPECT_TRUE(run.done);
+  EXPECT_EQ(follower.reached(), 1);
+}
+
 TEST(RouteFollower, NudgesAnOccupiedWaypointAndSkipsUnreachableOnes) {
   World world = roomWithDoorway();
   // A closed 1.2 m box around (-1.5, -1.5) in the left half.

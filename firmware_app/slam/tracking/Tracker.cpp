@@ -309,6 +309,7 @@ TrackingResult Tracker::track(Frame& f, const SE3* Twb) {
       ++coasted_;
       r.coasting = true;
     } else {
+      if (state_ != TrackingState::Lost) recoveryKf_ = nearbyKeyframeWithMostPoints();
       state_ = TrackingState::Lost;
     }
     r.state = state_;
@@ -333,6 +334,22 @@ TrackingResult Tracker::track(Frame& f, const SE3* Twb) {
   }
   r.state = state_;
   return r;
+}
+
+int Tracker::nearbyKeyframeWithMostPoints() const {
+  const Vec3 here = lastTcw_.inverse().translation();
+  int best = -1, most = 0;
+  for (int k = 0; k < map_.keyframes(); ++k) {
+    const KeyFrame& kf = map_.keyframe(k);
+    if (kf.bad || (kf.Tcw.inverse().translation() - here).norm() > o_.recoveryRadius) continue;
+    int points = 0;
+    for (int p : kf.points) points += p >= 0 && !map_.point(p).bad ? 1 : 0;
+    if (points > most) {
+      most = points;
+      best = k;
+    }
+  }
+  return best;
 }
 
 void Tracker::prepareLoop(LoopWork& w, const LoopClosingOptions& o) {

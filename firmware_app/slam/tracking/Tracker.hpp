@@ -56,6 +56,7 @@ struct TrackerOptions {
                                       // of a second measured better on 7-Scenes
   std::size_t relocalisationCandidates{5};  // keyframes tried per LOST frame, best words first
   int relocalisationInliers{50};            // after the local map (ORB-SLAM2's value)
+  double recoveryRadius{2.0};               // m: SPEC section 5's recovery keyframes
   OdometryOptions odometry;
   LocalMappingOptions mapping;
   CullingOptions culling;
@@ -110,6 +111,10 @@ class Tracker {
   [[nodiscard]] bool loopOut() const noexcept { return loopOut_; }
   [[nodiscard]] const PlaceCounters& placeCounters() const noexcept { return place_; }
   [[nodiscard]] int referenceKeyframe() const noexcept { return referenceKf_; }
+  // While LOST: the keyframe to drive to (SPEC section 5's recovery), chosen when tracking was
+  // lost: within recoveryRadius of the last tracked camera, the one seeing the most map points;
+  // -1 when there is none.
+  [[nodiscard]] int recoveryKeyframe() const noexcept { return state_ == TrackingState::Lost ? recoveryKf_ : -1; }
 
   [[nodiscard]] const Map& map() const noexcept { return map_; }
   [[nodiscard]] TrackingState state() const noexcept { return state_; }
@@ -136,6 +141,7 @@ class Tracker {
   void insertKeyframe(const Frame& f);
   // Place recognition for a LOST frame (tracking/Relocalisation.cpp); the inliers, 0 = not found.
   int relocalise(Frame& f);
+  [[nodiscard]] int nearbyKeyframeWithMostPoints() const;
 
   RgbdCamera cam_;
   std::vector<float> scales_, invSigma2_;
@@ -151,6 +157,7 @@ class Tracker {
   double driven_{0}, turned_{0};
   double drivenTotal_{0}, turnedTotal_{0};  // since tracking started (kept on the keyframes)
   int coasted_{0};        // frames in a row on the prediction alone
+  int recoveryKf_{-1};
   bool rejected_{false};  // this frame's
   PosePrior prior_;
   const PosePrior* framePrior_{nullptr};  // &prior_ when this frame has one
