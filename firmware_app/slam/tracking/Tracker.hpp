@@ -113,8 +113,10 @@ class Tracker {
   [[nodiscard]] int referenceKeyframe() const noexcept { return referenceKf_; }
   // While LOST: the keyframe to drive to (SPEC section 5's recovery), chosen when tracking was
   // lost: within recoveryRadius of the last tracked camera, the one seeing the most map points;
-  // -1 when there is none.
-  [[nodiscard]] int recoveryKeyframe() const noexcept { return state_ == TrackingState::Lost ? recoveryKf_ : -1; }
+  // -1 when there is none, or when the last frame had no odometry (no dead reckoning to drive on).
+  [[nodiscard]] int recoveryKeyframe() const noexcept {
+    return state_ == TrackingState::Lost && framePrior_ != nullptr ? recoveryKf_ : -1;
+  }
 
   [[nodiscard]] const Map& map() const noexcept { return map_; }
   [[nodiscard]] TrackingState state() const noexcept { return state_; }
