@@ -124,6 +124,10 @@ void TrackingTask::run(const rt::TaskContext&) noexcept {
     }
   }
   counters_.mapPoints.store(static_cast<std::uint64_t>(tracker_.map().livePoints()), std::memory_order_relaxed);
+  if (snapshots_.wanted()) links_.snapshot.notify();  // map_snapshot runs next on this worker
+}
+
+void TrackingTask::publishSnapshot() {
   if (snapshots_.wanted()) snapshots_.publish(slam::takeSnapshot(tracker_.map()));  // O(map), on request only
 }
 

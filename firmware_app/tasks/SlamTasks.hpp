@@ -14,7 +14,9 @@
 // tracker makes no new keyframe, and when it needs one it interrupts the local bundle adjustment
 // between two iterations (ORB-SLAM2's abort flag) so the work comes back sooner. Loop work goes
 // the same way through its own pool and queues, one job out at a time (a loop, then its global BA). Counters are atomics, readable from any thread. A reader in another
-// task asks snapshots() for a consistent copy of the map; tracking takes it after its next frame.
+// task asks snapshots() for a consistent copy of the map; after its next frame tracking hands the
+// copy to map_snapshot, a task of its own worker (so the map is never read while tracking changes
+// it, and the O(map) copy is not charged to the frame's 33 ms).
 #include <atomic>
 #include <cstdint>
 
@@ -56,6 +58,7 @@ struct TrackingLinks {
   LoopQueue& toLoop;
   LoopQueue& fromLoop;
   rt::TaskNotifier loop;
+  rt::TaskNotifier snapshot;  // map_snapshot, on tracking's worker
 };
 
 struct SlamCounters {
@@ -110,6 +113,8 @@ class TrackingTask final : public rt::Runnable {
   [[nodiscard]] const SlamCounters& counters() const noexcept { return counters_; }
   [[nodiscard]] const slam::Tracker& tracker() const noexcept { return tracker_; }  // after the workers stopped
   [[nodiscard]] slam::SnapshotChannel& snapshots() noexcept { return snapshots_; }  // for one reader task
+  // map_snapshot's run, on tracking's worker: the snapshot a reader asked for, O(map).
+  void publishSnapshot();
   [[nodiscard]] bool latestPose(PoseEstimate& out) noexcept { return pose_.take(out); }  // for one reader task
   // After the workers stopped: every recorded frame's camera pose in the SLAM's world as the map has it now.
   [[nodiscard]] std::vector<std::pair<double, slam::SE3>> trajectory() const;
@@ -135,6 +140,16 @@ class TrackingTask final : public rt::Runnable {
   rt::Mailbox<PoseEstimate> pose_;
   std::vector<TrackedFrame> recorded_;  // capacity reserved at construction
   std::uint64_t notRecorded_{0};
+};
+
+// map_snapshot (wq:tracking, after a frame when a reader asked): the map's copy for the reader.
+class MapSnapshotTask final : public rt::Runnable {
+ public:
+  explicit MapSnapshotTask(TrackingTask& tracking) : tracking_(tracking) {}
+  void run(const rt::TaskContext&) noexcept override { tracking_.publishSnapshot(); }
+
+ private:
+  TrackingTask& tracking_;
 };
 
 class LocalMappingTask final : public rt::Runnable {

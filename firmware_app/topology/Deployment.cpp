@@ -43,6 +43,7 @@ std::string Deployment::start() {
       !scheduler_->bind("sensor_input", *sensorInput_) || !scheduler_->bind("navigation", *navigation_) ||
       !scheduler_->bind("health", *health_) || !scheduler_->bind("telemetry", *telemetry_) ||
       !scheduler_->bind("camera_input", *cameraTask_) || !scheduler_->bind("tracking", *tracking_) ||
+      !scheduler_->bind("map_snapshot", *snapshotTask_) ||
       !scheduler_->bind("local_mapping", *localMapping_) || !scheduler_->bind("graph_extraction", *graph_) ||
       !scheduler_->bind("loop_closing", *loopClosing_) ||
       !scheduler_->bind("demo_producer", *producer_) ||
@@ -203,9 +204,10 @@ rt::StepResult Deployment::startSlam() {
   tracking_ = std::make_unique<TrackingTask>(
       camera_.get(), cam, 640, 480,
       TrackingLinks{*mappingPool_, *mappingJobs_, *mappingDone_, scheduler_->notifier("local_mapping"), localMapping_->interrupt(),
-                    *loopPool_, *loopJobs_, *loopDone_, scheduler_->notifier("loop_closing")},
+                    *loopPool_, *loopJobs_, *loopDone_, scheduler_->notifier("loop_closing"), scheduler_->notifier("map_snapshot")},
       vocabulary_.get(), trackerOptions, odometry ? motor_.get() : nullptr);
   cameraTask_ = std::make_unique<CameraInputTask>(camera_.get(), scheduler_->notifier("tracking"));
+  snapshotTask_ = std::make_unique<MapSnapshotTask>(*tracking_);
   std::optional<dds::Writer<dds::PoseGraph>> graphWriter;
   if (camera_ && participant_) {
     auto w = dds::Writer<dds::PoseGraph>::create(*participant_, "rt/explorb/pose_graph", dds::QosProfile::Latched);

@@ -96,6 +96,7 @@ class Deployment {
   std::unique_ptr<LoopQueue> loopJobs_, loopDone_;
   std::unique_ptr<LoopClosingTask> loopClosing_;
   std::unique_ptr<CameraInputTask> cameraTask_;
+  std::unique_ptr<MapSnapshotTask> snapshotTask_;
   std::unique_ptr<TrackingTask> tracking_;
   std::unique_ptr<LocalMappingTask> localMapping_;
   std::unique_ptr<GraphTask> graph_;

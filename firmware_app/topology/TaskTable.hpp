@@ -30,6 +30,8 @@ inline constexpr rt::TaskSpec kTasks[] = {
     // name              worker            trigger            period                budget               prio
     {"motor_control",    "wq:rate_ctrl",   Trigger::Periodic, 10 * kNanosPerMilli,  1 * kNanosPerMilli,  90},
     {"tracking",         "wq:tracking",    Trigger::Data,     0,                    33 * kNanosPerMilli, 50},
+    // The map's O(map) copy for graph_extraction (2 Hz), after a frame on tracking's own worker.
+    {"map_snapshot",     "wq:tracking",    Trigger::Data,     0,                    50 * kNanosPerMilli, 45},
     {"camera_input",     "wq:dds_io",      Trigger::Periodic, 10 * kNanosPerMilli,  5 * kNanosPerMilli,  30},
     {"sensor_input",     "wq:dds_io",      Trigger::Periodic, 10 * kNanosPerMilli,  2 * kNanosPerMilli,  25},
     // 20 Hz, not SPEC's 10: two commands always fall inside motor_control's 100 ms command watchdog.
