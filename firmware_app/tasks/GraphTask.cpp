@@ -24,8 +24,6 @@ void GraphTask::run(const rt::TaskContext& ctx) noexcept {
   scored->logTrees = graph::logSpanningTrees(n, weighted);
   scored->dOptimality = std::isfinite(scored->logTrees) ? std::exp(graph::logDOptimality(n, scored->logTrees)) : 0.0;
   counters_.graphs.fetch_add(1, std::memory_order_relaxed);
-  if (extractor_.lastWasFullRebuild()) counters_.fullRebuilds.fetch_add(1, std::memory_order_relaxed);
-  counters_.pointsRecomputed.fetch_add(static_cast<std::uint64_t>(extractor_.pointsRecomputed()), std::memory_order_relaxed);
   counters_.vertices.store(static_cast<std::uint64_t>(n), std::memory_order_relaxed);
   counters_.edges.store(scored->graph.edges.size(), std::memory_order_relaxed);
   counters_.logTrees.store(scored->logTrees, std::memory_order_relaxed);

@@ -29,7 +29,6 @@ struct ScoredGraph {
 
 struct GraphCounters {
   std::atomic<std::uint64_t> graphs{0}, published{0}, vertices{0}, edges{0};
-  std::atomic<std::uint64_t> fullRebuilds{0}, pointsRecomputed{0};  // of the extractions; points: the total
   std::atomic<double> logTrees{0}, dOptimality{0};
 };
 

@@ -98,7 +98,7 @@ void TrackingTask::run(const rt::TaskContext&) noexcept {
                                           : counters_.waiting)
       .fetch_add(1, std::memory_order_relaxed);
   counters_.state.store(static_cast<int>(r.state), std::memory_order_relaxed);
-  PoseEstimate pose{stamp, frame_.Tcw.inverse(), static_cast<int>(r.state), r.coasting};
+  PoseEstimate pose{stamp, frame_.Tcw.inverse(), static_cast<int>(r.state)};
   if (const int k = tracker_.recoveryKeyframe(); k >= 0) {
     pose.haveRecovery = true;
     pose.recoveryTwc = tracker_.map().keyframe(k).Tcw.inverse();

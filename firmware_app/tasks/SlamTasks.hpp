@@ -74,8 +74,7 @@ struct SlamCounters {
 struct PoseEstimate {
   rt::Nanos stamp{0};  // the frame's stamp (sensor time)
   slam::SE3 Twc{slam::SE3::Identity()};  // camera (optical frame) in the SLAM's world: its first keyframe
-  int state{0};        // slam::TrackingState of that frame
-  bool coasting{false};  // OK on the wheel odometry alone (LOST with odometry: Twc is its dead reckoning)
+  int state{0};        // slam::TrackingState of that frame (LOST with odometry: Twc is its dead reckoning)
   bool haveRecovery{false};  // LOST: the recovery keyframe's camera pose (Tracker::recoveryKeyframe)
   slam::SE3 recoveryTwc{slam::SE3::Identity()};
 };

@@ -50,8 +50,7 @@ double relativeCost(const std::vector<SE3>& Tcw, const std::vector<PoseGraphEdge
   double c = 0;
   for (const PoseGraphEdge& e : *relative) {
     if (e.i < 0 || e.j < 0 || e.i == e.j || static_cast<size_t>(std::max(e.i, e.j)) >= Tcw.size()) continue;
-    const Vec6 r = logSE3(e.Tij.inverse() * Tcw[static_cast<size_t>(e.i)] * Tcw[static_cast<size_t>(e.j)].inverse());
-    c += r.dot(e.information * r);
+    c += poseGraphEdgeChi2(Tcw[static_cast<size_t>(e.i)], Tcw[static_cast<size_t>(e.j)], e);
   }
   return c;
 }

@@ -106,8 +106,7 @@ class PoseGraphSystem {
     double sum = 0;
     for (int k : valid_) {
       const PoseGraphEdge& e = edges[static_cast<std::size_t>(k)];
-      const Vec6 r = logSE3(e.Tij.inverse() * Tcw[static_cast<std::size_t>(e.i)] * Tcw[static_cast<std::size_t>(e.j)].inverse());
-      sum += r.dot(e.information * r);
+      sum += poseGraphEdgeChi2(Tcw[static_cast<std::size_t>(e.i)], Tcw[static_cast<std::size_t>(e.j)], e);
     }
     return sum;
   }
@@ -186,6 +185,11 @@ Mat6 leftJacobianInverseSE3(const Vec6& xi) {
   M.bottomRightCorner<3, 3>() = Jinv;
   M.bottomLeftCorner<3, 3>() = -Jinv * leftJacobianQ(w, v) * Jinv;
   return M;
+}
+
+double poseGraphEdgeChi2(const SE3& Tcw_i, const SE3& Tcw_j, const PoseGraphEdge& e) {
+  const Vec6 r = logSE3(e.Tij.inverse() * Tcw_i * Tcw_j.inverse());
+  return r.dot(e.information * r);
 }
 
 PoseGraphEdgeTerms poseGraphEdgeTerms(const SE3& Tcw_i, const SE3& Tcw_j, const SE3& Tij) {

@@ -63,6 +63,8 @@ struct PoseGraphEdgeTerms {
   Mat6 dI, dJ;  // de / dxi_i, de / dxi_j
 };
 [[nodiscard]] PoseGraphEdgeTerms poseGraphEdgeTerms(const SE3& Tcw_i, const SE3& Tcw_j, const SE3& Tij);
+// The edge's cost e^T Info e at the two poses (no Jacobians).
+[[nodiscard]] double poseGraphEdgeChi2(const SE3& Tcw_i, const SE3& Tcw_j, const PoseGraphEdge& e);
 
 // SE(3)'s exact inverse left Jacobian at a twist (omega, v): log(exp(d) exp(xi)) = xi + J_l(xi)^-1 d + O(d^2).
 [[nodiscard]] Mat6 leftJacobianInverseSE3(const Vec6& xi);

@@ -214,23 +214,22 @@ void Tracker::takeOdometry(const SE3* Twb) {
   framePrior_ = nullptr;
   haveTwb_ = Twb != nullptr;
   if (Twb == nullptr) return;
-  Twb_ = *Twb;
   // Path length and rotation, summed frame by frame (a turn and back is not zero): since tracking
-  // started (the keyframes') and since the anchor (the prior's).
-  if (haveLastTwb_) {
-    const SE3 d = lastTwb_.inverse() * Twb_;
+  // started (the keyframes') and since the anchor (the prior's). Twb_ is still the last frame's.
+  if (odometrySeen_) {
+    const SE3 d = Twb_.inverse() * *Twb;
     const double dt = d.translation().norm(), dr = Eigen::AngleAxisd(d.linear()).angle();
     drivenTotal_ += dt;
     turnedTotal_ += dr;
     driven_ += dt;
     turned_ += dr;
   }
+  Twb_ = *Twb;
+  odometrySeen_ = true;
   if (haveAnchor_) {
     prior_ = odometryPrior(lastTcw_, anchorTwb_, Twb_, driven_, turned_, o_.odometry);
     framePrior_ = &prior_;
   }
-  lastTwb_ = Twb_;
-  haveLastTwb_ = true;
 }
 
 void Tracker::anchorOdometry() {

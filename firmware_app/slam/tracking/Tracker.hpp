@@ -153,9 +153,10 @@ class Tracker {
   SE3 lastTcw_{SE3::Identity()}, velocity_{SE3::Identity()};
   int referenceKf_{-1}, lastKfFrame_{0}, frameIndex_{0}, lastTrackedFrame_{0};
   bool mappingOut_{false};
-  // The odometry: at the last tracked frame (the anchor) and the last frame; driven and turned since the anchor.
-  SE3 anchorTwb_{SE3::Identity()}, lastTwb_{SE3::Identity()}, Twb_{SE3::Identity()};
-  bool haveAnchor_{false}, haveLastTwb_{false}, haveTwb_{false};
+  // The odometry: at the last tracked frame (the anchor) and the newest frame that had it (haveTwb_:
+  // this frame); driven and turned since the anchor.
+  SE3 anchorTwb_{SE3::Identity()}, Twb_{SE3::Identity()};
+  bool haveAnchor_{false}, odometrySeen_{false}, haveTwb_{false};
   double driven_{0}, turned_{0};
   double drivenTotal_{0}, turnedTotal_{0};  // since tracking started (kept on the keyframes)
   int coasted_{0};        // frames in a row on the prediction alone
