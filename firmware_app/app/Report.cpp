@@ -83,7 +83,7 @@ void printSlam(std::ostream& os, const Deployment& d) {
      << in.poolEmpty + in.unpaired + in.wrongFormat + in.rejected << " lost on the way\n";
   os << "place recognition: " << (d.placeRecognition() ? "on" : "off") << "; " << c.relocalisations.load() << " relocalisations, "
      << c.loopsClosed.load() << " loops closed (" << c.loopsRejected.load() << " candidates rejected), " << c.globalBas.load()
-     << " global BAs merged\n";
+     << " global BAs merged, " << c.refusedByOdometry.load() << " places refused by the odometry\n";
   const GraphCounters& g = d.graph().counters();
   os << "pose graph: " << g.graphs.load() << " extracted (" << g.published.load() << " published), the last with "
      << g.vertices.load() << " keyframes, " << g.edges.load() << " edges, log t(G) " << g.logTrees.load() << ", D-opt "

@@ -88,6 +88,7 @@ std::string robotJson(const Deployment& d, const RunSummary& r) {
   field("loops_rejected", std::to_string(c.loopsRejected.load()));
   field("global_bas", std::to_string(c.globalBas.load()));
   field("relocalisations", std::to_string(c.relocalisations.load()));
+  field("places_refused_by_odometry", std::to_string(c.refusedByOdometry.load()));
   field("distance_m", number(d.health().distance()));
   field("scans", std::to_string(d.scans() != nullptr ? d.scans()->received() : 0));
   const nav::Pose2& origin = d.navigation().origin();

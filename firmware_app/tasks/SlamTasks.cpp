@@ -67,6 +67,7 @@ void TrackingTask::mergeLoopWork() {
   counters_.loopsClosed.store(static_cast<std::uint64_t>(pc.loopsClosed), std::memory_order_relaxed);
   counters_.loopsRejected.store(static_cast<std::uint64_t>(pc.loopsRejected), std::memory_order_relaxed);
   counters_.globalBas.store(static_cast<std::uint64_t>(pc.globalBas), std::memory_order_relaxed);
+  counters_.refusedByOdometry.store(static_cast<std::uint64_t>(pc.refusedByOdometry), std::memory_order_relaxed);
   counters_.loopWorkOut.store(tracker_.loopOut(), std::memory_order_relaxed);
 }
 

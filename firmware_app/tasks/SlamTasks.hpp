@@ -66,6 +66,7 @@ struct SlamCounters {
   std::atomic<std::uint64_t> coasted{0}, rejected{0};  // tracked on the odometry alone; visual poses refused
   std::atomic<std::uint64_t> keyframes{0}, mapped{0}, mapPoints{0};
   std::atomic<std::uint64_t> relocalisations{0}, loopsClosed{0}, loopsRejected{0}, globalBas{0};
+  std::atomic<std::uint64_t> refusedByOdometry{0};  // relocalisations and loops the odometry's gate refused
   std::atomic<int> state{0};  // slam::TrackingState
   std::atomic<bool> loopWorkOut{false};  // a loop's verification or its global BA is out (not merged yet)
 };

@@ -1,7 +1,8 @@
 // Loop closing and its map surgery (issue 7) on synthetic scenes with known truth: a keyframe K
 // that returns to the first keyframe's place after a chain of drifted keyframes is verified,
 // corrected and fused into the first keyframe's points; corrections computed on a copy are merged
-// with keyframes and points made meanwhile; loop candidates must be consistent over keyframes; the
+// with keyframes and points made meanwhile; a verified place the wheel odometry disagrees with is
+// refused; loop candidates must be consistent over keyframes; the
 // observation fit tells true keyframe poses from shifted ones.
 #include <gtest/gtest.h>
 
@@ -110,9 +111,19 @@ void expectConsistent(const Map& map) {
   }
 }
 
-TEST(LoopClosing, ReturnAfterDriftIsVerifiedCorrectedAndFused) {
+// Keyframe A at the start's place, a chain of drifting keyframes away from it, and K back at the
+// place: the loop of the tests below.
+struct ReturnAfterDrift {
   Scene s;
   Map map;
+  std::vector<int> place;  // the start's points, seen by A and again by K
+  int kfA{-1}, kfK{-1};
+  SE3 aTruth, kTruth, finalDrift;
+};
+
+void buildReturnAfterDrift(ReturnAfterDrift& r) {
+  Scene& s = r.s;
+  Map& map = r.map;
   // The place of the start, seen by keyframe A (its points mapped at the truth).
   const SE3 startTruth = pose(0, 0, 0);
   const std::vector<int> place = s.block(startTruth, 300);
@@ -120,7 +131,7 @@ TEST(LoopClosing, ReturnAfterDriftIsVerifiedCorrectedAndFused) {
   std::vector<int> seen;
   mapPointOf.assign(400, -1);
   const Frame a = s.frame(startTruth, startTruth, place, seen);
-  const int kfA = addKeyframe(map, s, a, seen, mapPointOf, SE3::Identity());
+  r.kfA = addKeyframe(map, s, a, seen, mapPointOf, SE3::Identity());
   // A chain of keyframes away from it (each sharing a block with the next), drifting more and
   // more: in the end 0.5 m and 6 deg, far more than a pose-proximity search would bridge.
   const SE3 finalDrift = pose(0.5, 0.1, 0.1).inverse();  // a change of the world frame
@@ -144,10 +155,22 @@ TEST(LoopClosing, ReturnAfterDriftIsVerifiedCorrectedAndFused) {
   std::vector<int> duplicateOf = mapPointOf;
   for (int id : place) duplicateOf[static_cast<std::size_t>(id)] = -1;  // not found by tracking: new points
   const Frame k = s.frame(kTruth, kTruth * finalDrift.inverse(), ids, seen);
-  const int kfK = addKeyframe(map, s, k, seen, duplicateOf, finalDrift);
-
+  r.kfK = addKeyframe(map, s, k, seen, duplicateOf, finalDrift);
   const Vocabulary voc = trainOn(s);
   for (int kf = 0; kf < map.keyframes(); ++kf) voc.transform(map.keyframe(kf).features->descriptors, map.keyframe(kf).bow, &map.keyframe(kf).words);
+  r.place = place;
+  r.aTruth = startTruth;
+  r.kTruth = kTruth;
+  r.finalDrift = finalDrift;
+}
+
+TEST(LoopClosing, ReturnAfterDriftIsVerifiedCorrectedAndFused) {
+  ReturnAfterDrift r;
+  buildReturnAfterDrift(r);
+  const Scene& s = r.s;
+  Map& map = r.map;
+  const int kfA = r.kfA, kfK = r.kfK;
+  const SE3 kTruth = r.kTruth, finalDrift = r.finalDrift;
 
   LoopWork w;
   prepareLoop(map, kfK, {kfA}, LoopClosingOptions{}, w);
@@ -181,6 +204,37 @@ TEST(LoopClosing, ReturnAfterDriftIsVerifiedCorrectedAndFused) {
   runLoop(again, s.cam, kInvSigma2);
   map.newEpoch();
   EXPECT_TRUE(applyLoop(map, again).empty());
+}
+
+TEST(LoopClosing, AVerifiedPlaceTheOdometrySaysWasNotDrivenToIsRefused) {
+  ReturnAfterDrift r;
+  buildReturnAfterDrift(r);
+  OdometryOptions odometry;  // the camera level, looking along base_link's x
+  odometry.Tbc.linear() << 0, 0, 1, -1, 0, 0, 0, -1, 0;
+  odometry.Tbc.translation() = Vec3(0.20, 0, 0.21);
+  const auto baseAt = [&](const SE3& Tcw) { return SE3(Tcw.inverse() * odometry.Tbc.inverse()); };
+  KeyFrame& a = r.map.keyframe(r.kfA);
+  KeyFrame& k = r.map.keyframe(r.kfK);
+  a.hasOdometry = k.hasOdometry = true;
+  a.Twb = baseAt(r.aTruth);
+  k.driven = 10;  // m and rad between them: the gate is about 0.2 m and 0.3 rad wide
+  k.turned = 2 * M_PI;
+  const auto loopWith = [&](const SE3& kOdometry) {
+    k.Twb = kOdometry;
+    LoopWork w;
+    prepareLoop(r.map, r.kfK, {r.kfA}, LoopClosingOptions{}, w, &odometry);
+    runLoop(w, r.s.cam, kInvSigma2);
+    return w.report;
+  };
+  // The odometry drifted 0.3 m over the 10 m: within its model, the loop closes.
+  const LoopReport drifted = loopWith(baseAt(pose(0.5, 0.1, 0.05)));
+  EXPECT_TRUE(drifted.closed);
+  EXPECT_EQ(drifted.refusedByOdometry, 0);
+  // The wheels put K 1.2 m from the place the images verified: an alike place elsewhere.
+  const LoopReport elsewhere = loopWith(baseAt(pose(1.4, 0.1, 0.05)));
+  EXPECT_FALSE(elsewhere.closed);
+  EXPECT_EQ(elsewhere.refusedByOdometry, 1);
+  EXPECT_GE(elsewhere.inliers, LoopClosingOptions{}.minInliers) << "the images alone verified it";
 }
 
 TEST(LoopClosing, AnotherPlaceIsRejected) {

@@ -3,8 +3,9 @@
 // mount's lever arm), the prior holding the directions the matches cannot see, and the tracker on
 // a synthetic scene: a view that does not track coasts on the odometry and then goes LOST with the
 // dead reckoning as its pose, tracking comes back where the odometry says, and a visual solution
-// that disagrees with the odometry is refused (each with its control without odometry); and the
-// keyframes keep their odometry, which ties consecutive ones in the local BA's window.
+// that disagrees with the odometry is refused, and so is a relocalisation to a place the dead
+// reckoning cannot have reached (each with its control without odometry); and the keyframes keep
+// their odometry, which ties consecutive ones in the local BA's window.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -144,16 +145,21 @@ double error(const Frame& f, int frame) { return (f.Tcw * cameraTcw(baseAt(frame
 struct Drive {
   std::vector<TrackingResult> results;
   std::vector<double> errors;
+  PlaceCounters place;
 };
 
 // Frames 0..n-1; `blank(k)`: frame k sees nothing; `seenFrom(k)`: where frame k's view is really
-// taken (the truth unless a test fakes a wrong view).
+// taken (the truth unless a test fakes a wrong view). With `placeRecognition`, a vocabulary of the
+// scene's descriptors (relocalisation on).
 template <class Blank, class View>
-Drive drive(bool withOdometry, int n, Blank blank, View seenFrom) {
+Drive drive(bool withOdometry, int n, Blank blank, View seenFrom, bool placeRecognition = false) {
   const Scene s;
   TrackerOptions o;
   o.odometry = options();
-  Tracker tracker(s.cam, kScales, kInvSigma2, o);
+  std::vector<cv::Mat> images;
+  for (int r = 0; r < s.descriptors.rows; r += 50) images.push_back(s.descriptors.rowRange(r, r + 50));
+  const Vocabulary vocabulary = Vocabulary::train(images, 8, 3);
+  Tracker tracker(s.cam, kScales, kInvSigma2, o, placeRecognition ? &vocabulary : nullptr);
   Drive run;
   for (int k = 0; k < n; ++k) {
     Frame f = s.frame(seenFrom(k), k / 30.0, blank(k));
@@ -161,6 +167,7 @@ Drive drive(bool withOdometry, int n, Blank blank, View seenFrom) {
     run.results.push_back(tracker.track(f, withOdometry ? &Twb : nullptr));
     run.errors.push_back(error(f, k));
   }
+  run.place = tracker.placeCounters();
   return run;
 }
 
@@ -212,6 +219,26 @@ TEST(TrackerOdometry, AViewThatJumpsAgainstTheOdometryIsRefused) {
   EXPECT_EQ(without.results[20].state, TrackingState::Ok);
   EXPECT_FALSE(without.results[20].rejected);
   EXPECT_GT(without.errors[20], 0.05);
+}
+
+TEST(TrackerOdometry, ARelocalisationToAPlaceTheDeadReckoningCannotHaveReachedIsRefused) {
+  // After 50 frames of white wall the view is the first frame's again, 0.6 m and 30 deg behind
+  // where the wheels took the base: a place that looks the same, the aisle before.
+  const auto blank = [](int k) { return k >= 10 && k < 60; };
+  const auto aliased = [](int k) { return cameraTcw(baseAt(k >= 60 ? 0 : k)); };
+  const Drive with = drive(true, 66, blank, aliased, true);
+  for (int k = 60; k < 66; ++k) {
+    EXPECT_EQ(with.results[static_cast<std::size_t>(k)].state, TrackingState::Lost) << k;
+    EXPECT_LT(with.errors[static_cast<std::size_t>(k)], 0.002) << k << ": the dead reckoning, not the place";
+  }
+  EXPECT_EQ(with.place.relocalisations, 0);
+  EXPECT_GT(with.place.refusedByOdometry, 0) << with.place.relocalisationAttempts << " attempts";
+  // Control: without odometry the LOST pose is the last tracked one, 10 cm from the place, and
+  // the place is taken.
+  const Drive without = drive(false, 66, blank, aliased, true);
+  EXPECT_TRUE(without.results[60].relocalised);
+  EXPECT_EQ(without.place.relocalisations, 1);
+  EXPECT_EQ(without.place.refusedByOdometry, 0);
 }
 
 TEST(TrackerOdometry, KeyframesKeepTheirOdometryAndTheLocalBaWindowTiesConsecutiveOnes) {

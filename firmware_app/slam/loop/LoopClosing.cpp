@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <optional>
 #include <unordered_map>
 #include <unordered_set>
@@ -157,13 +158,21 @@ void correct(LoopWork& w, const LoopView& loop, const SE3& verified, const LoopC
 
 }  // namespace
 
-void prepareLoop(const Map& map, int keyframe, const std::vector<int>& candidates, const LoopClosingOptions& o, LoopWork& w) {
+void prepareLoop(const Map& map, int keyframe, const std::vector<int>& candidates, const LoopClosingOptions& o, LoopWork& w,
+                 const OdometryOptions* odometry) {
   w = LoopWork{};
   w.epoch = map.epoch();
   w.current = viewOf(map, keyframe, 0);
+  const KeyFrame& current = map.keyframe(keyframe);
   std::vector<char> taken(static_cast<std::size_t>(map.points()), 0);
   for (int c : candidates) {
     w.candidates.push_back(viewOf(map, c, o.loopNeighbours));
+    const KeyFrame& kc = map.keyframe(c);
+    if (odometry != nullptr && kc.hasOdometry && current.hasOdometry) {
+      w.candidates.back().hasOdometry = true;
+      w.candidates.back().odometry = odometryStep(kc.Twb, current.Twb, std::fabs(current.driven - kc.driven),
+                                                  std::fabs(current.turned - kc.turned), *odometry);
+    }
     std::vector<int> group = map.covisible(c, o.groupSize);
     group.push_back(c);
     for (int g : group) {
@@ -220,6 +229,10 @@ void runLoop(LoopWork& w, const RgbdCamera& cam, const std::vector<float>& invSi
   for (const LoopView& c : w.candidates) {
     const std::optional<Verified> v = verify(w, c, local, cam, invSigma2, o, w.report);
     if (!v) continue;
+    if (c.hasOdometry && poseGraphEdgeChi2(c.Tcw, v->Tcw, {0, 1, c.odometry.Tij, c.odometry.information}) > o.odometryGateChi2) {
+      ++w.report.refusedByOdometry;
+      continue;
+    }
     w.report.verifyMs = millisSince(t0);
     w.report.closed = true;
     w.report.loopKeyframe = c.keyframe;

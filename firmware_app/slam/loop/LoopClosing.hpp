@@ -10,6 +10,9 @@
 //     essential graph (spanning tree, strong covisibility, loop edges, and the new loop's edges
 //     between K's neighbourhood and the candidate's) is optimised over SE(3) with the candidate
 //     fixed, spreading the drift along the loop;
+//   odometry (issue 9): where both keyframes carry the wheel odometry, a verified pose whose motion
+//     from the candidate disagrees with the odometry's beyond its gate is refused: repeated
+//     shelves and doors make places that look alike, the wheels know the robot did not jump;
 //   fusion: the candidate's neighbourhood's points projected into K's neighbourhood at the
 //     corrected poses; where a keypoint matches, its point and the loop's are one (ORB-SLAM2's
 //     SearchAndFuse), so the global BA that follows sees the loop through shared points.
@@ -26,6 +29,7 @@
 #include "firmware_app/slam/geometry/RigidAlignment.hpp"
 #include "firmware_app/slam/loop/WordMatching.hpp"
 #include "firmware_app/slam/map/MapCorrection.hpp"
+#include "firmware_app/slam/optim/OdometryPrior.hpp"
 #include "firmware_app/slam/optim/PoseGraphOptimizer.hpp"
 
 namespace explorb::slam {
@@ -41,6 +45,7 @@ struct LoopClosingOptions {
   int strongCovisibility{100};  // shared points of an essential-graph covisibility edge
   std::size_t loopNeighbours{5};  // of the candidate, joined to K's neighbourhood by loop edges
   std::size_t groupSize{10};      // covisible keyframes of the candidate whose points are projected
+  double odometryGateChi2{22.46};  // the verified motion against the odometry's (6 dof, 99.9 %)
   PoseGraphOptions poseGraph;
 };
 
@@ -48,6 +53,7 @@ struct LoopReport {
   int candidates{0};
   int wordMatches{0}, ransacInliers{0}, inliers{0};  // of the best candidate tried
   bool closed{false};
+  int refusedByOdometry{0};  // candidates verified by the images whose motion the odometry refused
   int keyframe{-1}, loopKeyframe{-1};
   double correctionMetres{0}, correctionRadians{0};  // how far the loop moved K: the drift it removed
   int fused{0};
@@ -62,6 +68,8 @@ struct LoopView {
   FeatureVector words;
   std::vector<int> points;      // map point per keypoint, -1 = none
   std::vector<int> neighbours;  // its best covisible keyframes
+  bool hasOdometry{false};      // a candidate's: the odometry's motion from it to the current keyframe
+  OdometryStep odometry;
 };
 
 struct LoopWork {
@@ -87,7 +95,9 @@ struct LoopWork {
   std::vector<KeyFrameCorrection> corrections;
 };
 
-void prepareLoop(const Map& map, int keyframe, const std::vector<int>& candidates, const LoopClosingOptions& o, LoopWork& w);
+// `odometry`: the wheel odometry's model, to gate the candidates with (none: no gate).
+void prepareLoop(const Map& map, int keyframe, const std::vector<int>& candidates, const LoopClosingOptions& o, LoopWork& w,
+                 const OdometryOptions* odometry = nullptr);
 void runLoop(LoopWork& w, const RgbdCamera& cam, const std::vector<float>& invSigma2, const LoopClosingOptions& o = {});
 // Merges a closed loop; returns the keyframes' poses before the merge (MapCorrection), empty when
 // nothing was merged (no loop, or the map moved under another correction since the copy).

@@ -19,9 +19,11 @@ namespace explorb::slam {
 struct OdometryOptions {
   SE3 Tbc{SE3::Identity()};       // the camera (optical frame) in base_link
   double sigmaTranslation{0.003};  // m per prediction, floor
-  double translationRate{0.05};    // of the distance driven
+  // A differential drive on a flat indoor floor: 1-2 % of the distance, a few % of the angle
+  // (Kobuki-class encoders; a visual scale or heading drift beyond these is the images' error).
+  double translationRate{0.02};    // of the distance driven
   double sigmaRotation{0.005};     // rad, floor (the odometry's and the camera's stamps differ by a few ms)
-  double rotationRate{0.1};        // of the angle turned
+  double rotationRate{0.05};       // of the angle turned
   double sigmaPlane{0.005};        // m and rad: height, roll and pitch
   double gateChi2{22.46};          // 6 dof, 99.9 %
   int coastFrames{30};             // frames the pose may run on odometry alone before LOST (1 s at 30 Hz)

@@ -4,7 +4,9 @@
 // RANSAC on the 3-D-3-D pairs (map point against the keypoint's depth) for the frame's pose;
 // motion-only BA; then the local map around that keyframe is searched and the pose optimised
 // again, accepted with ORB-SLAM2's 50 inliers and only as a physically possible step from the
-// last tracked pose (the bound grows with the frames spent LOST: never a wild jump).
+// last tracked pose (the bound grows with the frames spent LOST: never a wild jump) and, with
+// wheel odometry, only where the dead reckoning's gate allows: aisles of alike shelves offer
+// places that pass every visual test, the wheels know which of them the robot drove to.
 #include <algorithm>
 
 #include "firmware_app/slam/loop/WordMatching.hpp"
@@ -46,8 +48,11 @@ int Tracker::relocalise(Frame& f) {
     searchByProjection(f, 2 * o_.refineRadius, true);
     const int inliers = optimize(f, nullptr);  // no odometry prior: the pose comes from the place
     if (inliers >= o_.relocalisationInliers && plausible(f, nullptr)) {
-      ++place_.relocalisations;
-      return inliers;
+      if (plausible(f, framePrior_)) {
+        ++place_.relocalisations;
+        return inliers;
+      }
+      ++place_.refusedByOdometry;
     }
     referenceKf_ = keepReference;
   }

@@ -352,12 +352,13 @@ int Tracker::nearbyKeyframeWithMostPoints() const {
 }
 
 void Tracker::prepareLoop(LoopWork& w, const LoopClosingOptions& o) {
-  slam::prepareLoop(map_, loopKeyframe_, loopCandidates_, o, w);
+  slam::prepareLoop(map_, loopKeyframe_, loopCandidates_, o, w, &o_.odometry);
   loopCandidates_.clear();
   loopOut_ = true;
 }
 
 bool Tracker::applyLoop(const LoopWork& w) {
+  place_.refusedByOdometry += w.report.refusedByOdometry;
   const std::vector<SE3> before = slam::applyLoop(map_, w);
   if (before.empty()) {
     loopOut_ = false;

@@ -77,6 +77,7 @@ struct PlaceCounters {
   int loopQueries{0}, loopCandidates{0},  // keyframes looked up, those with a consistent candidate
       loopsClosed{0}, loopsRejected{0}, globalBas{0}, staleWork{0};
   int relocalisationAttempts{0}, relocalisations{0};
+  int refusedByOdometry{0};  // relocalisations and loops the images verified and the odometry's gate refused
   double lastDetectionMs{0};  // loop detection of the last mapped keyframe
 };
 
