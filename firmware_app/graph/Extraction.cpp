@@ -29,7 +29,7 @@ ReducedCameraHessian reducedCameraHessian(const slam::MapSnapshot& map, const sl
   std::vector<int> observers;
   for (const slam::MapSnapshot::PointView& p : map.points) {
     observers.clear();
-    for (const auto& [kf, kp] : p.observations) {
+    for (const auto& [kf, kp] : map.observationsOf(p)) {
       if (const auto it = vertexOf.find(kf); it != vertexOf.end()) observers.push_back(it->second);
     }
     for (const int a : observers) {
@@ -56,10 +56,10 @@ ReducedCameraHessian reducedCameraHessian(const slam::MapSnapshot& map, const sl
   };
   std::vector<Seen> seen;
   for (const slam::MapSnapshot::PointView& p : map.points) {
-    if (p.observations.size() < 2) continue;
+    if (p.count < 2) continue;
     seen.clear();
     slam::Mat3 Hpp = slam::Mat3::Zero();
-    for (const auto& [kf, kp] : p.observations) {
+    for (const auto& [kf, kp] : map.observationsOf(p)) {
       const auto it = vertexOf.find(kf);
       if (it == vertexOf.end()) continue;
       const slam::MapSnapshot::KeyFrameView& k = map.keyframes[static_cast<std::size_t>(it->second)];

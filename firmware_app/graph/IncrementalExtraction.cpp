@@ -11,7 +11,7 @@ namespace {
 
 int livePoints(const slam::MapSnapshot& map) {
   int live = 0;
-  for (const slam::MapSnapshot::PointView& p : map.points) live += p.observations.empty() ? 0 : 1;
+  for (const slam::MapSnapshot::PointView& p : map.points) live += p.count == 0 ? 0 : 1;
   return live;
 }
 
@@ -39,8 +39,8 @@ PoseGraph IncrementalExtractor::extract(std::shared_ptr<const slam::MapSnapshot>
     for (std::size_t p = 0; p < std::max(before.size(), now.size()); ++p) {
       const slam::MapSnapshot::PointView* b = p < before.size() ? &before[p] : nullptr;
       const slam::MapSnapshot::PointView* n = p < now.size() ? &now[p] : nullptr;
-      live += n != nullptr && !n->observations.empty() ? 1 : 0;
-      if (pointChanged(b, n)) changedPoints_.push_back(p);
+      live += n != nullptr && n->count != 0 ? 1 : 0;
+      if (pointChanged(*previous_, b, *map, n)) changedPoints_.push_back(p);
     }
     full = static_cast<double>(changedPoints_.size()) > o_.fullRebuildFraction * live;
   }
@@ -116,12 +116,13 @@ bool IncrementalExtractor::changed(int id) const noexcept {
   return id >= 0 && static_cast<std::size_t>(id) < keyframeChanged_.size() && keyframeChanged_[static_cast<std::size_t>(id)] != 0;
 }
 
-bool IncrementalExtractor::pointChanged(const slam::MapSnapshot::PointView* before, const slam::MapSnapshot::PointView* now) const {
-  const bool was = before != nullptr && !before->observations.empty(), is = now != nullptr && !now->observations.empty();
+bool IncrementalExtractor::pointChanged(const slam::MapSnapshot& mapBefore, const slam::MapSnapshot::PointView* before,
+                                        const slam::MapSnapshot& mapNow, const slam::MapSnapshot::PointView* now) const {
+  const bool was = before != nullptr && before->count != 0, is = now != nullptr && now->count != 0;
   if (!was && !is) return false;
-  if (was != is || before->Xw != now->Xw || before->observations != now->observations) return true;
+  if (was != is || before->Xw != now->Xw || !std::ranges::equal(mapBefore.observationsOf(*before), mapNow.observationsOf(*now))) return true;
   // Same position, same observations: the term changes only with an observer's pose (or its existence).
-  return std::any_of(now->observations.begin(), now->observations.end(), [this](const auto& o) { return changed(o.first); });
+  return std::ranges::any_of(mapNow.observationsOf(*now), [this](const auto& o) { return changed(o.first); });
 }
 
 // Point p's term, exactly as reducedCameraHessian computes it (same order of operations, so that a
@@ -129,10 +130,10 @@ bool IncrementalExtractor::pointChanged(const slam::MapSnapshot::PointView* befo
 // reprojection Jacobians, the point marginalised if Hpp is positive definite.
 void IncrementalExtractor::addTerm(const slam::MapSnapshot& map, const std::vector<int>& vertexById,
                                    const slam::MapSnapshot::PointView& p, bool add) {
-  if (p.observations.size() < 2) return;
+  if (p.count < 2) return;
   observers_.clear();
   slam::Mat3 Hpp = slam::Mat3::Zero();
-  for (const auto& [kf, kp] : p.observations) {
+  for (const auto& [kf, kp] : map.observationsOf(p)) {
     const int v = kf >= 0 && static_cast<std::size_t>(kf) < vertexById.size() ? vertexById[static_cast<std::size_t>(kf)] : -1;
     if (v < 0) continue;
     const slam::MapSnapshot::KeyFrameView& k = map.keyframes[static_cast<std::size_t>(v)];
@@ -180,7 +181,7 @@ void IncrementalExtractor::rebuild(const slam::MapSnapshot& map) {
   keyframeChanged_.clear();
   int live = 0;
   for (const slam::MapSnapshot::PointView& p : map.points) {
-    if (p.observations.empty()) continue;
+    if (p.count == 0) continue;
     ++live;
     addTerm(map, vertexNow_, p, true);
   }

@@ -78,7 +78,8 @@ class IncrementalExtractor {
   [[nodiscard]] static bool ordered(const slam::MapSnapshot& map);
   static void indexKeyframes(const slam::MapSnapshot& map, std::vector<int>& vertexById);
   void markChangedKeyframes(const slam::MapSnapshot& before, const slam::MapSnapshot& now);
-  [[nodiscard]] bool pointChanged(const slam::MapSnapshot::PointView* before, const slam::MapSnapshot::PointView* now) const;
+  [[nodiscard]] bool pointChanged(const slam::MapSnapshot& mapBefore, const slam::MapSnapshot::PointView* before,
+                                  const slam::MapSnapshot& mapNow, const slam::MapSnapshot::PointView* now) const;
   void addTerm(const slam::MapSnapshot& map, const std::vector<int>& vertexById, const slam::MapSnapshot::PointView& p, bool add);
   void accumulate(const Observer& a, const Observer& b, bool add);
   [[nodiscard]] bool changed(int id) const noexcept;

@@ -37,6 +37,7 @@ slam::MapSnapshot makeMap(const std::vector<double>& xs, const std::vector<unsig
   std::vector<Vec3> X;
   for (std::size_t p = 0; p < seenBy.size(); ++p) X.emplace_back(spread(rng) * depth * 0.5, spread(rng) * depth * 0.4, depth * (1 + 0.2 * spread(rng)));
   s.points.resize(X.size());
+  std::vector<std::vector<slam::MapSnapshot::Observation>> observations(X.size());
   for (std::size_t k = 0; k < xs.size(); ++k) {
     auto f = std::make_shared<slam::Frame>();
     f->width = 640;
@@ -50,13 +51,14 @@ slam::MapSnapshot makeMap(const std::vector<double>& xs, const std::vector<unsig
       const Vec3 uvr = cam.project(Xc);
       f->keypoints.emplace_back(static_cast<float>(uvr.x()), static_cast<float>(uvr.y()), 31.0F, -1.0F, 0.0F, static_cast<int>(p % 3));
       f->depth.push_back(static_cast<float>(Xc.z()));
-      s.points[p].observations.emplace_back(kf.id, static_cast<int>(f->keypoints.size()) - 1);
+      observations[p].emplace_back(kf.id, static_cast<int>(f->keypoints.size()) - 1);
       kf.points.push_back(static_cast<int>(p));
     }
     kf.features = f;
     s.keyframes.push_back(kf);
   }
   for (std::size_t p = 0; p < X.size(); ++p) s.points[p].Xw = X[p];
+  s.setObservations(observations);
   return s;
 }
 
@@ -187,13 +189,23 @@ slam::MapSnapshot world() {
 }
 
 // Keyframe `id` gone (culled, or not made yet): out of the keyframes and every point's observations.
+std::vector<std::vector<slam::MapSnapshot::Observation>> perPoint(const slam::MapSnapshot& s) {
+  std::vector<std::vector<slam::MapSnapshot::Observation>> out;
+  for (const slam::MapSnapshot::PointView& p : s.points) out.emplace_back(s.observationsOf(p).begin(), s.observationsOf(p).end());
+  return out;
+}
+
 void dropKeyframe(slam::MapSnapshot& s, int id) {
   std::erase_if(s.keyframes, [id](const slam::MapSnapshot::KeyFrameView& k) { return k.id == id; });
-  for (slam::MapSnapshot::PointView& p : s.points) std::erase_if(p.observations, [id](const auto& o) { return o.first == id; });
+  std::vector<std::vector<slam::MapSnapshot::Observation>> observations = perPoint(s);
+  for (auto& o : observations) std::erase_if(o, [id](const auto& x) { return x.first == id; });
+  s.setObservations(observations);
 }
 
 void erasePoints(slam::MapSnapshot& s, std::size_t first, std::size_t count) {
-  for (std::size_t p = first; p < first + count; ++p) s.points[p].observations.clear();
+  std::vector<std::vector<slam::MapSnapshot::Observation>> observations = perPoint(s);
+  for (std::size_t p = first; p < first + count; ++p) observations[p].clear();
+  s.setObservations(observations);
 }
 
 void moveKeyframe(slam::MapSnapshot& s, std::size_t index, double by) {

@@ -210,7 +210,9 @@ TEST(MapSnapshot, IsTheMapAtOneVersionAndStaysSo) {
   ASSERT_EQ(s->keyframes.size(), 3U) << "the culled keyframe is left out";
   EXPECT_EQ(s->keyframes[2].id, 3);
   EXPECT_EQ(s->points.size(), 20U);
-  EXPECT_EQ(s->points[7].observations.size(), 3U);
+  ASSERT_EQ(s->observationsOf(s->points[7]).size(), 3U);
+  EXPECT_TRUE(std::ranges::equal(s->observationsOf(s->points[7]), map.point(7).observations));
+  EXPECT_EQ(s->observations.size(), 20U * 3U) << "every point's observations in one array";
   EXPECT_EQ(s->covisibility.size(), 3U) << "0-1, 0-3, 1-3";
   // The map moves on; the snapshot does not.
   const Vec3 before = s->points[7].Xw;
@@ -219,7 +221,7 @@ TEST(MapSnapshot, IsTheMapAtOneVersionAndStaysSo) {
   map.erasePoint(8);
   EXPECT_EQ(s->points[7].Xw, before);
   EXPECT_FALSE(s->keyframes[2].Tcw.isApprox(SE3::Identity()));
-  EXPECT_EQ(s->points[8].observations.size(), 3U);
+  EXPECT_EQ(s->observationsOf(s->points[8]).size(), 3U);
   EXPECT_GT(map.version(), s->version);
   EXPECT_EQ(s->keyframes[0].features.get(), map.keyframe(0).features.get()) << "features shared, not copied";
 }

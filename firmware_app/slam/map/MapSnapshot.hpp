@@ -2,7 +2,9 @@
 // A consistent copy of the map for readers in other tasks (graph extraction, occupancy mapping,
 // telemetry): taken by the map's owner (tracking) at one version and shared read-only, so readers
 // never see a half-applied update and tracking never waits for them. Keyframe features are shared,
-// not copied (they never change); poses, points and observations are copied.
+// not copied (they never change); poses, points and observations are copied, the observations of
+// all points into one array (a map of 150,000 points is then a handful of allocations, not one per
+// point: map_snapshot's 50 ms at the bookstore's size).
 //
 // SnapshotChannel hands snapshots to one reader: the reader asks (request), the owner takes one at
 // its next opportunity (wanted / publish), the reader collects the newest (take). Taking a
@@ -10,6 +12,7 @@
 #include <atomic>
 #include <cstdint>
 #include <memory>
+#include <span>
 #include <tuple>
 #include <utility>
 #include <vector>
@@ -28,14 +31,23 @@ struct MapSnapshot {
     std::shared_ptr<const Frame> features;
     std::vector<int> points;  // map point per keypoint, -1 = none
   };
+  using Observation = std::pair<int, int>;  // (keyframe, keypoint)
   struct PointView {
     Vec3 Xw{0, 0, 0};
-    std::vector<std::pair<int, int>> observations;  // (keyframe, keypoint); empty: erased
+    std::uint32_t first{0}, count{0};  // its observations in `observations`; none: erased
   };
   std::uint64_t version{0};
   std::vector<KeyFrameView> keyframes;                // the keyframes not culled, by id
   std::vector<PointView> points;                      // indexed by map point id
+  std::vector<Observation> observations;              // every point's, point after point
   std::vector<std::tuple<int, int, int>> covisibility;  // (a, b, shared points), a < b
+
+  [[nodiscard]] std::span<const Observation> observationsOf(const PointView& p) const noexcept {
+    return {observations.data() + p.first, p.count};
+  }
+  // For snapshots built by hand (tests, benchmarks): every point's observations from a list per
+  // point (points.size() of them).
+  void setObservations(const std::vector<std::vector<Observation>>& perPoint);
 };
 
 [[nodiscard]] std::shared_ptr<const MapSnapshot> takeSnapshot(const Map& map);

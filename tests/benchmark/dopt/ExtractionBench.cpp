@@ -53,6 +53,7 @@ slam::MapSnapshot corridor(int keyframes, int perKeyframe) {
       s.points.push_back(p);
     }
   }
+  std::vector<std::vector<slam::MapSnapshot::Observation>> observations(s.points.size());
   for (std::size_t k = 0; k < s.keyframes.size(); ++k) {
     slam::MapSnapshot::KeyFrameView& kf = s.keyframes[k];
     auto f = std::make_shared<slam::Frame>();
@@ -62,13 +63,14 @@ slam::MapSnapshot corridor(int keyframes, int perKeyframe) {
     for (const int p : seen[k]) {
       const Vec3 Xc = kf.Tcw * s.points[static_cast<std::size_t>(p)].Xw;
       const Vec3 uvr = cam.project(Xc);
-      s.points[static_cast<std::size_t>(p)].observations.emplace_back(kf.id, static_cast<int>(f->keypoints.size()));
+      observations[static_cast<std::size_t>(p)].emplace_back(kf.id, static_cast<int>(f->keypoints.size()));
       kf.points[f->keypoints.size()] = p;
       f->keypoints.emplace_back(static_cast<float>(uvr.x()), static_cast<float>(uvr.y()), 31.0F, -1.0F, 0.0F, octave(rng));
       f->depth.push_back(u(rng) > -0.6 ? static_cast<float>(Xc.z()) : 0.0F);
     }
     kf.features = f;
   }
+  s.setObservations(observations);
   return s;
 }
 
@@ -84,7 +86,7 @@ SnapshotPtr moved(const slam::MapSnapshot& s, std::size_t first, double by) {
   }
   for (slam::MapSnapshot::PointView& p : m->points) {
     const auto seenFromWindow = [&](const auto& o) { return inWindow[static_cast<std::size_t>(o.first)] != 0; };
-    if (std::any_of(p.observations.begin(), p.observations.end(), seenFromWindow)) {
+    if (std::ranges::any_of(m->observationsOf(p), seenFromWindow)) {
       p.Xw += by * Vec3(0.004, -0.003, 0.006);
     }
   }
@@ -113,8 +115,7 @@ bool extractionRows(int keyframes, int pointsPerKeyframe) {
   const std::size_t window = base.keyframes.size() - std::min<std::size_t>(kWindow, base.keyframes.size());
   // Two local-BA states (the window moved one way, then the other) and a global BA.
   const SnapshotPtr localA = moved(base, window, 1), localB = moved(base, window, -1), global = moved(base, 0, 1);
-  std::size_t observations = 0;
-  for (const slam::MapSnapshot::PointView& p : base.points) observations += p.observations.size();
+  const std::size_t observations = base.observations.size();
   std::printf("\n== graph_extraction (budget 100 ms): %zu keyframes, %zu points, %zu observations; local BA = the last %d\n",
               base.keyframes.size(), base.points.size(), observations, kWindow);
   std::printf("   keyframes and every point they see moved; global BA = everything moved. ms per extraction\n");

@@ -15,7 +15,11 @@
 #include <fstream>
 #include <utility>
 
+#include <chrono>
+
 #include "firmware_app/slam/features/OrbExtractor.hpp"
+#include "firmware_app/slam/map/MapSnapshot.hpp"
+#include "tests/support/AllocCounter.hpp"
 #include "tests/benchmark/slam/SlamBench.hpp"
 
 namespace explorb::bench {
@@ -115,6 +119,21 @@ void memoryRows(const Sequence& seq, const MapShape& tracked, int keyframes) {
   note("sizeof(KeyFrame) " + std::to_string(sizeof(KeyFrame)) + " B + its shared Frame of " + std::to_string(sizeof(Frame)) +
        " B (the FeatureGrid's CSR arrays on the heap); sizeof(MapPoint) " + std::to_string(sizeof(MapPoint)) +
        " B; the keyframe vector's spare capacity (it doubles) is counted too");
+
+  // map_snapshot's work on a map of this size (SPEC budget 50 ms): the copy graph_extraction reads.
+  std::vector<double> ms;
+  std::size_t allocations = 0;
+  for (int run = 0; run < 7; ++run) {
+    const test::AllocationScope scope;
+    const auto t0 = std::chrono::steady_clock::now();
+    std::shared_ptr<const MapSnapshot> snapshot = takeSnapshot(map);
+    ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+    allocations = scope.count();
+    snapshot.reset();  // freed by the reader (graph_extraction), not timed here
+  }
+  const Stats t = stats(ms);
+  std::printf("  %-34s median %.2f ms, max %.2f ms of %zu; %zu heap allocations each (map_snapshot budget 50 ms)\n",
+              "takeSnapshot of the grown map", t.p50, t.max, ms.size(), allocations);
 }
 
 }  // namespace explorb::bench
