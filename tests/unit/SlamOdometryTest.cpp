@@ -221,6 +221,28 @@ TEST(TrackerOdometry, AViewThatJumpsAgainstTheOdometryIsRefused) {
   EXPECT_GT(without.errors[20], 0.05);
 }
 
+TEST(TrackerOdometry, AViewThatSlidesAwayFromTheOdometryFrameByFrameIsRefused) {
+  // From frame 20 on, the view turns 1 deg a frame further from the base's heading than the
+  // wheels: each frame's step is within the odometry's gate from the frame before (3 sigma of
+  // its 5 mrad floor), the sum since the reference keyframe is not from the third frame on.
+  const auto never = [](int) { return false; };
+  const auto sliding = [](int k) { return cameraTcw(baseAt(k) * planarPose(0, 0, -0.0175 * std::clamp(k - 19, 0, 10))); };
+  const Drive with = drive(true, 30, never, sliding);
+  int refused = 0;
+  for (int k = 22; k < 30; ++k) {  // the third frame of the slide on: 3 deg off since the keyframe
+    const TrackingResult& r = with.results[static_cast<std::size_t>(k)];
+    refused += r.rejected ? 1 : 0;
+    EXPECT_TRUE(r.coasting) << k;
+    EXPECT_LT(with.errors[static_cast<std::size_t>(k)], 0.012) << k << ": the odometry's pose, not the view's";
+  }
+  EXPECT_GE(refused, 3) << "refused until the view is out of the search window";
+  // Control: without odometry the view takes the pose with it, 10 deg off in the end.
+  const Drive without = drive(false, 30, never, sliding);
+  EXPECT_EQ(without.results[29].state, TrackingState::Ok);
+  EXPECT_FALSE(without.results[29].rejected);
+  EXPECT_GT(without.errors[29], 0.03);
+}
+
 TEST(TrackerOdometry, ARelocalisationToAPlaceTheDeadReckoningCannotHaveReachedIsRefused) {
   // After 50 frames of white wall the view is the first frame's again, 0.6 m and 30 deg behind
   // where the wheels took the base: a place that looks the same, the aisle before.

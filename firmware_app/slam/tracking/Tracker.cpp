@@ -1,5 +1,7 @@
 #include "firmware_app/slam/tracking/Tracker.hpp"
 
+#include <opencv2/core/hal/hal.hpp>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -78,7 +80,7 @@ int Tracker::searchByProjection(const Frame& f, double radius, bool countVisible
                           cam_.bf / static_cast<double>(f.depth[static_cast<std::size_t>(i)]);
         if (std::fabs(ur - uvr.z()) > r) continue;
       }
-      const int d = static_cast<int>(cv::norm(mp.descriptor, f.descriptors.row(i), cv::NORM_HAMMING));
+      const int d = cv::hal::normHamming(mp.descriptor.ptr<uchar>(), f.descriptors.ptr<uchar>(i), f.descriptors.cols);
       if (d < best) {
         second = best;
         best = d;
@@ -193,9 +195,18 @@ void Tracker::applyMapping(const MappingWork& w) {
 bool Tracker::plausible(const Frame& f, const PosePrior* prior) const {
   const SE3 step = f.Tcw * lastTcw_.inverse();
   const double frames = std::max(1, frameIndex_ - lastTrackedFrame_);
-  return Eigen::AngleAxisd(step.linear()).angle() <= o_.maxStepRotation * frames &&
-         step.translation().norm() <= o_.maxStepTranslation * frames &&
-         (prior == nullptr || priorChi2(*prior, f.Tcw) <= o_.odometry.gateChi2);
+  if (Eigen::AngleAxisd(step.linear()).angle() > o_.maxStepRotation * frames ||
+      step.translation().norm() > o_.maxStepTranslation * frames) {
+    return false;
+  }
+  if (prior == nullptr) return true;
+  if (priorChi2(*prior, f.Tcw) > o_.odometry.gateChi2) return false;
+  if (referenceKf_ < 0) return true;
+  const KeyFrame& k = map_.keyframe(referenceKf_);
+  if (k.bad || !k.hasOdometry) return true;
+  const PosePrior sinceKeyframe =
+      odometryPrior(k.Tcw, k.Twb, Twb_, drivenTotal_ - k.driven, turnedTotal_ - k.turned, o_.odometry);
+  return priorChi2(sinceKeyframe, f.Tcw) <= o_.odometry.gateChi2;
 }
 
 int Tracker::trackFrom(Frame& f, const SE3& predicted, double radius, int& matches) {

@@ -135,7 +135,9 @@ class Tracker {
   // Search and optimisation from a predicted pose; the inliers (matches: the search's count).
   int trackFrom(Frame& f, const SE3& predicted, double radius, int& matches);
   // Whether f.Tcw is a physically possible step from the last tracked pose and (with `prior`)
-  // within the odometry's gate.
+  // within the odometry's gate, from the last tracked pose and from the reference keyframe: the
+  // first alone lets a view that slides a little every frame (a shelf of alike books) walk away
+  // from the wheels, frame after frame, each step inside the gate.
   [[nodiscard]] bool plausible(const Frame& f, const PosePrior* prior) const;
   // The odometry since the last tracked frame, summed; the frame's prior when there is odometry.
   void takeOdometry(const SE3* Twb);
