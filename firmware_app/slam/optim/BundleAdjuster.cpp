@@ -113,9 +113,10 @@ BaReport BundleAdjuster::optimize(std::vector<BaCamera>& cams, std::vector<BaPoi
     double lambda = o.initialLambda;
     Cost current = evaluate(cam, Tcw, Xw, obs, active, robust, o);
     current.value += relativeCost(Tcw, relative);
+    const auto sinceStart = [&] { return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count(); };
     for (int it = 0; it < iterations; ++it) {
-      // With a time limit: no iteration that would end after it, judged by the last one's length.
-      const double elapsed = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+      // With a time limit: no iteration that would end after it, judged by the mean so far.
+      const double elapsed = sinceStart();
       const bool late = o.maxMillis > 0 && report.iterations > 0 && elapsed + elapsed / report.iterations > o.maxMillis;
       if (late || (stop != nullptr && stop->load(std::memory_order_acquire))) {
         report.interrupted = true;
@@ -125,7 +126,14 @@ BaReport BundleAdjuster::optimize(std::vector<BaCamera>& cams, std::vector<BaPoi
       ++report.iterations;
       bool accepted = false;
       double decrease = 0;
+      double tryMs = 0;  // one damped solve and its evaluation
       for (int tries = 0; tries < kMaxTries && !accepted; ++tries) {
+        // A step refused costs a solve more: not one that would end after the limit either.
+        const double before = sinceStart();
+        if (tries > 0 && o.maxMillis > 0 && before + tryMs > o.maxMillis) {
+          report.interrupted = true;
+          return;
+        }
         if (sys.solve(lambda, dc, dp)) {
           TcwTry = Tcw;
           XwTry = Xw;
@@ -148,6 +156,7 @@ BaReport BundleAdjuster::optimize(std::vector<BaCamera>& cams, std::vector<BaPoi
           }
         }
         lambda *= 10;
+        tryMs = std::max(tryMs, sinceStart() - before);
       }
       if (!accepted || decrease < 1e-12) break;  // converged
     }

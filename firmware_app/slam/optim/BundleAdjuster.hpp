@@ -59,7 +59,8 @@ struct BaOptions {
   double initialLambda{1e-3};
   bool robust{true};          // Huber in the first phase
   bool robustRefine{false};   // Huber in the second phase too (ORB-SLAM2 drops the kernel there)
-  double maxMillis{0};        // > 0: no iteration (but the first) that would end later, by the mean so far: interrupted
+  double maxMillis{0};        // > 0: no iteration (but the first) that would end later, by the mean so far, and no
+                              // retry of a refused step that would: interrupted (the estimate is the last accepted one)
 };
 
 struct BaReport {
