@@ -17,6 +17,17 @@ void DiffDrive::step(double vCmd, double wCmd, double dt) {
   wCmd = std::clamp(wCmd, -limits_.maxAngular, limits_.maxAngular);
   state_.v = towards(state_.v, vCmd, limits_.linearAccel * dt);
   state_.w = towards(state_.w, wCmd, limits_.angularAccel * dt);
+  move(dt);
+}
+
+void DiffDrive::roll(double left, double right, double dt) {
+  if (dt <= 0) return;
+  state_.v = (left + right) / 2 / dt;
+  state_.w = (right - left) / limits_.wheelSeparation / dt;
+  move(dt);
+}
+
+void DiffDrive::move(double dt) {
   BasePose next = state_.pose;
   // Exact integration along the arc (straight line when w is ~0).
   if (std::fabs(state_.w) < 1e-9) {

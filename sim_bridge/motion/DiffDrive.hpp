@@ -29,14 +29,19 @@ class DiffDrive {
   DiffDrive(const Collider& collider, DriveLimits limits, BasePose start) : collider_(collider), limits_(limits) {
     state_.pose = start;
   }
-  // Advances by dt seconds towards the commanded velocities.
+  // Advances by dt seconds towards the commanded velocities (the base's own limits and ramps).
   void step(double vCmd, double wCmd, double dt);
+  // Advances by dt seconds as the wheels rolled (m each, no slip): with emulated drives their motor
+  // model is the dynamics, and the base goes exactly where its encoders say (what it cannot go
+  // for a wall is the one slip: the wheels spin, the footprint stays outside).
+  void roll(double left, double right, double dt);
   [[nodiscard]] const DriveState& state() const noexcept { return state_; }
   // Wheel angular velocities (rad/s) for the current v, w: what the emulated drives report.
   [[nodiscard]] double leftWheel() const noexcept;
   [[nodiscard]] double rightWheel() const noexcept;
 
  private:
+  void move(double dt);  // along the arc of state_.v, state_.w; blocked by the world
   const Collider& collider_;
   DriveLimits limits_;
   DriveState state_;

@@ -20,11 +20,13 @@ void CanWheels::step(rt::Nanos now) noexcept {
   if (drives_.counters().framesIn != before) lastHeard_ = WallClock::now();
 }
 
-void CanWheels::velocity(double& v, double& w) const noexcept {
+void CanWheels::travel(double& left, double& right) noexcept {
   const double r = base_.wheelDiameter / 2;
-  const double left = drives_.drive(1)->wheelVelocity(), right = drives_.drive(2)->wheelVelocity();
-  v = r * (left + right) / 2;
-  w = r * (right - left) / base_.wheelSeparation;
+  const double l = drives_.drive(1)->wheelAngle(), rr = drives_.drive(2)->wheelAngle();
+  left = r * (l - leftAngle_);
+  right = r * (rr - rightAngle_);
+  leftAngle_ = l;
+  rightAngle_ = rr;
 }
 
 std::uint64_t CanWheels::commLossStops() const noexcept {

@@ -1,6 +1,6 @@
 #pragma once
 // The robot's wheels as the onboard binary sees them over CAN: two emulated CiA 402 drives (node 1
-// left, node 2 right) on a cannelloni UDP link; the base moves at the wheel speeds they reach.
+// left, node 2 right) on a cannelloni UDP link; the base rolls as far as they turn (no slip).
 // Replaces rt/cmd_vel when explorb-sim runs with --can-udp. Drive time is simulation time, the
 // time the onboard binary's CAN protocol runs on when it follows rt/clock: the drives' 100 ms
 // heartbeats and their 250 ms communication-loss watchdog (a quick stop when neither RPDO1 nor
@@ -28,8 +28,8 @@ class CanWheels {
 
   // Takes the master's frames and runs the drives to `now` (sim time).
   void step(rt::Nanos now) noexcept;
-  // The base velocity the two wheels give (m/s, rad/s).
-  void velocity(double& v, double& w) const noexcept;
+  // How far each wheel rolled (m) since the last call.
+  void travel(double& left, double& right) noexcept;
   // The wall time of the last step that received a frame from the master; nullopt until the first.
   [[nodiscard]] std::optional<WallClock::time_point> lastHeard() const noexcept { return lastHeard_; }
   [[nodiscard]] const drives::DriveBusCounters& counters() const noexcept { return drives_.counters(); }
@@ -41,6 +41,7 @@ class CanWheels {
   std::unique_ptr<can::UdpTransport> link_;
   drives::DriveBus drives_;
   DriveLimits base_;
+  double leftAngle_{0}, rightAngle_{0};  // rad, at the last travel()
   std::optional<WallClock::time_point> lastHeard_;
 };
 

@@ -138,9 +138,9 @@ class LiveRun {
 
   void commandBase(const Due& due) {
     if (wheels_) {
-      double v = 0, w = 0;
-      wheels_->velocity(v, w);
-      sim_.command(v, w);
+      double left = 0, right = 0;
+      wheels_->travel(left, right);
+      sim_.roll(left, right);
     } else if (script_) {
       if (due.clock) {
         const VelocityCmd cmd = script_->done() ? VelocityCmd{} : script_->update(sim_.drive().pose);

@@ -27,12 +27,19 @@ Due Simulation::advance() {
   if (t == rt::kNever) return {};  // every stream disabled: time stands still
   // The drive is integrated in steps of at most 10 ms, whatever the event rates.
   constexpr rt::Nanos kMaxStep = 10 * rt::kNanosPerMilli;
+  const double span = static_cast<double>(t - now_);
   while (now_ < t) {
     const rt::Nanos step = std::min(kMaxStep, t - now_);
-    drive_.step(vCmd_, wCmd_, rt::toSeconds(step));
+    if (rolling_) {
+      const double share = static_cast<double>(step) / span;
+      drive_.roll(rollLeft_ * share, rollRight_ * share, rt::toSeconds(step));
+    } else {
+      drive_.step(vCmd_, wCmd_, rt::toSeconds(step));
+    }
     if (drive_.state().bumped) ++bumps_;
     now_ += step;
   }
+  rollLeft_ = rollRight_ = 0;
   Due due;
   auto fire = [t](Stream& s, bool& flag) {
     if (s.next() == t) {

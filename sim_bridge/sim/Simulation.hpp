@@ -37,6 +37,14 @@ class Simulation {
   void command(double v, double w) noexcept {
     vCmd_ = v;
     wCmd_ = w;
+    rolling_ = false;
+  }
+  // Instead of a command: how far each wheel rolled (m; the emulated drives'), rolled off by the
+  // base over the interval to the next event (DiffDrive::roll: the base goes where the encoders say).
+  void roll(double left, double right) noexcept {
+    rollLeft_ += left;
+    rollRight_ += right;
+    rolling_ = true;
   }
 
   [[nodiscard]] rt::Nanos now() const noexcept { return now_; }
@@ -61,6 +69,8 @@ class Simulation {
   Stream clock_, camera_, scan_;
   rt::Nanos now_{0};
   double vCmd_{0}, wCmd_{0};
+  bool rolling_{false};
+  double rollLeft_{0}, rollRight_{0};
   std::uint64_t bumps_{0};
   std::mt19937_64 cameraNoise_, lidarNoise_;
   RgbdImage image_;

@@ -1,4 +1,5 @@
-// Robot motion: limits, exact arcs, and collisions that stop the footprint outside the walls.
+// Robot motion: limits, exact arcs, rolling as the wheels turned, and collisions that stop the
+// footprint outside the walls.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -64,6 +65,24 @@ TEST(SimMotion, TurningInPlaceAgainstAWallIsAllowed) {
   for (int i = 0; i < 200; ++i) d.step(0.0, 0.5, 0.01);
   EXPECT_GT(d.state().pose.yaw, 0.5);
   EXPECT_DOUBLE_EQ(d.state().pose.x, 2.85);
+}
+
+TEST(SimMotion, RollingGoesExactlyWhereTheWheelsTurnedWithNoRampsOfItsOwn) {
+  const World w = room();
+  const Collider c(w);
+  DiffDrive d(c, {}, {0, 0, 0});
+  const double half = M_PI * DriveLimits{}.wheelSeparation / 2;  // each wheel's travel for a half turn in place
+  for (int i = 0; i < 10; ++i) d.roll(-half / 10, half / 10, 0.01);  // in 0.1 s: the base's own ramp would allow 0.2 deg
+  EXPECT_NEAR(std::fabs(d.state().pose.yaw), M_PI, 1e-9);
+  EXPECT_NEAR(d.state().pose.x, 0.0, 1e-12);
+  for (int i = 0; i < 50; ++i) d.roll(0.02, 0.02, 0.01);  // 1 m straight on, at 2 m/s
+  EXPECT_NEAR(d.state().pose.x, -1.0, 1e-9);
+  EXPECT_NEAR(d.state().pose.y, 0.0, 1e-9);
+  EXPECT_NEAR(d.state().v, 2.0, 1e-9);
+  // The same motion commanded: the base's limits and ramps hold it back.
+  DiffDrive commanded(c, {}, {0, 0, 0});
+  for (int i = 0; i < 10; ++i) commanded.step(0, 100 * M_PI, 0.01);
+  EXPECT_LT(std::fabs(commanded.state().pose.yaw), 0.01);
 }
 
 TEST(SimMotion, ProceduralWorldStartIsFree) {
