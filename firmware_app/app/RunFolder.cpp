@@ -45,7 +45,8 @@ std::string timingJson(const rt::Scheduler& s) {
            "\", \"runs\": " + std::to_string(st.runs) + ", \"budget_ms\": " + ms(t.budget) + ", \"mean_ms\": " +
            ms(st.meanExec) + ", \"p50_ms\": " + ms(st.p50Exec) + ", \"p99_ms\": " + ms(st.p99Exec) +
            ", \"max_ms\": " + ms(st.maxExec) + ", \"overruns\": " + std::to_string(st.budgetOverruns) +
-           ", \"deadline_misses\": " + std::to_string(st.deadlineMisses) + ", \"skipped\": " +
+           ", \"deadline_misses\": " + std::to_string(st.deadlineMisses) + ", \"misses_preempted\": " +
+           std::to_string(st.preemptedMisses) + ", \"skipped\": " +
            std::to_string(st.skippedReleases) + ", \"jitter_p99_ms\": " + ms(st.p99AbsJitter) + "}" +
            (i + 1 < s.taskCount() ? ",\n" : "\n");
   }

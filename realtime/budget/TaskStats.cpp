@@ -12,7 +12,7 @@ void TaskStats::endWrite() noexcept {
   seq_.store(seq_.load(std::memory_order_relaxed) + 1, std::memory_order_release);
 }
 
-void TaskStats::recordRun(Nanos exec, Nanos jitter, bool overBudget, bool missedDeadline) noexcept {
+void TaskStats::recordRun(Nanos exec, Nanos jitter, bool overBudget, bool missedDeadline, bool preempted) noexcept {
   beginWrite();
   const std::uint64_t n = runs_.load(std::memory_order_relaxed);
   put(runs_, n + 1);
@@ -21,6 +21,7 @@ void TaskStats::recordRun(Nanos exec, Nanos jitter, bool overBudget, bool missed
   if (exec > maxExec_.load(std::memory_order_relaxed)) put(maxExec_, exec);
   if (overBudget) bump(budgetOverruns_, std::uint64_t{1});
   if (missedDeadline) bump(deadlineMisses_, std::uint64_t{1});
+  if (missedDeadline && preempted) bump(preemptedMisses_, std::uint64_t{1});
   put(lastJitter_, jitter);
   if (n == 0 || jitter < minJitter_.load(std::memory_order_relaxed)) put(minJitter_, jitter);
   if (n == 0 || jitter > maxJitter_.load(std::memory_order_relaxed)) put(maxJitter_, jitter);
@@ -48,6 +49,7 @@ TaskStatsSnapshot TaskStats::snapshot() const noexcept {
     out.maxExec = get(maxExec_);
     out.budgetOverruns = get(budgetOverruns_);
     out.deadlineMisses = get(deadlineMisses_);
+    out.preemptedMisses = get(preemptedMisses_);
     out.skippedReleases = get(skippedReleases_);
     out.lastJitter = get(lastJitter_);
     out.minJitter = get(minJitter_);

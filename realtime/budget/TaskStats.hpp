@@ -23,6 +23,8 @@ struct TaskStatsSnapshot {
   Nanos maxExec{0};
   std::uint64_t budgetOverruns{0};   // runs whose execution time exceeded the budget
   std::uint64_t deadlineMisses{0};   // periodic runs that ended after their deadline
+  std::uint64_t preemptedMisses{0};  // of those, runs whose own CPU time would have ended in time: the
+                                     // thread was held off its CPU (a VM's host, a higher priority)
   std::uint64_t skippedReleases{0};  // periodic releases dropped by the skip overrun policy
   Nanos lastJitter{0};               // start - due release (periodic) or start - trigger (data)
   Nanos minJitter{0};
@@ -35,7 +37,7 @@ struct TaskStatsSnapshot {
 class TaskStats {
  public:
   // Writer side: one completed run.
-  void recordRun(Nanos exec, Nanos jitter, bool overBudget, bool missedDeadline) noexcept;
+  void recordRun(Nanos exec, Nanos jitter, bool overBudget, bool missedDeadline, bool preempted = false) noexcept;
   void recordSkipped(std::uint64_t releases) noexcept;
 
   // Reader side.
@@ -68,6 +70,7 @@ class TaskStats {
   std::atomic<Nanos> maxExec_{0};
   std::atomic<std::uint64_t> budgetOverruns_{0};
   std::atomic<std::uint64_t> deadlineMisses_{0};
+  std::atomic<std::uint64_t> preemptedMisses_{0};
   std::atomic<std::uint64_t> skippedReleases_{0};
   std::atomic<Nanos> lastJitter_{0};
   std::atomic<Nanos> minJitter_{0};

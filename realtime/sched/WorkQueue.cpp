@@ -1,5 +1,7 @@
 #include "realtime/sched/WorkQueue.hpp"
 
+#include <time.h>
+
 #include <algorithm>
 
 namespace explorb::rt {
@@ -51,6 +53,17 @@ Nanos WorkQueue::dispatch() noexcept {
   return earliest;
 }
 
+namespace {
+
+// The calling thread's CPU time (a syscall that does not block; no vDSO for thread clocks).
+Nanos threadCpuNow() noexcept {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<Nanos>(ts.tv_sec) * kNanosPerSecond + ts.tv_nsec;
+}
+
+}  // namespace
+
 void WorkQueue::run(Entry& e, Nanos now) noexcept {
   const TaskSpec& spec = *e.spec;
   Nanos release = 0;
@@ -69,13 +82,19 @@ void WorkQueue::run(Entry& e, Nanos now) noexcept {
     lateness = now - release;
   }
 
+  // On the real clock the run's own CPU time too: a run that missed its deadline though its CPU
+  // time would have ended in time was held off the CPU, not slow (on a fake clock they are one).
+  const bool realClock = budget_.isMonotonic();
+  const Nanos cpuBegin = realClock ? threadCpuNow() : 0;
   const Nanos begin = budget_.now();
   e.body->run(TaskContext{now, release});
   const Nanos exec = budget_.now() - begin;
+  const Nanos cpu = realClock ? threadCpuNow() - cpuBegin : exec;
 
   const bool overBudget = spec.budget > 0 && exec > spec.budget;
   const bool missed = spec.trigger == Trigger::Periodic && trigger_.now() > release + spec.period;
-  e.stats->recordRun(exec, lateness, overBudget, missed);
+  const bool preempted = missed && (now - release) + cpu <= spec.period;
+  e.stats->recordRun(exec, lateness, overBudget, missed, preempted);
   if (overBudget && hook_.fn != nullptr) hook_.fn(hook_.context, spec, exec);
 }
 

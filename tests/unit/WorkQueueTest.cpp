@@ -3,6 +3,7 @@
 #include "realtime/sched/WorkQueue.hpp"
 
 #include <gtest/gtest.h>
+#include <time.h>
 
 #include <string>
 #include <utility>
@@ -184,6 +185,48 @@ TEST_F(WorkQueueTest, FullQueueRefusesMoreTasks) {
   Recorder body("t", log);
   for (std::size_t i = 0; i < WorkQueue::kMaxTasks; ++i) EXPECT_EQ(queue.add(specs[i], body, stats[i]), static_cast<int>(i));
   EXPECT_EQ(queue.add(specs.back(), body, stats.back()), -1);
+}
+
+// On the real clock: a run that ends after its deadline while its own CPU time was tiny (here it
+// sleeps, as a thread the host deschedules) is a miss counted as preempted; one that spends its
+// period computing is a miss of its own.
+class Sleeper final : public Runnable {
+ public:
+  void run(const TaskContext&) noexcept override {
+    if (!longRun) return;
+    longRun = false;  // one long run; the release it made due runs short
+    if (sleep) {
+      const timespec ts{0, 15'000'000};
+      nanosleep(&ts, nullptr);
+    } else {
+      const Nanos until = monotonicNow() + 15 * kMs;
+      while (monotonicNow() < until) {
+      }
+    }
+  }
+  bool sleep{true};
+  bool longRun{true};
+};
+
+TEST(WorkQueueRealClock, AMissWhileTheThreadWasOffItsCpuIsCountedAsPreempted) {
+  MonotonicClock& clock = MonotonicClock::instance();
+  WorkQueue queue{clock, clock};
+  const TaskSpec spec{"p", "wq", Trigger::Periodic, 10 * kMs, 0, 0};
+  TaskStats stats;
+  Sleeper body;
+  ASSERT_EQ(queue.add(spec, body, stats), 0);
+  queue.start(clock.now());
+  (void)queue.dispatch();  // sleeps 15 ms of a 10 ms period
+  TaskStatsSnapshot snap = stats.snapshot();
+  EXPECT_EQ(snap.deadlineMisses, 1u);
+  EXPECT_EQ(snap.preemptedMisses, 1u);
+  body.sleep = false;  // computes 15 ms
+  body.longRun = true;
+  queue.start(clock.now());
+  (void)queue.dispatch();
+  snap = stats.snapshot();
+  EXPECT_EQ(snap.deadlineMisses, 2u);
+  EXPECT_EQ(snap.preemptedMisses, 1u) << "a run that computed past its deadline missed it itself";
 }
 
 }  // namespace
