@@ -58,6 +58,8 @@ explorb_unit_test(unit_slam_mapping SOURCES SlamMappingTest.cpp LIBS explorb_sla
 explorb_unit_test(unit_slam_frame SOURCES SlamFrameTest.cpp LIBS explorb_slam_tracking)
 explorb_unit_test(unit_slam_loop SOURCES SlamLoopTest.cpp LIBS explorb_slam_tracking)
 explorb_unit_test(unit_slam_odometry SOURCES SlamOdometryTest.cpp LIBS explorb_slam_tracking)
+# Eight drives of a synthetic tracker: well under a second in release, about 3 minutes under ThreadSanitizer.
+set_tests_properties(unit_slam_odometry PROPERTIES TIMEOUT 400)
 explorb_unit_test(unit_slam_place SOURCES SlamPlaceTest.cpp LIBS explorb_slam_place opencv_imgcodecs)
 explorb_unit_test(unit_graph_spanning_trees SOURCES GraphSpanningTreesTest.cpp LIBS explorb_graph)
 explorb_unit_test(unit_graph_extraction SOURCES GraphExtractionTest.cpp LIBS explorb_graph)

@@ -10,6 +10,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <random>
 #include <vector>
 
@@ -156,10 +157,13 @@ Drive drive(bool withOdometry, int n, Blank blank, View seenFrom, bool placeReco
   const Scene s;
   TrackerOptions o;
   o.odometry = options();
-  std::vector<cv::Mat> images;
-  for (int r = 0; r < s.descriptors.rows; r += 50) images.push_back(s.descriptors.rowRange(r, r + 50));
-  const Vocabulary vocabulary = Vocabulary::train(images, 8, 3);
-  Tracker tracker(s.cam, kScales, kInvSigma2, o, placeRecognition ? &vocabulary : nullptr);
+  std::optional<Vocabulary> vocabulary;  // trained only when asked: slow in the sanitizer builds
+  if (placeRecognition) {
+    std::vector<cv::Mat> images;
+    for (int r = 0; r < s.descriptors.rows; r += 50) images.push_back(s.descriptors.rowRange(r, r + 50));
+    vocabulary = Vocabulary::train(images, 8, 3);
+  }
+  Tracker tracker(s.cam, kScales, kInvSigma2, o, vocabulary ? &*vocabulary : nullptr);
   Drive run;
   for (int k = 0; k < n; ++k) {
     Frame f = s.frame(seenFrom(k), k / 30.0, blank(k));
