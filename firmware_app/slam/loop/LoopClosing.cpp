@@ -169,7 +169,6 @@ void prepareLoop(const Map& map, int keyframe, const std::vector<int>& candidate
     w.candidates.push_back(viewOf(map, c, o.loopNeighbours));
     const KeyFrame& kc = map.keyframe(c);
     if (odometry != nullptr && kc.hasOdometry && current.hasOdometry) {
-      w.candidates.back().hasOdometry = true;
       w.candidates.back().odometry = odometryStep(kc.Twb, current.Twb, std::fabs(current.driven - kc.driven),
                                                   std::fabs(current.turned - kc.turned), *odometry);
     }
@@ -229,7 +228,7 @@ void runLoop(LoopWork& w, const RgbdCamera& cam, const std::vector<float>& invSi
   for (const LoopView& c : w.candidates) {
     const std::optional<Verified> v = verify(w, c, local, cam, invSigma2, o, w.report);
     if (!v) continue;
-    if (c.hasOdometry && poseGraphEdgeChi2(c.Tcw, v->Tcw, {0, 1, c.odometry.Tij, c.odometry.information}) > o.odometryGateChi2) {
+    if (c.odometry && poseGraphEdgeChi2(c.Tcw, v->Tcw, {0, 1, c.odometry->Tij, c.odometry->information}) > o.odometryGateChi2) {
       ++w.report.refusedByOdometry;
       continue;
     }

@@ -23,6 +23,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <utility>
 #include <vector>
 
@@ -68,8 +69,7 @@ struct LoopView {
   FeatureVector words;
   std::vector<int> points;      // map point per keypoint, -1 = none
   std::vector<int> neighbours;  // its best covisible keyframes
-  bool hasOdometry{false};      // a candidate's: the odometry's motion from it to the current keyframe
-  OdometryStep odometry;
+  std::optional<OdometryStep> odometry;  // a candidate's: the odometry's motion from it to the current keyframe
 };
 
 struct LoopWork {
