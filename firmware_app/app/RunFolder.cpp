@@ -78,6 +78,7 @@ std::string robotJson(const Deployment& d, const RunSummary& r) {
   field("frames_tracked", std::to_string(c.tracked.load()));
   field("frames_lost", std::to_string(c.lost.load()));
   field("frames_coasted", std::to_string(c.coasted.load()));    // OK on the wheel odometry alone
+  field("keyframes_bridged", std::to_string(c.bridged.load()));  // made on the dead reckoning: an unmapped view after one that did not track
   field("visual_poses_rejected", std::to_string(c.rejected.load()));  // against the odometry or an impossible step
   field("tracking_lost_ever", c.lost.load() > 0 ? "true" : "false");
   field("frames_dropped", std::to_string(cam.overwritten + cam.poolEmpty));

@@ -94,6 +94,7 @@ void TrackingTask::run(const rt::TaskContext&) noexcept {
   counters_.frames.fetch_add(1, std::memory_order_relaxed);
   if (r.coasting) counters_.coasted.fetch_add(1, std::memory_order_relaxed);
   if (r.rejected) counters_.rejected.fetch_add(1, std::memory_order_relaxed);
+  if (r.bridged) counters_.bridged.fetch_add(1, std::memory_order_relaxed);
   (r.state == slam::TrackingState::Ok     ? counters_.tracked
    : r.state == slam::TrackingState::Lost ? counters_.lost
                                           : counters_.waiting)

@@ -64,6 +64,7 @@ struct TrackingLinks {
 struct SlamCounters {
   std::atomic<std::uint64_t> frames{0}, tracked{0}, lost{0}, waiting{0};  // waiting: before initialisation
   std::atomic<std::uint64_t> coasted{0}, rejected{0};  // tracked on the odometry alone; visual poses refused
+  std::atomic<std::uint64_t> bridged{0};  // keyframes made on the odometry's dead reckoning
   std::atomic<std::uint64_t> keyframes{0}, mapped{0}, mapPoints{0};
   std::atomic<std::uint64_t> relocalisations{0}, loopsClosed{0}, loopsRejected{0}, globalBas{0};
   std::atomic<std::uint64_t> refusedByOdometry{0};  // relocalisations and loops the odometry's gate refused

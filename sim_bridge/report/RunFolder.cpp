@@ -30,7 +30,7 @@ constexpr FieldSpec kRobotFields[] = {
     {"frames_lost", Kind::Count},       {"frames_dropped", Kind::Count},    {"waypoints_reached", Kind::Count},
     {"waypoints_skipped", Kind::Count}, {"distance_m", Kind::Amount},       {"sim_time_s", Kind::Amount},
     {"wall_time_s", Kind::Amount},      {"tracking_lost_ever", Kind::Bool}, {"frames_coasted", Kind::Count},
-    {"visual_poses_rejected", Kind::Count},
+    {"visual_poses_rejected", Kind::Count}, {"keyframes_bridged", Kind::Count},
 };
 // sim.json's (the simulator's run summary).
 constexpr FieldSpec kSimFields[] = {

@@ -4,8 +4,10 @@
 // a synthetic scene: a view that does not track coasts on the odometry and then goes LOST with the
 // dead reckoning as its pose, tracking comes back where the odometry says, and a visual solution
 // that disagrees with the odometry is refused, and so is a relocalisation to a place the dead
-// reckoning cannot have reached (each with its control without odometry); and the keyframes keep
-// their odometry, which ties consecutive ones in the local BA's window.
+// reckoning cannot have reached (each with its control without odometry); an unmapped view reached
+// through a blank one is bridged on the dead reckoning (its control with the bridge off); and the
+// keyframes keep their odometry, which ties consecutive ones in the local BA's window, also across
+// a bridge.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -101,8 +103,8 @@ struct Scene {
   std::vector<Vec3> points;  // in the first camera's frame
   cv::Mat descriptors;
 
-  Scene() {
-    std::mt19937 rng(11);
+  explicit Scene(unsigned seed = 11) {
+    std::mt19937 rng(seed);
     std::uniform_real_distribution<double> x(-4.0, 4.0), y(-1.0, 1.2), z(1.5, 5.0);
     std::uniform_int_distribution<int> byte(0, 255);
     for (int i = 0; i < 2500; ++i) {
@@ -149,14 +151,21 @@ struct Drive {
   PlaceCounters place;
 };
 
+struct DriveOptions {
+  bool placeRecognition{false};  // a vocabulary of the scene's descriptors (relocalisation on)
+  int unmappedFrom{1 << 30};     // from this frame on the view is of other points: a part not mapped
+  bool bridge{true};             // OdometryOptions' bridge on
+};
+
 // Frames 0..n-1; `blank(k)`: frame k sees nothing; `seenFrom(k)`: where frame k's view is really
-// taken (the truth unless a test fakes a wrong view). With `placeRecognition`, a vocabulary of the
-// scene's descriptors (relocalisation on).
+// taken (the truth unless a test fakes a wrong view).
 template <class Blank, class View>
-Drive drive(bool withOdometry, int n, Blank blank, View seenFrom, bool placeRecognition = false) {
-  const Scene s;
+Drive drive(bool withOdometry, int n, Blank blank, View seenFrom, const DriveOptions& d = {}) {
+  const Scene s, unmapped(12);
   TrackerOptions o;
   o.odometry = options();
+  if (!d.bridge) o.odometry.bridgePoints = 0;
+  const bool placeRecognition = d.placeRecognition;
   std::optional<Vocabulary> vocabulary;  // trained only when asked: slow in the sanitizer builds
   if (placeRecognition) {
     std::vector<cv::Mat> images;
@@ -166,7 +175,7 @@ Drive drive(bool withOdometry, int n, Blank blank, View seenFrom, bool placeReco
   Tracker tracker(s.cam, kScales, kInvSigma2, o, vocabulary ? &*vocabulary : nullptr);
   Drive run;
   for (int k = 0; k < n; ++k) {
-    Frame f = s.frame(seenFrom(k), k / 30.0, blank(k));
+    Frame f = (k >= d.unmappedFrom ? unmapped : s).frame(seenFrom(k), k / 30.0, blank(k));
     const SE3 Twb = baseAt(k);
     run.results.push_back(tracker.track(f, withOdometry ? &Twb : nullptr));
     run.errors.push_back(error(f, k));
@@ -252,7 +261,9 @@ TEST(TrackerOdometry, ARelocalisationToAPlaceTheDeadReckoningCannotHaveReachedIs
   // where the wheels took the base: a place that looks the same, the aisle before.
   const auto blank = [](int k) { return k >= 10 && k < 60; };
   const auto aliased = [](int k) { return cameraTcw(baseAt(k >= 60 ? 0 : k)); };
-  const Drive with = drive(true, 66, blank, aliased, true);
+  // The bridge is off: it would take the view as a part not mapped yet, on the dead reckoning,
+  // which is right in a real aisle but here would hide the refusal behind it.
+  const Drive with = drive(true, 66, blank, aliased, {.placeRecognition = true, .bridge = false});
   for (int k = 60; k < 66; ++k) {
     EXPECT_EQ(with.results[static_cast<std::size_t>(k)].state, TrackingState::Lost) << k;
     EXPECT_LT(with.errors[static_cast<std::size_t>(k)], 0.002) << k << ": the dead reckoning, not the place";
@@ -261,10 +272,60 @@ TEST(TrackerOdometry, ARelocalisationToAPlaceTheDeadReckoningCannotHaveReachedIs
   EXPECT_GT(with.place.refusedByOdometry, 0) << with.place.relocalisationAttempts << " attempts";
   // Control: without odometry the LOST pose is the last tracked one, 10 cm from the place, and
   // the place is taken.
-  const Drive without = drive(false, 66, blank, aliased, true);
+  const Drive without = drive(false, 66, blank, aliased, {.placeRecognition = true});
   EXPECT_TRUE(without.results[60].relocalised);
   EXPECT_EQ(without.place.relocalisations, 1);
   EXPECT_EQ(without.place.refusedByOdometry, 0);
+}
+
+TEST(TrackerOdometry, AnUnmappedViewReachedThroughABlankOneIsBridgedOnTheDeadReckoning) {
+  // 20 frames of white wall, then a part of the scene the map has never seen (other points): after
+  // 10 frames coasting the first view with depth becomes a keyframe on the odometry's pose, and
+  // tracking goes on from its points.
+  const auto blank = [](int k) { return k >= 10 && k < 30; };
+  const auto truth = [](int k) { return cameraTcw(baseAt(k)); };
+  const Drive with = drive(true, 45, blank, truth, {.unmappedFrom = 30});
+  for (int k = 10; k < 30; ++k) EXPECT_FALSE(with.results[static_cast<std::size_t>(k)].bridged) << k << ": no depth, no bridge";
+  const TrackingResult& bridged = with.results[30];
+  EXPECT_TRUE(bridged.bridged);
+  EXPECT_TRUE(bridged.keyframe);
+  EXPECT_EQ(bridged.state, TrackingState::Ok);
+  EXPECT_LT(with.errors[30], 0.002) << "on the dead reckoning";
+  for (int k = 31; k < 45; ++k) {
+    const TrackingResult& r = with.results[static_cast<std::size_t>(k)];
+    EXPECT_EQ(r.state, TrackingState::Ok) << k;
+    EXPECT_FALSE(r.coasting) << k << ": tracked on the bridge's points";
+    EXPECT_FALSE(r.bridged) << k;
+    EXPECT_GE(r.inliers, 30) << k;
+    EXPECT_LT(with.errors[static_cast<std::size_t>(k)], 0.005) << k;
+  }
+  // Control: with the bridge off the unmapped view never tracks: LOST once coasting runs out.
+  const Drive off = drive(true, 45, blank, truth, {.unmappedFrom = 30, .bridge = false});
+  EXPECT_TRUE(off.results[35].coasting);
+  for (int k = 40; k < 45; ++k) EXPECT_EQ(off.results[static_cast<std::size_t>(k)].state, TrackingState::Lost) << k;
+}
+
+TEST(TrackerOdometry, ABridgedKeyframeIsTiedToTheKeyframeBeforeItHeldFixedInItsLocalBa) {
+  const Scene s, unmapped(12);
+  TrackerOptions o;
+  o.odometry = options();
+  Tracker tracker(s.cam, kScales, kInvSigma2, o);
+  TrackingResult last;
+  for (int k = 0; k <= 30; ++k) {
+    Frame f = (k >= 30 ? unmapped : s).frame(cameraTcw(baseAt(k)), k / 30.0, k >= 10 && k < 30);
+    const SE3 Twb = baseAt(k);
+    last = tracker.track(f, &Twb);
+  }
+  ASSERT_TRUE(last.bridged);
+  const int bridge = tracker.map().keyframes() - 1;
+  MappingWork w;
+  tracker.prepareMapping(w);
+  ASSERT_EQ(w.camKf[0], bridge);
+  const auto term = std::find_if(w.odometry.begin(), w.odometry.end(), [](const PoseGraphEdge& e) { return e.j == 0; });
+  ASSERT_NE(term, w.odometry.end()) << "the bridge shares no point with the map, only the odometry";
+  const auto i = static_cast<std::size_t>(term->i);
+  EXPECT_EQ(w.camKf[i], bridge - 1);
+  EXPECT_TRUE(w.cams[i].fixed);
 }
 
 TEST(TrackerOdometry, KeyframesKeepTheirOdometryAndTheLocalBaWindowTiesConsecutiveOnes) {

@@ -17,18 +17,27 @@ int cameraIndex(const std::vector<int>& camKf, int kf) {
   return it == camKf.end() ? -1 : static_cast<int>(it - camKf.begin());
 }
 
-// Each free keyframe of the window and the live keyframe made before it, when that one is in the
-// window and both have odometry, get a relative-pose term.
+// Each free keyframe of the window and the live keyframe made before it, when both have odometry,
+// get a relative-pose term. The new keyframe's predecessor joins the window held fixed when it is
+// not in it: a keyframe bridged on the odometry (tracking/Tracker.hpp) shares no points with it.
 void tieByOdometry(const Map& map, const OdometryOptions& odometry, MappingWork& w) {
-  for (std::size_t c = 0; c < w.cams.size(); ++c) {
+  const std::size_t free = w.cams.size();
+  for (std::size_t c = 0; c < free; ++c) {
     if (w.cams[c].fixed) continue;
     const KeyFrame& kj = map.keyframe(w.camKf[c]);
     int before = w.camKf[c] - 1;
     while (before >= 0 && map.keyframe(before).bad) --before;
     if (before < 0 || !kj.hasOdometry) continue;
     const KeyFrame& ki = map.keyframe(before);
-    const int i = cameraIndex(w.camKf, before);
-    if (i < 0 || !ki.hasOdometry || kj.driven - ki.driven > odometry.maxKeyframeGap) continue;
+    if (!ki.hasOdometry || kj.driven - ki.driven > odometry.maxKeyframeGap) continue;
+    int i = cameraIndex(w.camKf, before);
+    if (i < 0 && c == 0) {
+      i = static_cast<int>(w.cams.size());
+      w.cams.push_back({ki.Tcw, true});
+      w.camKf.push_back(before);
+      ++w.report.fixedKeyframes;
+    }
+    if (i < 0) continue;
     const OdometryStep s = odometryStep(ki.Twb, kj.Twb, kj.driven - ki.driven, kj.turned - ki.turned, odometry);
     w.odometry.push_back({i, static_cast<int>(c), s.Tij, s.information});
   }

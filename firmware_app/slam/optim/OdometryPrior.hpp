@@ -27,6 +27,14 @@ struct OdometryOptions {
   double sigmaPlane{0.005};        // m and rad: height, roll and pitch
   double gateChi2{22.46};          // 6 dof, 99.9 %
   int coastFrames{30};             // frames the pose may run on odometry alone before LOST (1 s at 30 Hz)
+  // A view that has not tracked for bridgeAfterFrames frames but has bridgePoints close keypoints
+  // with depth (a part of the building not mapped yet, reached through a sector without texture
+  // or depth) starts a keyframe on the dead reckoning, while that is shorter than bridgeDriven and
+  // bridgeTurned since the last tracked frame (tracking/Tracker.hpp: the map bridged on the odometry).
+  int bridgeAfterFrames{10};
+  int bridgePoints{150};
+  double bridgeDriven{1.0};        // m
+  double bridgeTurned{3.2};        // rad: a half turn in place and a little
   double maxKeyframeGap{2.0};      // m: consecutive keyframes further apart are not tied in the local BA
 };
 

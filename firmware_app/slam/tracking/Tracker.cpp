@@ -135,6 +135,16 @@ bool Tracker::needKeyframe(const Frame& f, int inliers) const {
   return (inliers < 0.75 * refPoints || needClose || timeUp) && inliers > 15;
 }
 
+bool Tracker::bridgeable(const Frame& f) const {
+  const OdometryOptions& o = o_.odometry;
+  if (framePrior_ == nullptr || mappingOut_ || o.bridgePoints <= 0) return false;
+  if (state_ == TrackingState::Ok && coasted_ < o.bridgeAfterFrames) return false;
+  if (driven_ > o.bridgeDriven || turned_ > o.bridgeTurned) return false;
+  int close = 0;
+  for (float d : f.depth) close += d > 0 && static_cast<double>(d) <= o_.closeDepth ? 1 : 0;
+  return close >= o.bridgePoints;
+}
+
 void Tracker::insertKeyframe(const Frame& f) {
   const int kf = map_.addKeyFrame(f, matched_);
   if (haveTwb_) {
@@ -315,6 +325,18 @@ TrackingResult Tracker::track(Frame& f, const SE3* Twb) {
   r.rejected = rejected_;
   if (inliers < o_.minInliers) {
     f.Tcw = framePrior_ != nullptr ? framePrior_->Tcw : lastTcw_;  // dead reckoning, or the last tracked pose
+    if (bridgeable(f)) {
+      matched_.assign(f.size(), -1);  // what the failed search matched is not trusted
+      state_ = TrackingState::Ok;
+      velocity_ = SE3::Identity();
+      lastTrackedFrame_ = frameIndex_;
+      lastTcw_ = f.Tcw;
+      anchorOdometry();
+      insertKeyframe(f);
+      r.state = state_;
+      r.keyframe = r.bridged = true;
+      return r;
+    }
     if (framePrior_ != nullptr && state_ == TrackingState::Ok && coasted_ < o_.odometry.coastFrames) {
       ++coasted_;
       r.coasting = true;

@@ -13,6 +13,12 @@
 // "recently lost", reported as coasting); after that the state is LOST, the frame's pose is still
 // the odometry's dead reckoning from the last tracked pose, and every frame is tried from there
 // and by relocalisation. Without odometry, LOST frames are tried from the last good pose.
+// A view that does not track for a while but has plenty of close depth, with the dead reckoning
+// since the last tracked frame still short (OdometryOptions' bridge), is a part of the building the
+// map has not seen (reached through a sector without texture or depth: an open floor, a blank
+// wall): it becomes a keyframe on the dead reckoning, whose points carry the map on, tied to the
+// keyframe before by the odometry in the local BA (RTAB-Map's mapping on wheel odometry where the
+// visual odometry fails; ORB-SLAM3 starts a new map there instead).
 //
 // The tracker owns the map. After a keyframe, its owner takes the keyframe's mapping work
 // (prepareMapping), has it run wherever local mapping runs (mapping/LocalMapping.hpp: on the same
@@ -71,6 +77,7 @@ struct TrackingResult {
   bool relocalised{false};      // LOST before this frame, found again by place recognition
   bool coasting{false};         // OK on the odometry's prediction alone: the view did not track
   bool rejected{false};         // a visual solution was refused: an impossible step or outside the odometry's gate
+  bool bridged{false};          // a keyframe on the dead reckoning: the view did not track but had close depth
 };
 
 struct PlaceCounters {
@@ -143,6 +150,8 @@ class Tracker {
   void takeOdometry(const SE3* Twb);
   void anchorOdometry();
   bool needKeyframe(const Frame& f, int inliers) const;
+  // Whether f, which did not track, is to be a keyframe on the dead reckoning (f.Tcw).
+  [[nodiscard]] bool bridgeable(const Frame& f) const;
   void insertKeyframe(const Frame& f);
   // Place recognition for a LOST frame (tracking/Relocalisation.cpp); the inliers, 0 = not found.
   int relocalise(Frame& f);
