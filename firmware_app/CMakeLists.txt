@@ -11,7 +11,7 @@ target_link_libraries(explorb_config PRIVATE yaml-cpp explorb_warnings)
 
 # Tasks: thin glue scheduled by realtime/.
 add_library(explorb_tasks STATIC tasks/DemoPipeline.cpp tasks/MotorControlTask.cpp tasks/SlamTasks.cpp tasks/GraphTask.cpp
-            tasks/NavigationTask.cpp tasks/HealthTask.cpp tasks/TelemetryTask.cpp)
+            tasks/NavigationTask.cpp tasks/MapFrame.cpp tasks/HealthTask.cpp tasks/TelemetryTask.cpp)
 target_link_libraries(explorb_tasks PUBLIC explorb_rt_queues explorb_rt_sched explorb_can_device explorb_sensors
                       explorb_slam_tracking explorb_graph explorb_nav explorb_dds PRIVATE explorb_warnings)
 

@@ -138,9 +138,8 @@ std::variant<std::vector<std::string>, std::string> writeRunFolder(const std::st
     graph::PoseGraph g = graph::extractPoseGraph(*slam::takeSnapshot(d.tracking().tracker().map()), d.rgbdCamera(),
                                                  d.tracking().tracker().invSigma2());
     // Vertices from the SLAM's world (its first camera frame) into the map; the edges are relative.
-    const slam::SE3 mapFromSlam = baseInMap(slam::SE3::Identity(), CameraMount{}, d.navigation().origin()) *
-                                  cameraInBase(CameraMount{});
-    for (graph::Vertex& v : g.vertices) v.Twc = mapFromSlam * v.Twc;
+    const slam::SE3 Tms = mapFromSlam(CameraMount{}, d.navigation().origin());
+    for (graph::Vertex& v : g.vertices) v.Twc = Tms * v.Twc;
     std::ostringstream text;
     graph::writeG2o(text, g);
     if (std::string e = writeFile(dir, "pose_graph.g2o", text.str()); !e.empty()) return e;

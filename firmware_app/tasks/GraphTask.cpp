@@ -34,14 +34,17 @@ void GraphTask::run(const rt::TaskContext& ctx) noexcept {
 
 void GraphTask::publish(const ScoredGraph& g, rt::Nanos now) {
   if (!writer_) return;
+  if (nav::Pose2 o; origins_ != nullptr && origins_->take(o)) origin_ = o;
+  const slam::SE3 Tms = mapFromSlam(CameraMount{}, origin_);
   vertices_.resize(g.graph.vertices.size());
   for (std::size_t i = 0; i < vertices_.size(); ++i) {
     const graph::Vertex& v = g.graph.vertices[i];
-    const Eigen::Quaterniond q(v.Twc.linear());
+    const slam::SE3 Twc = Tms * v.Twc;
+    const Eigen::Quaterniond q(Twc.linear());
     auto& out = vertices_[i];
     out = {};
     out.id = static_cast<std::uint32_t>(v.id);
-    out.pose.position = {v.Twc.translation().x(), v.Twc.translation().y(), v.Twc.translation().z()};
+    out.pose.position = {Twc.translation().x(), Twc.translation().y(), Twc.translation().z()};
     out.pose.orientation = {q.x(), q.y(), q.z(), q.w()};
     out.hallucinated = v.hallucinated;
   }

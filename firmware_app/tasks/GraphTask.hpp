@@ -3,7 +3,8 @@
 // map snapshot, turns the one that arrived since the last run into the weighted pose graph
 // (graph/Extraction.hpp, kept up to date from the previous snapshot by graph/IncrementalExtraction.hpp:
 // usually only the local-BA window changed), scores it (log t(G), D-opt) and publishes
-// rt/explorb/pose_graph; the latest graph is kept for the decision task (latest()). Thin glue: the
+// rt/explorb/pose_graph, its vertices in the map (MapFrame.hpp: the SLAM's origin comes from the
+// navigation task once tracking started); the latest graph is kept for the decision task (latest()). Thin glue: the
 // algorithms are graph/.
 #include <atomic>
 #include <cstdint>
@@ -16,6 +17,7 @@
 #include "firmware_app/graph/IncrementalExtraction.hpp"
 #include "firmware_app/graph/PoseGraph.hpp"
 #include "firmware_app/slam/map/MapSnapshot.hpp"
+#include "firmware_app/tasks/MapFrame.hpp"
 #include "realtime/queues/Mailbox.hpp"
 #include "realtime/sched/Task.hpp"
 
@@ -34,9 +36,12 @@ struct GraphCounters {
 
 class GraphTask final : public rt::Runnable {
  public:
+  // `origins`: the base's pose in the map where the SLAM started, when it is known (until then,
+  // and without one, `start`).
   GraphTask(slam::SnapshotChannel& snapshots, const slam::RgbdCamera& cam, std::vector<float> invSigma2,
-            std::optional<dds::Writer<dds::PoseGraph>> writer)
-      : snapshots_(snapshots), extractor_(cam, std::move(invSigma2)), writer_(std::move(writer)) {}
+            std::optional<dds::Writer<dds::PoseGraph>> writer, const nav::Pose2& start, rt::Mailbox<nav::Pose2>* origins)
+      : snapshots_(snapshots), extractor_(cam, std::move(invSigma2)), writer_(std::move(writer)), origin_(start),
+        origins_(origins) {}
   void run(const rt::TaskContext& ctx) noexcept override;
   [[nodiscard]] const GraphCounters& counters() const noexcept { return counters_; }
   // For the decision task (one reader): the newest graph since its last call.
@@ -48,6 +53,8 @@ class GraphTask final : public rt::Runnable {
   slam::SnapshotChannel& snapshots_;
   graph::IncrementalExtractor extractor_;  // holds the previous snapshot between runs
   std::optional<dds::Writer<dds::PoseGraph>> writer_;  // none without DDS
+  nav::Pose2 origin_;
+  rt::Mailbox<nav::Pose2>* origins_;
   rt::Mailbox<std::shared_ptr<const ScoredGraph>> latest_;
   std::uint64_t lastVersion_{~std::uint64_t{0}};
   GraphCounters counters_;

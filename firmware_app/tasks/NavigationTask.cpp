@@ -15,27 +15,6 @@ const char* toString(MissionEnd e) noexcept {
   return "?";
 }
 
-slam::SE3 cameraInBase(const CameraMount& mount) noexcept {
-  // The optical frame's axes in the base frame: x right = -y, y down = -z, z forward = x (REP 103).
-  slam::SE3 Tbc = slam::SE3::Identity();
-  Tbc.linear() << 0, 0, 1, -1, 0, 0, 0, -1, 0;
-  Tbc.translation() = Eigen::Vector3d(mount.forward, 0, mount.height);
-  return Tbc;
-}
-
-slam::SE3 baseInMap(const slam::SE3& Twc, const CameraMount& mount, const nav::Pose2& start) noexcept {
-  const slam::SE3 Tbc = cameraInBase(mount);
-  slam::SE3 Tmb0 = slam::SE3::Identity();  // the start pose: the SLAM's world is the first camera frame there
-  Tmb0.linear() = Eigen::AngleAxisd(start.yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-  Tmb0.translation() = Eigen::Vector3d(start.x, start.y, 0);
-  return Tmb0 * Tbc * Twc * Tbc.inverse();
-}
-
-nav::Pose2 basePose(const slam::SE3& Twc, const CameraMount& mount, const nav::Pose2& start) noexcept {
-  const slam::SE3 Tmb = baseInMap(Twc, mount, start);
-  return {Tmb.translation().x(), Tmb.translation().y(), std::atan2(Tmb.linear()(1, 0), Tmb.linear()(0, 0))};
-}
-
 void NavigationTask::finish(MissionEnd why) noexcept {
   if (ended() == MissionEnd::None) end_.store(static_cast<std::uint8_t>(why), std::memory_order_release);
 }
@@ -54,6 +33,7 @@ nav::Velocity NavigationTask::lookAround(rt::Nanos now) noexcept {
       origin_ = {start_.x + c * dx - s * dy, start_.y + s * dx + c * dy,
                  std::remainder(start_.yaw + o.yaw - o0.yaw, 2 * M_PI)};
     }
+    if (origins_ != nullptr) origins_->publish(origin_);
     return {0, 0};
   }
   if (odometry_.empty()) return {0, 0};

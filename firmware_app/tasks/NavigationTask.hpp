@@ -25,6 +25,7 @@
 
 #include "drivers/sensors/ScanInput.hpp"
 #include "firmware_app/nav/RouteFollower.hpp"
+#include "firmware_app/tasks/MapFrame.hpp"
 #include "firmware_app/tasks/MotorControlTask.hpp"
 #include "firmware_app/tasks/OdometryHistory.hpp"
 #include "firmware_app/tasks/SlamTasks.hpp"
@@ -46,16 +47,6 @@ struct MissionStatus {
   int waypoint{0}, waypoints{0}, reached{0}, skipped{0};
 };
 
-// Camera (optical frame) to base: mounted level, `forward` ahead of and `height` above the base centre.
-struct CameraMount {
-  double forward{0.20}, height{0.21};
-};
-// The camera's optical frame in base_link.
-[[nodiscard]] slam::SE3 cameraInBase(const CameraMount& mount) noexcept;
-// base_link in map from the SLAM's camera pose (its world is the first camera frame, at `start`).
-[[nodiscard]] slam::SE3 baseInMap(const slam::SE3& Twc, const CameraMount& mount, const nav::Pose2& start) noexcept;
-[[nodiscard]] nav::Pose2 basePose(const slam::SE3& Twc, const CameraMount& mount, const nav::Pose2& start) noexcept;
-
 class NavigationTask final : public rt::Runnable {
  public:
   static constexpr double kLookStep = 0.52, kLookPause = 1.5, kLookSpeed = 0.3;  // rad, s, rad/s
@@ -63,11 +54,13 @@ class NavigationTask final : public rt::Runnable {
   static constexpr double kRecoveryApproachS = 30, kRecoveryHeading = 0.1;  // s to reach the keyframe, rad
   static constexpr double kStaleS = 0.3;  // the stream stops: the robot stops within 0.3 s + one period (SPEC: 200 ms of sim time after it is noticed)
 
-  // `follower` null: mission.mode none, the base is held still.
+  // `follower` null: mission.mode none, the base is held still. `origins`: origin() is published
+  // there once tracking started.
   NavigationTask(TrackingTask& tracking, sensors::ScanInput* scans, const rt::Clock& clock, MotorControlTask& motor,
-                 std::unique_ptr<nav::RouteFollower> follower, const nav::Pose2& start, double lostTimeoutS)
+                 std::unique_ptr<nav::RouteFollower> follower, const nav::Pose2& start, double lostTimeoutS,
+                 rt::Mailbox<nav::Pose2>* origins = nullptr)
       : tracking_(tracking), scans_(scans), clock_(clock), motor_(motor), follower_(std::move(follower)), start_(start),
-        lostTimeout_(rt::fromSeconds(lostTimeoutS)) {}
+        lostTimeout_(rt::fromSeconds(lostTimeoutS)), origins_(origins) {}
   void run(const rt::TaskContext& ctx) noexcept override;
 
   // Any thread.
@@ -97,6 +90,7 @@ class NavigationTask final : public rt::Runnable {
   std::unique_ptr<nav::RouteFollower> follower_;
   nav::Pose2 start_, origin_{start_};
   rt::Nanos lostTimeout_;
+  rt::Mailbox<nav::Pose2>* origins_;  // origin_ for the other tasks, once it is set
   bool initialised_{false}, turning_{false};
   double turnFrom_{0}, turned_{0};
   rt::Nanos pauseUntil_{0};

@@ -127,7 +127,7 @@ rt::StepResult Deployment::startMission() {
   }
   sensorInput_ = std::make_unique<SensorInputTask>(scans_.get(), clockInput_.get());
   navigation_ = std::make_unique<NavigationTask>(*tracking_, scans_.get(), missionClock(), *motor_, std::move(follower),
-                                                 nav::Pose2{m.startX, m.startY, m.startYaw}, m.lostTimeoutS);
+                                                 nav::Pose2{m.startX, m.startY, m.startYaw}, m.lostTimeoutS, &origins_);
   health_ = std::make_unique<HealthTask>(*motor_, *navigation_, clockInput_.get(), scans_.get(), *tracking_, missionClock(),
                                          options_.clock.lostAfterS);
   return r;
@@ -214,7 +214,9 @@ rt::StepResult Deployment::startSlam() {
     if (auto* ok = std::get_if<dds::Writer<dds::PoseGraph>>(&w)) graphWriter.emplace(std::move(*ok));
     else r.message += "; rt/explorb/pose_graph refused: " + std::get<dds::Status>(w).message();
   }
-  graph_ = std::make_unique<GraphTask>(tracking_->snapshots(), cam, pyramid.invSigma2(), std::move(graphWriter));
+  const MissionOptions& m = options_.mission;
+  graph_ = std::make_unique<GraphTask>(tracking_->snapshots(), cam, pyramid.invSigma2(), std::move(graphWriter),
+                                       nav::Pose2{m.startX, m.startY, m.startYaw}, &origins_);
   return r;
 }
 

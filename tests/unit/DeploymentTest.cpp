@@ -89,6 +89,11 @@ TEST(Deployment, BasePoseFollowsTheCameraMount) {
   EXPECT_NEAR(b.x, 1.2, 1e-9);
   EXPECT_NEAR(b.y, 3.2, 1e-9);
   EXPECT_NEAR(std::abs(b.yaw), M_PI, 1e-9);
+  // That camera in the map (the pose graph's vertices, rt/explorb/pose_graph and pose_graph.g2o):
+  // at (1, 3.2), 0.21 m up, looking along map -x.
+  const slam::SE3 Tmc = mapFromSlam(mount, start) * Twc;
+  EXPECT_TRUE(Tmc.translation().isApprox(Eigen::Vector3d(1.0, 3.2, 0.21), 1e-9)) << Tmc.translation().transpose();
+  EXPECT_TRUE((Tmc.linear() * Eigen::Vector3d::UnitZ()).isApprox(-Eigen::Vector3d::UnitX(), 1e-9)) << "the optical axis";
 }
 
 TEST(Deployment, PayloadsAreVerified) {
