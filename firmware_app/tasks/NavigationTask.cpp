@@ -59,42 +59,12 @@ nav::Velocity NavigationTask::lookAround(rt::Nanos now) noexcept {
 
 nav::Velocity NavigationTask::recover(rt::Nanos now, const nav::Scan* scan) noexcept {
   if (odometry_.empty()) return {0, 0};
-  const double yaw = odometry_.newest().odometry.yaw;
-  if (now == lostSince_) {  // the first run LOST
-    recovery_ = Recovery::Turn;
-    recoveryYaw_ = yaw;
-    recoveryTurned_ = 0;
-    recoveryStepAt_ = now;
-  }
-  const auto next = [&](Recovery r) {
-    recovery_ = r;
-    recoveryStepAt_ = now;
-    return nav::Velocity{0, 0};
-  };
+  const double t = rt::toSeconds(now), yaw = odometry_.newest().odometry.yaw;
+  if (now == lostSince_) recovery_.start(t, yaw, out_.w);  // the first run LOST: out_ is the last command
   const nav::Pose2 keyframe = basePose(pose_.recoveryTwc, CameraMount{}, origin_);
-  switch (recovery_) {
-    case Recovery::Turn:
-      recoveryTurned_ += std::abs(std::remainder(yaw - recoveryYaw_, 2 * M_PI));
-      recoveryYaw_ = yaw;
-      if (recoveryTurned_ < kRecoveryTurn) return {0, kRecoverySpeed};
-      return next(pose_.haveRecovery ? Recovery::Approach : Recovery::Wait);
-    case Recovery::Approach: {
-      if (!pose_.haveRecovery || now - recoveryStepAt_ > rt::fromSeconds(kRecoveryApproachS)) return next(Recovery::Wait);
-      if (scan == nullptr) return {0, 0};
-      bool arrived = false;
-      const nav::Velocity v = follower_->detour(rt::toSeconds(now), out_.base, *scan, {keyframe.x, keyframe.y}, arrived);
-      return arrived ? next(Recovery::Face) : v;
-    }
-    case Recovery::Face: {
-      const double error = std::remainder(keyframe.yaw - out_.base.yaw, 2 * M_PI);
-      if (std::abs(error) < kRecoveryHeading) return next(Recovery::Wait);
-      return {0, std::copysign(kRecoverySpeed, error)};
-    }
-    case Recovery::Wait:
-      if (lostTimeout_ > 0 && now - recoveryStepAt_ > lostTimeout_) finish(MissionEnd::TrackingLost);
-      return {0, 0};
-  }
-  return {0, 0};
+  const nav::Velocity v = recovery_.step(t, yaw, out_.base, pose_.haveRecovery ? &keyframe : nullptr, scan, *follower_);
+  if (recovery_.failed()) finish(MissionEnd::TrackingLost);
+  return v;
 }
 
 void NavigationTask::run(const rt::TaskContext&) noexcept {

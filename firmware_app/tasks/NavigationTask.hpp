@@ -5,11 +5,11 @@
 // an occupancy grid from the scans, A*, a path tracker) and commands motor_control. It stops the
 // base whenever it cannot see: the pose or the scan older than kStaleS, tracking not OK, or health
 // asking for a stop. Tracking LOST starts the recovery (SPEC section 5) on the odometry's dead
-// reckoning (tracking tries every frame from it, and by relocalisation): a half turn in place, so
-// the camera sees another side; then a detour to the keyframe within 2 m that sees the most map
-// points (Tracker::recoveryKeyframe) and a turn to its heading, so the camera sees what it saw;
-// still LOST the mission's timeout after that, the mission ends (SPEC section 8: never wander
-// blind). Thin glue: the algorithms are nav/.
+// reckoning (tracking tries every frame from it, and by relocalisation; nav/Recovery): a half turn
+// in place, on in the direction it was turning, so the camera sees another side; then a detour to
+// the keyframe within 2 m that sees the most map points (Tracker::recoveryKeyframe) and a turn to
+// its heading, so the camera sees what it saw; still LOST the mission's timeout after that, the
+// mission ends (SPEC section 8: never wander blind). Thin glue: the algorithms are nav/.
 //
 // Before the map exists (a start facing far walls has too few keypoints with depth), the robot
 // looks around: it turns in place in steps of kLookStep, holding still kLookPause between them, for
@@ -24,6 +24,7 @@
 #include <memory>
 
 #include "drivers/sensors/ScanInput.hpp"
+#include "firmware_app/nav/Recovery.hpp"
 #include "firmware_app/nav/RouteFollower.hpp"
 #include "firmware_app/tasks/MapFrame.hpp"
 #include "firmware_app/tasks/MotorControlTask.hpp"
@@ -50,8 +51,6 @@ struct MissionStatus {
 class NavigationTask final : public rt::Runnable {
  public:
   static constexpr double kLookStep = 0.52, kLookPause = 1.5, kLookSpeed = 0.3;  // rad, s, rad/s
-  static constexpr double kRecoveryTurn = M_PI, kRecoverySpeed = 0.4;  // rad, rad/s
-  static constexpr double kRecoveryApproachS = 30, kRecoveryHeading = 0.1;  // s to reach the keyframe, rad
   static constexpr double kStaleS = 0.3;  // the stream stops: the robot stops within 0.3 s + one period (SPEC: 200 ms of sim time after it is noticed)
 
   // `follower` null: mission.mode none, the base is held still. `origins`: origin() is published
@@ -60,7 +59,7 @@ class NavigationTask final : public rt::Runnable {
                  std::unique_ptr<nav::RouteFollower> follower, const nav::Pose2& start, double lostTimeoutS,
                  rt::Mailbox<nav::Pose2>* origins = nullptr)
       : tracking_(tracking), scans_(scans), clock_(clock), motor_(motor), follower_(std::move(follower)), start_(start),
-        lostTimeout_(rt::fromSeconds(lostTimeoutS)), origins_(origins) {}
+        recovery_(nav::RecoveryOptions{.wait = lostTimeoutS}), origins_(origins) {}
   void run(const rt::TaskContext& ctx) noexcept override;
 
   // Any thread.
@@ -89,7 +88,7 @@ class NavigationTask final : public rt::Runnable {
   MotorControlTask& motor_;
   std::unique_ptr<nav::RouteFollower> follower_;
   nav::Pose2 start_, origin_{start_};
-  rt::Nanos lostTimeout_;
+  nav::Recovery recovery_;
   rt::Mailbox<nav::Pose2>* origins_;  // origin_ for the other tasks, once it is set
   bool initialised_{false}, turning_{false};
   double turnFrom_{0}, turned_{0};
@@ -99,10 +98,6 @@ class NavigationTask final : public rt::Runnable {
   sensors::LaserScan scan_;
   bool havePose_{false}, haveScan_{false};
   rt::Nanos lostSince_{-1};
-  enum class Recovery : std::uint8_t { Turn, Approach, Face, Wait };
-  Recovery recovery_{Recovery::Turn};
-  double recoveryYaw_{0}, recoveryTurned_{0};  // the odometry's yaw last seen in the turn, turned so far
-  rt::Nanos recoveryStepAt_{-1};               // the current step began
   MissionStatus out_;
   std::array<nav::Event, kMaxEvents> log_{};
   std::size_t events_{0};

@@ -23,6 +23,7 @@
 #include "firmware_app/nav/LidarGrid.hpp"
 #include "firmware_app/nav/Path.hpp"
 #include "firmware_app/nav/PathTracker.hpp"
+#include "firmware_app/nav/Recovery.hpp"
 #include "firmware_app/nav/RouteFile.hpp"
 #include "firmware_app/nav/RouteFollower.hpp"
 #include "tests/support/AllocCounter.hpp"
@@ -604,6 +605,72 @@ TEST(RouteFollower, HoldsStillWithoutPoseOrScanAndGivesUpOnTimeout) {
   ASSERT_TRUE(follower.nextEvent(e));
   EXPECT_EQ(e.kind, EventKind::Skipped);
   EXPECT_EQ(e.reason, SkipReason::Timeout);
+}
+
+// The recovery's half turn, from `w` (the last command when tracking was lost), with no keyframe
+// to drive to: the headings it turned through and what came after it.
+struct HalfTurn {
+  std::vector<double> w;  // commanded per step while turning
+  Recovery::Phase after{Recovery::Phase::Turn};
+  double waitedUntilFailed{0};
+};
+HalfTurn halfTurn(double w) {
+  const World world = roomWithDoorway();
+  RouteFollower follower({{-2.0, -2.0}});
+  Lidar lidar;
+  Recovery recovery(RecoveryOptions{.wait = 10});
+  Pose2 pose{-2.0, 1.5, 3.0};
+  double t = 0;
+  recovery.start(t, pose.yaw, w);
+  HalfTurn out;
+  for (; t < 60 && recovery.phase() == Recovery::Phase::Turn; t += 0.1) {
+    const Scan scan = lidar.scan(world, pose);
+    const Velocity cmd = recovery.step(t, pose.yaw, pose, nullptr, &scan, follower);
+    if (recovery.phase() == Recovery::Phase::Turn) out.w.push_back(cmd.w);
+    (void)move(pose, cmd, 0.1, world);
+  }
+  out.after = recovery.phase();
+  const double waitFrom = t;
+  for (; t < 100 && !recovery.failed(); t += 0.1) {
+    const Scan scan = lidar.scan(world, pose);
+    EXPECT_EQ(recovery.step(t, pose.yaw, pose, nullptr, &scan, follower).w, 0.0);
+  }
+  out.waitedUntilFailed = t - waitFrom;
+  return out;
+}
+
+TEST(Recovery, TheHalfTurnGoesOnInTheDirectionTheRobotWasTurningThenItWaitsThenItHasFailed) {
+  for (const double w : {-0.3, 0.2, 0.0}) {
+    const HalfTurn h = halfTurn(w);
+    ASSERT_FALSE(h.w.empty()) << w;
+    const double expected = w < 0 ? -0.4 : 0.4;  // straight on: counter-clockwise
+    for (double c : h.w) ASSERT_EQ(c, expected) << "from w " << w;
+    // Half a turn at 0.4 rad/s, within a step.
+    EXPECT_NEAR(static_cast<double>(h.w.size()) * 0.1 * 0.4, M_PI, 0.05) << w;
+    EXPECT_EQ(h.after, Recovery::Phase::Wait) << "no keyframe: nothing to drive to";
+    EXPECT_NEAR(h.waitedUntilFailed, 10, 0.25) << w;
+  }
+}
+
+TEST(Recovery, AfterTheTurnItDrivesToTheKeyframeThroughTheDoorwayAndFacesItsHeading) {
+  const World world = roomWithDoorway();
+  RouteFollower follower({{-2.0, -2.0}});
+  Lidar lidar;
+  Recovery recovery;
+  Pose2 pose{-2.0, 1.5, 0.0};
+  const Pose2 keyframe{2.0, 1.0, -1.2};
+  double t = 0, lowest = kInf;
+  recovery.start(t, pose.yaw, 0.0);
+  for (; t < 120 && recovery.phase() != Recovery::Phase::Wait; t += 0.1) {
+    const Scan scan = lidar.scan(world, pose);
+    lowest = std::min(lowest, move(pose, recovery.step(t, pose.yaw, pose, &keyframe, &scan, follower), 0.1, world));
+  }
+  ASSERT_EQ(recovery.phase(), Recovery::Phase::Wait) << "at (" << pose.x << ", " << pose.y << ") after " << t << " s";
+  EXPECT_LT(std::hypot(pose.x - keyframe.x, pose.y - keyframe.y), 0.35);
+  EXPECT_LT(std::abs(std::remainder(pose.yaw - keyframe.yaw, 2 * M_PI)), 0.1);
+  EXPECT_GT(lowest, 0.15);
+  EXPECT_FALSE(recovery.failed());
+  EXPECT_EQ(follower.reached() + follower.skipped(), 0) << "the route's waypoint untouched";
 }
 
 }  // namespace
