@@ -29,13 +29,15 @@ const char* toString(PlanStatus s) noexcept {
   return "?";
 }
 
-GridPlanner::GridPlanner(const LidarGrid& grid, const PlannerOptions& options)
+GridPlanner::GridPlanner(const LidarGrid& grid, const PlannerOptions& options, const LidarGrid* overlay)
     : grid_(grid),
+      overlay_(overlay),
       options_(options),
       factor_(std::max(1, static_cast<int>(std::lround(options.resolution / grid.resolution())))),
       res_(factor_ * grid.resolution()),
       n_((grid.cells() + factor_ - 1) / factor_),
       hardLimit_(options.robotRadius + options.margin) {
+  assert(overlay == nullptr || (overlay->cells() == grid.cells() && overlay->resolution() == grid.resolution()));
   const auto cells = static_cast<std::size_t>(n_) * static_cast<std::size_t>(n_);
   clear_.assign(cells, 0.0F);
   cost_.assign(cells, 0.0F);
@@ -67,24 +69,31 @@ double GridPlanner::clearance(Point p) const noexcept {
   return cellOf(p, cell) ? static_cast<double>(clear_[static_cast<std::size_t>(cell)]) : 0.0;
 }
 
+std::uint64_t GridPlanner::revisions() const noexcept {
+  return grid_.revision() + (overlay_ != nullptr ? overlay_->revision() : 0);
+}
+
 void GridPlanner::refresh() {
-  if (fresh_ && revision_ == grid_.revision()) return;
+  if (fresh_ && revision_ == revisions()) return;
   buildObstacles();
   distanceTransform();
-  revision_ = grid_.revision();
+  revision_ = revisions();
   fresh_ = true;
 }
 
 // clear_ holds 0 on obstacle cells and kFar elsewhere afterwards (distances come next).
 void GridPlanner::buildObstacles() {
   std::fill(clear_.begin(), clear_.end(), kFar);
-  const int cells = grid_.cells();
-  const float occupied = grid_.options().occupiedAbove;
-  for (int iy = 0; iy < cells; ++iy) {
-    const float* row = grid_.row(iy);
-    float* out = clear_.data() + static_cast<std::ptrdiff_t>(iy / factor_) * n_;
-    for (int ix = 0; ix < cells; ++ix) {
-      if (row[ix] > occupied) out[ix / factor_] = 0.0F;
+  for (const LidarGrid* layer : {&grid_, overlay_}) {
+    if (layer == nullptr) continue;
+    const int cells = layer->cells();
+    const float occupied = layer->options().occupiedAbove;
+    for (int iy = 0; iy < cells; ++iy) {
+      const float* row = layer->row(iy);
+      float* out = clear_.data() + static_cast<std::ptrdiff_t>(iy / factor_) * n_;
+      for (int ix = 0; ix < cells; ++ix) {
+        if (row[ix] > occupied) out[ix / factor_] = 0.0F;
+      }
     }
   }
 }

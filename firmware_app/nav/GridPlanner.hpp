@@ -1,8 +1,9 @@
 #pragma once
-// A* (8-connected) on a LidarGrid, at a coarser planning resolution. A planning cell is an obstacle
-// when any of its grid cells is occupied; a distance transform gives every cell its clearance, cells
-// closer than robotRadius + margin are forbidden and cells within `comfort` cost more, so paths keep
-// to the middle of corridors and doorways. Unknown cells are traversable: the robot has no map, so
+// A* (8-connected) on a LidarGrid (and optionally a second one, another sensor's layer), at a
+// coarser planning resolution. A planning cell is an obstacle when any of its grid cells is
+// occupied; a distance transform gives every cell its clearance, cells closer than robotRadius +
+// margin are forbidden and cells within `comfort` cost more, so paths keep to the middle of
+// corridors and doorways. Unknown cells are traversable: the robot has no map, so
 // it plans optimistically through what it has not seen and replans as the grid fills in.
 //
 // If the robot stands inside the forbidden band (it drifted close to a wall, or a wall appeared),
@@ -32,8 +33,9 @@ enum class PlanStatus : std::uint8_t { Ok, NoPath, GoalOccupied, OutOfGrid };
 
 class GridPlanner {
  public:
-  // Keeps a reference to `grid`, which must outlive the planner.
-  explicit GridPlanner(const LidarGrid& grid, const PlannerOptions& options = {});
+  // Keeps a reference to `grid`, which must outlive the planner. `overlay`: a second grid of the
+  // same size and resolution (another sensor's obstacles), occupied cells of either are obstacles.
+  explicit GridPlanner(const LidarGrid& grid, const PlannerOptions& options = {}, const LidarGrid* overlay = nullptr);
 
   // Rebuilds obstacles, clearance and costs when the grid changed since the last refresh.
   void refresh();
@@ -70,6 +72,7 @@ class GridPlanner {
   [[nodiscard]] bool cellOf(Point p, int& cell) const noexcept;
   [[nodiscard]] Point centreOf(int cell) const noexcept;
   [[nodiscard]] bool enterable(int from, int to) const noexcept;
+  [[nodiscard]] std::uint64_t revisions() const noexcept;
   void buildObstacles();
   void distanceTransform();
   void heapUp(int pos, HeapEntry e);
@@ -78,6 +81,7 @@ class GridPlanner {
   [[nodiscard]] bool extractPath(int startCell, int goalCell, Point start, Point goal, Path& out);
 
   const LidarGrid& grid_;
+  const LidarGrid* overlay_;
   PlannerOptions options_;
   int factor_;     // grid cells per planning cell, per side
   double res_;     // m per planning cell

@@ -13,6 +13,7 @@ LidarGrid::LidarGrid(const GridOptions& options)
       n_(std::max(1, static_cast<int>(std::lround(options.sizeM / options.resolution)))),
       originX_(-0.5 * n_ * res_),
       originY_(-0.5 * n_ * res_),
+      blind2_(static_cast<int>(std::ceil(options.blindRadius * options.blindRadius / (res_ * res_)))),
       cells_(static_cast<std::size_t>(n_) * static_cast<std::size_t>(n_), 0.0F) {
   assert(options.resolution > 0 && options.sizeM > 0);
 }
@@ -66,7 +67,8 @@ void LidarGrid::integrate(const Pose2& robot, const Scan& scan) {
 }
 
 // Bresenham from the robot's cell (x0, y0) to the cell of the beam's end (ex, ey): every crossed cell
-// gets `miss` (except those within hitGuard of a hit), the end cell `hit` when the beam returned.
+// gets `miss` (except those within hitGuard of a hit or blindRadius of the robot), the end cell `hit`
+// when the beam returned.
 void LidarGrid::castBeam(int x0, int y0, double ex, double ey, bool hit) {
   const int x1 = static_cast<int>(std::floor((ex - originX_) / res_));
   const int y1 = static_cast<int>(std::floor((ey - originY_) / res_));
@@ -81,10 +83,10 @@ void LidarGrid::castBeam(int x0, int y0, double ex, double ey, bool hit) {
     float& cell = cells_[index(x, y)];
     if (x == x1 && y == y1) {
       if (hit) cell = std::min(options_.clampMax, cell + options_.hit);
-      else cell = std::max(options_.clampMin, cell + options_.miss);
+      else if (!blind(x - x0, y - y0)) cell = std::max(options_.clampMin, cell + options_.miss);
       return;
     }
-    if (k < steps - guard) cell = std::max(options_.clampMin, cell + options_.miss);
+    if (k < steps - guard && !blind(x - x0, y - y0)) cell = std::max(options_.clampMin, cell + options_.miss);
     const int e2 = 2 * err;
     if (e2 >= dy) {
       err += dy;

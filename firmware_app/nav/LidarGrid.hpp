@@ -25,6 +25,9 @@ struct GridOptions {
   // Cells this close before a hit are not cleared: a beam grazing a wall crosses the wall's own
   // cells just before its end, which would otherwise erode the wall into gaps.
   double hitGuard{0.05};  // m
+  // Cells this close to the robot are never cleared: a sensor that cannot measure near (a depth
+  // camera's minimum range) has not seen them free, and what it saw there from farther stays.
+  double blindRadius{0.0};  // m
 };
 
 enum class Cell : std::uint8_t { Unknown, Free, Occupied };
@@ -63,11 +66,13 @@ class LidarGrid {
     return static_cast<std::size_t>(iy) * static_cast<std::size_t>(n_) + static_cast<std::size_t>(ix);
   }
   void castBeam(int x0, int y0, double ex, double ey, bool hit);
+  [[nodiscard]] bool blind(int dx, int dy) const noexcept { return dx * dx + dy * dy < blind2_; }
 
   GridOptions options_;
   double res_;
   int n_;
   double originX_, originY_;
+  int blind2_;  // blindRadius squared, in cells
   std::vector<float> cells_;  // row-major, iy * n_ + ix
   std::uint64_t revision_{0};
 };

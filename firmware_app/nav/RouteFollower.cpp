@@ -38,7 +38,8 @@ RouteFollower::RouteFollower(std::vector<Point> route, const RouteFollowerOption
     : route_(std::move(route)),
       options_(options),
       grid_(options.grid),
-      planner_(grid_, options.planner),
+      cameraGrid_(options.cameraGrid),
+      planner_(grid_, options.planner, &cameraGrid_),
       tracker_(options.tracker) {
   assert(!route_.empty());
   if (route_.empty()) state_ = State::Done;

@@ -1,8 +1,9 @@
 #pragma once
 // The robot's temporary mission: drive through a list of waypoints on nothing but its own pose
-// estimate and 2-D lidar. Each update adds the scan to a LidarGrid (there is no map), replans to the
-// current waypoint with the GridPlanner every replanPeriod, or sooner when the tracker is blocked or
-// has run out of path, and tracks the path with the PathTracker.
+// estimate, 2-D lidar and depth camera. Each update adds the scan to a LidarGrid (there is no map;
+// the camera's obstacles have a grid of their own, addObstacles), replans to the current waypoint
+// with the GridPlanner every replanPeriod, or sooner when the tracker is blocked or has run out of
+// path, and tracks the path with the PathTracker.
 //
 // A waypoint is reached within the tracker's goalTolerance. One whose cell turns out occupied is
 // nudged to the nearest safe cell within nudgeRadius, or skipped; one not reached within
@@ -25,6 +26,9 @@ namespace explorb::nav {
 
 struct RouteFollowerOptions {
   GridOptions grid{};
+  // The depth camera's obstacles (addObstacles): it sees nothing nearer than 0.7 m of the base
+  // centre (0.5 m minimum depth, mounted 0.2 m ahead).
+  GridOptions cameraGrid{.blindRadius = 0.75};
   PlannerOptions planner{};
   TrackerOptions tracker{};
   double replanPeriod{1.0};        // s
@@ -74,6 +78,11 @@ class RouteFollower {
   // (the command is then zero); a goal without a path gives zero too (`arrived` false).
   [[nodiscard]] Velocity detour(double t_s, const Pose2& pose, const Scan& scan, Point goal, bool& arrived);
 
+  // Obstacles the depth camera saw from `pose` (a virtual scan, nav/DepthScan): they go into a grid
+  // of their own that the planner reads beside the lidar's, so the lidar's beams passing under a
+  // shelf or a sill never clear what the camera saw there.
+  void addObstacles(const Pose2& pose, const Scan& scan) { cameraGrid_.integrate(pose, scan); }
+
   // The oldest event not yet polled; false when there is none.
   [[nodiscard]] bool nextEvent(Event& out) noexcept;
 
@@ -87,6 +96,7 @@ class RouteFollower {
   [[nodiscard]] const RouteCounters& counters() const noexcept { return counters_; }
   [[nodiscard]] const std::vector<Point>& route() const noexcept { return route_; }
   [[nodiscard]] const LidarGrid& grid() const noexcept { return grid_; }
+  [[nodiscard]] const LidarGrid& cameraGrid() const noexcept { return cameraGrid_; }
   [[nodiscard]] const Path& path() const noexcept { return path_; }
   [[nodiscard]] const PathTracker& tracker() const noexcept { return tracker_; }
   [[nodiscard]] PlanStatus lastPlan() const noexcept { return lastPlan_; }
@@ -101,6 +111,7 @@ class RouteFollower {
   std::vector<Point> route_;
   RouteFollowerOptions options_;
   LidarGrid grid_;
+  LidarGrid cameraGrid_;
   GridPlanner planner_;
   PathTracker tracker_;
   Path path_;

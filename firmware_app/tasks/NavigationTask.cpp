@@ -69,7 +69,8 @@ nav::Velocity NavigationTask::recover(rt::Nanos now, const nav::Scan* scan) noex
 
 void NavigationTask::run(const rt::TaskContext&) noexcept {
   const rt::Nanos now = clock_.now();
-  if (tracking_.latestPose(pose_)) havePose_ = true;
+  const bool newPose = tracking_.latestPose(pose_);
+  havePose_ = havePose_ || newPose;
   if (StampedOdometry o; motor_.odometry(OdometryReader::Navigation, o)) odometry_.push(o);
   if (scans_ != nullptr && scans_->latest(scan_)) haveScan_ = true;
   if (const auto stop = static_cast<MissionEnd>(stopRequest_.load(std::memory_order_relaxed)); stop != MissionEnd::None) {
@@ -98,6 +99,7 @@ void NavigationTask::run(const rt::TaskContext&) noexcept {
   } else if (follower_ != nullptr) {
     out_.state = lostSince_ >= 0 ? MissionState::Recovering : MissionState::Exploring;
     if (ok || lost) out_.base = basePose(pose_.Twc, CameraMount{}, origin_);  // LOST: the dead reckoning
+    if ((ok || lost) && newPose) follower_->addObstacles(out_.base, pose_.obstacles.view());
     if (lostSince_ >= 0) {
       const nav::Velocity recovery = recover(now, scanFresh ? &scan : nullptr);
       if (poseFresh) cmd = recovery;  // frames still arrive: tracking can see what the recovery shows it

@@ -1,8 +1,9 @@
 #pragma once
 // navigation (SPEC section 3: 10 Hz, budget 20 ms, wq:nav): the mission's velocity. Takes the
-// newest SLAM pose (converted from the camera to the base), the newest lidar scan and the mission
-// clock (simulation time under clock.source rt_clock), runs the route follower (nav/RouteFollower:
-// an occupancy grid from the scans, A*, a path tracker) and commands motor_control. It stops the
+// newest SLAM pose (converted from the camera to the base) with its frame's depth obstacles, the
+// newest lidar scan and the mission clock (simulation time under clock.source rt_clock), runs the
+// route follower (nav/RouteFollower: occupancy grids from the scans and the depth, A*, a path
+// tracker) and commands motor_control. It stops the
 // base whenever it cannot see: the pose or the scan older than kStaleS, tracking not OK, or health
 // asking for a stop. Tracking LOST starts the recovery (SPEC section 5) on the odometry's dead
 // reckoning (tracking tries every frame from it, and by relocalisation; nav/Recovery): a half turn

@@ -3,7 +3,8 @@
 //   camera_input   (wq:dds_io)    DDS colour + depth paired into pooled frames, latest wins;
 //   tracking       (wq:tracking)  one run per frame: ORB features, Tracker::track with the wheel
 //                                 odometry at the frame's stamp, the keyframe decision; merges
-//                                 finished mapping work first;
+//                                 finished mapping work first; the pose it publishes carries the
+//                                 frame's depth as a virtual scan (navigation's obstacles);
 //   local_mapping  (wq:mapping)   one run per keyframe: triangulation and local BA on its own copy
 //                                 of the keyframe's window (slam/mapping/LocalMapping.hpp);
 //   loop_closing   (wq:loop)      one run per loop candidate: verification and the essential
@@ -23,6 +24,7 @@
 #include <opencv2/core.hpp>
 
 #include "drivers/sensors/CameraInput.hpp"
+#include "firmware_app/nav/DepthScan.hpp"
 #include "firmware_app/slam/map/MapSnapshot.hpp"
 #include "firmware_app/slam/tracking/Tracker.hpp"
 #include "firmware_app/tasks/MotorControlTask.hpp"
@@ -79,6 +81,7 @@ struct PoseEstimate {
   int state{0};        // slam::TrackingState of that frame (LOST with odometry: Twc is its dead reckoning)
   bool haveRecovery{false};  // LOST: the recovery keyframe's camera pose (Tracker::recoveryKeyframe)
   slam::SE3 recoveryTwc{slam::SE3::Identity()};
+  nav::DepthScan obstacles;  // the frame's depth as a virtual scan in base_link (nav/DepthScan)
 };
 
 // Each tracked frame relative to its reference keyframe (ORB-SLAM2's SaveTrajectoryTUM), recorded
@@ -133,6 +136,8 @@ class TrackingTask final : public rt::Runnable {
   OdometryHistory odometry_;
   slam::OrbExtractor orb_;
   slam::Tracker tracker_;
+  nav::DepthCamera depthCamera_;
+  nav::DepthScan obstacles_;
   slam::Frame frame_;
   cv::Mat gray_;
   TrackingLinks links_;

@@ -41,7 +41,7 @@ explorb_unit_test(unit_gs_mcap SOURCES McapTest.cpp LIBS explorb_mcap)
 explorb_unit_test(unit_sim_world SOURCES WorldLoaderTest.cpp LIBS explorb_sim_world)
 explorb_unit_test(unit_sim_planner SOURCES SimPlannerTest.cpp LIBS explorb_sim_core)
 explorb_unit_test(unit_sim_simulation SOURCES SimSimulationTest.cpp LIBS explorb_sim_dds)
-explorb_unit_test(unit_nav SOURCES NavTest.cpp LIBS explorb_nav)
+explorb_unit_test(unit_nav SOURCES NavTest.cpp NavDepthScanTest.cpp LIBS explorb_nav)
 
 # drivers/can
 explorb_unit_test(unit_can_transport SOURCES CanTransportTest.cpp LIBS explorb_can_transport)

@@ -19,6 +19,7 @@
 #include <variant>
 #include <vector>
 
+#include "firmware_app/nav/DepthScan.hpp"
 #include "firmware_app/nav/GridPlanner.hpp"
 #include "firmware_app/nav/LidarGrid.hpp"
 #include "firmware_app/nav/Path.hpp"
@@ -203,6 +204,23 @@ TEST(LidarGrid, BeamFreesItsWayMarksItsEndAndLeavesWhatIsBehindUnknown) {
     for (int ix = 0; ix < grid.cells(); ++ix) occupied += grid.occupied(ix, iy) ? 1 : 0;
   }
   EXPECT_EQ(occupied, 1);
+}
+
+TEST(LidarGrid, ABlindRadiusKeepsWhatTheSensorSawNearTheRobot) {
+  GridOptions o;
+  o.blindRadius = 0.75;
+  LidarGrid grid(o);
+  const float far[1] = {2.5F}, near[1] = {0.5F};
+  const Scan seenFar{0.0, 0.0, 0.05, 8.0, far, 1}, seenNear{0.0, 0.0, 0.05, 8.0, near, 1};
+  grid.integrate({0.0, 0.02, 0.0}, seenNear);  // from 0.5 m: a hit, nothing cleared before it
+  grid.integrate({0.0, 0.02, 0.0}, seenNear);
+  EXPECT_EQ(grid.stateAt({0.51, 0.02}), Cell::Occupied);
+  EXPECT_EQ(grid.stateAt({0.25, 0.02}), Cell::Unknown);
+  for (int i = 0; i < 10; ++i) grid.integrate({0.0, 0.02, 0.0}, seenFar);  // the obstacle within 0.75 m stays
+  EXPECT_EQ(grid.stateAt({0.51, 0.02}), Cell::Occupied);
+  EXPECT_EQ(grid.stateAt({1.5, 0.02}), Cell::Free);
+  for (int i = 0; i < 10; ++i) grid.integrate({-1.0, 0.02, 0.0}, seenFar);  // seen through from 1.5 m: cleared
+  EXPECT_EQ(grid.stateAt({0.51, 0.02}), Cell::Free);
 }
 
 TEST(LidarGrid, RotatedRobotAndBeamsLeavingTheGrid) {
@@ -467,15 +485,34 @@ struct DriveResult {
   double slowestMs{0};  // thread CPU time of the slowest update()
 };
 
-DriveResult drive(RouteFollower& follower, const World& world, Pose2 pose, double limit_s) {
+// The depth camera's virtual scan of `high`: obstacles above the lidar's plane, seen over the
+// camera's field of view between its blind 0.75 m and 3 m (a stand-in for nav/DepthScan on images).
+struct DepthCameraStandIn {
+  DepthScan out;
+  const DepthScan& scan(const World& high, const Pose2& pose) {
+    for (int i = 0; i < DepthScan::kBeams; ++i) {
+      const double r = high.cast({pose.x, pose.y}, pose.yaw + DepthScan::kAngleMin + i * DepthScan::kAngleIncrement);
+      out.ranges[static_cast<std::size_t>(i)] = r > 0.75 && r < 3.0 ? static_cast<float>(r) : 0.0F;
+    }
+    return out;
+  }
+};
+
+// `high`: obstacles the lidar does not see (its beams pass under them); `camera`: the follower is
+// given the depth camera's view of them.
+DriveResult drive(RouteFollower& follower, const World& world, Pose2 pose, double limit_s, const World& high = {},
+                  bool camera = false) {
   Lidar lidar;
+  DepthCameraStandIn depth;
   DriveResult run;
   for (; run.t < limit_s; run.t += 0.1) {
     const Scan scan = lidar.scan(world, pose);
+    const Scan obstacles = depth.scan(high, pose).view();
     Velocity cmd;
     {
       const double t0 = threadMs();
       const test::AllocationScope scope;
+      if (camera) follower.addObstacles(pose, obstacles);
       cmd = follower.update(run.t, pose, &scan);
       if (run.updates++ > 0) run.allocations += scope.count();
       run.slowestMs = std::max(run.slowestMs, threadMs() - t0);
@@ -486,7 +523,10 @@ DriveResult drive(RouteFollower& follower, const World& world, Pose2 pose, doubl
       run.done = true;
       break;
     }
+    const Pose2 from = pose;
     run.lowestClearance = std::min(run.lowestClearance, move(pose, cmd, 0.1, world));
+    Pose2 again = from;
+    if (!high.walls.empty()) run.lowestClearance = std::min(run.lowestClearance, move(again, cmd, 0.1, high));
   }
   return run;
 }
@@ -514,6 +554,29 @@ TEST(RouteFollower, VisitsWaypointsOnBothSidesOfAWallThroughItsDoorway) {
   EXPECT_EQ(e.kind, EventKind::Done);
   EXPECT_EQ(follower.currentWaypoint(), 3);
   EXPECT_EQ(follower.update(run.t + 1, Pose2{}, nullptr).v, 0.0);
+}
+
+TEST(RouteFollower, KeepsClearOfAnObstacleOnlyTheDepthCameraSees) {
+  // A bench across the open half of the room, its seat above the lidar's plane: the lidar's beams
+  // pass under it (and clear its cells in the lidar's grid every scan).
+  const World world = roomWithDoorway();
+  World bench;
+  bench.walls = {{{1.5, -2.0}, {1.5, 1.0}}, {{1.5, 1.0}, {1.8, 1.0}}, {{1.8, 1.0}, {1.8, -2.0}}, {{1.8, -2.0}, {1.5, -2.0}}};
+  for (const bool camera : {false, true}) {
+    RouteFollower follower({{2.6, -0.5}, {0.7, -0.5}});
+    const DriveResult run = drive(follower, world, {0.7, -0.5, 0.0}, 200.0, bench, camera);
+    std::printf("  camera %s: %.1f s, lowest clearance %.3f m\n", camera ? "on " : "off", run.t, run.lowestClearance);
+    if (!camera) {
+      EXPECT_LT(run.lowestClearance, 0.1) << "the control: on the lidar alone the robot drives into the bench";
+      continue;
+    }
+    EXPECT_TRUE(run.done);
+    EXPECT_EQ(follower.reached(), 2);
+    EXPECT_GT(run.lowestClearance, 0.15);
+    EXPECT_EQ(run.allocations, 0u);
+    EXPECT_EQ(follower.grid().stateAt({1.5, -0.5}), Cell::Free) << "the lidar saw nothing there";
+    EXPECT_EQ(follower.cameraGrid().stateAt({1.5, -0.5}), Cell::Occupied);
+  }
 }
 
 TEST(RouteFollower, ADetourGoesThroughTheDoorwayAndTheRouteResumesUntouched) {
