@@ -14,7 +14,8 @@ namespace explorb::app::table {
 using rt::kNanosPerMilli;
 using rt::Trigger;
 
-// Workers, highest priority first. Priorities are SCHED_FIFO levels (used when the OS allows).
+// Workers, highest priority first. Priorities are SCHED_FIFO levels (used when the OS allows); 0 is
+// SCHED_OTHER.
 inline constexpr rt::WorkerSpec kWorkers[] = {
     // name            prio  cpu  stack
     {"wq:rate_ctrl",     80,   1, 256 * 1024},  // fast periodic control
@@ -23,7 +24,10 @@ inline constexpr rt::WorkerSpec kWorkers[] = {
     {"wq:dds_io",        30,  -1, 512 * 1024},  // DDS readers: sensor samples into pooled frames
     {"wq:lp_default",    10,  -1, 512 * 1024},  // low-priority housekeeping and pipelines
     {"wq:mapping",        5,  -1, 1024 * 1024}, // long jobs (bundle adjustment), interruptible
-    {"wq:loop",           3,  -1, 1024 * 1024}, // loop closing and the global BA: never delays local mapping
+    // Loop closing and the global BA: SCHED_OTHER, below everything. Its back-to-back 1.5 s runs on
+    // a big map, under SCHED_FIFO beside local mapping, held both cores and starved every normal
+    // thread (DDS's receive threads, the simulator) until rt/clock went silent.
+    {"wq:loop",           0,  -1, 1024 * 1024},
 };
 
 inline constexpr rt::TaskSpec kTasks[] = {
