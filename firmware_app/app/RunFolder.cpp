@@ -104,14 +104,27 @@ std::string robotJson(const Deployment& d, const RunSummary& r) {
   field("waypoints_skipped", std::to_string(f != nullptr ? f->counters().skipped : 0));
   field("replans", std::to_string(f != nullptr ? f->counters().replans : 0));
   field("blocked_s", number(f != nullptr ? f->counters().blocked_s : 0.0));
-  std::string events = "[";
+  // A JSON array, one item per line.
+  auto list = [](const std::vector<std::string>& items) {
+    std::string a = "[";
+    for (const std::string& i : items) a += (a.size() > 1 ? ",\n    " : "\n    ") + i;
+    return a + (items.empty() ? "]" : "\n  ]");
+  };
+  std::vector<std::string> items;
   for (const nav::Event& e : d.navigation().events()) {
-    events += std::string(events.size() > 1 ? ",\n    " : "\n    ") + "{\"t_s\": " + number(e.t_s) + ", \"event\": \"" +
-              nav::toString(e.kind) + "\", \"waypoint\": " + std::to_string(e.waypoint) +
-              (e.kind == nav::EventKind::Skipped ? std::string(", \"reason\": \"") + nav::toString(e.reason) + "\"" : "") +
-              ", \"x\": " + number(e.where.x) + ", \"y\": " + number(e.where.y) + "}";
+    items.push_back("{\"t_s\": " + number(e.t_s) + ", \"event\": \"" + nav::toString(e.kind) + "\", \"waypoint\": " +
+                    std::to_string(e.waypoint) +
+                    (e.kind == nav::EventKind::Skipped ? std::string(", \"reason\": \"") + nav::toString(e.reason) + "\"" : "") +
+                    ", \"x\": " + number(e.where.x) + ", \"y\": " + number(e.where.y) + "}");
   }
-  field("events", events + (events.size() > 1 ? "\n  ]" : "]"), true);
+  field("events", list(items));
+  items.clear();
+  for (const ClosedLoop& l : d.tracking().loops()) {  // how far each loop moved the current keyframe
+    items.push_back("{\"t_s\": " + number(l.stamp) + ", \"keyframe\": " + std::to_string(l.keyframe) +
+                    ", \"loop_keyframe\": " + std::to_string(l.loopKeyframe) + ", \"correction_m\": " + number(l.metres) +
+                    ", \"correction_rad\": " + number(l.radians) + "}");
+  }
+  field("loops", list(items), true);
   return out + "}\n";
 }
 

@@ -49,6 +49,10 @@ void TrackingTask::mergeLoopWork() {
       tracker_.applyGlobalBa(job->ba);
     } else {
       tracker_.applyLoop(job->loop);
+      const slam::LoopReport& r = job->loop.report;
+      if (r.closed && loopCount_ < kMaxLoops) {
+        loops_[loopCount_++] = {frame_.stamp, r.keyframe, r.loopKeyframe, r.correctionMetres, r.correctionRadians};
+      }
     }
     if (tracker_.globalBaDue()) {
       job->globalBa = true;

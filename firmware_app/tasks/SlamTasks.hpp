@@ -18,8 +18,10 @@
 // task asks snapshots() for a consistent copy of the map; after its next frame tracking hands the
 // copy to map_snapshot, a task of its own worker (so the map is never read while tracking changes
 // it, and the O(map) copy is not charged to the frame's 33 ms).
+#include <array>
 #include <atomic>
 #include <cstdint>
+#include <span>
 
 #include <opencv2/core.hpp>
 
@@ -94,6 +96,13 @@ struct TrackedFrame {
   Eigen::Vector3f tcr{Eigen::Vector3f::Zero()};
 };
 
+// A loop the tracker closed: when, between which keyframes, and how far it moved the current one.
+struct ClosedLoop {
+  double stamp{0};  // the last frame's before the loop was merged (sensor time, s)
+  int keyframe{-1}, loopKeyframe{-1};
+  double metres{0}, radians{0};
+};
+
 class CameraInputTask final : public rt::Runnable {
  public:
   CameraInputTask(sensors::CameraInput* in, rt::TaskNotifier tracking) : in_(in), tracking_(tracking) {}
@@ -123,6 +132,9 @@ class TrackingTask final : public rt::Runnable {
   // After the workers stopped: every recorded frame's camera pose in the SLAM's world as the map has it now.
   [[nodiscard]] std::vector<std::pair<double, slam::SE3>> trajectory() const;
   [[nodiscard]] std::uint64_t framesNotRecorded() const noexcept { return notRecorded_; }
+  // After the workers stopped: the first kMaxLoops loops closed.
+  [[nodiscard]] std::span<const ClosedLoop> loops() const noexcept { return {loops_.data(), loopCount_}; }
+  static constexpr std::size_t kMaxLoops = 64;
   static constexpr std::size_t kMaxRecordedFrames = 2 * 3600 * 30;  // two hours at 30 Hz, about 10 MB
 
  private:
@@ -146,6 +158,8 @@ class TrackingTask final : public rt::Runnable {
   rt::Mailbox<PoseEstimate> pose_;
   std::vector<TrackedFrame> recorded_;  // capacity reserved at construction
   std::uint64_t notRecorded_{0};
+  std::array<ClosedLoop, kMaxLoops> loops_{};
+  std::size_t loopCount_{0};
 };
 
 // map_snapshot (wq:tracking, after a frame when a reader asked): the map's copy for the reader.
