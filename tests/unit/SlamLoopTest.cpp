@@ -219,11 +219,11 @@ TEST(LoopClosing, AVerifiedPlaceTheOdometrySaysWasNotDrivenToIsRefused) {
   a.Twb = baseAt(r.aTruth);
   k.driven = 10;  // m and rad between them: the gate is about 0.2 m and 0.3 rad wide
   k.turned = 2 * M_PI;
-  const auto loopWith = [&](const SE3& kOdometry) {
+  const auto loopWith = [&](const SE3& kOdometry, const LoopClosingOptions& o = {}) {
     k.Twb = kOdometry;
     LoopWork w;
-    prepareLoop(r.map, r.kfK, {r.kfA}, LoopClosingOptions{}, w, &odometry);
-    runLoop(w, r.s.cam, kInvSigma2);
+    prepareLoop(r.map, r.kfK, {r.kfA}, o, w, &odometry);
+    runLoop(w, r.s.cam, kInvSigma2, o);
     return w.report;
   };
   // The odometry drifted 0.3 m over the 10 m: within its model, the loop closes.
@@ -235,6 +235,15 @@ TEST(LoopClosing, AVerifiedPlaceTheOdometrySaysWasNotDrivenToIsRefused) {
   EXPECT_FALSE(elsewhere.closed);
   EXPECT_EQ(elsewhere.refusedByOdometry, 1);
   EXPECT_GE(elsewhere.inliers, LoopClosingOptions{}.minInliers) << "the images alone verified it";
+  // 0.7 m off along one axis: inside the 6-dof chi2 (11.9 of 22.46 at 0.2 m sigma), but 3.4
+  // sigma on that axis: refused by the position's own gate (the bookstore's alike shelves).
+  const SE3 offOneAxis = baseAt(pose(0.9, 0.1, 0.05));
+  LoopClosingOptions chi2Only;
+  chi2Only.odometryGateSigmas = 1e9;
+  EXPECT_TRUE(loopWith(offOneAxis, chi2Only).closed) << "the chi2 alone lets it pass";
+  const LoopReport offAxis = loopWith(offOneAxis);
+  EXPECT_FALSE(offAxis.closed);
+  EXPECT_EQ(offAxis.refusedByOdometry, 1);
 }
 
 TEST(LoopClosing, AnotherPlaceIsRejected) {

@@ -110,6 +110,15 @@ std::optional<Verified> verify(const LoopWork& w, const LoopView& c, const std::
   return v;
 }
 
+// The verified pose of K against the wheels' motion from the candidate (pose Tcw_c): the whole
+// motion by its chi2, and the position on its own.
+bool agreesWithOdometry(const SE3& Tcw_c, const SE3& verified, const OdometryStep& odometry, const LoopClosingOptions& o) {
+  if (poseGraphEdgeChi2(Tcw_c, verified, {0, 1, odometry.Tij, odometry.information}) > o.odometryGateChi2) return false;
+  const SE3 predicted = odometry.Tij.inverse() * Tcw_c;  // Tij = Tcw_c Tcw_K^-1
+  const double off = (verified.inverse().translation() - predicted.inverse().translation()).norm();
+  return off <= o.odometryGateSigmas * odometry.sigmaTranslation;
+}
+
 // The information of an essential-graph edge: rotation weighted like a translation error at 10 m
 // (0.01 rad moves a point 10 m away by 0.1 m), so the loop's correction bends the trajectory
 // instead of turning the last keyframes (with identity information, as ORB-SLAM2 has it, a
@@ -228,7 +237,7 @@ void runLoop(LoopWork& w, const RgbdCamera& cam, const std::vector<float>& invSi
   for (const LoopView& c : w.candidates) {
     const std::optional<Verified> v = verify(w, c, local, cam, invSigma2, o, w.report);
     if (!v) continue;
-    if (c.odometry && poseGraphEdgeChi2(c.Tcw, v->Tcw, {0, 1, c.odometry->Tij, c.odometry->information}) > o.odometryGateChi2) {
+    if (c.odometry && !agreesWithOdometry(c.Tcw, v->Tcw, *c.odometry, o)) {
       ++w.report.refusedByOdometry;
       continue;
     }

@@ -47,6 +47,10 @@ struct LoopClosingOptions {
   std::size_t loopNeighbours{5};  // of the candidate, joined to K's neighbourhood by loop edges
   std::size_t groupSize{10};      // covisible keyframes of the candidate whose points are projected
   double odometryGateChi2{22.46};  // the verified motion against the odometry's (6 dof, 99.9 %)
+  // And the verified position alone within this many of the odometry's sigmas: the chi2 spreads
+  // its 99.9 % over six axes, and in the bookstore an alike shelf 2.4 m off along one axis passed
+  // it at 0.62 m (2 % of 31 m driven between the two keyframes).
+  double odometryGateSigmas{3.0};
   PoseGraphOptions poseGraph;
 };
 

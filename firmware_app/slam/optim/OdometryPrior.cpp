@@ -22,6 +22,7 @@ OdometryStep odometryStep(const SE3& Twb_i, const SE3& Twb_j, double driven, dou
   // Sigma_c = Ad_Tcb Sigma_b Ad_Tcb^T and its inverse is Ad_Tbc^T Sigma_b^-1 Ad_Tbc.
   const Mat6 A = adjointSE3(o.Tbc);
   s.information = A.transpose() * informationBase * A;
+  s.sigmaTranslation = st;
   return s;
 }
 

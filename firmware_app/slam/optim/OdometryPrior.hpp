@@ -47,6 +47,7 @@ struct OdometryOptions {
 struct OdometryStep {
   SE3 Tij{SE3::Identity()};
   Mat6 information{Mat6::Zero()};
+  double sigmaTranslation{0};  // m, of the base's position in the plane (one axis)
 };
 [[nodiscard]] OdometryStep odometryStep(const SE3& Twb_i, const SE3& Twb_j, double driven, double turned,
                                         const OdometryOptions& o) noexcept;
