@@ -4,7 +4,8 @@
 //      timed apart and together (goal: median <= 15 ms, p99 <= 33 ms for the sum);
 //   2. local bundle adjustment per keyframe (goal: <= 300 ms), timed apart from tracking;
 //   3. the peer: OpenCV's cv::ORB on the same frames for the ORB part (ratio of medians);
-//   4. memory after N keyframes (SlamBenchMemory.cpp);
+//   4. memory after N keyframes, and what map_snapshot and the global BA cost on that map
+//      (SlamBenchMemory.cpp; the global BA against itself in one unsliced run);
 //   5. heap allocations per frame after 30 warm-up frames (goal: none), with the counter of
 //      tests/support/AllocCounter (C++ operator new on this thread).
 //   explorb-bench-slam [--tum DIR] [--frames N] [--keyframes N]

@@ -18,6 +18,7 @@
 #include <chrono>
 
 #include "firmware_app/slam/features/OrbExtractor.hpp"
+#include "firmware_app/slam/loop/GlobalBa.hpp"
 #include "firmware_app/slam/map/MapSnapshot.hpp"
 #include "tests/support/AllocCounter.hpp"
 #include "tests/benchmark/slam/SlamBench.hpp"
@@ -62,6 +63,8 @@ MapShape shapeOf(const Map& map) {
   if (s.points > 0) s.observationsPerPoint = observations / s.points;
   return s;
 }
+
+void globalBaRows(const Map& map, const RgbdCamera& cam, const std::vector<float>& invSigma2);
 
 void memoryRows(const Sequence& seq, const MapShape& tracked, int keyframes) {
   std::printf("\n== memory after %d keyframes (a Map grown from the sequence's frames; no goal set in issue 6)\n", keyframes);
@@ -134,6 +137,43 @@ void memoryRows(const Sequence& seq, const MapShape& tracked, int keyframes) {
   const Stats t = stats(ms);
   std::printf("  %-34s median %.2f ms, max %.2f ms of %zu; %zu heap allocations each (map_snapshot budget 50 ms)\n",
               "takeSnapshot of the grown map", t.p50, t.max, ms.size(), allocations);
+  globalBaRows(map, seq.cam, orb.invSigma2());
+}
+
+// loop_closing's work on a map of this size (SPEC budget 2 s): the global BA in the task's slices
+// of kGlobalBaSliceMillis, and its peer, the same BA in one run. The grown map's observations do
+// not agree with its poses (every keyframe at the origin), so the cost is not the tracked map's;
+// the problem's size and sparsity are, and they set the time per iteration.
+void globalBaRows(const Map& map, const RgbdCamera& cam, const std::vector<float>& invSigma2) {
+  constexpr int kIterations = 10;  // ORB-SLAM2's
+  BundleAdjuster adjuster;
+  double slicedTotal = 0;
+  for (const double slice : {kGlobalBaSliceMillis, 0.0}) {
+    GlobalBaWork w;
+    auto t0 = std::chrono::steady_clock::now();
+    prepareGlobalBa(map, cam, invSigma2, w, kIterations);
+    const double prepareMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    std::vector<double> slices;
+    bool done = false;
+    while (!done) {
+      t0 = std::chrono::steady_clock::now();
+      done = runGlobalBa(w, cam, adjuster, slice);
+      slices.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+    }
+    double total = 0;
+    for (double m : slices) total += m;
+    const Stats st = stats(slices);
+    if (slice > 0) {
+      slicedTotal = total;
+      std::printf("  %-34s %d iterations in %zu slices of at most %.0f ms: slice median %.0f ms, max %.0f ms, total %.0f ms;"
+                  " copy (prepareGlobalBa) %.0f ms; %d cams, %zu points, %zu observations\n",
+                  "global BA of the grown map", w.report.iterations, slices.size(), slice, st.p50, st.max, total, prepareMs,
+                  static_cast<int>(w.cams.size()), w.pts.size(), w.obs.size());
+    } else {
+      std::printf("  %-34s %d iterations in one run: %.0f ms (sliced / one run: %.2f)\n", "  peer: the same BA unsliced",
+                  w.report.iterations, total, total > 0 ? slicedTotal / total : 0.0);
+    }
+  }
 }
 
 }  // namespace explorb::bench
