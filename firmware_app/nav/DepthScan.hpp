@@ -1,10 +1,10 @@
 #pragma once
 // A virtual scan from the RGB-D camera's depth image, for what the 2-D lidar cannot see: the lidar
-// looks along one plane (0.13 m above the floor), so a shelf's overhang, a sill or a table top at
-// the base's height passes over its beams (pointcloud_to_laserscan's idea, on the image). Every
-// sampled pixel with depth becomes a point in base_link; a point between minHeight and maxHeight
-// and within rangeMax is an obstacle, and each beam (an angle about the base centre) keeps its
-// nearest. A beam with no obstacle carries no reading at all (range 0, below rangeMin): a pixel
+// looks along one plane (0.13 m above the floor), so a window's sill below it, or a shelf's
+// overhang or a table top above it at the base's height, is not in its scan
+// (pointcloud_to_laserscan's idea, on the image). Every sampled pixel with depth becomes a point
+// in base_link; a point between minHeight and maxHeight and within rangeMax is an obstacle, and
+// each beam (an angle about the base centre) keeps its nearest. A beam with no obstacle carries no reading at all (range 0, below rangeMin): a pixel
 // without depth is too near or too far to be measured, so silence clears nothing and an obstacle
 // the robot came too close to see stays in the grid. Plain function, no allocation.
 #include <array>

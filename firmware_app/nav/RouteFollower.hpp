@@ -79,8 +79,8 @@ class RouteFollower {
   [[nodiscard]] Velocity detour(double t_s, const Pose2& pose, const Scan& scan, Point goal, bool& arrived);
 
   // Obstacles the depth camera saw from `pose` (a virtual scan, nav/DepthScan): they go into a grid
-  // of their own that the planner reads beside the lidar's, so the lidar's beams passing under a
-  // shelf or a sill never clear what the camera saw there.
+  // of their own that the planner reads beside the lidar's, so the lidar's beams passing over a
+  // sill or under a shelf never clear what the camera saw there.
   void addObstacles(const Pose2& pose, const Scan& scan) { cameraGrid_.integrate(pose, scan); }
 
   // The oldest event not yet polled; false when there is none.
