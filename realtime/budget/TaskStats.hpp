@@ -23,8 +23,9 @@ struct TaskStatsSnapshot {
   Nanos maxExec{0};
   std::uint64_t budgetOverruns{0};   // runs whose execution time exceeded the budget
   std::uint64_t deadlineMisses{0};   // periodic runs that ended after their deadline
-  std::uint64_t preemptedMisses{0};  // of those, runs whose own CPU time would have ended in time: the
-                                     // thread was held off its CPU (a VM's host, a higher priority)
+  std::uint64_t preemptedMisses{0};  // of those, runs whose own CPU time, from when their worker was
+                                     // free for them, would have ended in time: the thread was held off
+                                     // its CPU or woken late (a VM's host, a higher priority)
   std::uint64_t skippedReleases{0};  // periodic releases dropped by the skip overrun policy
   Nanos lastJitter{0};               // start - due release (periodic) or start - trigger (data)
   Nanos minJitter{0};

@@ -92,8 +92,14 @@ void WorkQueue::run(Entry& e, Nanos now) noexcept {
   const Nanos cpu = realClock ? threadCpuNow() - cpuBegin : exec;
 
   const bool overBudget = spec.budget > 0 && exec > spec.budget;
-  const bool missed = spec.trigger == Trigger::Periodic && trigger_.now() > release + spec.period;
-  const bool preempted = missed && (now - release) + cpu <= spec.period;
+  const Nanos end = trigger_.now();
+  const bool missed = spec.trigger == Trigger::Periodic && end > release + spec.period;
+  // Held off the CPU: from when the worker was free for it (its release, or the end of the run
+  // before it on this worker) its own CPU time would have ended in time. A late wake-up of an
+  // idle worker is the OS's; waiting behind another task of the same worker is the table's.
+  const Nanos free = std::max(release, busyUntil_);
+  const bool preempted = missed && (free - release) + cpu <= spec.period;
+  busyUntil_ = end;
   e.stats->recordRun(exec, lateness, overBudget, missed, preempted);
   if (overBudget && hook_.fn != nullptr) hook_.fn(hook_.context, spec, exec);
 }

@@ -73,6 +73,7 @@ class WorkQueue {
   std::size_t count_{0};
   OverrunHook hook_{};
   WakeEvent* wake_{nullptr};
+  Nanos busyUntil_{0};  // trigger clock: the end of the last run
   std::atomic<bool> stop_{false};
 };
 

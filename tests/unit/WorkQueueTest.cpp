@@ -229,5 +229,47 @@ TEST(WorkQueueRealClock, AMissWhileTheThreadWasOffItsCpuIsCountedAsPreempted) {
   EXPECT_EQ(snap.preemptedMisses, 1u) << "a run that computed past its deadline missed it itself";
 }
 
+// Computes `ms` of CPU time on every run.
+struct Computer : Runnable {
+  explicit Computer(Nanos ms) : ms_(ms) {}
+  void run(const TaskContext&) noexcept override {
+    const Nanos until = monotonicNow() + ms_ * kMs;
+    while (monotonicNow() < until) {
+    }
+  }
+  Nanos ms_;
+};
+
+TEST(WorkQueueRealClock, AnIdleWorkerWokenLateWasHeldOffButWaitingBehindItsOwnTaskWasNot) {
+  MonotonicClock& clock = MonotonicClock::instance();
+  const TaskSpec spec{"b", "wq", Trigger::Periodic, 20 * kMs, 0, 0};
+  Computer body(12);
+  {  // released at t0, the worker idle but woken 12 ms late: ends at about 24 ms of a 20 ms period
+    WorkQueue queue{clock, clock};
+    TaskStats stats;
+    ASSERT_EQ(queue.add(spec, body, stats), 0);
+    queue.start(clock.now());
+    const timespec late{0, 12'000'000};
+    nanosleep(&late, nullptr);
+    (void)queue.dispatch();
+    const TaskStatsSnapshot snap = stats.snapshot();
+    ASSERT_EQ(snap.deadlineMisses, 1u);
+    EXPECT_EQ(snap.preemptedMisses, 1u) << "its own 12 ms would have ended in time";
+  }
+  {  // released at t0 behind a higher-priority task of the same worker that computes 12 ms
+    WorkQueue queue{clock, clock};
+    const TaskSpec first{"a", "wq", Trigger::Periodic, 1000 * kMs, 0, 10};
+    Computer ahead(12);
+    TaskStats statsA, statsB;
+    ASSERT_EQ(queue.add(first, ahead, statsA), 0);
+    ASSERT_EQ(queue.add(spec, body, statsB), 1);
+    queue.start(clock.now());
+    (void)queue.dispatch();
+    const TaskStatsSnapshot snap = statsB.snapshot();
+    ASSERT_EQ(snap.deadlineMisses, 1u);
+    EXPECT_EQ(snap.preemptedMisses, 0u) << "the table put it behind 12 ms of its own worker's work";
+  }
+}
+
 }  // namespace
 }  // namespace explorb::rt
