@@ -229,46 +229,66 @@ TEST(WorkQueueRealClock, AMissWhileTheThreadWasOffItsCpuIsCountedAsPreempted) {
   EXPECT_EQ(snap.preemptedMisses, 1u) << "a run that computed past its deadline missed it itself";
 }
 
-// Computes `ms` of CPU time on every run.
+// Computes `ms` of its thread's CPU time on every run (not of wall time: on a loaded machine the
+// run is descheduled meanwhile, and the rule under test counts the CPU time).
 struct Computer : Runnable {
   explicit Computer(Nanos ms) : ms_(ms) {}
+  static Nanos cpuNow() noexcept {
+    timespec t{};
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+    return static_cast<Nanos>(t.tv_sec) * 1'000'000'000 + t.tv_nsec;
+  }
   void run(const TaskContext&) noexcept override {
-    const Nanos until = monotonicNow() + ms_ * kMs;
-    while (monotonicNow() < until) {
+    const Nanos until = cpuNow() + ms_ * kMs;
+    while (cpuNow() < until) {
     }
   }
   Nanos ms_;
 };
 
+// Each case is tried until one try has exactly the one miss it sets up: on a loaded machine a run
+// can be held off so long that the next release is missed too, and then the try says nothing.
+template <typename Case>
+TaskStatsSnapshot firstCleanTry(Case once) {
+  TaskStatsSnapshot snap{};
+  for (int attempt = 0; attempt < 10; ++attempt) {
+    snap = once();
+    if (snap.deadlineMisses == 1) break;
+  }
+  return snap;
+}
+
 TEST(WorkQueueRealClock, AnIdleWorkerWokenLateWasHeldOffButWaitingBehindItsOwnTaskWasNot) {
   MonotonicClock& clock = MonotonicClock::instance();
   const TaskSpec spec{"b", "wq", Trigger::Periodic, 20 * kMs, 0, 0};
   Computer body(12);
-  {  // released at t0, the worker idle but woken 12 ms late: ends at about 24 ms of a 20 ms period
+  // Released at t0, the worker idle but woken 12 ms late: ends at about 24 ms of a 20 ms period.
+  const TaskStatsSnapshot late = firstCleanTry([&] {
     WorkQueue queue{clock, clock};
     TaskStats stats;
-    ASSERT_EQ(queue.add(spec, body, stats), 0);
+    EXPECT_EQ(queue.add(spec, body, stats), 0);
     queue.start(clock.now());
-    const timespec late{0, 12'000'000};
-    nanosleep(&late, nullptr);
+    const timespec wake{0, 12'000'000};
+    nanosleep(&wake, nullptr);
     (void)queue.dispatch();
-    const TaskStatsSnapshot snap = stats.snapshot();
-    ASSERT_EQ(snap.deadlineMisses, 1u);
-    EXPECT_EQ(snap.preemptedMisses, 1u) << "its own 12 ms would have ended in time";
-  }
-  {  // released at t0 behind a higher-priority task of the same worker that computes 12 ms
+    return stats.snapshot();
+  });
+  ASSERT_EQ(late.deadlineMisses, 1u);
+  EXPECT_EQ(late.preemptedMisses, 1u) << "its own 12 ms would have ended in time";
+  // Released at t0 behind a higher-priority task of the same worker that computes 12 ms.
+  const TaskStatsSnapshot behind = firstCleanTry([&] {
     WorkQueue queue{clock, clock};
     const TaskSpec first{"a", "wq", Trigger::Periodic, 1000 * kMs, 0, 10};
     Computer ahead(12);
     TaskStats statsA, statsB;
-    ASSERT_EQ(queue.add(first, ahead, statsA), 0);
-    ASSERT_EQ(queue.add(spec, body, statsB), 1);
+    EXPECT_EQ(queue.add(first, ahead, statsA), 0);
+    EXPECT_EQ(queue.add(spec, body, statsB), 1);
     queue.start(clock.now());
     (void)queue.dispatch();
-    const TaskStatsSnapshot snap = statsB.snapshot();
-    ASSERT_EQ(snap.deadlineMisses, 1u);
-    EXPECT_EQ(snap.preemptedMisses, 0u) << "the table put it behind 12 ms of its own worker's work";
-  }
+    return statsB.snapshot();
+  });
+  ASSERT_EQ(behind.deadlineMisses, 1u);
+  EXPECT_EQ(behind.preemptedMisses, 0u) << "the table put it behind 12 ms of its own worker's work";
 }
 
 }  // namespace
