@@ -404,6 +404,13 @@ TEST(KeyFrameDatabase, QueryCountsCommonWordsAndExcludes) {
   for (const auto& c : out) EXPECT_NE(c.keyframe, 1);
   db.query(bowOf({9}), {}, out);
   EXPECT_TRUE(out.empty());
+  // Keyframe 1 shares 3 words, 0 shares 2, 5 shares 1: above 0.5 x 3 only 1 and 0 stay.
+  db.query(q, {}, out, 0.5);
+  byKf.clear();
+  for (const auto& c : out) byKf.emplace(c.keyframe, c);
+  ASSERT_EQ(byKf.size(), 2U);
+  EXPECT_EQ(byKf.count(5), 0U);
+  EXPECT_DOUBLE_EQ(byKf.at(0).score, Vocabulary::score(q, *db.bow(0)));
 }
 
 TEST(KeyFrameDatabase, EraseAndReplace) {

@@ -51,7 +51,8 @@ LoopDetection LoopDetector::detect(const Map& map, const KeyFrameDatabase& db, i
   }
   if (k.covisibility.empty()) minScore = 0;
   out.minScore = minScore;
-  db.query(k.bow, [&](int c) { return c == kf || map.keyframe(c).bad || k.covisibility.count(c) != 0; }, found_);
+  db.query(k.bow, [&](int c) { return c == kf || map.keyframe(c).bad || k.covisibility.count(c) != 0; }, found_,
+           o_.commonWords);
   const std::vector<int> candidates = bestOfGroups(map, found_, minScore, o_);
   out.queried = static_cast<int>(candidates.size());
 
@@ -85,7 +86,7 @@ void LoopDetector::closed(int kf) {
 std::vector<int> relocalisationCandidates(const Map& map, const KeyFrameDatabase& db, const BowVector& bow,
                                           const LoopDetectorOptions& o) {
   std::vector<KeyFrameDatabase::Candidate> found;
-  db.query(bow, [&](int c) { return map.keyframe(c).bad; }, found);
+  db.query(bow, [&](int c) { return map.keyframe(c).bad; }, found, o.commonWords);
   return bestOfGroups(map, found, 0, o);
 }
 

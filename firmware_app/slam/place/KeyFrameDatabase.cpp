@@ -48,7 +48,8 @@ const BowVector* KeyFrameDatabase::bow(int keyframe) const {
   return &bows_[static_cast<std::size_t>(keyframe)];
 }
 
-void KeyFrameDatabase::query(const BowVector& bow, const std::function<bool(int)>& exclude, std::vector<Candidate>& out) const {
+void KeyFrameDatabase::query(const BowVector& bow, const std::function<bool(int)>& exclude, std::vector<Candidate>& out,
+                             double commonShare) const {
   out.clear();
   // slot[kf]: 0 not met yet, -1 excluded, else 1 + its index in out.
   std::vector<int> slot(bows_.size(), 0);
@@ -67,6 +68,11 @@ void KeyFrameDatabase::query(const BowVector& bow, const std::function<bool(int)
       }
       if (s > 0) ++out[static_cast<std::size_t>(s - 1)].commonWords;
     }
+  }
+  if (commonShare > 0) {
+    int most = 0;
+    for (const Candidate& c : out) most = std::max(most, c.commonWords);
+    std::erase_if(out, [&](const Candidate& c) { return c.commonWords <= commonShare * most; });
   }
   for (Candidate& c : out) c.score = Vocabulary::score(bow, bows_[static_cast<std::size_t>(c.keyframe)]);
 }

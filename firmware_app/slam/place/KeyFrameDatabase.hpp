@@ -32,8 +32,11 @@ class KeyFrameDatabase {
   };
   // Every indexed keyframe sharing at least one word with `bow`, except those with exclude(kf) true
   // (called once per keyframe met), with its number of shared words and its score
-  // (Vocabulary::score) against `bow`; unsorted. `out` is cleared first.
-  void query(const BowVector& bow, const std::function<bool(int)>& exclude, std::vector<Candidate>& out) const;
+  // (Vocabulary::score) against `bow`; unsorted. `out` is cleared first. With `commonShare` > 0
+  // only those sharing more than commonShare times the most any shares are kept and scored
+  // (ORB-SLAM2 scores no others: on the bookstore's 1,400 keyframes nearly every one shares a word).
+  void query(const BowVector& bow, const std::function<bool(int)>& exclude, std::vector<Candidate>& out,
+             double commonShare = 0) const;
 
   [[nodiscard]] std::size_t size() const noexcept { return size_; }
 
