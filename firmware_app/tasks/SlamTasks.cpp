@@ -41,12 +41,18 @@ bool TrackingTask::odometryAt(rt::Nanos stamp, slam::SE3& Twb) noexcept {
   return true;
 }
 
-// A loop's result merged; then its global BA goes out in the same message.
+// A loop's work back: verified, it goes out again with the correction's copy; closed, it is merged
+// and its global BA goes out in the same message, with map_snapshot's copy of the map.
 void TrackingTask::mergeLoopWork() {
   rt::PoolPtr<LoopJob> job;
   while (links_.fromLoop.try_pop(job)) {
     if (job->globalBa) {
       tracker_.applyGlobalBa(job->ba);
+    } else if (job->loop.verified && !job->loop.report.closed) {
+      // Verified: the correction's copy (O(map), once per verified loop), and out again.
+      if (tracker_.prepareLoopCorrection(job->loop) && links_.toLoop.try_push(std::move(job))) links_.loop.notify();
+      job.reset();
+      continue;
     } else {
       tracker_.applyLoop(job->loop);
       const slam::LoopReport& r = job->loop.report;
@@ -54,10 +60,10 @@ void TrackingTask::mergeLoopWork() {
         loops_[loopCount_++] = {frame_.stamp, r.keyframe, r.loopKeyframe, r.correctionMetres, r.correctionRadians};
       }
     }
-    if (tracker_.globalBaDue()) {
+    if (tracker_.globalBaDue()) {  // the map's copy is map_snapshot's (after this frame), not this frame's
       job->globalBa = true;
-      tracker_.prepareGlobalBa(job->ba);
-      if (links_.toLoop.try_push(std::move(job))) links_.loop.notify();
+      tracker_.globalBaTaken();
+      globalBa_ = std::move(job);
     }
     job.reset();
   }
@@ -138,11 +144,20 @@ void TrackingTask::run(const rt::TaskContext&) noexcept {
     }
   }
   counters_.mapPoints.store(static_cast<std::uint64_t>(tracker_.map().livePoints()), std::memory_order_relaxed);
-  if (snapshots_.wanted()) links_.snapshot.notify();  // map_snapshot runs next on this worker
+  if (snapshots_.wanted() || globalBa_) links_.snapshot.notify();  // map_snapshot runs next on this worker
 }
 
+// O(map), on request only; the reader and a global BA asking at once share one snapshot.
 void TrackingTask::publishSnapshot() {
-  if (snapshots_.wanted()) snapshots_.publish(slam::takeSnapshot(tracker_.map()));  // O(map), on request only
+  const bool forReader = snapshots_.wanted();
+  if (!forReader && !globalBa_) return;
+  slam::SnapshotPool::Ptr s = snapshotPool_.take(tracker_.map());
+  if (globalBa_) {
+    globalBa_->map = s;
+    if (links_.toLoop.try_push(std::move(globalBa_))) links_.loop.notify();
+    globalBa_.reset();
+  }
+  if (forReader) snapshots_.publish(std::move(s));
 }
 
 void LocalMappingTask::run(const rt::TaskContext&) noexcept {
@@ -160,6 +175,13 @@ void LocalMappingTask::run(const rt::TaskContext&) noexcept {
 void LoopClosingTask::run(const rt::TaskContext&) noexcept {
   rt::PoolPtr<LoopJob> job = std::move(pending_);
   while (job || in_.try_pop(job)) {
+    if (job->globalBa && job->map) {  // the copy is a run of its own (0.5 s on a big map)
+      slam::prepareGlobalBa(*job->map, cam_, invSigma2_, job->ba);
+      job->map.reset();
+      pending_ = std::move(job);
+      self_.notify();
+      return;
+    }
     if (job->globalBa) {
       if (!slam::runGlobalBa(job->ba, cam_, adjuster_, slam::kGlobalBaSliceMillis, &interrupt_)) {
         pending_ = std::move(job);

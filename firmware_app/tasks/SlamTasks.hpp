@@ -7,17 +7,20 @@
 //                                 frame's depth as a virtual scan (navigation's obstacles);
 //   local_mapping  (wq:mapping)   one run per keyframe: triangulation and local BA on its own copy
 //                                 of the keyframe's window (slam/mapping/LocalMapping.hpp);
-//   loop_closing   (wq:loop)      one run per loop candidate: verification and the essential
-//                                 graph (slam/loop/LoopClosing.hpp), then runs of at most 1.5 s
-//                                 for the global BA that follows a closed loop (slam/loop/GlobalBa.hpp).
+//   loop_closing   (wq:loop)      one run per loop candidate: verification, and once tracking
+//                                 has added the essential graph to a verified one, the
+//                                 correction (slam/loop/LoopClosing.hpp), then runs of at most 1.5 s
+//                                 for the global BA that follows a closed loop (slam/loop/GlobalBa.hpp):
+//                                 the first copies it from a map snapshot that map_snapshot took.
 // Tracking owns the map. Mapping work leaves and returns through two SPSC queues of pooled
 // MappingWork, so neither task ever waits for the other; while a keyframe's work is out the
 // tracker makes no new keyframe, and when it needs one it interrupts the local bundle adjustment
 // between two iterations (ORB-SLAM2's abort flag) so the work comes back sooner. Loop work goes
-// the same way through its own pool and queues, one job out at a time (a loop, then its global BA). Counters are atomics, readable from any thread. A reader in another
-// task asks snapshots() for a consistent copy of the map; after its next frame tracking hands the
-// copy to map_snapshot, a task of its own worker (so the map is never read while tracking changes
-// it, and the O(map) copy is not charged to the frame's 33 ms).
+// the same way through its own pool and queues, one job out at a time (a loop, then its global
+// BA). Counters are atomics, readable from any thread. A reader in another task asks snapshots()
+// for a consistent copy of the map, and a global BA needs one; after its next frame tracking hands
+// the copy to map_snapshot, a task of its own worker (so the map is never read while tracking
+// changes it, and the O(map) copy is not charged to the frame's 33 ms).
 #include <array>
 #include <atomic>
 #include <cstdint>
@@ -47,6 +50,7 @@ struct LoopJob {
   bool globalBa{false};
   slam::LoopWork loop;
   slam::GlobalBaWork ba;
+  slam::SnapshotPool::Ptr map;  // a global BA's map, until loop_closing has copied it into `ba`
 };
 using LoopPool = rt::ObjectPool<LoopJob>;
 using LoopQueue = rt::SpscQueue<rt::PoolPtr<LoopJob>>;
@@ -126,7 +130,7 @@ class TrackingTask final : public rt::Runnable {
   [[nodiscard]] const SlamCounters& counters() const noexcept { return counters_; }
   [[nodiscard]] const slam::Tracker& tracker() const noexcept { return tracker_; }  // after the workers stopped
   [[nodiscard]] slam::SnapshotChannel& snapshots() noexcept { return snapshots_; }  // for one reader task
-  // map_snapshot's run, on tracking's worker: the snapshot a reader asked for, O(map).
+  // map_snapshot's run, on tracking's worker: the snapshot a reader or a global BA asked for, O(map).
   void publishSnapshot();
   [[nodiscard]] bool latestPose(PoseEstimate& out) noexcept { return pose_.take(out); }  // for one reader task
   // After the workers stopped: every recorded frame's camera pose in the SLAM's world as the map has it now.
@@ -155,6 +159,8 @@ class TrackingTask final : public rt::Runnable {
   TrackingLinks links_;
   SlamCounters counters_;
   slam::SnapshotChannel snapshots_;
+  slam::SnapshotPool snapshotPool_{5};  // written again once graph_extraction (two) and loop_closing let go
+  rt::PoolPtr<LoopJob> globalBa_;  // a global BA waiting for map_snapshot's copy of the map
   rt::Mailbox<PoseEstimate> pose_;
   std::vector<TrackedFrame> recorded_;  // capacity reserved at construction
   std::uint64_t notRecorded_{0};
@@ -162,7 +168,7 @@ class TrackingTask final : public rt::Runnable {
   std::size_t loopCount_{0};
 };
 
-// map_snapshot (wq:tracking, after a frame when a reader asked): the map's copy for the reader.
+// map_snapshot (wq:tracking, after a frame when a reader or a global BA asked): the map's copy for them.
 class MapSnapshotTask final : public rt::Runnable {
  public:
   explicit MapSnapshotTask(TrackingTask& tracking) : tracking_(tracking) {}

@@ -68,6 +68,9 @@ if what == "loop":
         check(robot["frames_lost"] == 0, f"tracking never LOST (frames_lost {robot['frames_lost']})")
         check(robot["waypoints_reached"] == robot["waypoints"], f"every waypoint reached ({robot['waypoints_reached']} of {robot['waypoints']})")
         check(robot["loop_closures"] >= 1, f"at least one loop closed (got {robot['loop_closures']})")
+        loops = robot.get("loops") or []
+        if loops and robot["sim_time_s"] - loops[0]["t_s"] > 5:  # its global BA: 3-4 runs of 1.5 s, 2-3 s of sim time
+            check(robot["global_bas"] >= 1, f"the first loop's global BA merged (global_bas {robot['global_bas']})")
     if sim:
         check(sim["collisions"] == 0, f"no collision (sim.json collisions {sim['collisions']})")
     if metrics:

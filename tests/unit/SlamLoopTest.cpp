@@ -206,6 +206,45 @@ TEST(LoopClosing, ReturnAfterDriftIsVerifiedCorrectedAndFused) {
   EXPECT_TRUE(applyLoop(map, again).empty());
 }
 
+// The tasks' way: verification on the first part of the copy stops at the verified pose; the
+// essential graph added afterwards, the same correction follows as from the whole copy at once.
+TEST(LoopClosing, AVerifiedLoopWaitsForTheEssentialGraphAndThenClosesAsInOneStep) {
+  ReturnAfterDrift r;
+  buildReturnAfterDrift(r);
+  LoopWork whole, split;
+  prepareLoop(r.map, r.kfK, {r.kfA}, LoopClosingOptions{}, whole);
+  runLoop(whole, r.s.cam, kInvSigma2);
+  ASSERT_TRUE(whole.report.closed);
+
+  prepareVerification(r.map, r.kfK, {r.kfA}, LoopClosingOptions{}, split);
+  EXPECT_TRUE(split.graphKf.empty()) << "the O(map) part is not copied for verification";
+  EXPECT_TRUE(split.neighbourhood.empty());
+  runLoop(split, r.s.cam, kInvSigma2);
+  ASSERT_TRUE(split.verified.has_value());
+  EXPECT_FALSE(split.report.closed) << "no correction without the essential graph";
+  EXPECT_TRUE(applyLoop(r.map, split).empty()) << "nothing to merge yet";
+  const int inliers = split.report.inliers;
+
+  ASSERT_TRUE(prepareCorrection(r.map, LoopClosingOptions{}, split));
+  runLoop(split, r.s.cam, kInvSigma2);
+  ASSERT_TRUE(split.report.closed);
+  EXPECT_EQ(split.report.inliers, inliers) << "verified once, not again";
+  EXPECT_EQ(split.report.loopKeyframe, whole.report.loopKeyframe);
+  EXPECT_DOUBLE_EQ(split.report.correctionMetres, whole.report.correctionMetres);
+  ASSERT_EQ(split.corrections.size(), whole.corrections.size());
+  for (std::size_t c = 0; c < whole.corrections.size(); ++c) {
+    EXPECT_TRUE(split.corrections[c].optimised.isApprox(whole.corrections[c].optimised, 1e-9)) << c;
+  }
+  EXPECT_EQ(split.fusion.size(), whole.fusion.size());
+
+  // K culled between the two parts: no correction.
+  LoopWork culled;
+  prepareVerification(r.map, r.kfK, {r.kfA}, LoopClosingOptions{}, culled);
+  runLoop(culled, r.s.cam, kInvSigma2);
+  r.map.eraseKeyFrame(r.kfK);
+  EXPECT_FALSE(prepareCorrection(r.map, LoopClosingOptions{}, culled));
+}
+
 TEST(LoopClosing, AVerifiedPlaceTheOdometrySaysWasNotDrivenToIsRefused) {
   ReturnAfterDrift r;
   buildReturnAfterDrift(r);

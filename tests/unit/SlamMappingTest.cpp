@@ -11,6 +11,7 @@
 #include "firmware_app/slam/map/MapSnapshot.hpp"
 #include "firmware_app/slam/mapping/Culling.hpp"
 #include "firmware_app/slam/mapping/Triangulation.hpp"
+#include "tests/support/AllocCounter.hpp"
 
 namespace explorb::slam {
 namespace {
@@ -213,7 +214,6 @@ TEST(MapSnapshot, IsTheMapAtOneVersionAndStaysSo) {
   ASSERT_EQ(s->observationsOf(s->points[7]).size(), 3U);
   EXPECT_TRUE(std::ranges::equal(s->observationsOf(s->points[7]), map.point(7).observations));
   EXPECT_EQ(s->observations.size(), 20U * 3U) << "every point's observations in one array";
-  EXPECT_EQ(s->covisibility.size(), 3U) << "0-1, 0-3, 1-3";
   // The map moves on; the snapshot does not.
   const Vec3 before = s->points[7].Xw;
   map.point(7).Xw += Vec3(1, 0, 0);
@@ -239,6 +239,50 @@ TEST(MapSnapshot, ChannelHandsTheNewestToTheReaderOnRequest) {
   ASSERT_TRUE(channel.take(got));
   EXPECT_EQ(got->version, map.version());
   EXPECT_FALSE(channel.take(got)) << "one snapshot per request";
+}
+
+// A reused slot holds the same copy a fresh snapshot would, however the map changed since it
+// was written last (keyframes culled, points erased), and is not written while a reader holds it.
+TEST(SnapshotPool, WritesASlotAgainOnlyOnceItsReadersLetGoAndThenAllocatesNoStorage) {
+  Map map = sharedView(4, 20);
+  SnapshotPool pool(2);
+  SnapshotPool::Ptr first = pool.take(map);
+  const MapSnapshot* slot = first.get();
+  ASSERT_EQ(first->keyframes.size(), 4U);
+  map.eraseKeyFrame(2);
+  map.erasePoint(8);
+  map.point(7).Xw += Vec3(1, 0, 0);
+  SnapshotPool::Ptr second = pool.take(map);
+  EXPECT_NE(second.get(), slot) << "the first is held: the other slot";
+  EXPECT_EQ(first->keyframes.size(), 4U) << "a held snapshot is not written";
+  SnapshotPool::Ptr third = pool.take(map);
+  EXPECT_NE(third.get(), slot);
+  EXPECT_NE(third.get(), second.get()) << "every slot held: a fresh snapshot";
+  first.reset();
+  third.reset();
+  map.point(7).Xw += Vec3(1, 0, 0);
+  std::uint64_t allocations = 0;
+  {
+    const test::AllocationScope scope;
+    first = pool.take(map);
+    allocations = scope.count();
+  }
+  EXPECT_EQ(first.get(), slot) << "let go of: written again";
+  EXPECT_LE(allocations, 1U) << "the reader's pointer only: the storage was there";
+  const std::shared_ptr<const MapSnapshot> fresh = takeSnapshot(map);
+  EXPECT_EQ(first->version, fresh->version);
+  ASSERT_EQ(first->keyframes.size(), fresh->keyframes.size());
+  for (std::size_t k = 0; k < fresh->keyframes.size(); ++k) {
+    EXPECT_EQ(first->keyframes[k].id, fresh->keyframes[k].id);
+    EXPECT_EQ(first->keyframes[k].points, fresh->keyframes[k].points);
+    EXPECT_TRUE(first->keyframes[k].Tcw.isApprox(fresh->keyframes[k].Tcw));
+  }
+  ASSERT_EQ(first->points.size(), fresh->points.size());
+  for (std::size_t p = 0; p < fresh->points.size(); ++p) {
+    EXPECT_EQ(first->points[p].Xw, fresh->points[p].Xw) << p;
+    EXPECT_TRUE(std::ranges::equal(first->observationsOf(first->points[p]), fresh->observationsOf(fresh->points[p]))) << p;
+  }
+  EXPECT_EQ(first->observationsOf(first->points[8]).size(), 0U) << "the erased point's observations are gone";
 }
 
 // The motion model composes the last pose with the inverse of the one before on every frame.

@@ -2,9 +2,9 @@
 
 namespace explorb::slam {
 
-void prepareGlobalBa(const Map& map, const RgbdCamera& cam, const std::vector<float>& invSigma2, GlobalBaWork& w,
+void prepareGlobalBa(const MapSnapshot& map, const RgbdCamera& cam, const std::vector<float>& invSigma2, GlobalBaWork& w,
                      int iterations) {
-  w.epoch = map.epoch();
+  w.epoch = map.epoch;
   w.iterations = iterations;
   w.slices = 0;
   w.cams.clear();
@@ -14,27 +14,32 @@ void prepareGlobalBa(const Map& map, const RgbdCamera& cam, const std::vector<fl
   w.ptId.clear();
   w.obs.clear();
   w.report = {};
-  std::vector<int> camOf(static_cast<std::size_t>(map.keyframes()), -1);
-  for (int k = 0; k < map.keyframes(); ++k) {
-    const KeyFrame& kf = map.keyframe(k);
-    if (kf.bad) continue;
-    camOf[static_cast<std::size_t>(k)] = static_cast<int>(w.cams.size());
-    w.cams.push_back({kf.Tcw, k == 0});
-    w.camKf.push_back(k);
+  // Every keyframe of a snapshot is good, and they come by id: camera c is keyframes[c].
+  std::vector<int> camOf(map.keyframes.empty() ? 0 : static_cast<std::size_t>(map.keyframes.back().id) + 1, -1);
+  for (const MapSnapshot::KeyFrameView& kf : map.keyframes) {
+    camOf[static_cast<std::size_t>(kf.id)] = static_cast<int>(w.cams.size());
+    w.cams.push_back({kf.Tcw, kf.id == 0});
+    w.camKf.push_back(kf.id);
     w.camThen.push_back(kf.Tcw);
   }
-  for (int p = 0; p < map.points(); ++p) {
-    const MapPoint& mp = map.point(p);
-    if (mp.bad || mp.observations.size() < 2) continue;
+  for (std::size_t p = 0; p < map.points.size(); ++p) {
+    const MapSnapshot::PointView& mp = map.points[p];
+    if (mp.count < 2) continue;  // erased (no observations), or seen once
     const int point = static_cast<int>(w.pts.size());
     w.pts.push_back({mp.Xw, false});
-    w.ptId.push_back(p);
-    for (const auto& [kf, kp] : mp.observations) {
+    w.ptId.push_back(static_cast<int>(p));
+    for (const auto& [kf, kp] : map.observationsOf(mp)) {
       const int c = camOf[static_cast<std::size_t>(kf)];
       if (c < 0) continue;
-      w.obs.push_back({c, point, map.keyframe(kf).features->observation(static_cast<std::size_t>(kp), cam, invSigma2), true});
+      const Frame& features = *map.keyframes[static_cast<std::size_t>(c)].features;
+      w.obs.push_back({c, point, features.observation(static_cast<std::size_t>(kp), cam, invSigma2), true});
     }
   }
+}
+
+void prepareGlobalBa(const Map& map, const RgbdCamera& cam, const std::vector<float>& invSigma2, GlobalBaWork& w,
+                     int iterations) {
+  prepareGlobalBa(*takeSnapshot(map), cam, invSigma2, w, iterations);
 }
 
 bool runGlobalBa(GlobalBaWork& w, const RgbdCamera& cam, BundleAdjuster& adjuster, double sliceMillis,

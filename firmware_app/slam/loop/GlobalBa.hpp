@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "firmware_app/slam/map/MapCorrection.hpp"
+#include "firmware_app/slam/map/MapSnapshot.hpp"
 #include "firmware_app/slam/optim/BundleAdjuster.hpp"
 
 namespace explorb::slam {
@@ -56,6 +57,10 @@ ObservationFit observationFit(const Map& map, const RgbdCamera& cam, const std::
 }
 inline constexpr double kGlobalBaSliceMillis = 1500;  // within loop_closing's 2 s budget
 
+// The copy of every keyframe and point seen twice: from a snapshot (loop_closing makes it, off
+// tracking's thread: 0.5 s on the bookstore's 1,300 keyframes), or from the map itself.
+void prepareGlobalBa(const MapSnapshot& map, const RgbdCamera& cam, const std::vector<float>& invSigma2, GlobalBaWork& w,
+                     int iterations = kGlobalBaIterations);
 void prepareGlobalBa(const Map& map, const RgbdCamera& cam, const std::vector<float>& invSigma2, GlobalBaWork& w,
                      int iterations = kGlobalBaIterations);
 // One slice: robust iterations until w.iterations are done, the cost stops falling, `stop` is

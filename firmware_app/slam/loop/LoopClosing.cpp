@@ -33,10 +33,7 @@ LoopView viewOf(const Map& map, int kf, std::size_t neighbours) {
   return v;
 }
 
-struct Verified {
-  SE3 Tcw;
-  std::vector<std::pair<int, int>> matches;  // (keypoint of K, map point)
-};
+using Verified = LoopWork::Verified;
 
 // Guided matching: the candidates' neighbourhood's points projected into view f with pose Tcw
 // within `radius` px, each into a free keypoint (pointOfKp[j] < 0) with the closest descriptor.
@@ -103,7 +100,7 @@ std::optional<Verified> verify(const LoopWork& w, const LoopView& c, const std::
   const PoseResult pose = optimizePose(cam, ransac.T, matches);
   r.inliers = std::max(r.inliers, pose.inliers);
   if (pose.inliers < o.minInliers) return std::nullopt;
-  Verified v{pose.Tcw, {}};
+  Verified v{0, pose.Tcw, {}};
   for (std::size_t n = 0; n < matches.size(); ++n) {
     if (matches[n].inlier) v.matches.emplace_back(matchKp[n], kept[static_cast<std::size_t>(matchKp[n])]);
   }
@@ -169,6 +166,12 @@ void correct(LoopWork& w, const LoopView& loop, const SE3& verified, const LoopC
 
 void prepareLoop(const Map& map, int keyframe, const std::vector<int>& candidates, const LoopClosingOptions& o, LoopWork& w,
                  const OdometryOptions* odometry) {
+  prepareVerification(map, keyframe, candidates, o, w, odometry);
+  (void)prepareCorrection(map, o, w);
+}
+
+void prepareVerification(const Map& map, int keyframe, const std::vector<int>& candidates, const LoopClosingOptions& o,
+                         LoopWork& w, const OdometryOptions* odometry) {
   w = LoopWork{};
   w.epoch = map.epoch();
   w.current = viewOf(map, keyframe, 0);
@@ -193,6 +196,15 @@ void prepareLoop(const Map& map, int keyframe, const std::vector<int>& candidate
       }
     }
   }
+}
+
+bool prepareCorrection(const Map& map, const LoopClosingOptions& o, LoopWork& w) {
+  const int keyframe = w.current.keyframe;
+  w.graphKf.clear();
+  w.graphTcw.clear();
+  w.graphEdges.clear();
+  w.neighbourhood.clear();
+  if (keyframe < 0 || map.keyframe(keyframe).bad) return false;
   for (int k = 0; k < map.keyframes(); ++k) {
     const KeyFrame& kf = map.keyframe(k);
     if (kf.bad) continue;
@@ -209,6 +221,7 @@ void prepareLoop(const Map& map, int keyframe, const std::vector<int>& candidate
   w.connected = map.covisible(keyframe, map.keyframe(keyframe).covisibility.size());
   w.connected.push_back(keyframe);
   for (int kf : w.connected) w.neighbourhood.push_back(viewOf(map, kf, 0));
+  return true;
 }
 
 // Fusion: the loop's points into K's neighbourhood at the corrected poses.
@@ -228,34 +241,40 @@ void fuse(LoopWork& w, const RgbdCamera& cam, const LoopClosingOptions& o) {
 }
 
 void runLoop(LoopWork& w, const RgbdCamera& cam, const std::vector<float>& invSigma2, const LoopClosingOptions& o) {
-  const auto t0 = std::chrono::steady_clock::now();
-  w.report = {};
-  w.report.keyframe = w.current.keyframe;
-  w.report.candidates = static_cast<int>(w.candidates.size());
-  std::unordered_map<int, std::size_t> local;
-  for (std::size_t n = 0; n < w.localIds.size(); ++n) local.emplace(w.localIds[n], n);
-  for (const LoopView& c : w.candidates) {
-    const std::optional<Verified> v = verify(w, c, local, cam, invSigma2, o, w.report);
-    if (!v) continue;
-    if (c.odometry && !agreesWithOdometry(c.Tcw, v->Tcw, *c.odometry, o)) {
-      ++w.report.refusedByOdometry;
-      continue;
+  if (!w.verified) {
+    const auto t0 = std::chrono::steady_clock::now();
+    w.report = {};
+    w.report.keyframe = w.current.keyframe;
+    w.report.candidates = static_cast<int>(w.candidates.size());
+    std::unordered_map<int, std::size_t> local;
+    for (std::size_t n = 0; n < w.localIds.size(); ++n) local.emplace(w.localIds[n], n);
+    for (std::size_t n = 0; n < w.candidates.size() && !w.verified; ++n) {
+      const LoopView& c = w.candidates[n];
+      std::optional<Verified> v = verify(w, c, local, cam, invSigma2, o, w.report);
+      if (!v) continue;
+      if (c.odometry && !agreesWithOdometry(c.Tcw, v->Tcw, *c.odometry, o)) {
+        ++w.report.refusedByOdometry;
+        continue;
+      }
+      v->candidate = n;
+      w.verified = std::move(v);
     }
     w.report.verifyMs = millisSince(t0);
-    w.report.closed = true;
-    w.report.loopKeyframe = c.keyframe;
-    w.report.correctionMetres = (w.current.Tcw.inverse().translation() - v->Tcw.inverse().translation()).norm();
-    w.report.correctionRadians = Eigen::AngleAxisd(w.current.Tcw.linear() * v->Tcw.linear().transpose()).angle();
-    w.fusion.clear();
-    for (const auto& [kp, point] : v->matches) w.fusion.push_back({w.current.keyframe, kp, point});
-    const auto t1 = std::chrono::steady_clock::now();
-    correct(w, c, v->Tcw, o);
-    fuse(w, cam, o);
-    w.report.fused = static_cast<int>(w.fusion.size());
-    w.report.optimiseMs = millisSince(t1);
-    return;
   }
-  w.report.verifyMs = millisSince(t0);
+  if (!w.verified || w.graphKf.empty()) return;  // refused, or the correction's copy is still to come
+  const auto t1 = std::chrono::steady_clock::now();
+  const LoopView& c = w.candidates[w.verified->candidate];
+  const SE3& Tcw = w.verified->Tcw;
+  w.report.closed = true;
+  w.report.loopKeyframe = c.keyframe;
+  w.report.correctionMetres = (w.current.Tcw.inverse().translation() - Tcw.inverse().translation()).norm();
+  w.report.correctionRadians = Eigen::AngleAxisd(w.current.Tcw.linear() * Tcw.linear().transpose()).angle();
+  w.fusion.clear();
+  for (const auto& [kp, point] : w.verified->matches) w.fusion.push_back({w.current.keyframe, kp, point});
+  correct(w, c, Tcw, o);
+  fuse(w, cam, o);
+  w.report.fused = static_cast<int>(w.fusion.size());
+  w.report.optimiseMs = millisSince(t1);
 }
 
 std::vector<SE3> applyLoop(Map& map, const LoopWork& w) {

@@ -19,6 +19,11 @@
 // As local mapping, it is message passing: the map's owner copies what the loop needs
 // (prepareLoop), the loop task works on the copy (runLoop) and the owner merges the result
 // (applyLoop: poses by map/MapCorrection, then K's duplicated points fused into the loop's).
+// The copy comes in two parts: what verification needs is the candidates' neighbourhoods
+// (prepareVerification); the essential graph and K's neighbourhood are O(map) and needed only
+// when a candidate is verified (prepareCorrection). In the bookstore every one of 1,200 candidates
+// was refused, and the whole copy for each was 6 % of tracking's thread's CPU samples (perf, live,
+// 1,400 keyframes); a verified loop goes back to the owner for the second part, then on.
 #include <opencv2/core.hpp>
 
 #include <cstdint>
@@ -90,7 +95,13 @@ struct LoopWork {
   std::vector<std::pair<int, int>> graphEdges;
   std::vector<int> connected;  // K and every keyframe covisible with it
   std::vector<LoopView> neighbourhood;  // their views (K first)
-  // The result.
+  // The result: the verified candidate (kept for the correction), then the correction.
+  struct Verified {
+    std::size_t candidate{0};  // in `candidates`
+    SE3 Tcw{SE3::Identity()};  // K's pose from the candidate's points
+    std::vector<std::pair<int, int>> matches;  // (keypoint of K, map point)
+  };
+  std::optional<Verified> verified;
   LoopReport report;
   struct Fusion {
     int keyframe, keypoint, point;  // the keypoint sees the loop's map point
@@ -99,9 +110,18 @@ struct LoopWork {
   std::vector<KeyFrameCorrection> corrections;
 };
 
-// `odometry`: the wheel odometry's model, to gate the candidates with (none: no gate).
+// Both parts of the copy. `odometry`: the wheel odometry's model, to gate the candidates with
+// (none: no gate).
 void prepareLoop(const Map& map, int keyframe, const std::vector<int>& candidates, const LoopClosingOptions& o, LoopWork& w,
                  const OdometryOptions* odometry = nullptr);
+// The first part: K's and the candidates' views and the points of the candidates' neighbourhoods.
+void prepareVerification(const Map& map, int keyframe, const std::vector<int>& candidates, const LoopClosingOptions& o,
+                         LoopWork& w, const OdometryOptions* odometry = nullptr);
+// The second part, after verification: the essential graph, K's covisible keyframes and their
+// views. False when K was culled since the first.
+bool prepareCorrection(const Map& map, const LoopClosingOptions& o, LoopWork& w);
+// Verification (unless w.verified is set already), then the correction when the second part of the
+// copy is there; without it a verified loop stops with w.verified set and report.closed false.
 void runLoop(LoopWork& w, const RgbdCamera& cam, const std::vector<float>& invSigma2, const LoopClosingOptions& o = {});
 // Merges a closed loop; returns the keyframes' poses before the merge (MapCorrection), empty when
 // nothing was merged (no loop, or the map moved under another correction since the copy).

@@ -4,16 +4,19 @@
 // never see a half-applied update and tracking never waits for them. Keyframe features are shared,
 // not copied (they never change); poses, points and observations are copied, the observations of
 // all points into one array (a map of 150,000 points is then a handful of allocations, not one per
-// point: map_snapshot's 50 ms at the bookstore's size).
+// point: map_snapshot's 50 ms at the bookstore's size). The covisibility is not copied: readers
+// count shared observations themselves, and walking 1,400 keyframes' covisibility trees was 40 %
+// of a snapshot's time on the bookstore's map (perf, live).
 //
 // SnapshotChannel hands snapshots to one reader: the reader asks (request), the owner takes one at
 // its next opportunity (wanted / publish), the reader collects the newest (take). Taking a
-// snapshot is O(map) and allocates: the owner does it only when asked.
+// snapshot is O(map): the owner does it only when asked. SnapshotPool recycles the snapshots a
+// reader has let go, so a copy of the same size is written into storage already there: no page
+// of a fresh 30 MB to fault in and zero, and no allocation once the storage has grown.
 #include <atomic>
 #include <cstdint>
 #include <memory>
 #include <span>
-#include <tuple>
 #include <utility>
 #include <vector>
 
@@ -36,11 +39,10 @@ struct MapSnapshot {
     Vec3 Xw{0, 0, 0};
     std::uint32_t first{0}, count{0};  // its observations in `observations`; none: erased
   };
-  std::uint64_t version{0};
+  std::uint64_t version{0}, epoch{0};  // Map::version() and Map::epoch() when it was taken
   std::vector<KeyFrameView> keyframes;                // the keyframes not culled, by id
   std::vector<PointView> points;                      // indexed by map point id
   std::vector<Observation> observations;              // every point's, point after point
-  std::vector<std::tuple<int, int, int>> covisibility;  // (a, b, shared points), a < b
 
   [[nodiscard]] std::span<const Observation> observationsOf(const PointView& p) const noexcept {
     return {observations.data() + p.first, p.count};
@@ -51,6 +53,25 @@ struct MapSnapshot {
 };
 
 [[nodiscard]] std::shared_ptr<const MapSnapshot> takeSnapshot(const Map& map);
+// The map at its version into `into`, whose storage is reused.
+void takeSnapshot(const Map& map, MapSnapshot& into);
+
+// The owner's snapshots, each written again once no reader holds it. A reader's copy is an owning
+// pointer like any other; when the last copy goes, its slot is free (the slot itself lives as long
+// as any copy, so readers may outlive the pool). With every slot held, a fresh snapshot is taken.
+class SnapshotPool {
+ public:
+  using Ptr = std::shared_ptr<const MapSnapshot>;
+  explicit SnapshotPool(std::size_t slots = 4);  // the channel's mailbox and a reader's two at once, and one spare
+  [[nodiscard]] Ptr take(const Map& map);
+
+ private:
+  struct Slot {
+    MapSnapshot snapshot;
+    std::atomic<bool> held{false};
+  };
+  std::vector<std::shared_ptr<Slot>> slots_;
+};
 
 class SnapshotChannel {
  public:

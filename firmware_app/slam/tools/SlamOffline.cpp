@@ -125,6 +125,7 @@ bool closeLoops(Tracker& tracker, const RgbdCamera& cam, const std::vector<float
   LoopWork loop;
   tracker.prepareLoop(loop);
   runLoop(loop, cam, invSigma2);
+  if (loop.verified && tracker.prepareLoopCorrection(loop)) runLoop(loop, cam, invSigma2);  // as the tasks do
   const bool closed = tracker.applyLoop(loop);
   loopMs.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
   const LoopReport& r = loop.report;

@@ -385,9 +385,16 @@ int Tracker::nearbyKeyframeWithMostPoints() const {
 }
 
 void Tracker::prepareLoop(LoopWork& w, const LoopClosingOptions& o) {
-  slam::prepareLoop(map_, loopKeyframe_, loopCandidates_, o, w, &o_.odometry);
+  slam::prepareVerification(map_, loopKeyframe_, loopCandidates_, o, w, &o_.odometry);
   loopCandidates_.clear();
   loopOut_ = true;
+}
+
+bool Tracker::prepareLoopCorrection(LoopWork& w, const LoopClosingOptions& o) {
+  if (slam::prepareCorrection(map_, o, w)) return true;
+  loopOut_ = false;
+  ++place_.loopsRejected;
+  return false;
 }
 
 bool Tracker::applyLoop(const LoopWork& w) {
@@ -407,7 +414,7 @@ bool Tracker::applyLoop(const LoopWork& w) {
 
 void Tracker::prepareGlobalBa(GlobalBaWork& w) {
   slam::prepareGlobalBa(map_, cam_, invSigma2_, w);
-  globalBaDue_ = false;
+  globalBaTaken();
 }
 
 bool Tracker::applyGlobalBa(const GlobalBaWork& w) {

@@ -28,8 +28,8 @@
 // When the work comes back, recent points that tracking rarely finds and redundant keyframes are
 // culled (mapping/Culling.hpp), and (with a vocabulary) the keyframe is checked for a loop
 // (loop/LoopDetector.hpp). A loop's work leaves and comes back the same way (prepareLoop,
-// loop/LoopClosing.hpp, applyLoop), then a global BA's (prepareGlobalBa, loop/GlobalBa.hpp,
-// applyGlobalBa); one of them is out at a time.
+// loop/LoopClosing.hpp; once verified, prepareLoopCorrection and out again; then applyLoop),
+// then a global BA's (prepareGlobalBa, loop/GlobalBa.hpp, applyGlobalBa); one is out at a time.
 #include <vector>
 
 #include "firmware_app/slam/loop/GlobalBa.hpp"
@@ -109,12 +109,16 @@ class Tracker {
 
   // Loops: a consistent candidate for the last mapped keyframe, and no loop work out.
   [[nodiscard]] bool loopDue() const noexcept { return !loopCandidates_.empty() && !loopOut_; }
-  void prepareLoop(LoopWork& w, const LoopClosingOptions& o = {});
+  void prepareLoop(LoopWork& w, const LoopClosingOptions& o = {});  // the first part of the copy (verification)
+  // A verified loop's second part (the essential graph, O(map)); false when its keyframe was culled
+  // meanwhile (then the loop is over, refused).
+  bool prepareLoopCorrection(LoopWork& w, const LoopClosingOptions& o = {});
   // Whether a loop was merged; then a global BA is due.
   bool applyLoop(const LoopWork& w);
   // After a closed loop: the global BA (loop/GlobalBa.hpp), merged once when all its slices are done.
   [[nodiscard]] bool globalBaDue() const noexcept { return globalBaDue_; }
-  void prepareGlobalBa(GlobalBaWork& w);
+  void prepareGlobalBa(GlobalBaWork& w);  // the copy here, now
+  void globalBaTaken() noexcept { globalBaDue_ = false; }  // the caller copies the map itself (a snapshot)
   bool applyGlobalBa(const GlobalBaWork& w);
   [[nodiscard]] bool loopOut() const noexcept { return loopOut_; }
   [[nodiscard]] const PlaceCounters& placeCounters() const noexcept { return place_; }

@@ -19,6 +19,7 @@
 
 #include "firmware_app/slam/features/OrbExtractor.hpp"
 #include "firmware_app/slam/loop/GlobalBa.hpp"
+#include "firmware_app/slam/loop/LoopClosing.hpp"
 #include "firmware_app/slam/map/MapSnapshot.hpp"
 #include "tests/support/AllocCounter.hpp"
 #include "tests/benchmark/slam/SlamBench.hpp"
@@ -65,6 +66,7 @@ MapShape shapeOf(const Map& map) {
 }
 
 void globalBaRows(const Map& map, const RgbdCamera& cam, const std::vector<float>& invSigma2);
+void loopCopyRows(const Map& map);
 
 void memoryRows(const Sequence& seq, const MapShape& tracked, int keyframes) {
   std::printf("\n== memory after %d keyframes (a Map grown from the sequence's frames; no goal set in issue 6)\n", keyframes);
@@ -137,7 +139,41 @@ void memoryRows(const Sequence& seq, const MapShape& tracked, int keyframes) {
   const Stats t = stats(ms);
   std::printf("  %-34s median %.2f ms, max %.2f ms of %zu; %zu heap allocations each (map_snapshot budget 50 ms)\n",
               "takeSnapshot of the grown map", t.p50, t.max, ms.size(), allocations);
+  // What map_snapshot does: the pool's slot written again, the reader having let go of it.
+  SnapshotPool pool(1);
+  ms.clear();
+  for (int run = 0; run < 8; ++run) {
+    const test::AllocationScope scope;
+    const auto t0 = std::chrono::steady_clock::now();
+    SnapshotPool::Ptr snapshot = pool.take(map);
+    if (run > 0) ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+    allocations = scope.count();
+  }
+  const Stats pooled = stats(ms);
+  std::printf("  %-34s median %.2f ms, max %.2f ms of %zu; %zu heap allocations each (%.2fx the fresh copy's median)\n",
+              "  into a reused slot (SnapshotPool)", pooled.p50, pooled.max, ms.size(), allocations, pooled.p50 / t.p50);
+  loopCopyRows(map);
   globalBaRows(map, seq.cam, orb.invSigma2());
+}
+
+// What tracking copies for a loop candidate of the newest keyframe, on tracking's thread: the
+// verification's part (every candidate) against the whole copy (what every candidate cost before
+// the correction's part waited for a verified loop).
+void loopCopyRows(const Map& map) {
+  const int keyframe = map.keyframes() - 1, candidate = map.keyframes() / 2;
+  std::vector<double> first, whole;
+  for (int run = 0; run < 7; ++run) {
+    LoopWork w;
+    auto t0 = std::chrono::steady_clock::now();
+    prepareVerification(map, keyframe, {candidate}, LoopClosingOptions{}, w);
+    first.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+    t0 = std::chrono::steady_clock::now();
+    prepareLoop(map, keyframe, {candidate}, LoopClosingOptions{}, w);
+    whole.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+  }
+  const Stats a = stats(first), b = stats(whole);
+  std::printf("  %-34s median %.2f ms, max %.2f ms of %zu (peer, the whole copy: median %.2f ms, %.1fx)\n",
+              "loop candidate's copy (verification)", a.p50, a.max, first.size(), b.p50, a.p50 > 0 ? b.p50 / a.p50 : 0.0);
 }
 
 // loop_closing's work on a map of this size (SPEC budget 2 s): the global BA in the task's slices
@@ -151,7 +187,10 @@ void globalBaRows(const Map& map, const RgbdCamera& cam, const std::vector<float
   for (const double slice : {kGlobalBaSliceMillis, 0.0}) {
     GlobalBaWork w;
     auto t0 = std::chrono::steady_clock::now();
-    prepareGlobalBa(map, cam, invSigma2, w, kIterations);
+    const std::shared_ptr<const MapSnapshot> snapshot = takeSnapshot(map);  // map_snapshot's part
+    const double snapshotMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    t0 = std::chrono::steady_clock::now();
+    prepareGlobalBa(*snapshot, cam, invSigma2, w, kIterations);  // loop_closing's
     const double prepareMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     std::vector<double> slices;
     bool done = false;
@@ -166,8 +205,8 @@ void globalBaRows(const Map& map, const RgbdCamera& cam, const std::vector<float
     if (slice > 0) {
       slicedTotal = total;
       std::printf("  %-34s %d iterations in %zu slices of at most %.0f ms: slice median %.0f ms, max %.0f ms, total %.0f ms;"
-                  " copy (prepareGlobalBa) %.0f ms; %d cams, %zu points, %zu observations\n",
-                  "global BA of the grown map", w.report.iterations, slices.size(), slice, st.p50, st.max, total, prepareMs,
+                  " copy: snapshot %.0f ms, then prepareGlobalBa %.0f ms; %d cams, %zu points, %zu observations\n",
+                  "global BA of the grown map", w.report.iterations, slices.size(), slice, st.p50, st.max, total, snapshotMs, prepareMs,
                   static_cast<int>(w.cams.size()), w.pts.size(), w.obs.size());
     } else {
       std::printf("  %-34s %d iterations in one run: %.0f ms (sliced / one run: %.2f)\n", "  peer: the same BA unsliced",
