@@ -175,7 +175,7 @@ void LocalMappingTask::run(const rt::TaskContext&) noexcept {
 void LoopClosingTask::run(const rt::TaskContext&) noexcept {
   rt::PoolPtr<LoopJob> job = std::move(pending_);
   while (job || in_.try_pop(job)) {
-    if (job->globalBa && job->map) {  // the copy is a run of its own (0.5 s on a big map)
+    if (job->globalBa && job->map) {  // the copy is a run of its own (0.6 s on a big map)
       slam::prepareGlobalBa(*job->map, cam_, invSigma2_, job->ba);
       job->map.reset();
       pending_ = std::move(job);

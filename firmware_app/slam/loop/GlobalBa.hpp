@@ -58,7 +58,7 @@ ObservationFit observationFit(const Map& map, const RgbdCamera& cam, const std::
 inline constexpr double kGlobalBaSliceMillis = 1500;  // within loop_closing's 2 s budget
 
 // The copy of every keyframe and point seen twice: from a snapshot (loop_closing makes it, off
-// tracking's thread: 0.5 s on the bookstore's 1,300 keyframes), or from the map itself.
+// tracking's thread: 0.6 s on a grown map of 1,286 keyframes and 594k points), or from the map itself.
 void prepareGlobalBa(const MapSnapshot& map, const RgbdCamera& cam, const std::vector<float>& invSigma2, GlobalBaWork& w,
                      int iterations = kGlobalBaIterations);
 void prepareGlobalBa(const Map& map, const RgbdCamera& cam, const std::vector<float>& invSigma2, GlobalBaWork& w,
