@@ -5,13 +5,11 @@
 namespace explorb::slam {
 namespace {
 
-// Steps 2 and 3: the best member of every group that scores well enough, best first.
+// Steps 2 and 3: the best member of every group that scores well enough, best first. `found` comes
+// from a query with commonShare o.commonWords: the share of common words is filtered there.
 std::vector<int> bestOfGroups(const Map& map, std::vector<KeyFrameDatabase::Candidate>& found, double minScore,
                               const LoopDetectorOptions& o) {
-  int maxCommon = 0;
-  for (const auto& c : found) maxCommon = std::max(maxCommon, c.commonWords);
-  const double minCommon = o.commonWords * maxCommon;
-  std::erase_if(found, [&](const auto& c) { return c.commonWords <= minCommon || c.score < minScore; });
+  std::erase_if(found, [&](const auto& c) { return c.score < minScore; });
   std::vector<std::pair<double, int>> groups;  // (accumulated score, best member)
   double best = 0;
   for (const auto& c : found) {
