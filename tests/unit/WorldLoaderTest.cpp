@@ -147,7 +147,6 @@ void expectWorld(const Loaded& l, const Expected& e) {
   EXPECT_NEAR(w.minY, -e.halfY, 0.05F);
   EXPECT_NEAR(w.maxY, e.halfY, 0.05F);
   EXPECT_NEAR(w.ceilingHeight, e.ceiling, 0.02F);
-  EXPECT_LT(l.seconds, 10.0);
   expectWellFormed(w);
   expectInsideCullBox(w);
   expectStartFree(w, 0.25F);

@@ -194,6 +194,27 @@ void BM_Scan(benchmark::State& state, const char* world) {
   });
 }
 
+// Loading an AWS world from its SDF, meshes and textures (the simulator's start-up); not cached.
+void BM_WorldLoad(benchmark::State& state, const char* world) {
+  const std::string dir = worldsDir(), file = worldFilePath(world, dir);
+  if (!std::filesystem::exists(file)) {
+    state.SkipWithError(("AWS worlds missing: no " + file + " (set EXPLORB_DATA_DIR to the folder holding worlds/)").c_str());
+    return;
+  }
+  WorldLoadOptions options;
+  options.dataDir = dir;
+  for (auto _ : state) {
+    auto loaded = loadWorld(world, options);
+    if (auto* e = std::get_if<std::string>(&loaded)) {
+      state.SkipWithError(("cannot load " + std::string(world) + ": " + *e).c_str());
+      return;
+    }
+    benchmark::DoNotOptimize(loaded);
+  }
+}
+BENCHMARK_CAPTURE(BM_WorldLoad, House, "house")->Unit(benchmark::kSecond)->Iterations(2);
+BENCHMARK_CAPTURE(BM_WorldLoad, Bookstore, "bookstore")->Unit(benchmark::kSecond)->Iterations(2);
+
 // Fixed iteration counts, whole sweeps over the poses, so every pose weighs the same (a time-based
 // count would stop part-way through the list): 2 sweeps of frames, 100 of scans.
 constexpr int kPoses = kPositions * kYaws;
