@@ -8,7 +8,7 @@ add_library(explorb_rt_time STATIC time/Clock.cpp)
 target_include_directories(explorb_rt_time PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(explorb_rt_time PRIVATE explorb_warnings)
 
-add_library(explorb_rt_budget STATIC budget/TaskStats.cpp)
+add_library(explorb_rt_budget STATIC budget/TaskStats.cpp budget/StallWitness.cpp)
 target_link_libraries(explorb_rt_budget PUBLIC explorb_rt_time PRIVATE explorb_warnings)
 
 add_library(explorb_rt_startup STATIC startup/Startup.cpp)

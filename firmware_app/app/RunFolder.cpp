@@ -50,7 +50,15 @@ std::string timingJson(const rt::Scheduler& s) {
            std::to_string(st.skippedReleases) + ", \"jitter_p99_ms\": " + ms(st.p99AbsJitter) + "}" +
            (i + 1 < s.taskCount() ? ",\n" : "\n");
   }
-  return out + "  ]\n}\n";
+  out += "  ]";
+  if (const rt::StallWitness* w = s.stallWitness(); w != nullptr) {
+    // Stalls of the whole machine seen by the witness; the misses they explain are in misses_preempted.
+    const rt::StallWitnessCounters c = w->counters();
+    out += ",\n  \"machine_stalls\": {\"count\": " + std::to_string(c.stalls) + ", \"longest_ms\": " + ms(c.longestStall) +
+           ", \"total_ms\": " + ms(c.stalledTotal) + ", \"misses_explained\": " + std::to_string(c.missesExplained) +
+           ", \"wakeups\": " + std::to_string(c.wakeups) + "}";
+  }
+  return out + "\n}\n";
 }
 
 std::string number(double v) {

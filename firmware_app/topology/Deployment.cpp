@@ -51,6 +51,7 @@ std::string Deployment::start() {
     return "the task table lacks a task the deployment binds";
   }
   scheduler_->setOverrunHook({&Deployment::onOverrun, this});
+  if (!scheduler_->enableStallWitness(table::kStallWitness)) return "the stall witness could not be set up";
   std::string err = scheduler_->start();
   startedAt_ = rt::monotonicNow();
   return err;

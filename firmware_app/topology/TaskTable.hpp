@@ -6,6 +6,7 @@
 // Later issues add their tasks here (SPEC section 3 lists them with their budgets).
 #include <cstddef>
 
+#include "realtime/budget/StallWitness.hpp"
 #include "realtime/sched/Task.hpp"
 #include "realtime/time/Time.hpp"
 
@@ -49,6 +50,11 @@ inline constexpr rt::TaskSpec kTasks[] = {
     {"demo_producer",    "wq:rate_ctrl",   Trigger::Periodic, 10 * kNanosPerMilli,  1 * kNanosPerMilli,  10},
     {"demo_consumer",    "wq:lp_default",  Trigger::Data,     0,                    5 * kNanosPerMilli,  10},
 };
+
+// The stall witness's thread (realtime/budget/StallWitness.hpp), above every worker: wakes every
+// 2 ms; a wake-up over 1 ms late that its own run delay does not explain is the machine standing
+// still, and a deadline miss that such stalls cover (seen within 200 ms) is counted preempted.
+inline constexpr rt::StallWitnessSpec kStallWitness{99, 2 * kNanosPerMilli, kNanosPerMilli, 200 * kNanosPerMilli};
 
 // Queues and pools joining the tasks: capacity and drop policy.
 struct QueueSpec {

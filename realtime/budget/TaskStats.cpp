@@ -36,6 +36,24 @@ void TaskStats::recordSkipped(std::uint64_t releases) noexcept {
   endWrite();
 }
 
+void TaskStats::recordUnexplainedMiss(const MissInterval& miss) noexcept {
+  const std::uint32_t tail = pendingTail_.load(std::memory_order_relaxed);
+  if (tail - pendingHead_.load(std::memory_order_acquire) == kPendingMisses) return;
+  pending_[tail % kPendingMisses] = miss;
+  pendingTail_.store(tail + 1, std::memory_order_release);
+}
+
+bool TaskStats::peekUnexplainedMiss(MissInterval& out) const noexcept {
+  const std::uint32_t head = pendingHead_.load(std::memory_order_relaxed);
+  if (head == pendingTail_.load(std::memory_order_acquire)) return false;
+  out = pending_[head % kPendingMisses];
+  return true;
+}
+
+void TaskStats::popUnexplainedMiss() noexcept {
+  pendingHead_.store(pendingHead_.load(std::memory_order_relaxed) + 1, std::memory_order_release);
+}
+
 TaskStatsSnapshot TaskStats::snapshot() const noexcept {
   TaskStatsSnapshot out;
   out.consistent = false;
@@ -49,7 +67,7 @@ TaskStatsSnapshot TaskStats::snapshot() const noexcept {
     out.maxExec = get(maxExec_);
     out.budgetOverruns = get(budgetOverruns_);
     out.deadlineMisses = get(deadlineMisses_);
-    out.preemptedMisses = get(preemptedMisses_);
+    out.preemptedMisses = get(preemptedMisses_) + get(stalledMisses_);
     out.skippedReleases = get(skippedReleases_);
     out.lastJitter = get(lastJitter_);
     out.minJitter = get(minJitter_);

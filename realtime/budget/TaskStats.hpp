@@ -6,7 +6,9 @@
 // Written by exactly one thread (the worker that runs the task); readable by any thread at any time
 // without locks. snapshot() uses a sequence counter so the scalar fields it returns belong to the
 // same run; the percentiles come from histograms and are within 6.25 % (see Histogram).
+#include <array>
 #include <atomic>
+#include <cstddef>
 #include <cstdint>
 
 #include "realtime/budget/Histogram.hpp"
@@ -25,7 +27,9 @@ struct TaskStatsSnapshot {
   std::uint64_t deadlineMisses{0};   // periodic runs that ended after their deadline
   std::uint64_t preemptedMisses{0};  // of those, runs whose own CPU time, from when their worker was
                                      // free for them, would have ended in time: the thread was held off
-                                     // its CPU or woken late (a VM's host, a higher priority)
+                                     // its CPU or woken late (a higher priority, the OS), or that a
+                                     // machine stall made late (StallWitness: a VM's host holding the
+                                     // vCPUs, which the guest charges to the running thread's CPU time)
   std::uint64_t skippedReleases{0};  // periodic releases dropped by the skip overrun policy
   Nanos lastJitter{0};               // start - due release (periodic) or start - trigger (data)
   Nanos minJitter{0};
@@ -35,11 +39,29 @@ struct TaskStatsSnapshot {
   bool consistent{true};             // false if the writer kept racing the reader (fields may mix runs)
 };
 
+// A deadline miss the worker could not explain by its run's own CPU time (monotonic clock): the
+// interval from when the worker was free for the run to its end, and by how much it ended late.
+struct MissInterval {
+  Nanos begin{0};
+  Nanos end{0};
+  Nanos overshoot{0};  // end - deadline
+};
+
 class TaskStats {
  public:
+  static constexpr std::size_t kPendingMisses = 8;
+
   // Writer side: one completed run.
   void recordRun(Nanos exec, Nanos jitter, bool overBudget, bool missedDeadline, bool preempted = false) noexcept;
   void recordSkipped(std::uint64_t releases) noexcept;
+  // Writer side: a miss for the stall witness to look at (dropped, and stays a miss, when 8 wait).
+  void recordUnexplainedMiss(const MissInterval& miss) noexcept;
+
+  // Stall-witness side (one thread): the oldest miss waiting, without taking it; taking it; and
+  // counting it preempted after all (a machine stall made it late).
+  [[nodiscard]] bool peekUnexplainedMiss(MissInterval& out) const noexcept;
+  void popUnexplainedMiss() noexcept;
+  void explainMiss() noexcept { stalledMisses_.store(stalledMisses_.load(std::memory_order_relaxed) + 1, std::memory_order_release); }
 
   // Reader side.
   [[nodiscard]] TaskStatsSnapshot snapshot() const noexcept;
@@ -73,6 +95,10 @@ class TaskStats {
   std::atomic<std::uint64_t> deadlineMisses_{0};
   std::atomic<std::uint64_t> preemptedMisses_{0};
   std::atomic<std::uint64_t> skippedReleases_{0};
+  std::atomic<std::uint64_t> stalledMisses_{0};  // written by the stall witness only
+  // Single-producer (the worker) single-consumer (the witness) ring of unexplained misses.
+  std::array<MissInterval, kPendingMisses> pending_{};
+  std::atomic<std::uint32_t> pendingHead_{0}, pendingTail_{0};
   std::atomic<Nanos> lastJitter_{0};
   std::atomic<Nanos> minJitter_{0};
   std::atomic<Nanos> maxJitter_{0};

@@ -1,8 +1,11 @@
 #include "realtime/sched/Scheduler.hpp"
 
+#include <fcntl.h>
 #include <sys/syscall.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <cstdlib>
 #include <cstring>
 #include <thread>
 
@@ -109,6 +112,7 @@ std::vector<Scheduler::WorkerReport> Scheduler::workerReports() const {
     const Worker& worker = workerState_[w];
     if (worker.ready.load(std::memory_order_acquire)) out.push_back({worker.spec->name, worker.steps});
   }
+  if (witnessState_.ready.load(std::memory_order_acquire)) out.push_back({witnessWorker_.name, witnessState_.steps});
   return out;
 }
 
@@ -131,24 +135,21 @@ std::string Scheduler::start() {
 
   for (std::size_t w = 0; w < workers_.size(); ++w) {
     Worker& worker = workerState_[w];
-    pthread_attr_t attr;
-    pthread_attr_init(&attr);
-    int err = pthread_attr_setstacksize(&attr, worker.spec->stackBytes);
-    if (err == 0) err = pthread_create(&worker.thread, &attr, &Scheduler::threadMain, &worker);
-    pthread_attr_destroy(&attr);
-    if (err != 0) {
+    if (std::string e = startThread(worker, worker.spec->name, &Scheduler::threadMain, &worker); !e.empty()) {
       stop();
-      return "could not create worker thread '" + std::string(worker.spec->name) +
-             "': " + std::strerror(err);
+      return e;
     }
-    worker.running = true;
-    // Thread names are limited to 15 characters.
-    std::string shortName(worker.spec->name.substr(0, 15));
-    pthread_setname_np(worker.thread, shortName.c_str());
+  }
+  if (witness_ != nullptr) {
+    if (std::string e = startThread(witnessState_, witnessWorker_.name, &Scheduler::witnessMain, this); !e.empty()) {
+      stop();
+      return e;
+    }
   }
   for (std::size_t w = 0; w < workers_.size(); ++w) {
     while (!workerState_[w].ready.load(std::memory_order_acquire)) std::this_thread::yield();
   }
+  while (witness_ != nullptr && !witnessState_.ready.load(std::memory_order_acquire)) std::this_thread::yield();
   // Every worker is ready: release the first periods together, a millisecond from now.
   const Nanos t0 = trigger_.now() + kNanosPerMilli;
   for (auto& q : queues_) q->start(t0);
@@ -158,7 +159,35 @@ std::string Scheduler::start() {
   return {};
 }
 
+std::string Scheduler::startThread(Worker& worker, std::string_view name, void* (*main)(void*) noexcept, void* arg) {
+  pthread_attr_t attr;
+  pthread_attr_init(&attr);
+  int err = pthread_attr_setstacksize(&attr, worker.spec->stackBytes);
+  if (err == 0) err = pthread_create(&worker.thread, &attr, main, arg);
+  pthread_attr_destroy(&attr);
+  if (err != 0) return "could not create thread '" + std::string(name) + "': " + std::strerror(err);
+  worker.running = true;
+  // Thread names are limited to 15 characters.
+  const std::string shortName(name.substr(0, 15));
+  pthread_setname_np(worker.thread, shortName.c_str());
+  return {};
+}
+
+bool Scheduler::enableStallWitness(const StallWitnessSpec& spec) {
+  if (started_ || !errors_.empty() || !trigger_.isMonotonic() || spec.period <= 0) return false;
+  witness_ = std::make_unique<StallWitness>(std::span<TaskStats>(stats_.get(), tasks_.size()), spec);
+  witnessWorker_ = {"stall_witness", spec.priority, -1, 64 * 1024};
+  witnessState_.spec = &witnessWorker_;
+  return true;
+}
+
 void Scheduler::stop() noexcept {
+  witnessStop_.store(true, std::memory_order_release);
+  if (witnessState_.running) {
+    witnessState_.wake.notify();
+    pthread_join(witnessState_.thread, nullptr);
+    witnessState_.running = false;
+  }
   for (auto& q : queues_) q->requestStop();
   go_.store(true, std::memory_order_release);  // a worker still waiting to go sees the stop
   for (std::size_t w = 0; w < workers_.size() && w < kMaxWorkers; ++w) {
@@ -168,6 +197,54 @@ void Scheduler::stop() noexcept {
     pthread_join(worker.thread, nullptr);
     worker.running = false;
   }
+}
+
+namespace {
+
+// The calling thread's run delay (ns it waited runnable) from /proc/thread-self/schedstat
+// ("<run ns> <run delay ns> <timeslices>"); 0 when the file is not there.
+Nanos runDelay(int fd) noexcept {
+  if (fd < 0) return 0;
+  char text[96];
+  const ssize_t n = pread(fd, text, sizeof text - 1, 0);
+  if (n <= 0) return 0;
+  text[n] = '\0';
+  char* rest = nullptr;
+  std::strtoll(text, &rest, 10);
+  return static_cast<Nanos>(std::strtoll(rest, nullptr, 10));
+}
+
+}  // namespace
+
+void* Scheduler::witnessMain(void* arg) noexcept {
+  auto& s = *static_cast<Scheduler*>(arg);
+  Worker& self = s.witnessState_;
+  self.tid.store(static_cast<pid_t>(syscall(SYS_gettid)), std::memory_order_release);
+  const int fd = open("/proc/thread-self/schedstat", O_RDONLY | O_CLOEXEC);
+  try {
+    self.steps.push_back(setRealtimePriority(self.spec->priority));
+    self.steps.push_back(fd >= 0 ? StepResult{"run delay", true, "read from /proc/thread-self/schedstat: the guest's own "
+                                                               "scheduling delays are not taken for stalls"}
+                                 : StepResult{"run delay", false, "no /proc/thread-self/schedstat: a late wake-up the "
+                                                                "guest caused may be taken for a stall"});
+  } catch (...) {
+  }
+  self.ready.store(true, std::memory_order_release);
+  StallWitness& witness = *s.witness_;
+  const Nanos period = witness.spec().period;
+  Nanos delay = runDelay(fd);
+  Nanos due = monotonicNow() + period;
+  while (!s.witnessStop_.load(std::memory_order_acquire)) {
+    self.wake.waitUntil(due);
+    const Nanos woke = monotonicNow();
+    const Nanos nowDelay = runDelay(fd);
+    witness.observe(due, woke, nowDelay - delay);
+    witness.sweep(woke);
+    delay = nowDelay;
+    due = std::max(due + period, woke + period / 2);
+  }
+  if (fd >= 0) close(fd);
+  return nullptr;
 }
 
 void* Scheduler::threadMain(void* arg) noexcept {

@@ -8,6 +8,8 @@
 // queue, sleep to the next absolute deadline or until a data trigger wakes it.
 // Running: notifier(task) hands producers a TaskNotifier; stats(task) is readable at any time.
 // stop() asks every worker to finish its current run and joins them.
+// With enableStallWitness() (before start()), start() also creates the stall witness's thread
+// (StallWitness.hpp): it counts deadline misses a stall of the whole machine caused as preempted.
 #include <pthread.h>
 
 #include <array>
@@ -21,6 +23,7 @@
 #include <sys/types.h>
 #include <vector>
 
+#include "realtime/budget/StallWitness.hpp"
 #include "realtime/budget/TaskStats.hpp"
 #include "realtime/sched/Task.hpp"
 #include "realtime/sched/WakeEvent.hpp"
@@ -72,6 +75,8 @@ class Scheduler {
   // Start-up only. bind() returns false for an unknown task name.
   [[nodiscard]] bool bind(std::string_view task, Runnable& body);
   void setOverrunHook(OverrunHook hook) noexcept;
+  // Start-up only, monotonic trigger clock only (stalls are seen on the monotonic clock).
+  [[nodiscard]] bool enableStallWitness(const StallWitnessSpec& spec);
   // Creates the worker threads and waits until each has run its start-up steps. Returns an error
   // text (empty on success): table errors, unbound tasks, or a thread the OS would not create.
   [[nodiscard]] std::string start();
@@ -94,7 +99,10 @@ class Scheduler {
     }
     return false;
   }
-  // Start-up step results of every worker (after start()).
+  // The stall witness (null unless enabled): its counters are readable at any time.
+  [[nodiscard]] const StallWitness* stallWitness() const noexcept { return witness_.get(); }
+  [[nodiscard]] pid_t stallWitnessThreadId() const noexcept { return witnessState_.tid.load(std::memory_order_acquire); }
+  // Start-up step results of every worker and of the stall witness (after start()).
   [[nodiscard]] std::vector<WorkerReport> workerReports() const;
 
  private:
@@ -110,6 +118,8 @@ class Scheduler {
     std::atomic<bool>* go{nullptr};
   };
   static void* threadMain(void* arg) noexcept;
+  static void* witnessMain(void* arg) noexcept;
+  std::string startThread(Worker& worker, std::string_view name, void* (*main)(void*) noexcept, void* arg);
   static void wakeAll(void* self) noexcept;
 
   std::span<const WorkerSpec> workers_;
@@ -117,6 +127,10 @@ class Scheduler {
   Clock& trigger_;
   std::vector<std::string> errors_;
   std::array<Worker, kMaxWorkers> workerState_{};
+  std::unique_ptr<StallWitness> witness_;
+  WorkerSpec witnessWorker_{};
+  Worker witnessState_{};
+  std::atomic<bool> witnessStop_{false};
   std::vector<std::unique_ptr<WorkQueue>> queues_;
   std::unique_ptr<TaskStats[]> stats_;
   std::array<Runnable*, kMaxTasks> bodies_{};

@@ -101,6 +101,10 @@ void WorkQueue::run(Entry& e, Nanos now) noexcept {
   const bool preempted = missed && (free - release) + cpu <= spec.period;
   busyUntil_ = end;
   e.stats->recordRun(exec, lateness, overBudget, missed, preempted);
+  // Left for the stall witness, which may see that the machine itself stood still (monotonic only).
+  if (missed && !preempted && realClock && trigger_.isMonotonic()) {
+    e.stats->recordUnexplainedMiss({free, end, end - (release + spec.period)});
+  }
   if (overBudget && hook_.fn != nullptr) hook_.fn(hook_.context, spec, exec);
 }
 

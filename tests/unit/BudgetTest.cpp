@@ -2,11 +2,13 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <random>
 #include <thread>
 #include <vector>
 
 #include "realtime/budget/Histogram.hpp"
+#include "realtime/budget/StallWitness.hpp"
 #include "realtime/budget/TaskStats.hpp"
 
 namespace explorb::rt {
@@ -106,6 +108,78 @@ TEST(TaskStats, ConcurrentReaderSeesConsistentSnapshots) {
   EXPECT_GT(consistentReads, 0u);
   EXPECT_TRUE(s.snapshot().consistent);
   EXPECT_EQ(s.snapshot().runs, static_cast<std::uint64_t>(kRuns));
+}
+
+
+// The stall witness: a miss the machine's stall made late is counted preempted; one the stall
+// cannot account for, or one no stall overlaps, stays a miss of its own.
+constexpr Nanos kMs = kNanosPerMilli;
+
+// A motor_control-like run of 10 ms period, released at `release`: it was free at the release and
+// ended `late` ms after its deadline. Records the miss the way WorkQueue does.
+void recordMiss(TaskStats& s, Nanos release, Nanos late) {
+  s.recordRun(10 * kMs + late, 0, true, true, false);
+  s.recordUnexplainedMiss({release, release + 10 * kMs + late, late});
+}
+
+TEST(StallWitness, AMissAStallCoversIsPreemptedOneItCannotCoverStaysItsOwn) {
+  std::array<TaskStats, 2> stats;
+  StallWitness w(stats, StallWitnessSpec{});
+  const Nanos t0 = 1'000 * kMs;
+  // The machine stood still from t0 + 1 ms to t0 + 13 ms: the witness, due at t0 + 2 ms, ran at 13.
+  w.observe(t0 + 2 * kMs, t0 + 13 * kMs, 0);
+  recordMiss(stats[0], t0, 2 * kMs);   // 2 ms late, 11 ms of it stalled
+  recordMiss(stats[1], t0, 40 * kMs);  // 40 ms late: the stall explains 11 of them
+  w.sweep(t0 + 60 * kMs);
+  EXPECT_EQ(stats[0].snapshot().preemptedMisses, 1u);
+  EXPECT_EQ(stats[1].snapshot().preemptedMisses, 0u) << "waits for a stall that may still be seen";
+  w.sweep(t0 + 400 * kMs);
+  EXPECT_EQ(stats[1].snapshot().preemptedMisses, 0u);
+  EXPECT_EQ(stats[1].snapshot().deadlineMisses, 1u);
+  MissInterval left;
+  EXPECT_FALSE(stats[1].peekUnexplainedMiss(left)) << "given up after settle";
+  const StallWitnessCounters c = w.counters();
+  EXPECT_EQ(c.stalls, 1u);
+  EXPECT_EQ(c.longestStall, 11 * kMs);
+  EXPECT_EQ(c.missesExplained, 1u);
+}
+
+TEST(StallWitness, AMissRecordedBeforeTheStallIsSeenWaitsForIt) {
+  std::array<TaskStats, 1> stats;
+  StallWitness w(stats, StallWitnessSpec{});
+  const Nanos t0 = 5'000 * kMs;
+  recordMiss(stats[0], t0, 3 * kMs);
+  w.observe(t0 - 2 * kMs, t0 - 2 * kMs, 0);  // on time: no stall
+  w.sweep(t0 + 14 * kMs);
+  EXPECT_EQ(stats[0].snapshot().preemptedMisses, 0u);
+  w.observe(t0 + 1 * kMs, t0 + 12 * kMs, 0);  // the witness ran after the task had recorded its miss
+  w.sweep(t0 + 12 * kMs);
+  EXPECT_EQ(stats[0].snapshot().preemptedMisses, 1u);
+}
+
+TEST(StallWitness, ALateWakeUpTheGuestCausedIsNoStall) {
+  std::array<TaskStats, 1> stats;
+  StallWitness w(stats, StallWitnessSpec{});
+  const Nanos t0 = 9'000 * kMs;
+  w.observe(t0, t0 + 12 * kMs, 11'500'000);  // 12 ms late, 11.5 ms of it waiting runnable
+  w.observe(t0 + 20 * kMs, t0 + 20 * kMs + 900'000, 0);  // 0.9 ms late: under the threshold
+  recordMiss(stats[0], t0, 2 * kMs);
+  w.sweep(t0 + 500 * kMs);
+  EXPECT_EQ(w.counters().stalls, 0u);
+  EXPECT_EQ(w.counters().wakeups, 2u);
+  EXPECT_EQ(stats[0].snapshot().preemptedMisses, 0u);
+}
+
+TEST(StallWitness, OnlyEightMissesWaitAndTheRestStayMisses) {
+  std::array<TaskStats, 1> stats;
+  StallWitness w(stats, StallWitnessSpec{});
+  const Nanos t0 = 2'000 * kMs;
+  for (int i = 0; i < 12; ++i) recordMiss(stats[0], t0, kMs);
+  w.observe(t0 + kMs, t0 + 12 * kMs, 0);
+  w.sweep(t0 + 12 * kMs);
+  const TaskStatsSnapshot snap = stats[0].snapshot();
+  EXPECT_EQ(snap.deadlineMisses, 12u);
+  EXPECT_EQ(snap.preemptedMisses, TaskStats::kPendingMisses);
 }
 
 }  // namespace

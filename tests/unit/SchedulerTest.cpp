@@ -112,6 +112,7 @@ TEST(Scheduler, FollowsASimulationClock) {
   Scheduler s(kOneWorker, tasks, sim);
   CountingTask tick;
   ASSERT_TRUE(s.bind("sim_tick", tick));
+  EXPECT_FALSE(s.enableStallWitness(StallWitnessSpec{})) << "stalls are seen on the monotonic clock only";
   ASSERT_EQ(s.start(), "");
   // Wall time passes but sim time does not: the task stays at its first release.
   std::this_thread::sleep_for(std::chrono::milliseconds(50));
@@ -142,10 +143,13 @@ TEST(Scheduler, NoHeapAllocationOnWorkersAfterStartUp) {
   ASSERT_TRUE(s.bind("fast", fast));
   ASSERT_TRUE(s.bind("drain", drain));
   const TaskNotifier notify = s.notifier("drain");
+  ASSERT_TRUE(s.enableStallWitness(StallWitnessSpec{0, 2 * kMs, kMs, 200 * kMs}));
   ASSERT_EQ(s.start(), "");
   std::this_thread::sleep_for(std::chrono::milliseconds(50));  // past start-up
   const std::uint64_t before0 = test::allocationsOfThread(s.workerThreadId(0));
   const std::uint64_t before1 = test::allocationsOfThread(s.workerThreadId(1));
+  const std::uint64_t beforeWitness = test::allocationsOfThread(s.stallWitnessThreadId());
+  const std::uint64_t wakeups = s.stallWitness()->counters().wakeups;
   {
     test::AllocationScope producer;
     for (int i = 0; i < 2000; ++i) {
@@ -164,6 +168,10 @@ TEST(Scheduler, NoHeapAllocationOnWorkersAfterStartUp) {
   }
   EXPECT_EQ(test::allocationsOfThread(s.workerThreadId(0)), before0);
   EXPECT_EQ(test::allocationsOfThread(s.workerThreadId(1)), before1);
+  EXPECT_EQ(test::allocationsOfThread(s.stallWitnessThreadId()), beforeWitness);
+  EXPECT_GT(s.stallWitness()->counters().wakeups, wakeups + 20) << "the witness wakes every 2 ms";
+  ASSERT_EQ(s.workerReports().size(), 3u);
+  EXPECT_EQ(s.workerReports()[2].worker, "stall_witness");
   s.stop();
 }
 

@@ -227,6 +227,14 @@ TEST(WorkQueueRealClock, AMissWhileTheThreadWasOffItsCpuIsCountedAsPreempted) {
   snap = stats.snapshot();
   EXPECT_EQ(snap.deadlineMisses, 2u);
   EXPECT_EQ(snap.preemptedMisses, 1u) << "a run that computed past its deadline missed it itself";
+  // Only that miss waits for the stall witness: from its release to its end, about 5 ms late.
+  MissInterval miss;
+  ASSERT_TRUE(stats.peekUnexplainedMiss(miss));
+  EXPECT_GE(miss.end - miss.begin, 15 * kMs);
+  EXPECT_GE(miss.overshoot, 5 * kMs);
+  EXPECT_LT(miss.overshoot, miss.end - miss.begin);
+  stats.popUnexplainedMiss();
+  EXPECT_FALSE(stats.peekUnexplainedMiss(miss));
 }
 
 // Computes `ms` of its thread's CPU time on every run (not of wall time: on a loaded machine the
