@@ -19,6 +19,9 @@ int livePoints(const slam::MapSnapshot& map) {
 
 PoseGraph IncrementalExtractor::extract(std::shared_ptr<const slam::MapSnapshot> map) {
   edgesRecomputed_ = 0;
+  pointsRecomputed_ = 0;
+  lastFull_ = false;
+  fresh_ = true;
   if (!map || !ordered(*map)) {  // the caches need vertex order = id order: the reference instead
     reset();
     lastFull_ = true;
@@ -29,36 +32,18 @@ PoseGraph IncrementalExtractor::extract(std::shared_ptr<const slam::MapSnapshot>
     return g;
   }
   indexKeyframes(*map, vertexNow_);
-  bool full = !previous_ || sinceFull_ + 1 >= o_.fullRebuildEvery;
-  if (!full) {
-    markChangedKeyframes(*previous_, *map);
-    const std::vector<slam::MapSnapshot::PointView>& before = previous_->points;
-    const std::vector<slam::MapSnapshot::PointView>& now = map->points;
-    changedPoints_.clear();
-    int live = 0;
-    for (std::size_t p = 0; p < std::max(before.size(), now.size()); ++p) {
-      const slam::MapSnapshot::PointView* b = p < before.size() ? &before[p] : nullptr;
-      const slam::MapSnapshot::PointView* n = p < now.size() ? &now[p] : nullptr;
-      live += n != nullptr && n->count != 0 ? 1 : 0;
-      if (pointChanged(*previous_, b, *map, n)) changedPoints_.push_back(p);
-    }
-    full = static_cast<double>(changedPoints_.size()) > o_.fullRebuildFraction * live;
+  if (!rebuilding() && (!previous_ || sinceFull_ >= o_.fullRebuildEvery)) startBuild(map);
+  if (rebuilding()) continueBuild();
+  if (previous_ && !catchUp(*map)) {  // most points changed: the table is of no use, rebuild it
+    previous_.reset();
+    startBuild(map);
+    continueBuild();
+    if (previous_ && !catchUp(*map)) previous_.reset();  // cannot happen: the rebuild is of `map`
   }
-  if (full) {
-    rebuild(*map);
-    sinceFull_ = 0;
-  } else {
-    // All old terms out first, against the previous snapshot's keyframes, then the new ones in.
-    for (const std::size_t p : changedPoints_) {
-      if (p < previous_->points.size()) addTerm(*previous_, vertexBefore_, previous_->points[p], false);
-    }
-    for (const std::size_t p : changedPoints_) {
-      if (p < map->points.size()) addTerm(*map, vertexNow_, map->points[p], true);
-    }
-    pointsRecomputed_ = static_cast<int>(changedPoints_.size());
-    ++sinceFull_;
+  if (!previous_) {
+    fresh_ = false;
+    return {};
   }
-  lastFull_ = full;
   PoseGraph g = edges(*map);
   previous_ = std::move(map);
   std::swap(vertexBefore_, vertexNow_);
@@ -67,8 +52,62 @@ PoseGraph IncrementalExtractor::extract(std::shared_ptr<const slam::MapSnapshot>
 
 void IncrementalExtractor::reset() {
   previous_.reset();
+  buildTarget_.reset();
   vertexBefore_.clear();
   sinceFull_ = 0;
+}
+
+void IncrementalExtractor::startBuild(std::shared_ptr<const slam::MapSnapshot> map) {
+  buildTarget_ = std::move(map);
+  buildVertex_ = vertexNow_;
+  buildNext_ = 0;
+  for (std::vector<Pair>& row : buildPairs_) row.clear();  // keeps the rows' storage
+}
+
+// Adds the next slice of the rebuild's live points; once they are all in, its table replaces pairs_
+// and its snapshot becomes the reference (every edge stale: redone by edges()).
+void IncrementalExtractor::continueBuild() {
+  const std::vector<slam::MapSnapshot::PointView>& points = buildTarget_->points;
+  for (int added = 0; buildNext_ < points.size() && (o_.rebuildSlicePoints <= 0 || added < o_.rebuildSlicePoints); ++buildNext_) {
+    const slam::MapSnapshot::PointView& p = points[buildNext_];
+    if (p.count == 0) continue;
+    ++added;
+    ++pointsRecomputed_;
+    addTerm(*buildTarget_, buildVertex_, p, true, buildPairs_);
+  }
+  if (buildNext_ < points.size()) return;
+  pairs_.swap(buildPairs_);
+  previous_ = std::move(buildTarget_);
+  vertexBefore_ = buildVertex_;
+  sinceFull_ = 0;
+  lastFull_ = true;
+}
+
+// Brings pairs_ from previous_ to `map`: the changed points' old terms out (against the previous
+// snapshot's keyframes), their new ones in. False, and nothing done, when more than
+// fullRebuildFraction of the live points changed.
+bool IncrementalExtractor::catchUp(const slam::MapSnapshot& map) {
+  markChangedKeyframes(*previous_, map);
+  const std::vector<slam::MapSnapshot::PointView>& before = previous_->points;
+  const std::vector<slam::MapSnapshot::PointView>& now = map.points;
+  changedPoints_.clear();
+  int live = 0;
+  for (std::size_t p = 0; p < std::max(before.size(), now.size()); ++p) {
+    const slam::MapSnapshot::PointView* b = p < before.size() ? &before[p] : nullptr;
+    const slam::MapSnapshot::PointView* n = p < now.size() ? &now[p] : nullptr;
+    live += n != nullptr && n->count != 0 ? 1 : 0;
+    if (pointChanged(*previous_, b, map, n)) changedPoints_.push_back(p);
+  }
+  if (static_cast<double>(changedPoints_.size()) > o_.fullRebuildFraction * live) return false;
+  for (const std::size_t p : changedPoints_) {
+    if (p < before.size()) addTerm(*previous_, vertexBefore_, before[p], false, pairs_);
+  }
+  for (const std::size_t p : changedPoints_) {
+    if (p < now.size()) addTerm(map, vertexNow_, now[p], true, pairs_);
+  }
+  pointsRecomputed_ += static_cast<int>(changedPoints_.size());
+  ++sinceFull_;
+  return true;
 }
 
 const Mat6* IncrementalExtractor::block(int a, int b, int* shared) const {
@@ -129,7 +168,7 @@ bool IncrementalExtractor::pointChanged(const slam::MapSnapshot& mapBefore, cons
 // full rebuild gives the reference's blocks bit for bit): Hpp and each observer's H_cp from the
 // reprojection Jacobians, the point marginalised if Hpp is positive definite.
 void IncrementalExtractor::addTerm(const slam::MapSnapshot& map, const std::vector<int>& vertexById,
-                                   const slam::MapSnapshot::PointView& p, bool add) {
+                                   const slam::MapSnapshot::PointView& p, bool add, PairTable& table) {
   if (p.count < 2) return;
   observers_.clear();
   slam::Mat3 Hpp = slam::Mat3::Zero();
@@ -150,16 +189,16 @@ void IncrementalExtractor::addTerm(const slam::MapSnapshot& map, const std::vect
   for (Observer& s : observers_) s.HppInvHpc = ldlt.solve(s.Hcp.transpose());
   for (const Observer& a : observers_) {
     for (const Observer& b : observers_) {
-      if (b.id > a.id) accumulate(a, b, add);
+      if (b.id > a.id) accumulate(a, b, add, table);
     }
   }
 }
 
 // Block (a, b) += or -= the point's -H_ap Hpp^-1 H_pb; a pair no point shares any more is dropped
 // (its block is zero up to rounding).
-void IncrementalExtractor::accumulate(const Observer& a, const Observer& b, bool add) {
-  if (static_cast<std::size_t>(a.id) >= pairs_.size()) pairs_.resize(static_cast<std::size_t>(a.id) + 1);
-  std::vector<Pair>& row = pairs_[static_cast<std::size_t>(a.id)];
+void IncrementalExtractor::accumulate(const Observer& a, const Observer& b, bool add, PairTable& table) {
+  if (static_cast<std::size_t>(a.id) >= table.size()) table.resize(static_cast<std::size_t>(a.id) + 1);
+  std::vector<Pair>& row = table[static_cast<std::size_t>(a.id)];
   auto it = std::lower_bound(row.begin(), row.end(), b.id, [](const Pair& q, int id) { return q.b < id; });
   if (it == row.end() || it->b != b.id) {
     it = row.insert(it, Pair{});
@@ -174,18 +213,6 @@ void IncrementalExtractor::accumulate(const Observer& a, const Observer& b, bool
   }
   it->stale = true;
   if (it->shared <= 0) row.erase(it);
-}
-
-void IncrementalExtractor::rebuild(const slam::MapSnapshot& map) {
-  for (std::vector<Pair>& row : pairs_) row.clear();  // keeps the rows' storage
-  keyframeChanged_.clear();
-  int live = 0;
-  for (const slam::MapSnapshot::PointView& p : map.points) {
-    if (p.count == 0) continue;
-    ++live;
-    addTerm(map, vertexNow_, p, true);
-  }
-  pointsRecomputed_ = live;
 }
 
 // The graph from the pair table: vertices in the snapshot's order, edges by (from, to) as

@@ -12,12 +12,19 @@
 // below minShared: a pair may reach it later), and redoes an edge's eigen-decomposition and weight
 // only when its block or one of its two poses changed.
 //
-// A full rebuild (every term from scratch, the pair table refilled) instead:
+// A full rebuild (every term from scratch, into a pair table of its own) instead:
 //   - on the first run, and after reset();
 //   - when more than `fullRebuildFraction` of the points changed (a loop closure or a global BA
 //     moves everything: subtracting and adding every term would cost twice a rebuild);
 //   - every `fullRebuildEvery`-th run, which bounds the drift of adding and subtracting terms in
 //     floating point.
+// A rebuild takes `rebuildSlicePoints` points of its snapshot a run (0: all in the run that starts
+// it), so that no run pays for the whole map (graph_extraction's 100 ms budget on a 1,500-keyframe
+// map). While the periodic rebuild is under way, the table it replaces keeps serving, updated
+// incrementally; when the rebuilt table is whole it replaces that one and is brought from its
+// (older) snapshot to the newest like any run. After a loop or a global BA the old table is of no
+// use: until the rebuild is whole, extract() returns no graph (lastWasFresh() false) and the caller
+// keeps the last one it had.
 // Caches are keyed by keyframe id (stable across snapshots; vertex indices are the snapshot's order
 // and shift when a keyframe is culled) and map point id (the snapshot's point index). The snapshot's
 // keyframes must come by increasing, non-negative id (takeSnapshot's order, so that vertex order and
@@ -37,6 +44,7 @@ struct IncrementalOptions {
   ExtractionOptions extraction;
   double fullRebuildFraction{0.5};  // of the live points changed
   int fullRebuildEvery{200};        // runs (1: always a full rebuild): at 2 Hz, every 100 s, well under 1 % of runs
+  int rebuildSlicePoints{0};        // live points of a rebuild per run; 0: a rebuild is done in the run that starts it
 };
 
 class IncrementalExtractor {
@@ -44,16 +52,20 @@ class IncrementalExtractor {
   IncrementalExtractor(const slam::RgbdCamera& cam, std::vector<float> invSigma2, IncrementalOptions o = {})
       : cam_(cam), invSigma2_(std::move(invSigma2)), o_(o) {}
 
-  // The pose graph of `map`; keeps `map` as the reference for the next call.
+  // The pose graph of `map`; keeps `map` as the reference for the next call. Empty, and
+  // lastWasFresh() false, while a rebuild after a loop or a global BA is not yet whole.
   [[nodiscard]] PoseGraph extract(std::shared_ptr<const slam::MapSnapshot> map);
   void reset();  // forget the previous snapshot: the next extract() rebuilds
 
   // The last extract(): the points whose term was computed (all live ones on a full rebuild, the
-  // changed ones otherwise, each subtracted and added again), edges whose information was
-  // recomputed, and whether it was a full rebuild.
+  // changed ones otherwise, each subtracted and added again, plus a rebuild's slice), edges whose
+  // information was recomputed, whether a rebuild was completed, whether a graph was returned,
+  // and whether a rebuild is under way.
   [[nodiscard]] int pointsRecomputed() const noexcept { return pointsRecomputed_; }
   [[nodiscard]] int edgesRecomputed() const noexcept { return edgesRecomputed_; }
   [[nodiscard]] bool lastWasFullRebuild() const noexcept { return lastFull_; }
+  [[nodiscard]] bool lastWasFresh() const noexcept { return fresh_; }
+  [[nodiscard]] bool rebuilding() const noexcept { return buildTarget_ != nullptr; }
   // The accumulated block (a, b) of H_c' for keyframe ids a < b and its shared points (nullptr:
   // they share none), from the last extract(): what the tests compare with reducedCameraHessian.
   [[nodiscard]] const Mat6* block(int a, int b, int* shared = nullptr) const;
@@ -75,29 +87,38 @@ class IncrementalExtractor {
     Eigen::Matrix<double, 3, 6> HppInvHpc;  // Hpp^-1 Hcp^T
   };
 
+  using PairTable = std::vector<std::vector<Pair>>;  // by keyframe id a: its pairs with later keyframes, by b
+
   [[nodiscard]] static bool ordered(const slam::MapSnapshot& map);
   static void indexKeyframes(const slam::MapSnapshot& map, std::vector<int>& vertexById);
   void markChangedKeyframes(const slam::MapSnapshot& before, const slam::MapSnapshot& now);
   [[nodiscard]] bool pointChanged(const slam::MapSnapshot& mapBefore, const slam::MapSnapshot::PointView* before,
                                   const slam::MapSnapshot& mapNow, const slam::MapSnapshot::PointView* now) const;
-  void addTerm(const slam::MapSnapshot& map, const std::vector<int>& vertexById, const slam::MapSnapshot::PointView& p, bool add);
-  void accumulate(const Observer& a, const Observer& b, bool add);
+  void addTerm(const slam::MapSnapshot& map, const std::vector<int>& vertexById, const slam::MapSnapshot::PointView& p,
+               bool add, PairTable& table);
+  static void accumulate(const Observer& a, const Observer& b, bool add, PairTable& table);
   [[nodiscard]] bool changed(int id) const noexcept;
-  void rebuild(const slam::MapSnapshot& map);
+  void startBuild(std::shared_ptr<const slam::MapSnapshot> map);
+  void continueBuild();
+  [[nodiscard]] bool catchUp(const slam::MapSnapshot& map);
   [[nodiscard]] PoseGraph edges(const slam::MapSnapshot& map);
 
   slam::RgbdCamera cam_;
   std::vector<float> invSigma2_;
   IncrementalOptions o_;
-  std::shared_ptr<const slam::MapSnapshot> previous_;
+  std::shared_ptr<const slam::MapSnapshot> previous_;  // the snapshot pairs_ is of (null: pairs_ serves nothing)
   std::vector<int> vertexBefore_, vertexNow_;  // keyframe id -> vertex index in previous_ / the new snapshot, -1: none
   std::vector<char> keyframeChanged_;           // by id: moved, new or culled since previous_
-  std::vector<std::vector<Pair>> pairs_;        // by keyframe id a: its pairs with later keyframes, by b
+  PairTable pairs_;
+  std::shared_ptr<const slam::MapSnapshot> buildTarget_;  // the snapshot a rebuild is of (null: none under way)
+  std::vector<int> buildVertex_;                          // its keyframe index
+  PairTable buildPairs_;                                  // the rebuild's table, whole once buildNext_ reaches the end
+  std::size_t buildNext_{0};                              // the next of its points to add
   std::vector<std::size_t> changedPoints_;      // scratch
   std::vector<Observer> observers_;             // scratch
-  int sinceFull_{0};                            // incremental runs since the last full rebuild
+  int sinceFull_{0};                            // runs since the last full rebuild
   int pointsRecomputed_{0}, edgesRecomputed_{0};
-  bool lastFull_{false};
+  bool lastFull_{false}, fresh_{false};
 };
 
 }  // namespace explorb::graph

@@ -15,6 +15,7 @@ void GraphTask::run(const rt::TaskContext& ctx) noexcept {
   lastVersion_ = snapshot->version;
   auto scored = std::make_shared<ScoredGraph>();
   scored->graph = extractor_.extract(snapshot);
+  if (!extractor_.lastWasFresh()) return;  // a rebuild after a loop is under way: the last graph stands
   scored->mapVersion = snapshot->version;
   std::vector<graph::WeightedEdge> weighted;
   for (const graph::Edge& e : scored->graph.edges) {

@@ -40,7 +40,7 @@ class GraphTask final : public rt::Runnable {
   // and without one, `start`).
   GraphTask(slam::SnapshotChannel& snapshots, const slam::RgbdCamera& cam, std::vector<float> invSigma2,
             std::optional<dds::Writer<dds::PoseGraph>> writer, const nav::Pose2& start, rt::Mailbox<nav::Pose2>* origins)
-      : snapshots_(snapshots), extractor_(cam, std::move(invSigma2)), writer_(std::move(writer)), origin_(start),
+      : snapshots_(snapshots), extractor_(cam, std::move(invSigma2), extractorOptions()), writer_(std::move(writer)), origin_(start),
         origins_(origins) {}
   void run(const rt::TaskContext& ctx) noexcept override;
   [[nodiscard]] const GraphCounters& counters() const noexcept { return counters_; }
@@ -49,6 +49,13 @@ class GraphTask final : public rt::Runnable {
 
  private:
   void publish(const ScoredGraph& g, rt::Nanos now);
+  // A rebuild adds 20,000 points a run (about 40 ms; the bookstore's 1,500-keyframe map has 184k,
+  // whose rebuild in one run took 380 ms of the 100 ms budget).
+  static graph::IncrementalOptions extractorOptions() {
+    graph::IncrementalOptions o;
+    o.rebuildSlicePoints = 20'000;
+    return o;
+  }
 
   slam::SnapshotChannel& snapshots_;
   graph::IncrementalExtractor extractor_;  // holds the previous snapshot between runs

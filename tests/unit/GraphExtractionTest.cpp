@@ -331,6 +331,45 @@ TEST(IncrementalExtraction, RebuildsInFullEveryNthRun) {
   EXPECT_EQ(full, (std::vector<bool>{true, false, false, true, false, false, true}));
 }
 
+// graph_extraction's sliced rebuild: a third of the points a run. The first table and the one after
+// a global BA give no graph until whole; the periodic rebuild runs while the old table serves.
+TEST(IncrementalExtraction, ASlicedRebuildServesTheOldTableUntilTheNewOneIsWhole) {
+  IncrementalOptions o;
+  o.fullRebuildEvery = 4;
+  const int allPoints = (kWorldKeyframes - 1) * kPerKeyframe;
+  o.rebuildSlicePoints = allPoints / 3 + 1;
+  IncrementalExtractor x(slam::RgbdCamera{}, kInvSigma2, o);
+  slam::MapSnapshot s = before120();
+  std::vector<int> fresh, full;
+  auto run = [&] {
+    const PoseGraph g = x.extract(std::make_shared<const slam::MapSnapshot>(s));
+    fresh.push_back(x.lastWasFresh() ? 1 : 0);
+    full.push_back(x.lastWasFullRebuild() ? 1 : 0);
+    EXPECT_LE(x.pointsRecomputed(), o.rebuildSlicePoints + 4 * kPerKeyframe) << "a slice and a local BA's points";
+    if (x.lastWasFresh()) {
+      expectSameAsFull(x, g, s);
+    } else {
+      EXPECT_TRUE(g.vertices.empty());
+    }
+  };
+  for (int r = 0; r < 10; ++r) {
+    moveKeyframe(s, 4, 0.5);  // a local BA every run
+    run();
+  }
+  // Runs 0-2 build the first table (whole in run 2); run 6, the 4th after it, starts the next
+  // rebuild, built in runs 6-8 while the old table serves; run 8 swaps it in.
+  EXPECT_EQ(fresh, (std::vector<int>{0, 0, 1, 1, 1, 1, 1, 1, 1, 1}));
+  EXPECT_EQ(full, (std::vector<int>{0, 0, 1, 0, 0, 0, 0, 0, 1, 0}));
+  // A global BA: no graph until the rebuild of the moved map is whole, then the full one's.
+  for (std::size_t k = 0; k < s.keyframes.size(); ++k) moveKeyframe(s, k, 0.3);
+  for (std::size_t p = 0; p < s.points.size(); ++p) movePoint(s, p, -0.2);
+  fresh.clear();
+  full.clear();
+  for (int r = 0; r < 4; ++r) run();
+  EXPECT_EQ(fresh, (std::vector<int>{0, 0, 1, 1}));
+  EXPECT_EQ(full, (std::vector<int>{0, 0, 1, 0}));
+}
+
 TEST(IncrementalExtraction, KeyframesOutOfIdOrderFallBackToTheFullRebuild) {
   IncrementalExtractor x = extractor();
   slam::MapSnapshot s = before120();

@@ -132,9 +132,10 @@ bool extractionRows(int keyframes, int pointsPerKeyframe) {
   // Incremental, local BA after local BA: without the periodic rebuild (the incremental path
   // alone), then as graph_extraction runs it (a full rebuild every 20th run).
   double worst = 0;
-  auto incrementalRuns = [&](int every, const SnapshotPtr& a, const SnapshotPtr& b, int& points, int& fulls) {
+  auto incrementalRuns = [&](int every, const SnapshotPtr& a, const SnapshotPtr& b, int& points, int& fulls, int slice = 0) {
     graph::IncrementalOptions o;
     o.fullRebuildEvery = every;
+    o.rebuildSlicePoints = slice;
     graph::IncrementalExtractor x(cam, kInvSigma2, o);
     (void)x.extract(a);
     std::vector<double> t;
@@ -147,7 +148,7 @@ bool extractionRows(int keyframes, int pointsPerKeyframe) {
       t.push_back(ms(t0, Clock::now()));
       points += x.pointsRecomputed();
       fulls += x.lastWasFullRebuild() ? 1 : 0;
-      if (r >= kIncrementalRuns - 2) worst = std::max(worst, maxRelDiff(g, graph::extractPoseGraph(*s, cam, kInvSigma2)));
+      if (r >= kIncrementalRuns - 2 && x.lastWasFresh()) worst = std::max(worst, maxRelDiff(g, graph::extractPoseGraph(*s, cam, kInvSigma2)));
     }
     return t;
   };
@@ -162,6 +163,11 @@ bool extractionRows(int keyframes, int pointsPerKeyframe) {
   int globalFulls = 0;
   const std::vector<double> globalRuns = incrementalRuns(1'000'000, localA, global, points, globalFulls);
   const test::Percentiles gb = test::percentiles(globalRuns);
+  // As graph_extraction runs it: a rebuild adds 20,000 points a run (GraphTask::extractorOptions).
+  constexpr int kSlice = 20'000;
+  int slicedFulls = 0, slicedGlobalFulls = 0;
+  const test::Percentiles es = test::percentiles(incrementalRuns(20, localA, localB, points, slicedFulls, kSlice));
+  const test::Percentiles gs = test::percentiles(incrementalRuns(1'000'000, localA, global, points, slicedGlobalFulls, kSlice));
 
   std::printf("  %-40s %8s %8s %8s (%3s) | %9s\n", "", "p50", "p99", "max", "n", "full/this");
   std::printf("  %-40s %8.2f %8.2f %8.2f (%3zu) |\n", "full rebuild (extractPoseGraph)", f.p50, f.p99, f.max, f.runs);
@@ -171,6 +177,10 @@ bool extractionRows(int keyframes, int pointsPerKeyframe) {
               e.p50, e.p99, e.max, e.runs, f.p50 / mean20, mean20, fulls);
   std::printf("  %-40s %8.2f %8.2f %8.2f (%3zu) | %8.1fx   %d of %zu runs full rebuilds\n", "incremental, local/global BA alternating",
               gb.p50, gb.p99, gb.max, gb.runs, f.p50 / gb.p50, globalFulls, gb.runs);
+  std::printf("  %-40s %8.2f %8.2f %8.2f (%3zu) |            %d rebuilds completed, 20,000 points a run\n",
+              "local BA, rebuild every 20, sliced", es.p50, es.p99, es.max, es.runs, slicedFulls);
+  std::printf("  %-40s %8.2f %8.2f %8.2f (%3zu) |            %d rebuilds completed (no graph while one is under way)\n",
+              "local/global BA alternating, sliced", gs.p50, gs.p99, gs.max, gs.runs, slicedGlobalFulls);
   const bool ok = worst <= kTol;
   const auto singular = std::count_if(reference.edges.begin(), reference.edges.end(), [](const graph::Edge& ed) { return ed.weight == 0; });
   std::printf("    graph: %zu edges (%td singular: weight 0); incremental vs full: max relative difference %.1e (information, weights)%s\n",

@@ -2,7 +2,8 @@
 // explorb-bench-dopt's third section: graph_extraction's budget (100 ms at 2 Hz) on a synthetic map
 // like a live run's (~600 keyframes, ~60k points): the full rebuild (graph::extractPoseGraph) next
 // to graph::IncrementalExtractor after a local BA (the last 20 keyframes and their points moved)
-// and after a global BA (everything moved: its full-rebuild fallback).
+// and after a global BA (everything moved: its full-rebuild fallback), and both with the rebuild
+// sliced as graph_extraction runs it (20,000 points a run).
 
 namespace explorb::bench {
 
