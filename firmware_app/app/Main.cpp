@@ -139,7 +139,8 @@ int main(int argc, char** argv) {
   while (deployment.nextOverrun(ev)) {
     if (++shown <= 10) {
       std::cout << "budget overrun: " << ev.task->name << " took " << explorb::rt::toMillis(ev.exec)
-                << " ms (budget " << explorb::rt::toMillis(ev.task->budget) << " ms)\n";
+                << " ms (budget " << explorb::rt::toMillis(ev.task->budget) << " ms; its own CPU time "
+                << explorb::rt::toMillis(ev.cpu) << " ms)\n";
     }
   }
   if (shown > 10) std::cout << "... and " << shown - 10 << " more budget overruns\n";

@@ -46,16 +46,19 @@ std::string timingJson(const rt::Scheduler& s) {
            ms(st.meanExec) + ", \"p50_ms\": " + ms(st.p50Exec) + ", \"p99_ms\": " + ms(st.p99Exec) +
            ", \"max_ms\": " + ms(st.maxExec) + ", \"overruns\": " + std::to_string(st.budgetOverruns) +
            ", \"deadline_misses\": " + std::to_string(st.deadlineMisses) + ", \"misses_preempted\": " +
-           std::to_string(st.preemptedMisses) + ", \"skipped\": " +
+           std::to_string(st.preemptedMisses) + ", \"overruns_stalled\": " + std::to_string(st.overrunsStalled) +
+           ", \"skipped\": " +
            std::to_string(st.skippedReleases) + ", \"jitter_p99_ms\": " + ms(st.p99AbsJitter) + "}" +
            (i + 1 < s.taskCount() ? ",\n" : "\n");
   }
   out += "  ]";
   if (const rt::StallWitness* w = s.stallWitness(); w != nullptr) {
-    // Stalls of the whole machine seen by the witness; the misses they explain are in misses_preempted.
+    // Stalls of the whole machine seen by the witness; the misses they explain are in misses_preempted,
+    // the overruns in overruns_stalled.
     const rt::StallWitnessCounters c = w->counters();
     out += ",\n  \"machine_stalls\": {\"count\": " + std::to_string(c.stalls) + ", \"longest_ms\": " + ms(c.longestStall) +
            ", \"total_ms\": " + ms(c.stalledTotal) + ", \"misses_explained\": " + std::to_string(c.missesExplained) +
+           ", \"overruns_explained\": " + std::to_string(c.overrunsExplained) +
            ", \"wakeups\": " + std::to_string(c.wakeups) + "}";
   }
   return out + "\n}\n";

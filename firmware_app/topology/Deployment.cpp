@@ -285,9 +285,9 @@ void Deployment::stop() noexcept {
   consumer_->run(rt::TaskContext{rt::monotonicNow(), rt::monotonicNow()});
 }
 
-void Deployment::onOverrun(void* self, const rt::TaskSpec& task, rt::Nanos exec) noexcept {
+void Deployment::onOverrun(void* self, const rt::TaskSpec& task, rt::Nanos exec, rt::Nanos cpu) noexcept {
   auto& d = *static_cast<Deployment*>(self);
-  if (!d.overruns_.try_push(OverrunEvent{&task, exec})) d.overrunsLost_.fetch_add(1, std::memory_order_relaxed);
+  if (!d.overruns_.try_push(OverrunEvent{&task, exec, cpu})) d.overrunsLost_.fetch_add(1, std::memory_order_relaxed);
 }
 
 }  // namespace explorb::app

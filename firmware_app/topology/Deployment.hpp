@@ -31,6 +31,7 @@ namespace explorb::app {
 struct OverrunEvent {
   const rt::TaskSpec* task{nullptr};
   rt::Nanos exec{0};
+  rt::Nanos cpu{0};  // of exec, the run's own CPU time
 };
 
 class Deployment {
@@ -80,7 +81,7 @@ class Deployment {
   rt::StepResult startSlam();
   rt::StepResult startMission();
   void startTelemetry();
-  static void onOverrun(void* self, const rt::TaskSpec& task, rt::Nanos exec) noexcept;
+  static void onOverrun(void* self, const rt::TaskSpec& task, rt::Nanos exec, rt::Nanos cpu) noexcept;
 
   Options options_;
   std::array<rt::WorkerSpec, std::size(table::kWorkers)> workers_{};

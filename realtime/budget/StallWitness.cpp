@@ -27,15 +27,15 @@ Nanos StallWitness::stalledWithin(Nanos begin, Nanos end) const noexcept {
 
 void StallWitness::sweep(Nanos now) noexcept {
   for (TaskStats& s : stats_) {
-    MissInterval miss;
-    while (s.peekUnexplainedMiss(miss)) {
-      if (stalledWithin(miss.begin, miss.end) >= miss.overshoot) {
-        s.explainMiss();
-        add(explained_, 1);
-      } else if (now - miss.end < spec_.settle) {
+    LateRun late;
+    while (s.peekLateRun(late)) {
+      if (stalledWithin(late.begin, late.end) >= late.overshoot) {
+        s.explain(late);
+        add(late.overBudget ? overrunsExplained_ : missesExplained_, 1);
+      } else if (now - late.end < spec_.settle) {
         break;  // a stall that overlaps it may not have been seen yet
       }
-      s.popUnexplainedMiss();
+      s.popLateRun();
     }
   }
 }
@@ -43,7 +43,7 @@ void StallWitness::sweep(Nanos now) noexcept {
 StallWitnessCounters StallWitness::counters() const noexcept {
   return {wakeups_.load(std::memory_order_relaxed), stalls_.load(std::memory_order_relaxed),
           longest_.load(std::memory_order_relaxed), total_.load(std::memory_order_relaxed),
-          explained_.load(std::memory_order_relaxed)};
+          missesExplained_.load(std::memory_order_relaxed), overrunsExplained_.load(std::memory_order_relaxed)};
 }
 
 }  // namespace explorb::rt

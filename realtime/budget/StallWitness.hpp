@@ -7,9 +7,9 @@
 // The witness is a thread of its own at the highest priority that wakes every `period` on the
 // monotonic clock. A wake-up later than `threshold` that the guest's scheduler did not cause (the
 // thread's run delay, the time it waited runnable, explains less than the lateness) is a stall:
-// the machine did not run. A task's unexplained deadline miss (TaskStats::recordUnexplainedMiss)
-// that such stalls overlap by at least its overshoot would have ended in time without them and is
-// counted preempted. A miss that no stall explains within `settle` stays a miss of its own.
+// the machine did not run. A task's late run (TaskStats::recordLateRun) that such stalls overlap by
+// at least its overshoot would have been in time without them: a deadline miss is counted
+// preempted, a budget overrun stalled. One that no stall explains within `settle` stays its own.
 //
 // This class is the logic, driven by observe() and sweep() (unit tests drive it with made-up
 // times); Scheduler owns the thread and its loop (StallWitnessSpec in the deployment table).
@@ -27,7 +27,7 @@ struct StallWitnessSpec {
   int priority{99};                    // SCHED_FIFO, above every worker
   Nanos period{2 * kNanosPerMilli};    // wake-up period: stalls longer than period + threshold are seen
   Nanos threshold{kNanosPerMilli};     // lateness not explained by run delay that counts as a stall
-  Nanos settle{200 * kNanosPerMilli};  // how long a miss waits for a stall to explain it
+  Nanos settle{200 * kNanosPerMilli};  // how long a late run waits for a stall to explain it
 };
 
 struct StallWitnessCounters {
@@ -36,6 +36,7 @@ struct StallWitnessCounters {
   Nanos longestStall{0};
   Nanos stalledTotal{0};
   std::uint64_t missesExplained{0};
+  std::uint64_t overrunsExplained{0};
 };
 
 class StallWitness {
@@ -47,7 +48,7 @@ class StallWitness {
   // One wake-up of the witness thread: it asked to wake at `due`, ran at `woke`, and waited
   // runnable for `runDelay` of the time in between.
   void observe(Nanos due, Nanos woke, Nanos runDelay) noexcept;
-  // Looks at every task's waiting misses: explains those the stalls seen so far cover, gives up on
+  // Looks at every task's waiting late runs: explains those the stalls seen so far cover, gives up on
   // those older than `settle`, leaves the rest for the next sweep.
   void sweep(Nanos now) noexcept;
 
@@ -68,7 +69,7 @@ class StallWitness {
   StallWitnessSpec spec_;
   std::array<Window, kWindows> windows_{};  // the latest stalls, a ring (witness thread only)
   std::size_t windowCount_{0};
-  std::atomic<std::uint64_t> wakeups_{0}, stalls_{0}, explained_{0};
+  std::atomic<std::uint64_t> wakeups_{0}, stalls_{0}, missesExplained_{0}, overrunsExplained_{0};
   std::atomic<Nanos> longest_{0}, total_{0};
 };
 

@@ -36,21 +36,21 @@ void TaskStats::recordSkipped(std::uint64_t releases) noexcept {
   endWrite();
 }
 
-void TaskStats::recordUnexplainedMiss(const MissInterval& miss) noexcept {
+void TaskStats::recordLateRun(const LateRun& run) noexcept {
   const std::uint32_t tail = pendingTail_.load(std::memory_order_relaxed);
-  if (tail - pendingHead_.load(std::memory_order_acquire) == kPendingMisses) return;
-  pending_[tail % kPendingMisses] = miss;
+  if (tail - pendingHead_.load(std::memory_order_acquire) == kPendingLateRuns) return;
+  pending_[tail % kPendingLateRuns] = run;
   pendingTail_.store(tail + 1, std::memory_order_release);
 }
 
-bool TaskStats::peekUnexplainedMiss(MissInterval& out) const noexcept {
+bool TaskStats::peekLateRun(LateRun& out) const noexcept {
   const std::uint32_t head = pendingHead_.load(std::memory_order_relaxed);
   if (head == pendingTail_.load(std::memory_order_acquire)) return false;
-  out = pending_[head % kPendingMisses];
+  out = pending_[head % kPendingLateRuns];
   return true;
 }
 
-void TaskStats::popUnexplainedMiss() noexcept {
+void TaskStats::popLateRun() noexcept {
   pendingHead_.store(pendingHead_.load(std::memory_order_relaxed) + 1, std::memory_order_release);
 }
 
@@ -68,6 +68,7 @@ TaskStatsSnapshot TaskStats::snapshot() const noexcept {
     out.budgetOverruns = get(budgetOverruns_);
     out.deadlineMisses = get(deadlineMisses_);
     out.preemptedMisses = get(preemptedMisses_) + get(stalledMisses_);
+    out.overrunsStalled = get(stalledOverruns_);
     out.skippedReleases = get(skippedReleases_);
     out.lastJitter = get(lastJitter_);
     out.minJitter = get(minJitter_);

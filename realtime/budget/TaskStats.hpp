@@ -30,6 +30,8 @@ struct TaskStatsSnapshot {
                                      // its CPU or woken late (a higher priority, the OS), or that a
                                      // machine stall made late (StallWitness: a VM's host holding the
                                      // vCPUs, which the guest charges to the running thread's CPU time)
+  std::uint64_t overrunsStalled{0};  // budget overruns that machine stalls made (StallWitness): the
+                                     // run's time less the stalls in it was inside the budget
   std::uint64_t skippedReleases{0};  // periodic releases dropped by the skip overrun policy
   Nanos lastJitter{0};               // start - due release (periodic) or start - trigger (data)
   Nanos minJitter{0};
@@ -39,29 +41,35 @@ struct TaskStatsSnapshot {
   bool consistent{true};             // false if the writer kept racing the reader (fields may mix runs)
 };
 
-// A deadline miss the worker could not explain by its run's own CPU time (monotonic clock): the
-// interval from when the worker was free for the run to its end, and by how much it ended late.
-struct MissInterval {
+// A run late in a way its worker cannot explain, for the stall witness (monotonic clock): a deadline
+// miss its own CPU time does not explain (from when the worker was free for the run to its end, by
+// how much it ended after its deadline), or a budget overrun (the run, by how much it overran).
+struct LateRun {
   Nanos begin{0};
   Nanos end{0};
-  Nanos overshoot{0};  // end - deadline
+  Nanos overshoot{0};
+  bool overBudget{false};  // an overrun; else a deadline miss
 };
 
 class TaskStats {
  public:
-  static constexpr std::size_t kPendingMisses = 8;
+  static constexpr std::size_t kPendingLateRuns = 8;
 
   // Writer side: one completed run.
   void recordRun(Nanos exec, Nanos jitter, bool overBudget, bool missedDeadline, bool preempted = false) noexcept;
   void recordSkipped(std::uint64_t releases) noexcept;
-  // Writer side: a miss for the stall witness to look at (dropped, and stays a miss, when 8 wait).
-  void recordUnexplainedMiss(const MissInterval& miss) noexcept;
+  // Writer side: a late run for the stall witness to look at (dropped, and stays the task's own,
+  // when 8 wait).
+  void recordLateRun(const LateRun& run) noexcept;
 
-  // Stall-witness side (one thread): the oldest miss waiting, without taking it; taking it; and
-  // counting it preempted after all (a machine stall made it late).
-  [[nodiscard]] bool peekUnexplainedMiss(MissInterval& out) const noexcept;
-  void popUnexplainedMiss() noexcept;
-  void explainMiss() noexcept { stalledMisses_.store(stalledMisses_.load(std::memory_order_relaxed) + 1, std::memory_order_release); }
+  // Stall-witness side (one thread): the oldest late run waiting, without taking it; taking it; and
+  // counting it the machine's after all (a miss preempted, an overrun stalled).
+  [[nodiscard]] bool peekLateRun(LateRun& out) const noexcept;
+  void popLateRun() noexcept;
+  void explain(const LateRun& run) noexcept {
+    std::atomic<std::uint64_t>& n = run.overBudget ? stalledOverruns_ : stalledMisses_;
+    n.store(n.load(std::memory_order_relaxed) + 1, std::memory_order_release);
+  }
 
   // Reader side.
   [[nodiscard]] TaskStatsSnapshot snapshot() const noexcept;
@@ -95,9 +103,9 @@ class TaskStats {
   std::atomic<std::uint64_t> deadlineMisses_{0};
   std::atomic<std::uint64_t> preemptedMisses_{0};
   std::atomic<std::uint64_t> skippedReleases_{0};
-  std::atomic<std::uint64_t> stalledMisses_{0};  // written by the stall witness only
-  // Single-producer (the worker) single-consumer (the witness) ring of unexplained misses.
-  std::array<MissInterval, kPendingMisses> pending_{};
+  std::atomic<std::uint64_t> stalledMisses_{0}, stalledOverruns_{0};  // written by the stall witness only
+  // Single-producer (the worker) single-consumer (the witness) ring of late runs.
+  std::array<LateRun, kPendingLateRuns> pending_{};
   std::atomic<std::uint32_t> pendingHead_{0}, pendingTail_{0};
   std::atomic<Nanos> lastJitter_{0};
   std::atomic<Nanos> minJitter_{0};

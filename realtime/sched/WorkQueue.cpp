@@ -103,9 +103,10 @@ void WorkQueue::run(Entry& e, Nanos now) noexcept {
   e.stats->recordRun(exec, lateness, overBudget, missed, preempted);
   // Left for the stall witness, which may see that the machine itself stood still (monotonic only).
   if (missed && !preempted && realClock && trigger_.isMonotonic()) {
-    e.stats->recordUnexplainedMiss({free, end, end - (release + spec.period)});
+    e.stats->recordLateRun({free, end, end - (release + spec.period), false});
   }
-  if (overBudget && hook_.fn != nullptr) hook_.fn(hook_.context, spec, exec);
+  if (overBudget && realClock) e.stats->recordLateRun({begin, begin + exec, exec - spec.budget, true});
+  if (overBudget && hook_.fn != nullptr) hook_.fn(hook_.context, spec, exec, cpu);
 }
 
 void WorkQueue::notify(int slot) noexcept {

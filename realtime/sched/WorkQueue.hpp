@@ -21,9 +21,11 @@
 
 namespace explorb::rt {
 
-// Called on the worker thread after a run that exceeded its budget. Must not block.
+// Called on the worker thread after a run that exceeded its budget, with its execution (wall) time
+// and its own CPU time (equal to exec on a fake clock): the difference is time the worker was held
+// off its CPU. Must not block.
 struct OverrunHook {
-  void (*fn)(void* context, const TaskSpec& task, Nanos exec) noexcept = nullptr;
+  void (*fn)(void* context, const TaskSpec& task, Nanos exec, Nanos cpu) noexcept = nullptr;
   void* context = nullptr;
 };
 

@@ -119,7 +119,7 @@ constexpr Nanos kMs = kNanosPerMilli;
 // ended `late` ms after its deadline. Records the miss the way WorkQueue does.
 void recordMiss(TaskStats& s, Nanos release, Nanos late) {
   s.recordRun(10 * kMs + late, 0, true, true, false);
-  s.recordUnexplainedMiss({release, release + 10 * kMs + late, late});
+  s.recordLateRun({release, release + 10 * kMs + late, late});
 }
 
 TEST(StallWitness, AMissAStallCoversIsPreemptedOneItCannotCoverStaysItsOwn) {
@@ -136,12 +136,31 @@ TEST(StallWitness, AMissAStallCoversIsPreemptedOneItCannotCoverStaysItsOwn) {
   w.sweep(t0 + 400 * kMs);
   EXPECT_EQ(stats[1].snapshot().preemptedMisses, 0u);
   EXPECT_EQ(stats[1].snapshot().deadlineMisses, 1u);
-  MissInterval left;
-  EXPECT_FALSE(stats[1].peekUnexplainedMiss(left)) << "given up after settle";
+  LateRun left;
+  EXPECT_FALSE(stats[1].peekLateRun(left)) << "given up after settle";
   const StallWitnessCounters c = w.counters();
   EXPECT_EQ(c.stalls, 1u);
   EXPECT_EQ(c.longestStall, 11 * kMs);
   EXPECT_EQ(c.missesExplained, 1u);
+}
+
+TEST(StallWitness, ABudgetOverrunAStallCoversIsCountedStalled) {
+  std::array<TaskStats, 1> stats;
+  StallWitness w(stats, StallWitnessSpec{});
+  const Nanos t0 = 3'000 * kMs;
+  w.observe(t0 + 2 * kMs, t0 + 30 * kMs, 0);  // 28 ms stood still
+  // A 100 ms-budget run from t0 - 50 ms that took 120 ms, and one that took 160 ms.
+  for (const Nanos took : {120 * kMs, 160 * kMs}) {
+    stats[0].recordRun(took, 0, true, false);
+    stats[0].recordLateRun({t0 - 50 * kMs, t0 - 50 * kMs + took, took - 100 * kMs, true});
+  }
+  w.sweep(t0 + 400 * kMs);
+  const TaskStatsSnapshot snap = stats[0].snapshot();
+  EXPECT_EQ(snap.budgetOverruns, 2u);
+  EXPECT_EQ(snap.overrunsStalled, 1u) << "120 ms less 28 stalled is inside the budget, 160 less 28 is not";
+  EXPECT_EQ(snap.preemptedMisses, 0u);
+  EXPECT_EQ(w.counters().overrunsExplained, 1u);
+  EXPECT_EQ(w.counters().missesExplained, 0u);
 }
 
 TEST(StallWitness, AMissRecordedBeforeTheStallIsSeenWaitsForIt) {
@@ -179,7 +198,7 @@ TEST(StallWitness, OnlyEightMissesWaitAndTheRestStayMisses) {
   w.sweep(t0 + 12 * kMs);
   const TaskStatsSnapshot snap = stats[0].snapshot();
   EXPECT_EQ(snap.deadlineMisses, 12u);
-  EXPECT_EQ(snap.preemptedMisses, TaskStats::kPendingMisses);
+  EXPECT_EQ(snap.preemptedMisses, TaskStats::kPendingLateRuns);
 }
 
 }  // namespace

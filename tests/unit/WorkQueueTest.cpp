@@ -125,13 +125,14 @@ TEST_F(WorkQueueTest, BudgetOverrunIsCountedAndReportedThroughTheHook) {
   queue.add(spec, body, stats);
   struct Seen {
     const TaskSpec* task{nullptr};
-    Nanos exec{0};
+    Nanos exec{0}, cpu{0};
     int calls{0};
   } seen;
-  queue.setOverrunHook({[](void* ctx, const TaskSpec& t, Nanos exec) noexcept {
+  queue.setOverrunHook({[](void* ctx, const TaskSpec& t, Nanos exec, Nanos cpu) noexcept {
                           auto& s = *static_cast<Seen*>(ctx);
                           s.task = &t;
                           s.exec = exec;
+                          s.cpu = cpu;
                           ++s.calls;
                         },
                         &seen});
@@ -145,6 +146,7 @@ TEST_F(WorkQueueTest, BudgetOverrunIsCountedAndReportedThroughTheHook) {
   EXPECT_EQ(seen.calls, 1);
   EXPECT_EQ(seen.task, &spec);
   EXPECT_EQ(seen.exec, 3 * kMs);
+  EXPECT_EQ(seen.cpu, 3 * kMs) << "on a fake clock the CPU time is the execution time";
   const TaskStatsSnapshot snap = stats.snapshot();
   EXPECT_EQ(snap.budgetOverruns, 1u);
   EXPECT_EQ(snap.deadlineMisses, 0u) << "over budget is not the same as past the deadline";
@@ -228,13 +230,13 @@ TEST(WorkQueueRealClock, AMissWhileTheThreadWasOffItsCpuIsCountedAsPreempted) {
   EXPECT_EQ(snap.deadlineMisses, 2u);
   EXPECT_EQ(snap.preemptedMisses, 1u) << "a run that computed past its deadline missed it itself";
   // Only that miss waits for the stall witness: from its release to its end, about 5 ms late.
-  MissInterval miss;
-  ASSERT_TRUE(stats.peekUnexplainedMiss(miss));
+  LateRun miss;
+  ASSERT_TRUE(stats.peekLateRun(miss));
   EXPECT_GE(miss.end - miss.begin, 15 * kMs);
   EXPECT_GE(miss.overshoot, 5 * kMs);
   EXPECT_LT(miss.overshoot, miss.end - miss.begin);
-  stats.popUnexplainedMiss();
-  EXPECT_FALSE(stats.peekUnexplainedMiss(miss));
+  stats.popLateRun();
+  EXPECT_FALSE(stats.peekLateRun(miss));
 }
 
 // Computes `ms` of its thread's CPU time on every run (not of wall time: on a loaded machine the
