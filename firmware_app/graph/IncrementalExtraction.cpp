@@ -37,8 +37,7 @@ PoseGraph IncrementalExtractor::extract(std::shared_ptr<const slam::MapSnapshot>
   if (previous_ && !catchUp(*map)) {  // most points changed: the table is of no use, rebuild it
     previous_.reset();
     startBuild(map);
-    continueBuild();
-    if (previous_ && !catchUp(*map)) previous_.reset();  // cannot happen: the rebuild is of `map`
+    continueBuild();  // unsliced, the table is of `map` now: nothing to catch up
   }
   if (!previous_) {
     fresh_ = false;

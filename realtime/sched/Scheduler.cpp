@@ -202,7 +202,7 @@ void Scheduler::stop() noexcept {
 namespace {
 
 // The calling thread's run delay (ns it waited runnable) from /proc/thread-self/schedstat
-// ("<run ns> <run delay ns> <timeslices>"); 0 when the file is not there.
+// ("<run ns> <run delay ns> <timeslices>").
 Nanos runDelay(int fd) noexcept {
   if (fd < 0) return 0;
   char text[96];
@@ -225,8 +225,8 @@ void* Scheduler::witnessMain(void* arg) noexcept {
     self.steps.push_back(setRealtimePriority(self.spec->priority));
     self.steps.push_back(fd >= 0 ? StepResult{"run delay", true, "read from /proc/thread-self/schedstat: the guest's own "
                                                                "scheduling delays are not taken for stalls"}
-                                 : StepResult{"run delay", false, "no /proc/thread-self/schedstat: a late wake-up the "
-                                                                "guest caused may be taken for a stall"});
+                                 : StepResult{"run delay", false, "no /proc/thread-self/schedstat: the witness stays off "
+                                                                "(it could not tell the guest's delays from stalls)"});
   } catch (...) {
   }
   self.ready.store(true, std::memory_order_release);
@@ -234,6 +234,7 @@ void* Scheduler::witnessMain(void* arg) noexcept {
   const Nanos period = witness.spec().period;
   Nanos delay = runDelay(fd);
   Nanos due = monotonicNow() + period;
+  while (fd < 0 && !s.witnessStop_.load(std::memory_order_acquire)) self.wake.waitUntil(kNever);
   while (!s.witnessStop_.load(std::memory_order_acquire)) {
     self.wake.waitUntil(due);
     const Nanos woke = monotonicNow();
