@@ -53,10 +53,12 @@ std::string timingJson(const rt::Scheduler& s) {
   }
   out += "  ]";
   if (const rt::StallWitness* w = s.stallWitness(); w != nullptr) {
-    // Stalls of the whole machine seen by the witness; the misses they explain are in misses_preempted,
-    // the overruns in overruns_stalled.
+    // Stalls of the CPUs seen by their witnesses, summed over the CPUs (a stall of the whole machine
+    // counts once per CPU); the misses they explain are in misses_preempted, the overruns in
+    // overruns_stalled.
     const rt::StallWitnessCounters c = w->counters();
-    out += ",\n  \"machine_stalls\": {\"count\": " + std::to_string(c.stalls) + ", \"longest_ms\": " + ms(c.longestStall) +
+    out += ",\n  \"machine_stalls\": {\"cpus_watched\": " + std::to_string(s.stallWitnessThreads()) +
+           ", \"count\": " + std::to_string(c.stalls) + ", \"longest_ms\": " + ms(c.longestStall) +
            ", \"total_ms\": " + ms(c.stalledTotal) + ", \"misses_explained\": " + std::to_string(c.missesExplained) +
            ", \"overruns_explained\": " + std::to_string(c.overrunsExplained) +
            ", \"wakeups\": " + std::to_string(c.wakeups) + "}";

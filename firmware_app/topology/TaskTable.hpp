@@ -51,9 +51,10 @@ inline constexpr rt::TaskSpec kTasks[] = {
     {"demo_consumer",    "wq:lp_default",  Trigger::Data,     0,                    5 * kNanosPerMilli,  10},
 };
 
-// The stall witness's thread (realtime/budget/StallWitness.hpp), above every worker: wakes every
-// 2 ms; a wake-up over 1 ms late that its own run delay does not explain is the machine standing
-// still, and a deadline miss that such stalls cover (seen within 200 ms) is counted preempted.
+// The stall witness's threads (realtime/budget/StallWitness.hpp), one pinned to each CPU, above
+// every worker: each wakes every 2 ms; a wake-up over 1 ms late that its own run delay does not
+// explain is its CPU standing still, and a deadline miss or budget overrun on that CPU that such
+// stalls cover (seen within 200 ms) is counted the machine's.
 inline constexpr rt::StallWitnessSpec kStallWitness{99, 2 * kNanosPerMilli, kNanosPerMilli, 200 * kNanosPerMilli};
 
 // Queues and pools joining the tasks: capacity and drop policy.

@@ -4,23 +4,34 @@
 
 namespace explorb::rt {
 
-void StallWitness::observe(Nanos due, Nanos woke, Nanos runDelay) noexcept {
-  add(wakeups_, 1);
+void StallWitness::observe(int cpu, Nanos due, Nanos woke, Nanos runDelay) noexcept {
+  if (cpu < 0 || cpu >= kMaxCpus) return;
+  wakeups_.fetch_add(1, std::memory_order_relaxed);
   const Nanos unexplained = (woke - due) - std::max<Nanos>(runDelay, 0);
   if (unexplained <= spec_.threshold) return;
-  // The machine did not run from (at the latest) `due` until the witness could run again.
-  windows_[windowCount_++ % kWindows] = {due, woke - std::max<Nanos>(runDelay, 0)};
-  const Nanos length = unexplained;
-  add(stalls_, 1);
-  total_.store(total_.load(std::memory_order_relaxed) + length, std::memory_order_relaxed);
-  if (length > longest_.load(std::memory_order_relaxed)) longest_.store(length, std::memory_order_relaxed);
+  // The CPU did not run from (at the latest) `due` until the witness could run again.
+  CpuWindows& c = cpus_[static_cast<std::size_t>(cpu)];
+  const std::size_t n = c.count.load(std::memory_order_relaxed);
+  Window& w = c.ring[n % kWindows];
+  w.begin.store(due, std::memory_order_relaxed);
+  w.end.store(woke - std::max<Nanos>(runDelay, 0), std::memory_order_relaxed);
+  c.count.store(n + 1, std::memory_order_release);
+  stalls_.fetch_add(1, std::memory_order_relaxed);
+  total_.fetch_add(unexplained, std::memory_order_relaxed);
+  Nanos longest = longest_.load(std::memory_order_relaxed);
+  while (unexplained > longest && !longest_.compare_exchange_weak(longest, unexplained, std::memory_order_relaxed)) {
+  }
 }
 
-Nanos StallWitness::stalledWithin(Nanos begin, Nanos end) const noexcept {
+Nanos StallWitness::stalledWithin(int cpu, Nanos begin, Nanos end) const noexcept {
+  if (cpu < 0 || cpu >= kMaxCpus) return 0;
+  const CpuWindows& c = cpus_[static_cast<std::size_t>(cpu)];
+  const std::size_t n = std::min(c.count.load(std::memory_order_acquire), kWindows);
   Nanos covered = 0;
-  for (std::size_t i = 0; i < std::min(windowCount_, kWindows); ++i) {
-    const Window& w = windows_[i];
-    covered += std::max<Nanos>(0, std::min(end, w.end) - std::max(begin, w.begin));
+  for (std::size_t i = 0; i < n; ++i) {
+    const Nanos b = c.ring[i].begin.load(std::memory_order_relaxed);
+    const Nanos e = c.ring[i].end.load(std::memory_order_relaxed);
+    covered += std::max<Nanos>(0, std::min(end, e) - std::max(begin, b));
   }
   return covered;
 }
@@ -29,9 +40,9 @@ void StallWitness::sweep(Nanos now) noexcept {
   for (TaskStats& s : stats_) {
     LateRun late;
     while (s.peekLateRun(late)) {
-      if (stalledWithin(late.begin, late.end) >= late.overshoot) {
+      if (stalledWithin(late.cpu, late.begin, late.end) >= late.overshoot) {
         s.explain(late);
-        add(late.overBudget ? overrunsExplained_ : missesExplained_, 1);
+        (late.overBudget ? overrunsExplained_ : missesExplained_).fetch_add(1, std::memory_order_relaxed);
       } else if (now - late.end < spec_.settle) {
         break;  // a stall that overlaps it may not have been seen yet
       }

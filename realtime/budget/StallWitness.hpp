@@ -4,15 +4,19 @@
 // with no steal time reported) makes the thread that was running look as if it had used that time
 // itself: its own CPU time grows with the wall time, so WorkQueue's CPU-time rule cannot excuse it.
 //
-// The witness is a thread of its own at the highest priority that wakes every `period` on the
-// monotonic clock. A wake-up later than `threshold` that the guest's scheduler did not cause (the
-// thread's run delay, the time it waited runnable, explains less than the lateness) is a stall:
-// the machine did not run. A task's late run (TaskStats::recordLateRun) that such stalls overlap by
-// at least its overshoot would have been in time without them: a deadline miss is counted
-// preempted, a budget overrun stalled. One that no stall explains within `settle` stays its own.
+// The host also holds one vCPU alone (a bare SCHED_FIFO sleep loop wakes late for 3-25 % of its
+// releases), and a witness on the other CPU cannot see that. So the witness is one thread per CPU,
+// pinned to it, at the highest priority, waking every `period` on the monotonic clock. A wake-up
+// later than `threshold` that the guest's scheduler did not cause (the thread's run delay, the time
+// it waited runnable, explains less than the lateness) is a stall of that CPU: it did not run. A
+// softirq or an interrupt storm on the CPU does not count: the witness waits runnable through it.
+// A task's late run (TaskStats::recordLateRun, with the CPU it ended on) that the stalls of its
+// CPU overlap by at least its overshoot would have been in time without them: a deadline miss is
+// counted preempted, a budget overrun stalled. One that no stall explains within `settle`, or that
+// ran on a CPU without a witness, stays its own.
 //
 // This class is the logic, driven by observe() and sweep() (unit tests drive it with made-up
-// times); Scheduler owns the thread and its loop (StallWitnessSpec in the deployment table).
+// times); Scheduler owns the threads and their loop (StallWitnessSpec in the deployment table).
 #include <array>
 #include <cstddef>
 #include <cstdint>
@@ -30,6 +34,7 @@ struct StallWitnessSpec {
   Nanos settle{200 * kNanosPerMilli};  // how long a late run waits for a stall to explain it
 };
 
+// Summed over the CPUs watched: a stall of the whole machine counts once per CPU.
 struct StallWitnessCounters {
   std::uint64_t wakeups{0};
   std::uint64_t stalls{0};
@@ -42,14 +47,15 @@ struct StallWitnessCounters {
 class StallWitness {
  public:
   static constexpr std::size_t kWindows = 32;
+  static constexpr int kMaxCpus = 8;  // CPUs 0..7 can be watched; late runs elsewhere stay their own
 
   StallWitness(std::span<TaskStats> stats, const StallWitnessSpec& spec) noexcept : stats_(stats), spec_(spec) {}
 
-  // One wake-up of the witness thread: it asked to wake at `due`, ran at `woke`, and waited
-  // runnable for `runDelay` of the time in between.
-  void observe(Nanos due, Nanos woke, Nanos runDelay) noexcept;
-  // Looks at every task's waiting late runs: explains those the stalls seen so far cover, gives up on
-  // those older than `settle`, leaves the rest for the next sweep.
+  // One wake-up of CPU `cpu`'s witness thread (that thread only): it asked to wake at `due`, ran at
+  // `woke`, and waited runnable for `runDelay` of the time in between.
+  void observe(int cpu, Nanos due, Nanos woke, Nanos runDelay) noexcept;
+  // One thread only: looks at every task's waiting late runs, explains those the stalls of their
+  // CPU seen so far cover, gives up on those older than `settle`, leaves the rest for the next sweep.
   void sweep(Nanos now) noexcept;
 
   [[nodiscard]] const StallWitnessSpec& spec() const noexcept { return spec_; }
@@ -57,18 +63,20 @@ class StallWitness {
   [[nodiscard]] StallWitnessCounters counters() const noexcept;
 
  private:
+  // The latest stalls of one CPU, a ring: written by its witness, read by the sweeping one. A window
+  // is read while it may be rewritten only after 32 more stalls of that CPU during one sweep.
   struct Window {
-    Nanos begin{0}, end{0};
+    std::atomic<Nanos> begin{0}, end{0};
   };
-  [[nodiscard]] Nanos stalledWithin(Nanos begin, Nanos end) const noexcept;
-  static void add(std::atomic<std::uint64_t>& a, std::uint64_t by) noexcept {
-    a.store(a.load(std::memory_order_relaxed) + by, std::memory_order_relaxed);
-  }
+  struct CpuWindows {
+    std::array<Window, kWindows> ring{};
+    std::atomic<std::size_t> count{0};
+  };
+  [[nodiscard]] Nanos stalledWithin(int cpu, Nanos begin, Nanos end) const noexcept;
 
   std::span<TaskStats> stats_;
   StallWitnessSpec spec_;
-  std::array<Window, kWindows> windows_{};  // the latest stalls, a ring (witness thread only)
-  std::size_t windowCount_{0};
+  std::array<CpuWindows, kMaxCpus> cpus_{};
   std::atomic<std::uint64_t> wakeups_{0}, stalls_{0}, missesExplained_{0}, overrunsExplained_{0};
   std::atomic<Nanos> longest_{0}, total_{0};
 };

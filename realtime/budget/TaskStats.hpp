@@ -49,6 +49,7 @@ struct LateRun {
   Nanos end{0};
   Nanos overshoot{0};
   bool overBudget{false};  // an overrun; else a deadline miss
+  int cpu{-1};             // the CPU it ended on (sched_getcpu), -1 unknown
 };
 
 class TaskStats {

@@ -1,6 +1,7 @@
 #include "realtime/sched/Scheduler.hpp"
 
 #include <fcntl.h>
+#include <sched.h>
 #include <sys/syscall.h>
 #include <unistd.h>
 
@@ -112,7 +113,10 @@ std::vector<Scheduler::WorkerReport> Scheduler::workerReports() const {
     const Worker& worker = workerState_[w];
     if (worker.ready.load(std::memory_order_acquire)) out.push_back({worker.spec->name, worker.steps});
   }
-  if (witnessState_.ready.load(std::memory_order_acquire)) out.push_back({witnessWorker_.name, witnessState_.steps});
+  for (std::size_t i = 0; i < witnessCount_; ++i) {
+    const Worker& w = witnessState_[i];
+    if (w.ready.load(std::memory_order_acquire)) out.push_back({w.spec->name, w.steps});
+  }
   return out;
 }
 
@@ -140,8 +144,9 @@ std::string Scheduler::start() {
       return e;
     }
   }
-  if (witness_ != nullptr) {
-    if (std::string e = startThread(witnessState_, witnessWorker_.name, &Scheduler::witnessMain, this); !e.empty()) {
+  for (std::size_t i = 0; i < witnessCount_; ++i) {
+    Worker& w = witnessState_[i];
+    if (std::string e = startThread(w, w.spec->name, &Scheduler::witnessMain, &w); !e.empty()) {
       stop();
       return e;
     }
@@ -149,7 +154,9 @@ std::string Scheduler::start() {
   for (std::size_t w = 0; w < workers_.size(); ++w) {
     while (!workerState_[w].ready.load(std::memory_order_acquire)) std::this_thread::yield();
   }
-  while (witness_ != nullptr && !witnessState_.ready.load(std::memory_order_acquire)) std::this_thread::yield();
+  for (std::size_t i = 0; i < witnessCount_; ++i) {
+    while (!witnessState_[i].ready.load(std::memory_order_acquire)) std::this_thread::yield();
+  }
   // Every worker is ready: release the first periods together, a millisecond from now.
   const Nanos t0 = trigger_.now() + kNanosPerMilli;
   for (auto& q : queues_) q->start(t0);
@@ -174,19 +181,34 @@ std::string Scheduler::startThread(Worker& worker, std::string_view name, void* 
 }
 
 bool Scheduler::enableStallWitness(const StallWitnessSpec& spec) {
-  if (started_ || !errors_.empty() || !trigger_.isMonotonic() || spec.period <= 0) return false;
+  if (started_ || witness_ != nullptr || !errors_.empty() || !trigger_.isMonotonic() || spec.period <= 0) return false;
+  // One witness per CPU this process may run on (thread names are at most 15 characters).
+  static constexpr std::string_view kNames[StallWitness::kMaxCpus] = {
+      "stall_witness:0", "stall_witness:1", "stall_witness:2", "stall_witness:3",
+      "stall_witness:4", "stall_witness:5", "stall_witness:6", "stall_witness:7"};
+  cpu_set_t allowed;
+  CPU_ZERO(&allowed);
+  if (sched_getaffinity(0, sizeof allowed, &allowed) != 0) return false;
+  for (int cpu = 0; cpu < StallWitness::kMaxCpus; ++cpu) {
+    if (!CPU_ISSET(static_cast<unsigned>(cpu), &allowed)) continue;
+    witnessWorker_[witnessCount_] = {kNames[cpu], spec.priority, cpu, 64 * 1024};
+    witnessState_[witnessCount_].spec = &witnessWorker_[witnessCount_];
+    witnessState_[witnessCount_].owner = this;
+    ++witnessCount_;
+  }
+  if (witnessCount_ == 0) return false;
   witness_ = std::make_unique<StallWitness>(std::span<TaskStats>(stats_.get(), tasks_.size()), spec);
-  witnessWorker_ = {"stall_witness", spec.priority, -1, 64 * 1024};
-  witnessState_.spec = &witnessWorker_;
   return true;
 }
 
 void Scheduler::stop() noexcept {
   witnessStop_.store(true, std::memory_order_release);
-  if (witnessState_.running) {
-    witnessState_.wake.notify();
-    pthread_join(witnessState_.thread, nullptr);
-    witnessState_.running = false;
+  for (std::size_t i = 0; i < witnessCount_; ++i) {
+    Worker& w = witnessState_[i];
+    if (!w.running) continue;
+    w.wake.notify();
+    pthread_join(w.thread, nullptr);
+    w.running = false;
   }
   for (auto& q : queues_) q->requestStop();
   go_.store(true, std::memory_order_release);  // a worker still waiting to go sees the stop
@@ -217,12 +239,18 @@ Nanos runDelay(int fd) noexcept {
 }  // namespace
 
 void* Scheduler::witnessMain(void* arg) noexcept {
-  auto& s = *static_cast<Scheduler*>(arg);
-  Worker& self = s.witnessState_;
+  Worker& self = *static_cast<Worker*>(arg);
+  Scheduler& s = *self.owner;
+  const int cpu = self.spec->cpu;
+  const bool sweeper = &self == &s.witnessState_[0];  // TaskStats' late runs have one reader
   self.tid.store(static_cast<pid_t>(syscall(SYS_gettid)), std::memory_order_release);
   const int fd = open("/proc/thread-self/schedstat", O_RDONLY | O_CLOEXEC);
+  bool pinned = false;
   try {
     self.steps.push_back(setRealtimePriority(self.spec->priority));
+    self.steps.push_back(setCpuAffinity(cpu));
+    pinned = self.steps.back().ok;
+    if (!pinned) self.steps.back().message += ": this CPU's stalls are not watched";
     self.steps.push_back(fd >= 0 ? StepResult{"run delay", true, "read from /proc/thread-self/schedstat: the guest's own "
                                                                "scheduling delays are not taken for stalls"}
                                  : StepResult{"run delay", false, "no /proc/thread-self/schedstat: the witness stays off "
@@ -234,13 +262,14 @@ void* Scheduler::witnessMain(void* arg) noexcept {
   const Nanos period = witness.spec().period;
   Nanos delay = runDelay(fd);
   Nanos due = monotonicNow() + period;
-  while (fd < 0 && !s.witnessStop_.load(std::memory_order_acquire)) self.wake.waitUntil(kNever);
+  const bool idle = fd < 0 || (!pinned && !sweeper);
+  while (idle && !s.witnessStop_.load(std::memory_order_acquire)) self.wake.waitUntil(kNever);
   while (!s.witnessStop_.load(std::memory_order_acquire)) {
     self.wake.waitUntil(due);
     const Nanos woke = monotonicNow();
     const Nanos nowDelay = runDelay(fd);
-    witness.observe(due, woke, nowDelay - delay);
-    witness.sweep(woke);
+    if (pinned) witness.observe(cpu, due, woke, nowDelay - delay);
+    if (sweeper) witness.sweep(woke);
     delay = nowDelay;
     due = std::max(due + period, woke + period / 2);
   }

@@ -8,8 +8,9 @@
 // queue, sleep to the next absolute deadline or until a data trigger wakes it.
 // Running: notifier(task) hands producers a TaskNotifier; stats(task) is readable at any time.
 // stop() asks every worker to finish its current run and joins them.
-// With enableStallWitness() (before start()), start() also creates the stall witness's thread
-// (StallWitness.hpp): it counts deadline misses a stall of the whole machine caused as preempted.
+// With enableStallWitness() (before start()), start() also creates the stall witness's threads, one
+// pinned to each CPU the process may run on (StallWitness.hpp): they count the deadline misses and
+// budget overruns that the CPU standing still caused as the machine's.
 #include <pthread.h>
 
 #include <array>
@@ -101,8 +102,12 @@ class Scheduler {
   }
   // The stall witness (null unless enabled): its counters are readable at any time.
   [[nodiscard]] const StallWitness* stallWitness() const noexcept { return witness_.get(); }
-  [[nodiscard]] pid_t stallWitnessThreadId() const noexcept { return witnessState_.tid.load(std::memory_order_acquire); }
-  // Start-up step results of every worker and of the stall witness (after start()).
+  // Its threads, one per CPU watched (0 unless enabled), and their kernel thread ids.
+  [[nodiscard]] std::size_t stallWitnessThreads() const noexcept { return witnessCount_; }
+  [[nodiscard]] pid_t stallWitnessThreadId(std::size_t i) const noexcept {
+    return witnessState_[i].tid.load(std::memory_order_acquire);
+  }
+  // Start-up step results of every worker and of the stall witnesses (after start()).
   [[nodiscard]] std::vector<WorkerReport> workerReports() const;
 
  private:
@@ -116,6 +121,7 @@ class Scheduler {
     std::atomic<bool> ready{false};
     std::vector<StepResult> steps;  // written by the worker before `ready`, read after
     std::atomic<bool>* go{nullptr};
+    Scheduler* owner{nullptr};  // the stall witnesses' only
   };
   static void* threadMain(void* arg) noexcept;
   static void* witnessMain(void* arg) noexcept;
@@ -128,8 +134,9 @@ class Scheduler {
   std::vector<std::string> errors_;
   std::array<Worker, kMaxWorkers> workerState_{};
   std::unique_ptr<StallWitness> witness_;
-  WorkerSpec witnessWorker_{};
-  Worker witnessState_{};
+  std::array<WorkerSpec, StallWitness::kMaxCpus> witnessWorker_{};
+  std::array<Worker, StallWitness::kMaxCpus> witnessState_{};
+  std::size_t witnessCount_{0};
   std::atomic<bool> witnessStop_{false};
   std::vector<std::unique_ptr<WorkQueue>> queues_;
   std::unique_ptr<TaskStats[]> stats_;

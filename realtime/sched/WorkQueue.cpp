@@ -1,5 +1,6 @@
 #include "realtime/sched/WorkQueue.hpp"
 
+#include <sched.h>
 #include <time.h>
 
 #include <algorithm>
@@ -102,10 +103,11 @@ void WorkQueue::run(Entry& e, Nanos now) noexcept {
   busyUntil_ = end;
   e.stats->recordRun(exec, lateness, overBudget, missed, preempted);
   // Left for the stall witness, which may see that the machine itself stood still (monotonic only).
-  if (missed && !preempted && realClock && trigger_.isMonotonic()) {
-    e.stats->recordLateRun({free, end, end - (release + spec.period), false});
-  }
-  if (overBudget && realClock) e.stats->recordLateRun({begin, begin + exec, exec - spec.budget, true});
+  // The CPU it ended on: the stalls of that CPU may explain it (a pinned worker never leaves it).
+  const bool lateForTheWitness = missed && !preempted && realClock && trigger_.isMonotonic();
+  const int onCpu = (lateForTheWitness || (overBudget && realClock)) ? sched_getcpu() : -1;
+  if (lateForTheWitness) e.stats->recordLateRun({free, end, end - (release + spec.period), false, onCpu});
+  if (overBudget && realClock) e.stats->recordLateRun({begin, begin + exec, exec - spec.budget, true, onCpu});
   if (overBudget && hook_.fn != nullptr) hook_.fn(hook_.context, spec, exec, cpu);
 }
 

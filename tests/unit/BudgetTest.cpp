@@ -117,9 +117,9 @@ constexpr Nanos kMs = kNanosPerMilli;
 
 // A motor_control-like run of 10 ms period, released at `release`: it was free at the release and
 // ended `late` ms after its deadline. Records the miss the way WorkQueue does.
-void recordMiss(TaskStats& s, Nanos release, Nanos late) {
+void recordMiss(TaskStats& s, Nanos release, Nanos late, int cpu = 0) {
   s.recordRun(10 * kMs + late, 0, true, true, false);
-  s.recordLateRun({release, release + 10 * kMs + late, late});
+  s.recordLateRun({release, release + 10 * kMs + late, late, false, cpu});
 }
 
 TEST(StallWitness, AMissAStallCoversIsPreemptedOneItCannotCoverStaysItsOwn) {
@@ -127,7 +127,7 @@ TEST(StallWitness, AMissAStallCoversIsPreemptedOneItCannotCoverStaysItsOwn) {
   StallWitness w(stats, StallWitnessSpec{});
   const Nanos t0 = 1'000 * kMs;
   // The machine stood still from t0 + 1 ms to t0 + 13 ms: the witness, due at t0 + 2 ms, ran at 13.
-  w.observe(t0 + 2 * kMs, t0 + 13 * kMs, 0);
+  w.observe(0, t0 + 2 * kMs, t0 + 13 * kMs, 0);
   recordMiss(stats[0], t0, 2 * kMs);   // 2 ms late, 11 ms of it stalled
   recordMiss(stats[1], t0, 40 * kMs);  // 40 ms late: the stall explains 11 of them
   w.sweep(t0 + 60 * kMs);
@@ -148,11 +148,11 @@ TEST(StallWitness, ABudgetOverrunAStallCoversIsCountedStalled) {
   std::array<TaskStats, 1> stats;
   StallWitness w(stats, StallWitnessSpec{});
   const Nanos t0 = 3'000 * kMs;
-  w.observe(t0 + 2 * kMs, t0 + 30 * kMs, 0);  // 28 ms stood still
+  w.observe(0, t0 + 2 * kMs, t0 + 30 * kMs, 0);  // 28 ms stood still
   // A 100 ms-budget run from t0 - 50 ms that took 120 ms, and one that took 160 ms.
   for (const Nanos took : {120 * kMs, 160 * kMs}) {
     stats[0].recordRun(took, 0, true, false);
-    stats[0].recordLateRun({t0 - 50 * kMs, t0 - 50 * kMs + took, took - 100 * kMs, true});
+    stats[0].recordLateRun({t0 - 50 * kMs, t0 - 50 * kMs + took, took - 100 * kMs, true, 0});
   }
   w.sweep(t0 + 400 * kMs);
   const TaskStatsSnapshot snap = stats[0].snapshot();
@@ -168,10 +168,10 @@ TEST(StallWitness, AMissRecordedBeforeTheStallIsSeenWaitsForIt) {
   StallWitness w(stats, StallWitnessSpec{});
   const Nanos t0 = 5'000 * kMs;
   recordMiss(stats[0], t0, 3 * kMs);
-  w.observe(t0 - 2 * kMs, t0 - 2 * kMs, 0);  // on time: no stall
+  w.observe(0, t0 - 2 * kMs, t0 - 2 * kMs, 0);  // on time: no stall
   w.sweep(t0 + 14 * kMs);
   EXPECT_EQ(stats[0].snapshot().preemptedMisses, 0u);
-  w.observe(t0 + 1 * kMs, t0 + 12 * kMs, 0);  // the witness ran after the task had recorded its miss
+  w.observe(0, t0 + 1 * kMs, t0 + 12 * kMs, 0);  // the witness ran after the task had recorded its miss
   w.sweep(t0 + 12 * kMs);
   EXPECT_EQ(stats[0].snapshot().preemptedMisses, 1u);
 }
@@ -180,8 +180,8 @@ TEST(StallWitness, ALateWakeUpTheGuestCausedIsNoStall) {
   std::array<TaskStats, 1> stats;
   StallWitness w(stats, StallWitnessSpec{});
   const Nanos t0 = 9'000 * kMs;
-  w.observe(t0, t0 + 12 * kMs, 11'500'000);  // 12 ms late, 11.5 ms of it waiting runnable
-  w.observe(t0 + 20 * kMs, t0 + 20 * kMs + 900'000, 0);  // 0.9 ms late: under the threshold
+  w.observe(0, t0, t0 + 12 * kMs, 11'500'000);  // 12 ms late, 11.5 ms of it waiting runnable
+  w.observe(0, t0 + 20 * kMs, t0 + 20 * kMs + 900'000, 0);  // 0.9 ms late: under the threshold
   recordMiss(stats[0], t0, 2 * kMs);
   w.sweep(t0 + 500 * kMs);
   EXPECT_EQ(w.counters().stalls, 0u);
@@ -189,12 +189,32 @@ TEST(StallWitness, ALateWakeUpTheGuestCausedIsNoStall) {
   EXPECT_EQ(stats[0].snapshot().preemptedMisses, 0u);
 }
 
+// The host holds one vCPU alone as well: a stall of CPU 1 does not excuse a run on CPU 0, nor a
+// run whose CPU is unknown; it does excuse the run on CPU 1.
+TEST(StallWitness, AStallExplainsOnlyTheRunsOfItsOwnCpu) {
+  std::array<TaskStats, 3> stats;
+  StallWitness w(stats, StallWitnessSpec{});
+  const Nanos t0 = 7'000 * kMs;
+  w.observe(0, t0 + 2 * kMs, t0 + 2 * kMs, 0);    // CPU 0 on time
+  w.observe(1, t0 + 2 * kMs, t0 + 13 * kMs, 0);   // CPU 1 stood still for 11 ms
+  w.observe(StallWitness::kMaxCpus, t0, t0 + 50 * kMs, 0);  // no such witness: ignored
+  recordMiss(stats[0], t0, 2 * kMs, 0);
+  recordMiss(stats[1], t0, 2 * kMs, 1);
+  recordMiss(stats[2], t0, 2 * kMs, -1);
+  w.sweep(t0 + 400 * kMs);
+  EXPECT_EQ(stats[0].snapshot().preemptedMisses, 0u) << "CPU 0 ran throughout";
+  EXPECT_EQ(stats[1].snapshot().preemptedMisses, 1u);
+  EXPECT_EQ(stats[2].snapshot().preemptedMisses, 0u) << "a run on an unknown CPU stays its own";
+  EXPECT_EQ(w.counters().stalls, 1u);
+  EXPECT_EQ(w.counters().wakeups, 2u);
+}
+
 TEST(StallWitness, OnlyEightMissesWaitAndTheRestStayMisses) {
   std::array<TaskStats, 1> stats;
   StallWitness w(stats, StallWitnessSpec{});
   const Nanos t0 = 2'000 * kMs;
   for (int i = 0; i < 12; ++i) recordMiss(stats[0], t0, kMs);
-  w.observe(t0 + kMs, t0 + 12 * kMs, 0);
+  w.observe(0, t0 + kMs, t0 + 12 * kMs, 0);
   w.sweep(t0 + 12 * kMs);
   const TaskStatsSnapshot snap = stats[0].snapshot();
   EXPECT_EQ(snap.deadlineMisses, 12u);

@@ -3,9 +3,13 @@
 #include "realtime/sched/Scheduler.hpp"
 
 #include <gtest/gtest.h>
+#include <sched.h>
 
+#include <algorithm>
+#include <array>
 #include <atomic>
 #include <thread>
+#include <vector>
 
 #include "realtime/queues/SpscQueue.hpp"
 #include "tests/support/AllocCounter.hpp"
@@ -148,7 +152,13 @@ TEST(Scheduler, NoHeapAllocationOnWorkersAfterStartUp) {
   std::this_thread::sleep_for(std::chrono::milliseconds(50));  // past start-up
   const std::uint64_t before0 = test::allocationsOfThread(s.workerThreadId(0));
   const std::uint64_t before1 = test::allocationsOfThread(s.workerThreadId(1));
-  const std::uint64_t beforeWitness = test::allocationsOfThread(s.stallWitnessThreadId());
+  // One witness per CPU this process may use, each pinned to its CPU.
+  cpu_set_t allowed;
+  ASSERT_EQ(sched_getaffinity(0, sizeof allowed, &allowed), 0);
+  const std::size_t cpus = std::min<std::size_t>(static_cast<std::size_t>(CPU_COUNT(&allowed)), StallWitness::kMaxCpus);
+  ASSERT_EQ(s.stallWitnessThreads(), cpus);
+  std::array<std::uint64_t, StallWitness::kMaxCpus> beforeWitness{};
+  for (std::size_t i = 0; i < cpus; ++i) beforeWitness[i] = test::allocationsOfThread(s.stallWitnessThreadId(i));
   const std::uint64_t wakeups = s.stallWitness()->counters().wakeups;
   {
     test::AllocationScope producer;
@@ -168,10 +178,18 @@ TEST(Scheduler, NoHeapAllocationOnWorkersAfterStartUp) {
   }
   EXPECT_EQ(test::allocationsOfThread(s.workerThreadId(0)), before0);
   EXPECT_EQ(test::allocationsOfThread(s.workerThreadId(1)), before1);
-  EXPECT_EQ(test::allocationsOfThread(s.stallWitnessThreadId()), beforeWitness);
-  EXPECT_GT(s.stallWitness()->counters().wakeups, wakeups + 20) << "the witness wakes every 2 ms";
-  ASSERT_EQ(s.workerReports().size(), 3u);
-  EXPECT_EQ(s.workerReports()[2].worker, "stall_witness");
+  for (std::size_t i = 0; i < cpus; ++i) {
+    EXPECT_EQ(test::allocationsOfThread(s.stallWitnessThreadId(i)), beforeWitness[i]);
+  }
+  EXPECT_GT(s.stallWitness()->counters().wakeups, wakeups + 20 * cpus) << "each witness wakes every 2 ms";
+  const std::vector<Scheduler::WorkerReport> reports = s.workerReports();
+  ASSERT_EQ(reports.size(), 2 + cpus);
+  EXPECT_EQ(reports[2].worker, "stall_witness:0");
+  for (std::size_t i = 2; i < reports.size(); ++i) {
+    bool pinned = false;
+    for (const StepResult& step : reports[i].steps) pinned = pinned || (step.step.rfind("affinity cpu", 0) == 0 && step.ok);
+    EXPECT_TRUE(pinned) << reports[i].worker << " is pinned to its CPU";
+  }
   s.stop();
 }
 

@@ -235,6 +235,7 @@ TEST(WorkQueueRealClock, AMissWhileTheThreadWasOffItsCpuIsCountedAsPreempted) {
   EXPECT_GE(miss.end - miss.begin, 15 * kMs);
   EXPECT_GE(miss.overshoot, 5 * kMs);
   EXPECT_LT(miss.overshoot, miss.end - miss.begin);
+  EXPECT_GE(miss.cpu, 0) << "the CPU it ended on, for that CPU's witness";
   stats.popLateRun();
   EXPECT_FALSE(stats.peekLateRun(miss));
 }
