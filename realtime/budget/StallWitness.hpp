@@ -13,11 +13,13 @@
 // A task's late run (TaskStats::recordLateRun, with the CPU it ended on) that the stalls of its
 // CPU overlap by at least its overshoot would have been in time without them: a deadline miss is
 // counted preempted, a budget overrun stalled. One that no stall explains within `settle`, or that
-// ran on a CPU without a witness, stays its own.
+// ran on a CPU without a witness, stays its own. A stall is credited from the witness's due time:
+// up to one period of a hold that began before it is not (it explains too little, never too much).
 //
 // This class is the logic, driven by observe() and sweep() (unit tests drive it with made-up
 // times); Scheduler owns the threads and their loop (StallWitnessSpec in the deployment table).
 #include <array>
+#include <atomic>
 #include <cstddef>
 #include <cstdint>
 #include <span>
