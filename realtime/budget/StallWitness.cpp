@@ -7,14 +7,15 @@ namespace explorb::rt {
 void StallWitness::observe(int cpu, Nanos due, Nanos woke, Nanos runDelay) noexcept {
   if (cpu < 0 || cpu >= kMaxCpus) return;
   wakeups_.fetch_add(1, std::memory_order_relaxed);
-  const Nanos unexplained = (woke - due) - std::max<Nanos>(runDelay, 0);
+  const Nanos ran = woke - std::max<Nanos>(runDelay, 0);  // when it could have run but for the guest
+  const Nanos unexplained = ran - due;
   if (unexplained <= spec_.threshold) return;
   // The CPU did not run from (at the latest) `due` until the witness could run again.
   CpuWindows& c = cpus_[static_cast<std::size_t>(cpu)];
   const std::size_t n = c.count.load(std::memory_order_relaxed);
   Window& w = c.ring[n % kWindows];
   w.begin.store(due, std::memory_order_relaxed);
-  w.end.store(woke - std::max<Nanos>(runDelay, 0), std::memory_order_relaxed);
+  w.end.store(ran, std::memory_order_relaxed);
   c.count.store(n + 1, std::memory_order_release);
   stalls_.fetch_add(1, std::memory_order_relaxed);
   total_.fetch_add(unexplained, std::memory_order_relaxed);

@@ -203,22 +203,17 @@ bool Scheduler::enableStallWitness(const StallWitnessSpec& spec) {
 
 void Scheduler::stop() noexcept {
   witnessStop_.store(true, std::memory_order_release);
-  for (std::size_t i = 0; i < witnessCount_; ++i) {
-    Worker& w = witnessState_[i];
-    if (!w.running) continue;
-    w.wake.notify();
-    pthread_join(w.thread, nullptr);
-    w.running = false;
-  }
+  for (std::size_t i = 0; i < witnessCount_; ++i) joinThread(witnessState_[i]);
   for (auto& q : queues_) q->requestStop();
   go_.store(true, std::memory_order_release);  // a worker still waiting to go sees the stop
-  for (std::size_t w = 0; w < workers_.size() && w < kMaxWorkers; ++w) {
-    Worker& worker = workerState_[w];
-    if (!worker.running) continue;
-    worker.wake.notify();
-    pthread_join(worker.thread, nullptr);
-    worker.running = false;
-  }
+  for (std::size_t w = 0; w < workers_.size() && w < kMaxWorkers; ++w) joinThread(workerState_[w]);
+}
+
+void Scheduler::joinThread(Worker& worker) noexcept {
+  if (!worker.running) return;
+  worker.wake.notify();
+  pthread_join(worker.thread, nullptr);
+  worker.running = false;
 }
 
 namespace {

@@ -126,6 +126,7 @@ class Scheduler {
   static void* threadMain(void* arg) noexcept;
   static void* witnessMain(void* arg) noexcept;
   std::string startThread(Worker& worker, std::string_view name, void* (*main)(void*) noexcept, void* arg);
+  static void joinThread(Worker& worker) noexcept;  // wakes it and joins it, if it runs
   static void wakeAll(void* self) noexcept;
 
   std::span<const WorkerSpec> workers_;
