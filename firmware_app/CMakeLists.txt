@@ -1,7 +1,10 @@
 # firmware_app/: the onboard executable `explorb` and its components.
 add_subdirectory(slam)
 add_subdirectory(graph)
-add_subdirectory(nav)
+add_subdirectory(decision)
+add_subdirectory(mapping)
+add_subdirectory(navigation)
+add_subdirectory(mission)
 find_package(yaml-cpp REQUIRED)
 
 # Configuration: options and their YAML loader with validation.
@@ -13,7 +16,7 @@ target_link_libraries(explorb_config PRIVATE yaml-cpp explorb_warnings)
 add_library(explorb_tasks STATIC tasks/DemoPipeline.cpp tasks/MotorControlTask.cpp tasks/SlamTasks.cpp tasks/GraphTask.cpp
             tasks/NavigationTask.cpp tasks/MapFrame.cpp tasks/HealthTask.cpp tasks/TelemetryTask.cpp)
 target_link_libraries(explorb_tasks PUBLIC explorb_rt_queues explorb_rt_sched explorb_can_device explorb_sensors
-                      explorb_slam_tracking explorb_graph explorb_nav explorb_dds PRIVATE explorb_warnings)
+                      explorb_slam_tracking explorb_graph explorb_decision explorb_mission explorb_dds PRIVATE explorb_warnings)
 
 # Topology: the task table and the wiring.
 add_library(explorb_topology STATIC topology/Deployment.cpp)
@@ -22,7 +25,7 @@ target_link_libraries(explorb_topology PUBLIC explorb_tasks explorb_config explo
 
 # App: command line and reports of the binary (a library so tests reach them).
 add_library(explorb_app STATIC app/CommandLine.cpp app/Report.cpp app/RunFolder.cpp)
-target_link_libraries(explorb_app PUBLIC explorb_topology PRIVATE explorb_slam_eval explorb_warnings)
+target_link_libraries(explorb_app PUBLIC explorb_topology PRIVATE explorb_formats explorb_warnings)
 
 configure_file(app/Version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/firmware_app/app/Version.hpp @ONLY)
 add_executable(explorb app/Main.cpp)

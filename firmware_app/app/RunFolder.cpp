@@ -9,25 +9,18 @@
 #include <sstream>
 
 #include "firmware_app/graph/Extraction.hpp"
-#include "firmware_app/graph/G2o.hpp"
-#include "firmware_app/slam/io/Tum.hpp"
+#include "drivers/formats/AtomicFile.hpp"
+#include "drivers/formats/G2o.hpp"
+#include "drivers/formats/Tum.hpp"
 
 namespace explorb::app {
 namespace {
 
 namespace fs = std::filesystem;
 
-// Writes `text` to dir/name through name.part; the error names the file.
+// Writes `text` to dir/name, complete or absent; the error names the file.
 std::string writeFile(const fs::path& dir, const std::string& name, const std::string& text) {
-  const fs::path part = dir / (name + ".part");
-  {
-    std::ofstream out(part);
-    out << text;
-    if (!out.flush()) return "cannot write " + part.string();
-  }
-  std::error_code ec;
-  fs::rename(part, dir / name, ec);
-  return ec ? "cannot move " + part.string() + " to " + name + ": " + ec.message() : std::string();
+  return formats::writeFileAtomically(dir / name, text);
 }
 
 std::string ms(rt::Nanos t) {
@@ -106,12 +99,12 @@ std::string robotJson(const Deployment& d, const RunSummary& r) {
   field("places_refused_by_odometry", std::to_string(c.refusedByOdometry.load()));
   field("distance_m", number(d.health().distance()));
   field("scans", std::to_string(d.scans() != nullptr ? d.scans()->received() : 0));
-  const nav::Pose2& origin = d.navigation().origin();
+  const mapping::Pose2& origin = d.navigation().origin();
   field("slam_origin", "{\"x\": " + number(origin.x) + ", \"y\": " + number(origin.y) + ", \"yaw\": " + number(origin.yaw) + "}");
   field("drives_stopped", d.drivesStopped() ? "true" : "false");
   field("faults_at_end", std::to_string(d.health().faults()));
   field("telemetry_published", std::to_string(d.telemetry().published()));
-  const nav::RouteFollower* f = d.navigation().follower();
+  const mission::RouteFollower* f = d.navigation().follower();
   field("waypoints", std::to_string(f != nullptr ? f->route().size() : 0));
   field("waypoints_reached", std::to_string(f != nullptr ? f->counters().reached : 0));
   field("waypoints_skipped", std::to_string(f != nullptr ? f->counters().skipped : 0));
@@ -124,10 +117,10 @@ std::string robotJson(const Deployment& d, const RunSummary& r) {
     return a + (items.empty() ? "]" : "\n  ]");
   };
   std::vector<std::string> items;
-  for (const nav::Event& e : d.navigation().events()) {
-    items.push_back("{\"t_s\": " + number(e.t_s) + ", \"event\": \"" + nav::toString(e.kind) + "\", \"waypoint\": " +
+  for (const mission::Event& e : d.navigation().events()) {
+    items.push_back("{\"t_s\": " + number(e.t_s) + ", \"event\": \"" + mission::toString(e.kind) + "\", \"waypoint\": " +
                     std::to_string(e.waypoint) +
-                    (e.kind == nav::EventKind::Skipped ? std::string(", \"reason\": \"") + nav::toString(e.reason) + "\"" : "") +
+                    (e.kind == mission::EventKind::Skipped ? std::string(", \"reason\": \"") + mission::toString(e.reason) + "\"" : "") +
                     ", \"x\": " + number(e.where.x) + ", \"y\": " + number(e.where.y) + "}");
   }
   field("events", list(items));
@@ -151,23 +144,23 @@ std::variant<std::vector<std::string>, std::string> writeRunFolder(const std::st
   if (ec) return "cannot create the run folder " + dirName + ": " + ec.message();
   std::vector<std::string> written;
 
-  std::vector<slam::tum::StampedPose> base;
+  std::vector<formats::tum::StampedPose> base;
   for (const auto& [stamp, Twc] : d.tracking().trajectory()) {
     base.push_back({stamp, baseInMap(Twc, CameraMount{}, d.navigation().origin())});
   }
-  if (std::string e = slam::tum::writeTrajectory((dir / "trajectory.tum").string(), base, "base_link in map"); !e.empty()) {
+  if (std::string e = formats::tum::writeTrajectory((dir / "trajectory.tum").string(), base, "base_link in map"); !e.empty()) {
     return e;
   }
   written.push_back("trajectory.tum");
 
   if (d.camera() != nullptr) {
-    graph::PoseGraph g = graph::extractPoseGraph(*slam::takeSnapshot(d.tracking().tracker().map()), d.rgbdCamera(),
+    formats::PoseGraph g = graph::extractPoseGraph(*slam::takeSnapshot(d.tracking().tracker().map()), d.rgbdCamera(),
                                                  d.tracking().tracker().invSigma2());
     // Vertices from the SLAM's world (its first camera frame) into the map; the edges are relative.
     const slam::SE3 Tms = mapFromSlam(CameraMount{}, d.navigation().origin());
-    for (graph::Vertex& v : g.vertices) v.Twc = Tms * v.Twc;
+    for (formats::Vertex& v : g.vertices) v.Twc = Tms * v.Twc;
     std::ostringstream text;
-    graph::writeG2o(text, g);
+    formats::writeG2o(text, g);
     if (std::string e = writeFile(dir, "pose_graph.g2o", text.str()); !e.empty()) return e;
     written.push_back("pose_graph.g2o");
   }

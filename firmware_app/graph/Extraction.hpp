@@ -16,10 +16,21 @@
 #include <utility>
 #include <vector>
 
-#include "firmware_app/graph/PoseGraph.hpp"
+#include "drivers/formats/PoseGraph.hpp"
 #include "firmware_app/slam/map/MapSnapshot.hpp"
 
 namespace explorb::graph {
+
+// The graph's types are the floor's (drivers/formats/PoseGraph.hpp): g2o files and the ground
+// station carry the same.
+using formats::Edge;
+using formats::EdgeKind;
+using formats::Mat6;
+using formats::PoseGraph;
+using formats::Vertex;
+using formats::dOptimality;
+using slam::SE3;
+using slam::Vec3;
 
 struct ExtractionOptions {
   int minShared{50};  // SPEC section 5: the reference code's covisibility threshold

@@ -13,11 +13,6 @@ add_library(explorb_slam_optim STATIC optim/PoseOptimizer.cpp optim/OdometryPrio
 target_include_directories(explorb_slam_optim PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(explorb_slam_optim PUBLIC Eigen3::Eigen PRIVATE explorb_warnings)
 
-# The TUM RGB-D formats and the absolute trajectory error; explorb-slam-offline.
-add_library(explorb_slam_eval STATIC io/Tum.cpp eval/Ate.cpp)
-target_include_directories(explorb_slam_eval PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(explorb_slam_eval PUBLIC Eigen3::Eigen PRIVATE explorb_slam_optim explorb_warnings)
-
 # Frames, the map and tracking (issue 6, part 1 in progress).
 find_package(OpenCV REQUIRED COMPONENTS imgcodecs)
 add_library(explorb_slam_tracking STATIC frame/Frame.cpp map/Map.cpp map/MapSnapshot.cpp tracking/Tracker.cpp mapping/LocalMapping.cpp mapping/Triangulation.cpp mapping/Culling.cpp
@@ -26,7 +21,7 @@ target_include_directories(explorb_slam_tracking PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(explorb_slam_tracking PUBLIC explorb_slam_features explorb_slam_optim explorb_slam_ba explorb_slam_place PRIVATE explorb_warnings)
 
 add_executable(explorb-slam-offline tools/SlamOffline.cpp)
-target_link_libraries(explorb-slam-offline PRIVATE explorb_slam_tracking explorb_slam_eval opencv_imgcodecs explorb_warnings)
+target_link_libraries(explorb-slam-offline PRIVATE explorb_slam_tracking explorb_formats opencv_imgcodecs explorb_warnings)
 
 # Local bundle adjustment: LM on the Schur-reduced camera system, CHOLMOD (SuiteSparse) for the
 # reduced system; the CHOLMOD wrapper (solves, log-determinants) is shared with the pose graph.

@@ -3,7 +3,7 @@
 #include <Eigen/Geometry>
 #include <cmath>
 
-#include "firmware_app/graph/SpanningTrees.hpp"
+#include "firmware_app/decision/DOptimality.hpp"
 
 namespace explorb::app {
 
@@ -17,13 +17,13 @@ void GraphTask::run(const rt::TaskContext& ctx) noexcept {
   scored->graph = extractor_.extract(snapshot);
   if (!extractor_.lastWasFresh()) return;  // a rebuild after a loop is under way: the last graph stands
   scored->mapVersion = snapshot->version;
-  std::vector<graph::WeightedEdge> weighted;
-  for (const graph::Edge& e : scored->graph.edges) {
+  std::vector<decision::WeightedEdge> weighted;
+  for (const formats::Edge& e : scored->graph.edges) {
     if (e.weight > 0) weighted.push_back({e.from, e.to, e.weight});
   }
   const int n = static_cast<int>(scored->graph.vertices.size());
-  scored->logTrees = graph::logSpanningTrees(n, weighted);
-  scored->dOptimality = std::isfinite(scored->logTrees) ? std::exp(graph::logDOptimality(n, scored->logTrees)) : 0.0;
+  scored->logTrees = decision::logSpanningTrees(n, weighted);
+  scored->dOptimality = std::isfinite(scored->logTrees) ? std::exp(decision::logDOptimality(n, scored->logTrees)) : 0.0;
   counters_.graphs.fetch_add(1, std::memory_order_relaxed);
   counters_.vertices.store(static_cast<std::uint64_t>(n), std::memory_order_relaxed);
   counters_.edges.store(scored->graph.edges.size(), std::memory_order_relaxed);
@@ -35,11 +35,11 @@ void GraphTask::run(const rt::TaskContext& ctx) noexcept {
 
 void GraphTask::publish(const ScoredGraph& g, rt::Nanos now) {
   if (!writer_) return;
-  if (nav::Pose2 o; origins_ != nullptr && origins_->take(o)) origin_ = o;
+  if (mapping::Pose2 o; origins_ != nullptr && origins_->take(o)) origin_ = o;
   const slam::SE3 Tms = mapFromSlam(CameraMount{}, origin_);
   vertices_.resize(g.graph.vertices.size());
   for (std::size_t i = 0; i < vertices_.size(); ++i) {
-    const graph::Vertex& v = g.graph.vertices[i];
+    const formats::Vertex& v = g.graph.vertices[i];
     const slam::SE3 Twc = Tms * v.Twc;
     const Eigen::Quaterniond q(Twc.linear());
     auto& out = vertices_[i];
@@ -51,7 +51,7 @@ void GraphTask::publish(const ScoredGraph& g, rt::Nanos now) {
   }
   edges_.resize(g.graph.edges.size());
   for (std::size_t i = 0; i < edges_.size(); ++i) {
-    const graph::Edge& e = g.graph.edges[i];
+    const formats::Edge& e = g.graph.edges[i];
     edges_[i] = {static_cast<std::uint32_t>(g.graph.vertices[static_cast<std::size_t>(e.from)].id),
                  static_cast<std::uint32_t>(g.graph.vertices[static_cast<std::size_t>(e.to)].id),
                  static_cast<std::uint8_t>(e.kind), e.weight, static_cast<std::uint32_t>(e.sharedObservations)};

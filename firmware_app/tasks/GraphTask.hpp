@@ -15,7 +15,7 @@
 #include "drivers/dds/Endpoint.hpp"
 #include "drivers/dds/Types.hpp"
 #include "firmware_app/graph/IncrementalExtraction.hpp"
-#include "firmware_app/graph/PoseGraph.hpp"
+#include "drivers/formats/PoseGraph.hpp"
 #include "firmware_app/slam/map/MapSnapshot.hpp"
 #include "firmware_app/tasks/MapFrame.hpp"
 #include "realtime/queues/Mailbox.hpp"
@@ -24,7 +24,7 @@
 namespace explorb::app {
 
 struct ScoredGraph {
-  graph::PoseGraph graph;
+  formats::PoseGraph graph;
   std::uint64_t mapVersion{0};
   double logTrees{0}, dOptimality{0};
 };
@@ -39,7 +39,7 @@ class GraphTask final : public rt::Runnable {
   // `origins`: the base's pose in the map where the SLAM started, when it is known (until then,
   // and without one, `start`).
   GraphTask(slam::SnapshotChannel& snapshots, const slam::RgbdCamera& cam, std::vector<float> invSigma2,
-            std::optional<dds::Writer<dds::PoseGraph>> writer, const nav::Pose2& start, rt::Mailbox<nav::Pose2>* origins)
+            std::optional<dds::Writer<dds::PoseGraph>> writer, const mapping::Pose2& start, rt::Mailbox<mapping::Pose2>* origins)
       : snapshots_(snapshots), extractor_(cam, std::move(invSigma2), extractorOptions()), writer_(std::move(writer)), origin_(start),
         origins_(origins) {}
   void run(const rt::TaskContext& ctx) noexcept override;
@@ -60,8 +60,8 @@ class GraphTask final : public rt::Runnable {
   slam::SnapshotChannel& snapshots_;
   graph::IncrementalExtractor extractor_;  // holds the previous snapshot between runs
   std::optional<dds::Writer<dds::PoseGraph>> writer_;  // none without DDS
-  nav::Pose2 origin_;
-  rt::Mailbox<nav::Pose2>* origins_;
+  mapping::Pose2 origin_;
+  rt::Mailbox<mapping::Pose2>* origins_;
   rt::Mailbox<std::shared_ptr<const ScoredGraph>> latest_;
   std::uint64_t lastVersion_{~std::uint64_t{0}};
   GraphCounters counters_;

@@ -3,7 +3,7 @@
 // the SLAM's world (its first camera's optical frame, taken with the base at the origin pose).
 // Every pose that leaves the robot (rt/explorb/state, rt/explorb/pose_graph, the run folder) is in
 // the map.
-#include "firmware_app/nav/Types.hpp"
+#include "firmware_app/mapping/Types.hpp"
 #include "firmware_app/slam/geometry/Se3.hpp"
 
 namespace explorb::app {
@@ -16,9 +16,9 @@ struct CameraMount {
 [[nodiscard]] slam::SE3 cameraInBase(const CameraMount& mount) noexcept;
 // The SLAM's world in the map, for the base at `origin` when the SLAM started: camera poses
 // (Twc) in the SLAM's world to the map.
-[[nodiscard]] slam::SE3 mapFromSlam(const CameraMount& mount, const nav::Pose2& origin) noexcept;
+[[nodiscard]] slam::SE3 mapFromSlam(const CameraMount& mount, const mapping::Pose2& origin) noexcept;
 // base_link in map from the SLAM's camera pose.
-[[nodiscard]] slam::SE3 baseInMap(const slam::SE3& Twc, const CameraMount& mount, const nav::Pose2& origin) noexcept;
-[[nodiscard]] nav::Pose2 basePose(const slam::SE3& Twc, const CameraMount& mount, const nav::Pose2& origin) noexcept;
+[[nodiscard]] slam::SE3 baseInMap(const slam::SE3& Twc, const CameraMount& mount, const mapping::Pose2& origin) noexcept;
+[[nodiscard]] mapping::Pose2 basePose(const slam::SE3& Twc, const CameraMount& mount, const mapping::Pose2& origin) noexcept;
 
 }  // namespace explorb::app

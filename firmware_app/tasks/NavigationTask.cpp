@@ -19,7 +19,7 @@ void NavigationTask::finish(MissionEnd why) noexcept {
   if (ended() == MissionEnd::None) end_.store(static_cast<std::uint8_t>(why), std::memory_order_release);
 }
 
-nav::Velocity NavigationTask::lookAround(rt::Nanos now) noexcept {
+mapping::Velocity NavigationTask::lookAround(rt::Nanos now) noexcept {
   const bool ok = havePose_ && pose_.state == static_cast<int>(slam::TrackingState::Ok);
   can::Odometry o0, o;
   if (ok) {
@@ -57,12 +57,12 @@ nav::Velocity NavigationTask::lookAround(rt::Nanos now) noexcept {
   return {0, kLookSpeed};
 }
 
-nav::Velocity NavigationTask::recover(rt::Nanos now, const nav::Scan* scan) noexcept {
+mapping::Velocity NavigationTask::recover(rt::Nanos now, const mapping::Scan* scan) noexcept {
   if (odometry_.empty()) return {0, 0};
   const double t = rt::toSeconds(now), yaw = odometry_.newest().odometry.yaw;
   if (now == lostSince_) recovery_.start(t, yaw, out_.w);  // the first run LOST: out_ is the last command
-  const nav::Pose2 keyframe = basePose(pose_.recoveryTwc, CameraMount{}, origin_);
-  const nav::Velocity v = recovery_.step(t, yaw, out_.base, pose_.haveRecovery ? &keyframe : nullptr, scan, *follower_);
+  const mapping::Pose2 keyframe = basePose(pose_.recoveryTwc, CameraMount{}, origin_);
+  const mapping::Velocity v = recovery_.step(t, yaw, out_.base, pose_.haveRecovery ? &keyframe : nullptr, scan, *follower_);
   if (recovery_.failed()) finish(MissionEnd::TrackingLost);
   return v;
 }
@@ -85,9 +85,9 @@ void NavigationTask::run(const rt::TaskContext&) noexcept {
   const bool poseFresh = havePose_ && now - pose_.stamp <= stale;
   const bool scanFresh = haveScan_ && now - scan_.stamp <= stale;
   const bool fresh = ok && poseFresh && scanFresh;
-  const nav::Scan scan{scan_.angleMin, scan_.angleIncrement, scan_.rangeMin, scan_.rangeMax, scan_.ranges.data(), scan_.count};
+  const mapping::Scan scan{scan_.angleMin, scan_.angleIncrement, scan_.rangeMin, scan_.rangeMax, scan_.ranges.data(), scan_.count};
 
-  nav::Velocity cmd{0, 0};
+  mapping::Velocity cmd{0, 0};
   out_.state = MissionState::Idle;
   if (ended() != MissionEnd::None) {
     out_.state = ended() == MissionEnd::RouteDone ? MissionState::Done
@@ -101,11 +101,11 @@ void NavigationTask::run(const rt::TaskContext&) noexcept {
     if (ok || lost) out_.base = basePose(pose_.Twc, CameraMount{}, origin_);  // LOST: the dead reckoning
     if ((ok || lost) && newPose) follower_->addObstacles(out_.base, pose_.obstacles.view());
     if (lostSince_ >= 0) {
-      const nav::Velocity recovery = recover(now, scanFresh ? &scan : nullptr);
+      const mapping::Velocity recovery = recover(now, scanFresh ? &scan : nullptr);
       if (poseFresh) cmd = recovery;  // frames still arrive: tracking can see what the recovery shows it
     } else if (fresh) {
       cmd = follower_->update(rt::toSeconds(now), out_.base, &scan);
-      if (follower_->state() == nav::RouteFollower::State::Done) finish(MissionEnd::RouteDone);
+      if (follower_->state() == mission::RouteFollower::State::Done) finish(MissionEnd::RouteDone);
     }
   }
   motor_.command(can::VelocityCommand{cmd.v, cmd.w, now});
@@ -113,7 +113,7 @@ void NavigationTask::run(const rt::TaskContext&) noexcept {
   out_.v = cmd.v;
   out_.w = cmd.w;
   if (follower_ != nullptr) {
-    nav::Event e;
+    mission::Event e;
     while (follower_->nextEvent(e)) {
       if (events_ < kMaxEvents) log_[events_++] = e;
     }

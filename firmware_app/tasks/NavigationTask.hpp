@@ -25,8 +25,8 @@
 #include <memory>
 
 #include "drivers/sensors/ScanInput.hpp"
-#include "firmware_app/nav/Recovery.hpp"
-#include "firmware_app/nav/RouteFollower.hpp"
+#include "firmware_app/navigation/Recovery.hpp"
+#include "firmware_app/mission/RouteFollower.hpp"
 #include "firmware_app/tasks/MapFrame.hpp"
 #include "firmware_app/tasks/MotorControlTask.hpp"
 #include "firmware_app/tasks/OdometryHistory.hpp"
@@ -44,7 +44,7 @@ enum class MissionEnd : std::uint8_t { None, RouteDone, TrackingLost, SimulatorL
 struct MissionStatus {
   rt::Nanos stamp{0};  // mission clock
   MissionState state{MissionState::Idle};
-  nav::Pose2 base;     // base_link in map (from the SLAM)
+  mapping::Pose2 base;     // base_link in map (from the SLAM)
   double v{0}, w{0};   // commanded
   int waypoint{0}, waypoints{0}, reached{0}, skipped{0};
 };
@@ -57,10 +57,10 @@ class NavigationTask final : public rt::Runnable {
   // `follower` null: mission.mode none, the base is held still. `origins`: origin() is published
   // there once tracking started.
   NavigationTask(TrackingTask& tracking, sensors::ScanInput* scans, const rt::Clock& clock, MotorControlTask& motor,
-                 std::unique_ptr<nav::RouteFollower> follower, const nav::Pose2& start, double lostTimeoutS,
-                 rt::Mailbox<nav::Pose2>* origins = nullptr)
+                 std::unique_ptr<mission::RouteFollower> follower, const mapping::Pose2& start, double lostTimeoutS,
+                 rt::Mailbox<mapping::Pose2>* origins = nullptr)
       : tracking_(tracking), scans_(scans), clock_(clock), motor_(motor), follower_(std::move(follower)), start_(start),
-        recovery_(nav::RecoveryOptions{.wait = lostTimeoutS}), origins_(origins) {}
+        recovery_(navigation::RecoveryOptions{.wait = lostTimeoutS}), origins_(origins) {}
   void run(const rt::TaskContext& ctx) noexcept override;
 
   // Any thread.
@@ -68,29 +68,29 @@ class NavigationTask final : public rt::Runnable {
   [[nodiscard]] MissionEnd ended() const noexcept { return static_cast<MissionEnd>(end_.load(std::memory_order_acquire)); }
   [[nodiscard]] bool status(MissionStatus& out) noexcept { return status_.take(out); }  // one reader (telemetry)
   // base_link in the map at the SLAM's origin (the start pose until tracking started), after the workers stopped.
-  [[nodiscard]] const nav::Pose2& origin() const noexcept { return origin_; }
+  [[nodiscard]] const mapping::Pose2& origin() const noexcept { return origin_; }
   [[nodiscard]] int waypoint() const noexcept { return waypoint_.load(std::memory_order_relaxed); }  // any thread
   [[nodiscard]] int waypoints() const noexcept { return follower_ != nullptr ? static_cast<int>(follower_->route().size()) : 0; }
-  [[nodiscard]] const nav::RouteFollower* follower() const noexcept { return follower_.get(); }  // after the workers stopped
+  [[nodiscard]] const mission::RouteFollower* follower() const noexcept { return follower_.get(); }  // after the workers stopped
   // The route's events (waypoints reached, skipped, nudged), after the workers stopped.
-  [[nodiscard]] std::span<const nav::Event> events() const noexcept { return {log_.data(), events_}; }
+  [[nodiscard]] std::span<const mission::Event> events() const noexcept { return {log_.data(), events_}; }
   static constexpr std::size_t kMaxEvents = 256;
 
  private:
   void finish(MissionEnd why) noexcept;
   // Before the first tracked frame: the look-around turn's command; sets origin_ once tracking started.
-  nav::Velocity lookAround(rt::Nanos now) noexcept;
+  mapping::Velocity lookAround(rt::Nanos now) noexcept;
   // While LOST: the recovery's command (`scan`: null when not fresh); ends the mission when it did not help.
-  nav::Velocity recover(rt::Nanos now, const nav::Scan* scan) noexcept;
+  mapping::Velocity recover(rt::Nanos now, const mapping::Scan* scan) noexcept;
 
   TrackingTask& tracking_;
   sensors::ScanInput* scans_;
   const rt::Clock& clock_;
   MotorControlTask& motor_;
-  std::unique_ptr<nav::RouteFollower> follower_;
-  nav::Pose2 start_, origin_{start_};
-  nav::Recovery recovery_;
-  rt::Mailbox<nav::Pose2>* origins_;  // origin_ for the other tasks, once it is set
+  std::unique_ptr<mission::RouteFollower> follower_;
+  mapping::Pose2 start_, origin_{start_};
+  navigation::Recovery recovery_;
+  rt::Mailbox<mapping::Pose2>* origins_;  // origin_ for the other tasks, once it is set
   bool initialised_{false}, turning_{false};
   double turnFrom_{0}, turned_{0};
   rt::Nanos pauseUntil_{0};
@@ -100,7 +100,7 @@ class NavigationTask final : public rt::Runnable {
   bool havePose_{false}, haveScan_{false};
   rt::Nanos lostSince_{-1};
   MissionStatus out_;
-  std::array<nav::Event, kMaxEvents> log_{};
+  std::array<mission::Event, kMaxEvents> log_{};
   std::size_t events_{0};
   rt::Mailbox<MissionStatus> status_;
   std::atomic<std::uint8_t> stopRequest_{0}, end_{0};

@@ -100,7 +100,7 @@ void TrackingTask::run(const rt::TaskContext&) noexcept {
   cv::cvtColor(rgb, gray_, cv::COLOR_RGB2GRAY);
   slam::buildFrame(orb_, gray_, depth, 1000.0, rt::toSeconds(f->stamp), frame_);  // depth in mm
   const rt::Nanos stamp = f->stamp;
-  (void)nav::depthScan(f->depth.data(), w, h, depthCamera_, nav::DepthScanOptions{}, obstacles_);
+  (void)mapping::depthScan(f->depth.data(), w, h, depthCamera_, mapping::DepthScanOptions{}, obstacles_);
   f.reset();  // the camera's frame back to its pool before the tracking proper
   slam::SE3 Twb;
   const bool haveOdometry = odometryAt(stamp, Twb);

@@ -29,7 +29,7 @@
 #include <opencv2/core.hpp>
 
 #include "drivers/sensors/CameraInput.hpp"
-#include "firmware_app/nav/DepthScan.hpp"
+#include "firmware_app/mapping/DepthScan.hpp"
 #include "firmware_app/slam/map/MapSnapshot.hpp"
 #include "firmware_app/slam/tracking/Tracker.hpp"
 #include "firmware_app/tasks/MotorControlTask.hpp"
@@ -87,7 +87,7 @@ struct PoseEstimate {
   int state{0};        // slam::TrackingState of that frame (LOST with odometry: Twc is its dead reckoning)
   bool haveRecovery{false};  // LOST: the recovery keyframe's camera pose (Tracker::recoveryKeyframe)
   slam::SE3 recoveryTwc{slam::SE3::Identity()};
-  nav::DepthScan obstacles;  // the frame's depth as a virtual scan in base_link (nav/DepthScan)
+  mapping::DepthScan obstacles;  // the frame's depth as a virtual scan in base_link (nav/DepthScan)
 };
 
 // Each tracked frame relative to its reference keyframe (ORB-SLAM2's SaveTrajectoryTUM), recorded
@@ -152,8 +152,8 @@ class TrackingTask final : public rt::Runnable {
   OdometryHistory odometry_;
   slam::OrbExtractor orb_;
   slam::Tracker tracker_;
-  nav::DepthCamera depthCamera_;
-  nav::DepthScan obstacles_;
+  mapping::DepthCamera depthCamera_;
+  mapping::DepthScan obstacles_;
   slam::Frame frame_;
   cv::Mat gray_;
   TrackingLinks links_;

@@ -8,7 +8,7 @@
 #include "drivers/can/transport/SocketCanTransport.hpp"
 #include "drivers/can/transport/UdpTransport.hpp"
 #include "drivers/dds/Topics.hpp"
-#include "firmware_app/nav/RouteFile.hpp"
+#include "drivers/formats/RouteFile.hpp"
 
 namespace explorb::app {
 
@@ -92,19 +92,20 @@ const rt::Clock& Deployment::missionClock() const noexcept {
 rt::StepResult Deployment::startMission() {
   const MissionOptions& m = options_.mission;
   rt::StepResult r{"mission (" + m.mode + ")", true, {}};
-  std::unique_ptr<nav::RouteFollower> follower;
+  std::unique_ptr<mission::RouteFollower> follower;
   if (m.mode == "route") {
-    auto route = nav::loadRoute(m.route);
+    auto route = formats::loadRoute(m.route);
     if (auto* e = std::get_if<std::string>(&route)) {
       r.ok = false;
       r.message = "mission.route: " + *e;
       return r;
     }
-    nav::RouteFollowerOptions o;
+    mission::RouteFollowerOptions o;
     o.tracker.maxLinear = m.maxLinear;
     o.tracker.maxAngular = m.maxAngular;
-    const auto& points = std::get<std::vector<nav::Point>>(route);
-    follower = std::make_unique<nav::RouteFollower>(points, o);
+    std::vector<mapping::Point> points;
+    for (const formats::Waypoint& w : std::get<std::vector<formats::Waypoint>>(route)) points.push_back({w.x, w.y});
+    follower = std::make_unique<mission::RouteFollower>(points, o);
     r.message = std::to_string(points.size()) + " waypoints from " + m.route;
     if (participant_) {
       auto created = sensors::ScanInput::create(*participant_);
@@ -128,7 +129,7 @@ rt::StepResult Deployment::startMission() {
   }
   sensorInput_ = std::make_unique<SensorInputTask>(scans_.get(), clockInput_.get());
   navigation_ = std::make_unique<NavigationTask>(*tracking_, scans_.get(), missionClock(), *motor_, std::move(follower),
-                                                 nav::Pose2{m.startX, m.startY, m.startYaw}, m.lostTimeoutS, &origins_);
+                                                 mapping::Pose2{m.startX, m.startY, m.startYaw}, m.lostTimeoutS, &origins_);
   health_ = std::make_unique<HealthTask>(*motor_, *navigation_, clockInput_.get(), scans_.get(), *tracking_, missionClock(),
                                          options_.clock.lostAfterS);
   return r;
@@ -217,7 +218,7 @@ rt::StepResult Deployment::startSlam() {
   }
   const MissionOptions& m = options_.mission;
   graph_ = std::make_unique<GraphTask>(tracking_->snapshots(), cam, pyramid.invSigma2(), std::move(graphWriter),
-                                       nav::Pose2{m.startX, m.startY, m.startYaw}, &origins_);
+                                       mapping::Pose2{m.startX, m.startY, m.startYaw}, &origins_);
   return r;
 }
 

@@ -89,7 +89,7 @@ class Deployment {
   std::optional<dds::Participant> participant_;  // sensors, telemetry, the pose graph
   std::unique_ptr<can::Transport> canBus_;        // the wheel drives' bus, when configured and answering
   std::unique_ptr<MotorControlTask> motor_;
-  rt::Mailbox<nav::Pose2> origins_;  // navigation -> graph_extraction: where the SLAM's world is in the map
+  rt::Mailbox<mapping::Pose2> origins_;  // navigation -> graph_extraction: where the SLAM's world is in the map
   std::unique_ptr<sensors::CameraInput> camera_;  // when slam.enabled and DDS is up
   std::unique_ptr<MappingPool> mappingPool_;
   std::unique_ptr<MappingQueue> mappingJobs_, mappingDone_;

@@ -23,6 +23,10 @@ explorb_unit_test(unit_rt_work_queue SOURCES WorkQueueTest.cpp LIBS explorb_rt_s
 explorb_unit_test(unit_rt_wake_event SOURCES WakeEventTest.cpp LIBS explorb_rt_sched)
 explorb_unit_test(unit_rt_scheduler SOURCES SchedulerTest.cpp LIBS explorb_rt_sched explorb_rt_queues)
 
+# drivers/formats: the floor shared with the off-board tools
+explorb_unit_test(unit_formats SOURCES FormatsAtomicFileTest.cpp FormatsRouteFileTest.cpp FormatsTumAteTest.cpp FormatsG2oTest.cpp
+                  LIBS explorb_formats)
+
 # drivers/dds
 explorb_unit_test(unit_dds_validation SOURCES DdsValidationTest.cpp LIBS explorb_dds)
 explorb_unit_test(unit_dds_msg_idl SOURCES MsgIdlTest.cpp)
@@ -41,7 +45,7 @@ explorb_unit_test(unit_gs_mcap SOURCES McapTest.cpp LIBS explorb_mcap)
 explorb_unit_test(unit_sim_world SOURCES WorldLoaderTest.cpp LIBS explorb_sim_world)
 explorb_unit_test(unit_sim_planner SOURCES SimPlannerTest.cpp LIBS explorb_sim_core)
 explorb_unit_test(unit_sim_simulation SOURCES SimSimulationTest.cpp LIBS explorb_sim_dds)
-explorb_unit_test(unit_nav SOURCES NavTest.cpp NavDepthScanTest.cpp LIBS explorb_nav)
+explorb_unit_test(unit_nav SOURCES NavTest.cpp NavDepthScanTest.cpp LIBS explorb_mission)
 
 # drivers/can
 explorb_unit_test(unit_can_transport SOURCES CanTransportTest.cpp LIBS explorb_can_transport)
@@ -50,7 +54,6 @@ explorb_unit_test(unit_can_device SOURCES CanDeviceTest.cpp LIBS explorb_can_dev
 explorb_unit_test(unit_sim_drives SOURCES SimDrivesTest.cpp LIBS explorb_sim_drives explorb_can_transport)
 explorb_unit_test(unit_app_motor_control SOURCES MotorControlTest.cpp LIBS explorb_tasks explorb_sim_drives)
 explorb_unit_test(unit_slam_orb SOURCES SlamOrbTest.cpp LIBS explorb_slam_features opencv_imgcodecs)
-explorb_unit_test(unit_slam_eval SOURCES SlamEvalTest.cpp LIBS explorb_slam_eval)
 explorb_unit_test(unit_slam_optim SOURCES SlamOptimTest.cpp LIBS explorb_slam_optim)
 explorb_unit_test(unit_slam_ba SOURCES SlamBaTest.cpp LIBS explorb_slam_ba)
 explorb_unit_test(unit_slam_pose_graph SOURCES SlamPoseGraphTest.cpp LIBS explorb_slam_ba)
@@ -61,6 +64,5 @@ explorb_unit_test(unit_slam_odometry SOURCES SlamOdometryTest.cpp LIBS explorb_s
 # Eight drives of a synthetic tracker: well under a second in release, about 3 minutes under ThreadSanitizer.
 set_tests_properties(unit_slam_odometry PROPERTIES TIMEOUT 400)
 explorb_unit_test(unit_slam_place SOURCES SlamPlaceTest.cpp LIBS explorb_slam_place opencv_imgcodecs)
-explorb_unit_test(unit_graph_spanning_trees SOURCES GraphSpanningTreesTest.cpp LIBS explorb_graph)
+explorb_unit_test(unit_decision_dopt SOURCES DecisionDOptimalityTest.cpp LIBS explorb_decision explorb_formats)
 explorb_unit_test(unit_graph_extraction SOURCES GraphExtractionTest.cpp LIBS explorb_graph)
-explorb_unit_test(unit_graph_g2o SOURCES GraphG2oTest.cpp LIBS explorb_graph)

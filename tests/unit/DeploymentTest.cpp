@@ -75,8 +75,8 @@ TEST(Deployment, AMissionRouteThatCannotBeReadStopsTheStartUp) {
 
 TEST(Deployment, BasePoseFollowsTheCameraMount) {
   const CameraMount mount;
-  const nav::Pose2 start{1.0, 2.0, M_PI / 2};  // facing +y
-  nav::Pose2 b = basePose(slam::SE3::Identity(), mount, start);  // the first camera frame: the start
+  const mapping::Pose2 start{1.0, 2.0, M_PI / 2};  // facing +y
+  mapping::Pose2 b = basePose(slam::SE3::Identity(), mount, start);  // the first camera frame: the start
   EXPECT_NEAR(b.x, 1.0, 1e-12);
   EXPECT_NEAR(b.y, 2.0, 1e-12);
   EXPECT_NEAR(b.yaw, M_PI / 2, 1e-12);

@@ -1,4 +1,4 @@
-// Tests of the MCAP library in sim_bridge/recording (https://mcap.dev/spec, format version "0"):
+// Tests of the MCAP library in sim_bridge/ground/recording (https://mcap.dev/spec, format version "0"):
 // round trip, summary consistency, the ".part" rename, corrupted files, and a golden byte layout
 // built here independently of the writer, so that the format cannot silently drift.
 #include <gtest/gtest.h>
@@ -12,9 +12,9 @@
 #include <string>
 #include <vector>
 
-#include "sim_bridge/recording/McapFormat.hpp"
-#include "sim_bridge/recording/McapReader.hpp"
-#include "sim_bridge/recording/McapWriter.hpp"
+#include "sim_bridge/ground/recording/McapFormat.hpp"
+#include "sim_bridge/ground/recording/McapReader.hpp"
+#include "sim_bridge/ground/recording/McapWriter.hpp"
 
 namespace explorb::gs {
 namespace {
@@ -496,12 +496,12 @@ TEST_F(McapTest, ReadsHandMadeUnchunkedFilesAndRejectsCompression) {
 }
 
 
-// sim_bridge/recording/testdata/reference-mcap-ts.mcap was written by the reference TypeScript
+// sim_bridge/ground/recording/testdata/reference-mcap-ts.mcap was written by the reference TypeScript
 // library (@mcap/core 2.2.2, which Foxglove Studio uses): one uncompressed chunk, channel ids from
 // 0, non-zero data section and summary CRCs.
 TEST_F(McapTest, ReadsAFileOfTheReferenceLibrary) {
   const Bytes b =
-    readFile(EXPLORB_SOURCE_DIR "/sim_bridge/recording/testdata/reference-mcap-ts.mcap");
+    readFile(EXPLORB_SOURCE_DIR "/sim_bridge/ground/recording/testdata/reference-mcap-ts.mcap");
   ASSERT_EQ(b.size(), 849U);
   writeFile(file("ref.mcap"), b);
   McapReader r;

@@ -8,7 +8,7 @@
 #include "drivers/can/protocol/Cia301.hpp"
 #include "drivers/can/transport/VirtualBus.hpp"
 #include "firmware_app/tasks/MotorControlTask.hpp"
-#include "sim_bridge/drives/DriveBus.hpp"
+#include "sim_bridge/simulator/drives/DriveBus.hpp"
 #include "realtime/time/Clock.hpp"
 #include "tests/support/AllocCounter.hpp"
 

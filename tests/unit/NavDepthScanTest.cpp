@@ -1,4 +1,4 @@
-// Tests of nav/DepthScan on synthetic Kinect depth images (640x480, the simulator's intrinsics and
+// Tests of mapping/DepthScan on synthetic Kinect depth images (640x480, the simulator's intrinsics and
 // mount): a wall ahead is seen at its range across the field of view; the floor, what is above the
 // base and pixels without depth are no obstacle; a sill between them is seen where it is and only
 // there; no allocation.
@@ -8,10 +8,10 @@
 #include <cstdint>
 #include <vector>
 
-#include "firmware_app/nav/DepthScan.hpp"
+#include "firmware_app/mapping/DepthScan.hpp"
 #include "tests/support/AllocCounter.hpp"
 
-namespace explorb::nav {
+namespace explorb::mapping {
 namespace {
 
 constexpr int kWidth = 640, kHeight = 480;
@@ -91,4 +91,4 @@ TEST(DepthScan, ASillAboveTheLidarIsSeenWhereItIsAndOnlyThere) {
 }
 
 }  // namespace
-}  // namespace explorb::nav
+}  // namespace explorb::mapping

@@ -1,6 +1,4 @@
-// Tests of firmware_app/nav: route files (the AWS worlds' routes from EXPLORB_DATA_DIR, else
-// ${EXPLORB_SOURCE_DIR}/../shared/data, skipped naming the path when missing; malformed files),
-// the lidar grid, the planner (a wall with a gap, an enclosed goal, clearance, a start inside the
+// Tests of firmware_app/{mapping,navigation,mission}: the lidar grid, the planner (a wall with a gap, an enclosed goal, clearance, a start inside the
 // inflation, a timing print across the whole grid), the tracker (a path that doubles back, the
 // safety stop) and the route follower closed-loop in a synthetic room with a lidar simulated by
 // casting rays against its walls, with no allocation in update() after the first call.
@@ -19,18 +17,20 @@
 #include <variant>
 #include <vector>
 
-#include "firmware_app/nav/DepthScan.hpp"
-#include "firmware_app/nav/GridPlanner.hpp"
-#include "firmware_app/nav/LidarGrid.hpp"
-#include "firmware_app/nav/Path.hpp"
-#include "firmware_app/nav/PathTracker.hpp"
-#include "firmware_app/nav/Recovery.hpp"
-#include "firmware_app/nav/RouteFile.hpp"
-#include "firmware_app/nav/RouteFollower.hpp"
+#include "firmware_app/mapping/DepthScan.hpp"
+#include "firmware_app/navigation/GridPlanner.hpp"
+#include "firmware_app/mapping/LidarGrid.hpp"
+#include "firmware_app/navigation/Path.hpp"
+#include "firmware_app/navigation/PathTracker.hpp"
+#include "firmware_app/navigation/Recovery.hpp"
+#include "firmware_app/mission/RouteFollower.hpp"
 #include "tests/support/AllocCounter.hpp"
 
-namespace explorb::nav {
+namespace explorb::mission {
 namespace {
+
+using namespace explorb::mapping;     // NOLINT(google-build-using-namespace): the vocabulary under test
+using namespace explorb::navigation;  // NOLINT(google-build-using-namespace)
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
@@ -118,68 +118,7 @@ double move(Pose2& p, Velocity cmd, double dt, const World& w) {
   return lowest;
 }
 
-std::string dataDir() {
-  const char* env = std::getenv("EXPLORB_DATA_DIR");
-  return env != nullptr && *env != '\0' ? std::string(env) : std::string(EXPLORB_SOURCE_DIR) + "/../shared/data";
-}
 
-std::string errorOf(const std::variant<std::vector<Point>, std::string>& r) {
-  return std::holds_alternative<std::string>(r) ? std::get<std::string>(r) : std::string("(parsed)");
-}
-
-// --- RouteFile ---------------------------------------------------------------------------------
-
-TEST(RouteFile, LoadsTheShippedRoutes) {
-  const std::string house = dataDir() + "/worlds/small-house/routes/route.yaml";
-  const std::string bookstore = dataDir() + "/worlds/bookstore/routes/route.yaml";
-  if (!std::filesystem::exists(house) || !std::filesystem::exists(bookstore)) GTEST_SKIP() << "no route files at " << house;
-  const auto h = loadRoute(house);
-  ASSERT_TRUE(std::holds_alternative<std::vector<Point>>(h)) << errorOf(h);
-  const auto& hp = std::get<std::vector<Point>>(h);
-  ASSERT_EQ(hp.size(), 9u);
-  EXPECT_NEAR(hp[0].x, 5.18, 0.005);
-  EXPECT_NEAR(hp[0].y, 1.50, 0.005);
-  const auto b = loadRoute(bookstore);
-  ASSERT_TRUE(std::holds_alternative<std::vector<Point>>(b)) << errorOf(b);
-  EXPECT_EQ(std::get<std::vector<Point>>(b).size(), 12u);
-}
-
-class RouteFiles : public ::testing::Test {
- protected:
-  std::filesystem::path dir = std::filesystem::temp_directory_path() / ("explorb-nav-routes-" + std::to_string(::getpid()));
-  void SetUp() override { std::filesystem::create_directories(dir); }
-  void TearDown() override { std::filesystem::remove_all(dir); }
-  std::string write(const std::string& name, const std::string& text) {
-    std::ofstream(dir / name) << text;
-    return (dir / name).string();
-  }
-};
-
-TEST_F(RouteFiles, TextAndBlockYamlParse) {
-  const auto yaml = loadRoute(write("route.yaml", "mode: inorder\nposes:\n  - pose:\n      position:\n        x: 1.5\n"
-                                                  "        y: -2.0\n        z: 0.0\n  - pose:\n      position:\n"
-                                                  "        x: 3.0\n        y: 0.25\n        z: 0.0\n"));
-  ASSERT_TRUE(std::holds_alternative<std::vector<Point>>(yaml)) << errorOf(yaml);
-  ASSERT_EQ(std::get<std::vector<Point>>(yaml).size(), 2u);
-  EXPECT_EQ(std::get<std::vector<Point>>(yaml)[1].y, 0.25);
-  const auto text = loadRoute(write("path.txt", "# x y\n1 2\n\n  -0.5 4.25  # a comment\n"));
-  ASSERT_TRUE(std::holds_alternative<std::vector<Point>>(text)) << errorOf(text);
-  ASSERT_EQ(std::get<std::vector<Point>>(text).size(), 2u);
-  EXPECT_EQ(std::get<std::vector<Point>>(text)[1].x, -0.5);
-}
-
-TEST_F(RouteFiles, MalformedFilesNameTheFileTheLineAndWhatWasExpected) {
-  EXPECT_NE(errorOf(loadRoute(write("bad.txt", "1 2\n3 four\n"))).find("bad.txt:2: expected \"x y\""), std::string::npos);
-  EXPECT_NE(errorOf(loadRoute(write("extra.txt", "1 2 3\n"))).find("extra.txt:1: expected"), std::string::npos);
-  EXPECT_NE(errorOf(loadRoute(write("empty.txt", "# nothing\n"))).find("empty.txt: no waypoints"), std::string::npos);
-  EXPECT_NE(errorOf(loadRoute(write("nopos.yaml", "poses:\n  - pose: {}\n"))).find("nopos.yaml: poses[0] has no pose.position"),
-            std::string::npos);
-  EXPECT_NE(errorOf(loadRoute(write("noposes.yaml", "mode: x\n"))).find("noposes.yaml: expected a 'poses' list"),
-            std::string::npos);
-  EXPECT_NE(errorOf(loadRoute(write("none.yaml", "poses: []\n"))).find("none.yaml: no waypoints"), std::string::npos);
-  EXPECT_NE(errorOf(loadRoute(write("syntax.yaml", "poses: [\n"))).find("syntax.yaml: "), std::string::npos);
-  EXPECT_NE(errorOf(loadRoute((dir / "missing.txt").string())).find("missing.txt: cannot open"), std::string::npos);
-}
 
 // --- LidarGrid ---------------------------------------------------------------------------------
 
@@ -589,7 +528,7 @@ TEST(RouteFollower, ADetourGoesThroughTheDoorwayAndTheRouteResumesUntouched) {
   double t = 0, lowest = kInf;
   for (; t < 120 && !arrived; t += 0.1) {
     const Scan scan = lidar.scan(world, pose);
-    const Velocity cmd = follower.detour(t, pose, scan, {2.0, 1.0}, arrived);
+    const Velocity cmd = follower.driveTo(t, pose, scan, {2.0, 1.0}, arrived);
     if (arrived) {
       EXPECT_EQ(cmd.v, 0.0);
       break;
@@ -737,4 +676,4 @@ TEST(Recovery, AfterTheTurnItDrivesToTheKeyframeThroughTheDoorwayAndFacesItsHead
 }
 
 }  // namespace
-}  // namespace explorb::nav
+}  // namespace explorb::mission

@@ -1,4 +1,4 @@
-// The emulated CANopen wheel drives (sim_bridge/drives): boot-up and heartbeat, the SDO server
+// The emulated CANopen wheel drives (sim_bridge/simulator/drives): boot-up and heartbeat, the SDO server
 // and its aborts, NMT states, the CiA 402 enable sequence seen through TPDO1, the motor's step
 // response, acceleration limit and position wrap-around, quick stop, every injected fault, the
 // communication-loss watchdog, the DriveBus on a VirtualBus, and no allocation after construction.
@@ -15,8 +15,8 @@
 #include "drivers/can/protocol/Pdo.hpp"
 #include "drivers/can/protocol/Sdo.hpp"
 #include "drivers/can/transport/VirtualBus.hpp"
-#include "sim_bridge/drives/DriveBus.hpp"
-#include "sim_bridge/drives/EmulatedDrive.hpp"
+#include "sim_bridge/simulator/drives/DriveBus.hpp"
+#include "sim_bridge/simulator/drives/EmulatedDrive.hpp"
 #include "tests/support/AllocCounter.hpp"
 
 namespace explorb::sim::drives {

@@ -14,9 +14,9 @@
 #include <opencv2/features2d.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include "sim_bridge/render/Sensors.hpp"
-#include "sim_bridge/world/ProceduralWorld.hpp"
-#include "sim_bridge/world/WorldLoader.hpp"
+#include "sim_bridge/simulator/render/Sensors.hpp"
+#include "sim_bridge/simulator/world/ProceduralWorld.hpp"
+#include "sim_bridge/simulator/world/WorldLoader.hpp"
 
 namespace explorb::sim {
 namespace {

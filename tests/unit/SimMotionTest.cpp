@@ -4,8 +4,8 @@
 
 #include <cmath>
 
-#include "sim_bridge/motion/DiffDrive.hpp"
-#include "sim_bridge/world/ProceduralWorld.hpp"
+#include "sim_bridge/simulator/motion/DiffDrive.hpp"
+#include "sim_bridge/simulator/world/ProceduralWorld.hpp"
 #include "tests/unit/SimTestWorld.hpp"
 
 namespace explorb::sim {

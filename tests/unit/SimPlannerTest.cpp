@@ -7,10 +7,10 @@
 #include <filesystem>
 #include <fstream>
 
-#include "sim_bridge/motion/DiffDrive.hpp"
-#include "sim_bridge/motion/PathFollower.hpp"
-#include "sim_bridge/motion/PathPlanner.hpp"
-#include "sim_bridge/sim/Waypoints.hpp"
+#include "sim_bridge/simulator/motion/DiffDrive.hpp"
+#include "sim_bridge/simulator/motion/PathFollower.hpp"
+#include "sim_bridge/simulator/motion/PathPlanner.hpp"
+#include "sim_bridge/simulator/app/Waypoints.hpp"
 #include "tests/unit/SimTestWorld.hpp"
 
 namespace explorb::sim {

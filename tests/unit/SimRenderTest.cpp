@@ -4,7 +4,7 @@
 
 #include <cmath>
 
-#include "sim_bridge/render/Sensors.hpp"
+#include "sim_bridge/simulator/render/Sensors.hpp"
 
 namespace explorb::sim {
 namespace {

@@ -11,10 +11,10 @@
 #include <fstream>
 #include <sstream>
 
-#include "sim_bridge/sim/CommandLine.hpp"
-#include "sim_bridge/sim/SensorMessages.hpp"
-#include "sim_bridge/sim/Simulation.hpp"
-#include "sim_bridge/sim/TumRecorder.hpp"
+#include "sim_bridge/simulator/app/CommandLine.hpp"
+#include "sim_bridge/simulator/app/SensorMessages.hpp"
+#include "sim_bridge/simulator/app/Simulation.hpp"
+#include "sim_bridge/simulator/app/TumRecorder.hpp"
 #include "tests/unit/SimTestWorld.hpp"
 
 namespace explorb::sim {

@@ -1,6 +1,6 @@
 #pragma once
 // Small worlds with known geometry for the simulator's unit tests.
-#include "sim_bridge/world/World.hpp"
+#include "sim_bridge/simulator/world/World.hpp"
 
 namespace explorb::sim::test {
 

@@ -1,4 +1,4 @@
-// Tests of sim_bridge/world: loadWorld() on the AWS small house and bookstore (data from
+// Tests of sim_bridge/simulator/world: loadWorld() on the AWS small house and bookstore (data from
 // EXPLORB_DATA_DIR, else ${EXPLORB_SOURCE_DIR}/../shared/data; skipped, naming the path, when
 // missing), on small synthetic worlds (pose composition, errors), and proceduralWorld().
 #include <gtest/gtest.h>
@@ -18,9 +18,9 @@
 #include <variant>
 #include <vector>
 
-#include "sim_bridge/world/FreeSpace.hpp"
-#include "sim_bridge/world/ProceduralWorld.hpp"
-#include "sim_bridge/world/WorldLoader.hpp"
+#include "sim_bridge/simulator/world/FreeSpace.hpp"
+#include "sim_bridge/simulator/world/ProceduralWorld.hpp"
+#include "sim_bridge/simulator/world/WorldLoader.hpp"
 
 namespace explorb::sim {
 namespace {

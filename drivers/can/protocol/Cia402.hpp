@@ -2,7 +2,7 @@
 // CiA 402 (drives and motion control) as both sides of this system use it: the power state
 // machine's states as the statusword shows them, the controlword commands, and the objects of
 // profile velocity mode. Shared by the master's drive device (drivers/can/device) and the
-// emulated drives (sim_bridge/drives), so both read the same bits the same way.
+// emulated drives (sim_bridge/simulator/drives), so both read the same bits the same way.
 #include <cstdint>
 
 namespace explorb::can::cia402 {

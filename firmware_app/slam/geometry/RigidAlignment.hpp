@@ -2,7 +2,8 @@
 // Rigid alignment of 3-D-3-D correspondences: the weighted least-squares motion (Horn / Umeyama
 // without scale) and RANSAC over minimal 3-point samples. With depth, loop verification and
 // relocalisation match map points to points back-projected from the current frame, and the rigid
-// motion between them is what is checked; the trajectory error (eval/Ate) uses the same fit.
+// motion between them is what is checked. (The trajectory error, drivers/formats/Ate, uses Eigen::umeyama:
+// unweighted, and off-board tools stand on the floor without the SLAM.)
 //
 // Umeyama (1991) without scale: with the weighted centroids mu_a, mu_b and the cross-covariance
 // C = sum w_i (b_i - mu_b)(a_i - mu_a)^T = U S V^T, R = U diag(1, 1, det(U V^T)) V^T (the det fix:

@@ -5,8 +5,8 @@ target_include_directories(explorb_slam_place PUBLIC ${PROJECT_SOURCE_DIR})
 # The onboard binary loads the shipped vocabulary from the source tree unless configured otherwise.
 target_compile_definitions(explorb_slam_place PUBLIC
   EXPLORB_VOCABULARY_FILE="${PROJECT_SOURCE_DIR}/firmware_app/slam/place/orb-vocabulary.bin")
-target_link_libraries(explorb_slam_place PUBLIC opencv_core explorb_slam_features PRIVATE explorb_warnings)
+target_link_libraries(explorb_slam_place PUBLIC opencv_core explorb_slam_features PRIVATE explorb_formats explorb_warnings)
 
 add_executable(explorb-vocab-train VocabTrain.cpp)
-target_link_libraries(explorb-vocab-train PRIVATE explorb_slam_place explorb_slam_tracking explorb_slam_eval opencv_imgcodecs
+target_link_libraries(explorb-vocab-train PRIVATE explorb_slam_place explorb_slam_tracking explorb_formats opencv_imgcodecs
                       explorb_warnings)

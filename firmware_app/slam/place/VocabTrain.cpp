@@ -14,12 +14,13 @@
 #include <vector>
 
 #include "firmware_app/slam/frame/Frame.hpp"
-#include "firmware_app/slam/io/Tum.hpp"
+#include "drivers/formats/Tum.hpp"
 #include "firmware_app/slam/place/Vocabulary.hpp"
 
 namespace {
 
 using namespace explorb::slam;
+namespace tum = explorb::formats::tum;
 
 const char* kUsage =
     "usage: explorb-vocab-train --out FILE [--k K] [--levels L] [--every N] [--seed S] DIR [DIR ...]\n"

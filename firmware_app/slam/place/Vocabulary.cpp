@@ -22,6 +22,7 @@
 #include <fstream>
 #include <iterator>
 
+#include "drivers/formats/AtomicFile.hpp"
 #include "firmware_app/slam/place/Hamming.hpp"
 
 #ifndef EXPLORB_VOCABULARY_FILE
@@ -150,26 +151,7 @@ std::string Vocabulary::save(const std::string& path) const {
   for (float w : idf_) putU32(buf, std::bit_cast<std::uint32_t>(w));
   putU64(buf, fnv1a(reinterpret_cast<const unsigned char*>(buf.data()), buf.size()));
 
-  const std::string part = path + ".part";
-  {
-    std::ofstream out(part, std::ios::binary | std::ios::trunc);
-    if (!out) return part + ": cannot create (" + std::strerror(errno) + ")";
-    out.write(buf.data(), static_cast<std::streamsize>(buf.size()));
-    out.close();
-    if (!out) {
-      std::error_code ignored;
-      std::filesystem::remove(part, ignored);
-      return part + ": write failed";
-    }
-  }
-  std::error_code ec;
-  std::filesystem::rename(part, path, ec);
-  if (ec) {
-    std::error_code ignored;
-    std::filesystem::remove(part, ignored);
-    return path + ": cannot rename " + part + " to it (" + ec.message() + ")";
-  }
-  return {};
+  return formats::writeFileAtomically(path, buf);
 }
 
 std::variant<Vocabulary, std::string> Vocabulary::load(const std::string& path) {

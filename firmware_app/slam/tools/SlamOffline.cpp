@@ -18,13 +18,14 @@
 #include <utility>
 #include <vector>
 
-#include "firmware_app/slam/eval/Ate.hpp"
+#include "drivers/formats/Ate.hpp"
 #include "firmware_app/slam/place/Vocabulary.hpp"
 #include "firmware_app/slam/tracking/Tracker.hpp"
 
 namespace {
 
 using namespace explorb::slam;
+namespace tum = explorb::formats::tum;
 
 const char* kUsage =
     "usage: explorb-slam-offline --tum DIR [--out FILE] [--ate GROUNDTRUTH] [--fx F --fy F --cx C --cy C] [--verbose]\n"
@@ -368,9 +369,9 @@ int main(int argc, char** argv) {
   }
   if (reference.empty()) return 0;
   if (!dir.empty()) checkLoops(loops, truth);
-  auto ate = eval::absoluteTrajectoryError(truth, est, maxDifference);
+  auto ate = explorb::formats::absoluteTrajectoryError(truth, est, maxDifference);
   if (auto* e = std::get_if<std::string>(&ate)) return fail(*e);
-  const eval::AteResult& r = std::get<eval::AteResult>(ate);
+  const explorb::formats::AteResult& r = std::get<explorb::formats::AteResult>(ate);
   if (json) {
     std::printf("{\"pairs\": %zu, \"rmse_m\": %.6f, \"mean_m\": %.6f, \"median_m\": %.6f, \"max_m\": %.6f}\n", r.pairs, r.rmse, r.mean,
                 r.median, r.max);

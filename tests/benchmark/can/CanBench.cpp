@@ -25,7 +25,7 @@
 #include "drivers/can/transport/UdpTransport.hpp"
 #include "firmware_app/tasks/MotorControlTask.hpp"
 #include "realtime/time/Clock.hpp"
-#include "sim_bridge/drives/EmulatedDrive.hpp"
+#include "sim_bridge/simulator/drives/EmulatedDrive.hpp"
 
 using namespace explorb;
 

@@ -5,7 +5,7 @@
 # to the incremental extractor. A timed tool; builds build/bin/explorb-bench-dopt.
 add_executable(explorb-bench-dopt DoptBench.cpp ExtractionBench.cpp)
 target_include_directories(explorb-bench-dopt PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(explorb-bench-dopt PRIVATE explorb_graph explorb_warnings)
+target_link_libraries(explorb-bench-dopt PRIVATE explorb_graph explorb_decision explorb_warnings)
 
 # Smoke run (labelled "benchmark", so the release test preset skips it): 100 and 1,000 vertices,
 # dense baseline included, extraction on 100 keyframes; fails only if a result disagrees (sparse vs

@@ -29,7 +29,7 @@
 #include <utility>
 #include <vector>
 
-#include "firmware_app/graph/SpanningTrees.hpp"
+#include "firmware_app/decision/DOptimality.hpp"
 #include "tests/benchmark/dopt/ExtractionBench.hpp"
 #include "tests/support/PinCpu.hpp"
 #include "tests/support/Percentiles.hpp"
@@ -37,7 +37,7 @@
 namespace explorb::bench {
 namespace {
 
-using graph::WeightedEdge;
+using decision::WeightedEdge;
 using Clock = std::chrono::steady_clock;
 
 constexpr int kBranch = 8;                      // new vertices per candidate
@@ -186,7 +186,7 @@ bool evaluationRows(const std::vector<int>& sizes, bool dense10000) {
     for (int round = 0; round < kMinRuns || ms(start, Clock::now()) < 3 * kRowSeconds * 1e3; ++round) {
       for (double slice = 0; static_cast<int>(sp.size()) < kMinRuns * (round + 1) || slice < kSliceMs;) {
         const auto t0 = Clock::now();
-        logT = graph::logSpanningTrees(n, edges);
+        logT = decision::logSpanningTrees(n, edges);
         sp.push_back(ms(t0, Clock::now()));
         slice += sp.back();
       }
@@ -209,7 +209,7 @@ bool evaluationRows(const std::vector<int>& sizes, bool dense10000) {
                 num(rdLlt, Fmt::Sci).c_str(), num(rdLu, Fmt::Sci).c_str(), goalRow ? "LLT/sp >= 100x" : "",
                 goalRow ? verdict(speedup >= kSpeedupGoal) : "");
     std::printf("  %6s %6s %13s   sparse runs %zu, p99 %s; dense matrix build (not in the dense columns) %s ms; log D-opt %.6f%s\n", "",
-                "", "", sparse.runs, num(sparse.p99).c_str(), num(buildMs).c_str(), graph::logDOptimality(n, logT),
+                "", "", sparse.runs, num(sparse.p99).c_str(), num(buildMs).c_str(), decision::logDOptimality(n, logT),
                 ok ? "" : "   DISAGREE (tolerance 1e-8) or failed");
     if (n >= kDenseOnceFrom && !dense10000) std::printf("  %6s   dense skipped (--no-dense-10000)\n", "");
     else if (n >= kDenseOnceFrom) std::printf("  %6s   dense at %d: one run each (~%.0e flops for LLT, twice that for LU)\n", "", n, std::pow(n, 3) / 3);
@@ -234,11 +234,11 @@ bool candidateRows(const std::vector<int>& sizes, int count) {
     const std::vector<WeightedEdge> base = poseGraph(n, rng);
     std::vector<std::vector<WeightedEdge>> cands;
     for (int c = 0; c < count; ++c) cands.push_back(branch(n, rng));
-    graph::BaseGraph g;
+    decision::BaseGraph g;
     bool factorized = true;
     const Stats factorize = repeat([&] {  // a fresh one each run: CHOLMOD's symbolic analysis included
       const auto t0 = Clock::now();
-      graph::BaseGraph fresh;
+      decision::BaseGraph fresh;
       factorized = fresh.factorize(n, base) && factorized;
       const auto t1 = Clock::now();
       g = std::move(fresh);
@@ -272,7 +272,7 @@ bool candidateRows(const std::vector<int>& sizes, int count) {
       std::vector<WeightedEdge> all = base;
       all.insert(all.end(), cands[c].begin(), cands[c].end());
       const auto t0 = Clock::now();
-      const double f = graph::logSpanningTrees(n + kBranch, all);
+      const double f = decision::logSpanningTrees(n + kBranch, all);
       full.push_back(ms(t0, Clock::now()));
       maxRd = std::isfinite(f) && std::isfinite(incr[c]) ? std::max(maxRd, relDiff(incr[c], f)) : std::numeric_limits<double>::infinity();
       if (n <= 1000 && static_cast<int>(c) < kDenseCandidates) {

@@ -95,11 +95,11 @@ SnapshotPtr moved(const slam::MapSnapshot& s, std::size_t first, double by) {
 
 // The largest relative difference of information and weight between two graphs (infinity when the
 // vertices or edges differ).
-double maxRelDiff(const graph::PoseGraph& a, const graph::PoseGraph& b) {
+double maxRelDiff(const formats::PoseGraph& a, const formats::PoseGraph& b) {
   if (a.vertices.size() != b.vertices.size() || a.edges.size() != b.edges.size()) return INFINITY;
   double worst = 0;
   for (std::size_t k = 0; k < b.edges.size(); ++k) {
-    const graph::Edge &x = a.edges[k], &y = b.edges[k];
+    const formats::Edge &x = a.edges[k], &y = b.edges[k];
     if (x.from != y.from || x.to != y.to || x.sharedObservations != y.sharedObservations) return INFINITY;
     worst = std::max(worst, (x.information - y.information).norm() / y.information.norm());
     worst = std::max(worst, std::fabs(x.weight - y.weight) / std::max(y.weight, 1e-300));
@@ -121,7 +121,7 @@ bool extractionRows(int keyframes, int pointsPerKeyframe) {
   std::printf("   keyframes and every point they see moved; global BA = everything moved. ms per extraction\n");
 
   std::vector<double> full;
-  graph::PoseGraph reference;
+  formats::PoseGraph reference;
   for (int r = 0; r < kFullRuns; ++r) {
     const auto t0 = Clock::now();
     reference = graph::extractPoseGraph(r % 2 == 0 ? *localA : *localB, cam, kInvSigma2);
@@ -144,7 +144,7 @@ bool extractionRows(int keyframes, int pointsPerKeyframe) {
     for (int r = 0; r < kIncrementalRuns; ++r) {
       const SnapshotPtr& s = r % 2 == 0 ? b : a;
       const auto t0 = Clock::now();
-      const graph::PoseGraph g = x.extract(s);
+      const formats::PoseGraph g = x.extract(s);
       t.push_back(ms(t0, Clock::now()));
       points += x.pointsRecomputed();
       fulls += x.lastWasFullRebuild() ? 1 : 0;
@@ -182,7 +182,7 @@ bool extractionRows(int keyframes, int pointsPerKeyframe) {
   std::printf("  %-40s %8.2f %8.2f %8.2f (%3zu) |            %d rebuilds completed (no graph while one is under way)\n",
               "local/global BA alternating, sliced", gs.p50, gs.p99, gs.max, gs.runs, slicedGlobalFulls);
   const bool ok = worst <= kTol;
-  const auto singular = std::count_if(reference.edges.begin(), reference.edges.end(), [](const graph::Edge& ed) { return ed.weight == 0; });
+  const auto singular = std::count_if(reference.edges.begin(), reference.edges.end(), [](const formats::Edge& ed) { return ed.weight == 0; });
   std::printf("    graph: %zu edges (%td singular: weight 0); incremental vs full: max relative difference %.1e (information, weights)%s\n",
               reference.edges.size(), singular, worst, ok ? "" : "   DISAGREE (tolerance 1e-9)");
   std::printf("    full/this of the every-20 row: full p50 over the mean (the rebuilds included).\n");

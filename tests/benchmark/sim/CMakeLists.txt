@@ -2,7 +2,7 @@
 # AWS house and bookstore and the procedural world, ms per frame/scan against the one-core goals
 # (15 ms, 2 ms). Google Benchmark; builds build/bin/explorb-bench-sim.
 add_executable(explorb-bench-sim SimBench.cpp)
-# Same default as explorb-sim (sim_bridge/sim/CMakeLists.txt): the folder holding worlds/.
+# Same default as explorb-sim (sim_bridge/simulator/app/CMakeLists.txt): the folder holding worlds/.
 target_compile_definitions(explorb-bench-sim PRIVATE EXPLORB_DEFAULT_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")
 target_link_libraries(explorb-bench-sim PRIVATE
   explorb_sim_render explorb_sim_world benchmark::benchmark explorb_warnings)

@@ -33,10 +33,10 @@
 #include <variant>
 #include <vector>
 
-#include "sim_bridge/render/Sensors.hpp"
-#include "sim_bridge/world/FreeSpace.hpp"
-#include "sim_bridge/world/ProceduralWorld.hpp"
-#include "sim_bridge/world/WorldLoader.hpp"
+#include "sim_bridge/simulator/render/Sensors.hpp"
+#include "sim_bridge/simulator/world/FreeSpace.hpp"
+#include "sim_bridge/simulator/world/ProceduralWorld.hpp"
+#include "sim_bridge/simulator/world/WorldLoader.hpp"
 
 namespace {
 

@@ -8,7 +8,7 @@ target_include_directories(explorb-bench-slam PRIVATE ${PROJECT_SOURCE_DIR})
 # The folder holding rgbd/ (as the SLAM tests: the source tree's ../shared/data), unless $EXPLORB_DATA_DIR.
 target_compile_definitions(explorb-bench-slam PRIVATE EXPLORB_DEFAULT_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")
 target_link_libraries(explorb-bench-slam PRIVATE
-  explorb_slam_tracking explorb_slam_eval opencv_imgcodecs opencv_features2d explorb_warnings)
+  explorb_slam_tracking explorb_formats opencv_imgcodecs opencv_features2d explorb_warnings)
 
 # Smoke run (labelled "benchmark", so the release test preset skips it): the first 40 frames of
 # 7scenes-50 and a 100-keyframe map; skipped when the data is missing, fails only if the program

@@ -25,7 +25,7 @@
 #include <string>
 #include <variant>
 
-#include "firmware_app/slam/io/Tum.hpp"
+#include "drivers/formats/Tum.hpp"
 #include "firmware_app/slam/map/MapSnapshot.hpp"
 #include "firmware_app/slam/tracking/Tracker.hpp"
 #include "tests/benchmark/slam/SlamBench.hpp"
@@ -35,6 +35,7 @@
 namespace explorb::bench {
 
 using namespace explorb::slam;
+namespace tum = explorb::formats::tum;
 using Clock = std::chrono::steady_clock;
 
 void row(const char* name, const Stats& s, const char* goal, const char* verdict) {

@@ -32,7 +32,7 @@
 #include "drivers/can/transport/VirtualBus.hpp"
 #include "firmware_app/tasks/MotorControlTask.hpp"
 #include "realtime/time/Clock.hpp"
-#include "sim_bridge/drives/DriveBus.hpp"
+#include "sim_bridge/simulator/drives/DriveBus.hpp"
 
 using namespace explorb;
 using can::cia402::State;

@@ -1,0 +1,132 @@
+#pragma once
+// explorb-sim run's part of a run folder (--run-dir): ground_truth.tum streamed during the run and
+// sim.json at the end, whatever ended it; the robot writes its own files beside them.
+#include <sys/resource.h>
+
+#include <cstdint>
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <string>
+#include <variant>
+
+#include "drivers/formats/AtomicFile.hpp"
+#include "realtime/time/Time.hpp"
+#include "sim_bridge/simulator/world/BasePose.hpp"
+
+namespace explorb::sim {
+
+namespace fs = std::filesystem;
+
+enum class EndReason { Signal, Duration, RouteDone, RobotLost };
+
+inline const char* nameOf(EndReason r) {
+  switch (r) {
+    case EndReason::Signal: return "signal";
+    case EndReason::Duration: return "duration";
+    case EndReason::RouteDone: return "route_done";
+    case EndReason::RobotLost: return "robot_lost";
+  }
+  return "?";
+}
+
+// CPU time of this process so far (user + system), s.
+inline double processCpuSeconds() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return static_cast<double>(u.ru_utime.tv_sec + u.ru_stime.tv_sec) + 1e-6 * static_cast<double>(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
+}
+
+// What sim.json records about a finished run.
+struct RunSummary {
+  std::string world;
+  double simS{0}, wallS{0}, rtfRequested{0};  // rtf 0: as fast as possible
+  std::uint64_t collisions{0}, frames{0}, scans{0};
+  double distanceM{0};                        // length of the true path of base_link
+  EndReason end{EndReason::Duration};
+  std::optional<double> robotLostAtS;         // sim seconds
+};
+
+inline std::string jsonString(const std::string& s) {
+  std::string r = "\"";
+  for (const char c : s) {
+    if (c == '"' || c == '\\') {
+      r += '\\';
+      r += c;
+    } else if (static_cast<unsigned char>(c) < 0x20) {
+      char buf[8];
+      std::snprintf(buf, sizeof buf, "\\u%04x", static_cast<unsigned>(c));
+      r += buf;
+    } else {
+      r += c;
+    }
+  }
+  return r + "\"";
+}
+
+// The simulator's files in a run folder (the robot writes its own beside them). Each file is
+// written as NAME.part and renamed to NAME once complete, so a reader never sees half a file.
+class SimRunFolder {
+ public:
+  static std::variant<std::unique_ptr<SimRunFolder>, std::string> open(const fs::path& dir) {
+    std::error_code ec;
+    fs::create_directories(dir, ec);
+    if (ec) return "cannot create the run folder " + dir.string() + ": " + ec.message();
+    auto folder = std::unique_ptr<SimRunFolder>(new SimRunFolder(dir));
+    folder->truth_.reset(std::fopen(partOf(folder->truthPath()).c_str(), "w"));
+    if (!folder->truth_) return "cannot write " + partOf(folder->truthPath()).string();
+    std::fprintf(folder->truth_.get(),
+                 "# base_link in world (explorb-sim ground truth, exact): t x y z qx qy qz qw, t in sim seconds\n");
+    return folder;
+  }
+
+  // base_link at a camera frame (buffered; a failed write shows at finish()).
+  void addPose(rt::Nanos t, const BasePose& p) noexcept {
+    std::fprintf(truth_.get(), "%.6f %.6f %.6f %.6f %.7f %.7f %.7f %.7f\n", rt::toSeconds(t), p.x, p.y, 0.0, 0.0, 0.0,
+                 std::sin(p.yaw / 2), std::cos(p.yaw / 2));
+  }
+
+  // Closes ground_truth.tum, writes sim.json and renames both into place. Empty on success, else the error.
+  std::string finish(const RunSummary& s) {
+    std::FILE* truth = truth_.release();
+    const bool truthOk = std::ferror(truth) == 0;
+    if (std::fclose(truth) != 0 || !truthOk) return "writing " + partOf(truthPath()).string() + " failed";
+    if (std::string e = moveIntoPlace(truthPath()); !e.empty()) return e;
+
+    const fs::path json = dir_ / "sim.json";
+    File f(std::fopen(partOf(json).c_str(), "w"));
+    if (!f) return "cannot write " + partOf(json).string();
+    char lostAt[32] = "null";
+    if (s.robotLostAtS) std::snprintf(lostAt, sizeof lostAt, "%.3f", *s.robotLostAtS);
+    std::fprintf(f.get(),
+                 "{\n  \"world\": %s,\n  \"sim_time_s\": %.3f,\n  \"wall_time_s\": %.3f,\n  \"rtf\": %.3f,\n"
+                 "  \"rtf_requested\": %.3f,\n  \"collisions\": %llu,\n  \"distance_m\": %.3f,\n  \"frames\": %llu,\n"
+                 "  \"scans\": %llu,\n  \"end_reason\": \"%s\",\n  \"robot_lost_at_s\": %s,\n  \"cpu_s\": %.1f\n}\n",
+                 jsonString(s.world).c_str(), s.simS, s.wallS, s.wallS > 0 ? s.simS / s.wallS : 0.0, s.rtfRequested,
+                 static_cast<unsigned long long>(s.collisions), s.distanceM, static_cast<unsigned long long>(s.frames),
+                 static_cast<unsigned long long>(s.scans), nameOf(s.end), lostAt, processCpuSeconds());
+    const bool jsonOk = std::ferror(f.get()) == 0;
+    if (std::fclose(f.release()) != 0 || !jsonOk) return "writing " + partOf(json).string() + " failed";
+    return moveIntoPlace(json);
+  }
+
+  [[nodiscard]] const fs::path& dir() const noexcept { return dir_; }
+
+ private:
+  struct FileCloser {
+    void operator()(std::FILE* f) const noexcept { std::fclose(f); }
+  };
+  using File = std::unique_ptr<std::FILE, FileCloser>;
+
+  explicit SimRunFolder(fs::path dir) : dir_(std::move(dir)) {}
+  [[nodiscard]] fs::path truthPath() const { return dir_ / "ground_truth.tum"; }
+  static fs::path partOf(const fs::path& p) { return formats::partPathOf(p); }
+  static std::string moveIntoPlace(const fs::path& p) { return formats::commitPart(partOf(p), p); }
+
+  fs::path dir_;
+  File truth_;
+};
+
+
+}  // namespace explorb::sim
