@@ -2,9 +2,11 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <functional>
+#include <optional>
 #include <sstream>
 #include <string_view>
 #include <vector>
@@ -65,10 +67,23 @@ const std::vector<Entry>& schema() {
        [](Options& o, double v) { o.can.countsPerRev = v; }},
       {"slam", "enabled", Kind::Bool, 0, 1, "",
        [](Options& o, double v) { o.slam.enabled = v != 0.0; }},
-      {"slam", "fx", Kind::Number, 1, 1e5, "px", [](Options& o, double v) { o.slam.fx = v; }},
-      {"slam", "fy", Kind::Number, 1, 1e5, "px", [](Options& o, double v) { o.slam.fy = v; }},
-      {"slam", "cx", Kind::Number, 0, 1e5, "px", [](Options& o, double v) { o.slam.cx = v; }},
-      {"slam", "cy", Kind::Number, 0, 1e5, "px", [](Options& o, double v) { o.slam.cy = v; }},
+      {"camera", "width", Kind::Integer, 64, 4096, "px", [](Options& o, double v) { o.camera.width = static_cast<int>(v); }},
+      {"camera", "height", Kind::Integer, 48, 4096, "px", [](Options& o, double v) { o.camera.height = static_cast<int>(v); }},
+      {"camera", "fx", Kind::Number, 1, 1e5, "px", [](Options& o, double v) { o.camera.fx = v; }},
+      {"camera", "fy", Kind::Number, 1, 1e5, "px", [](Options& o, double v) { o.camera.fy = v; }},
+      {"camera", "cx", Kind::Number, 0, 1e5, "px", [](Options& o, double v) { o.camera.cx = v; }},
+      {"camera", "cy", Kind::Number, 0, 1e5, "px", [](Options& o, double v) { o.camera.cy = v; }},
+      {"camera", "baseline", Kind::Number, 0.001, 10, "m", [](Options& o, double v) { o.camera.baseline = v; }},
+      {"slam.orb", "features", Kind::Integer, 50, 20000, "keypoints per frame",
+       [](Options& o, double v) { o.slam.orb.features = static_cast<int>(v); }},
+      {"slam.orb", "scale_factor", Kind::Number, 1.05, 2, "between pyramid levels",
+       [](Options& o, double v) { o.slam.orb.scaleFactor = static_cast<float>(v); }},
+      {"slam.orb", "levels", Kind::Integer, 1, 16, "pyramid levels",
+       [](Options& o, double v) { o.slam.orb.levels = static_cast<int>(v); }},
+      {"slam.orb", "fast_threshold", Kind::Integer, 1, 254, "intensity",
+       [](Options& o, double v) { o.slam.orb.fastThreshold = static_cast<int>(v); }},
+      {"slam.orb", "fast_min_threshold", Kind::Integer, 1, 254, "intensity, at most slam.orb.fast_threshold",
+       [](Options& o, double v) { o.slam.orb.fastMinThreshold = static_cast<int>(v); }},
       {"slam", "vocabulary", Kind::Text, 0, 4096, "characters (a file path, or none)", nullptr,
        [](Options& o, const std::string& v) { o.slam.vocabulary = v; }},
       {"slam", "wheel_odometry", Kind::Bool, 0, 1, "",
@@ -109,15 +124,25 @@ std::string expected(const Entry& e) {
   return os.str();
 }
 
+// The sections (section empty), or the keys and subsections of one, in the schema's order.
 std::string known(std::string_view section) {
-  std::string out;
+  std::vector<std::string_view> names;
   for (const Entry& e : schema()) {
+    const std::string_view s = e.section;
+    std::string_view name;
     if (section.empty()) {
-      if (out.find(std::string(e.section)) == std::string::npos) out += (out.empty() ? "" : ", ") + std::string(e.section);
-    } else if (e.section == section) {
-      out += (out.empty() ? "" : ", ") + std::string(e.key);
+      name = s.substr(0, s.find('.'));
+    } else if (s == section) {
+      name = e.key;
+    } else if (s.size() > section.size() && s.starts_with(section) && s[section.size()] == '.') {
+      name = s.substr(section.size() + 1);  // a subsection: "orb" of "slam"
+    } else {
+      continue;
     }
+    if (std::find(names.begin(), names.end(), name) == names.end()) names.push_back(name);
   }
+  std::string out;
+  for (const std::string_view n : names) out += (out.empty() ? "" : ", ") + std::string(n);
   return out;
 }
 
@@ -160,6 +185,40 @@ std::variant<double, std::string> convert(const Entry& e, const YAML::Node& n) {
   return v;
 }
 
+// The keys of one section (or subsection, "slam.orb") into `options`; the first error, if any.
+std::optional<ConfigError> applySection(Options& options, const std::string& name, const YAML::Node& node,
+                                        const std::string& origin) {
+  for (const auto& item : node) {
+    const std::string key = item.first.as<std::string>();
+    const std::string sub = name + "." + key;
+    if (item.second.IsMap() && !known(sub).empty()) {
+      if (auto err = applySection(options, sub, item.second, origin)) return err;
+      continue;
+    }
+    const Entry* entry = nullptr;
+    for (const Entry& e : schema()) {
+      if (e.section == name && e.key == key) entry = &e;
+    }
+    if (entry == nullptr) {
+      return ConfigError{origin + ": unknown key '" + sub + "'; " + name + " accepts: " + known(name)};
+    }
+    if (entry->kind == Kind::Text || entry->kind == Kind::Choice) {
+      const bool fits = item.second.IsScalar() &&
+                        (entry->kind == Kind::Text ? item.second.Scalar().size() <= static_cast<std::size_t>(entry->max)
+                                                   : isChoice(*entry, item.second.Scalar()));
+      if (!fits) {
+        return ConfigError{origin + ": " + sub + ": expected " + expected(*entry) + ", got " + describe(item.second)};
+      }
+      entry->setText(options, item.second.Scalar());
+      continue;
+    }
+    const auto value = convert(*entry, item.second);
+    if (const auto* err = std::get_if<std::string>(&value)) return ConfigError{origin + ": " + sub + ": " + *err};
+    entry->set(options, std::get<double>(value));
+  }
+  return std::nullopt;
+}
+
 }  // namespace
 
 std::variant<Options, ConfigError> parseConfig(const std::string& text, const std::string& origin) {
@@ -184,33 +243,12 @@ std::variant<Options, ConfigError> parseConfig(const std::string& text, const st
       return ConfigError{origin + ": " + name + ": expected a mapping of keys (" + known(name) +
                          "), got " + describe(section.second)};
     }
-    for (const auto& item : section.second) {
-      const std::string key = item.first.as<std::string>();
-      const Entry* entry = nullptr;
-      for (const Entry& e : schema()) {
-        if (e.section == name && e.key == key) entry = &e;
-      }
-      if (entry == nullptr) {
-        return ConfigError{origin + ": unknown key '" + name + "." + key + "'; " + name +
-                           " accepts: " + known(name)};
-      }
-      if (entry->kind == Kind::Text || entry->kind == Kind::Choice) {
-        const bool fits = item.second.IsScalar() &&
-                          (entry->kind == Kind::Text ? item.second.Scalar().size() <= static_cast<std::size_t>(entry->max)
-                                                     : isChoice(*entry, item.second.Scalar()));
-        if (!fits) {
-          return ConfigError{origin + ": " + name + "." + key + ": expected " + expected(*entry) + ", got " +
-                             describe(item.second)};
-        }
-        entry->setText(options, item.second.Scalar());
-        continue;
-      }
-      const auto value = convert(*entry, item.second);
-      if (const auto* err = std::get_if<std::string>(&value)) {
-        return ConfigError{origin + ": " + name + "." + key + ": " + *err};
-      }
-      entry->set(options, std::get<double>(value));
-    }
+    if (auto err = applySection(options, name, section.second, origin)) return *err;
+  }
+  if (options.slam.orb.fastMinThreshold > options.slam.orb.fastThreshold) {
+    return ConfigError{origin + ": slam.orb.fast_min_threshold: expected at most slam.orb.fast_threshold (" +
+                       std::to_string(options.slam.orb.fastThreshold) + "), got " +
+                       std::to_string(options.slam.orb.fastMinThreshold)};
   }
   return options;
 }

@@ -15,8 +15,13 @@ void Options::print(std::ostream& os) const {
      << "\n  udp_local_port: " << can.udpLocalPort << "\n  udp_remote_host: " << can.udpRemoteHost
      << "\n  udp_remote_port: " << can.udpRemotePort << "\n  left_node: " << can.leftNode
      << "\n  right_node: " << can.rightNode << "\n  counts_per_rev: " << can.countsPerRev << "\n"
-     << "slam:\n  enabled: " << b(slam.enabled) << "\n  fx: " << slam.fx << "\n  fy: " << slam.fy << "\n  cx: " << slam.cx
-     << "\n  cy: " << slam.cy << "\n  vocabulary: \"" << slam.vocabulary << "\"\n  wheel_odometry: " << b(slam.wheelOdometry) << "\n"
+     << "camera:\n  width: " << camera.width << "\n  height: " << camera.height << "\n  fx: " << camera.fx
+     << "\n  fy: " << camera.fy << "\n  cx: " << camera.cx << "\n  cy: " << camera.cy << "\n  baseline: " << camera.baseline
+     << "\n"
+     << "slam:\n  enabled: " << b(slam.enabled) << "\n  orb:\n    features: " << slam.orb.features
+     << "\n    scale_factor: " << slam.orb.scaleFactor << "\n    levels: " << slam.orb.levels
+     << "\n    fast_threshold: " << slam.orb.fastThreshold << "\n    fast_min_threshold: " << slam.orb.fastMinThreshold
+     << "\n  vocabulary: \"" << slam.vocabulary << "\"\n  wheel_odometry: " << b(slam.wheelOdometry) << "\n"
      << "clock:\n  source: " << clock.source << "\n  lost_after_s: " << clock.lostAfterS << "\n"
      << "mission:\n  mode: " << mission.mode << "\n  route: \"" << mission.route << "\"\n  start_x: " << mission.startX
      << "\n  start_y: " << mission.startY << "\n  start_yaw: " << mission.startYaw << "\n  max_linear: " << mission.maxLinear

@@ -5,6 +5,8 @@
 #include <ostream>
 #include <string>
 
+#include "firmware_app/slam/features/OrbExtractor.hpp"
+
 namespace explorb::app {
 
 struct RunOptions {
@@ -53,9 +55,18 @@ struct CanOptions {
   double countsPerRev{4096};              // can.counts_per_rev: encoder counts per wheel revolution
 };
 
+// The RGB-D camera (SPEC section 6: the Kinect v1 of the paper's runs).
+struct CameraOptions {
+  int width{640}, height{480};  // camera.width, .height: the frame size (px); frames of another size are refused
+  double fx{525}, fy{525}, cx{319.5}, cy{239.5};  // camera.fx, .fy, .cx, .cy: the pinhole (px)
+  double baseline{0.0762};  // camera.baseline: the depth's virtual stereo baseline (m; bf = baseline * fx)
+};
+
 struct SlamOptions {
   bool enabled{false};  // slam.enabled: track the RGB-D camera from DDS (rt/camera/{color,depth}/image_raw)
-  double fx{525}, fy{525}, cx{319.5}, cy{239.5};  // slam.fx, .fy, .cx, .cy: the camera's pinhole (px)
+  // slam.orb.features, .scale_factor, .levels, .fast_threshold, .fast_min_threshold: the extractor's,
+  // and the scale pyramid every observation is weighted by (slam/features/ScalePyramid.hpp).
+  slam::OrbOptions orb;
   std::string vocabulary;  // slam.vocabulary: the ORB vocabulary file; empty: the shipped one; none: no
                            // place recognition (no relocalisation, no loop closing)
   bool wheelOdometry{true};  // slam.wheel_odometry: the drives' odometry predicts, constrains and gates
@@ -71,6 +82,7 @@ struct Options {
   RealtimeOptions realtime;
   DdsOptions dds;
   CanOptions can;
+  CameraOptions camera;
   SlamOptions slam;
   ClockOptions clock;
   MissionOptions mission;

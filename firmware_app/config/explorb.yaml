@@ -26,13 +26,23 @@ can:
   left_node: 1             # CANopen node id of the left wheel drive, 1..127
   right_node: 2            # CANopen node id of the right wheel drive, 1..127
   counts_per_rev: 4096     # encoder counts per wheel revolution (the drives' velocity unit is counts/s)
-slam:
-  enabled: false           # track the RGB-D camera from DDS (rt/camera/{color,depth}/image_raw, 640x480,
-                           # depth 16UC1 in mm): tracking and local_mapping tasks; false: they idle
-  fx: 525                  # the camera's pinhole, px (SPEC section 6: the Kinect v1)
+camera:                    # the RGB-D camera (SPEC section 6: the Kinect v1)
+  width: 640               # frame size, px: frames of another size are refused
+  height: 480
+  fx: 525                  # the pinhole, px
   fy: 525
   cx: 319.5
   cy: 239.5
+  baseline: 0.0762         # the depth's virtual stereo baseline, m (bf = baseline * fx; TUM: bf 40 at fx 525)
+slam:
+  enabled: false           # track the RGB-D camera from DDS (rt/camera/{color,depth}/image_raw, depth 16UC1
+                           # in mm): tracking and local_mapping tasks; false: they idle
+  orb:                     # the ORB extractor and the scale pyramid every task weighs observations by
+    features: 1000         # keypoints per frame, over all levels (50..20000)
+    scale_factor: 1.2      # between pyramid levels (1.05..2)
+    levels: 8              # pyramid levels (1..16)
+    fast_threshold: 20     # FAST threshold (1..254)
+    fast_min_threshold: 7  # for cells without a corner at fast_threshold (at most fast_threshold)
   wheel_odometry: true     # the drives' wheel odometry predicts each frame's pose, constrains it in the pose
                            # optimisation and refuses a visual pose that disagrees; a view that does not
                            # track coasts on it for 1 s before LOST (only when the drives run)

@@ -44,6 +44,7 @@ class GraphTask final : public rt::Runnable {
         origins_(origins) {}
   void run(const rt::TaskContext& ctx) noexcept override;
   [[nodiscard]] const GraphCounters& counters() const noexcept { return counters_; }
+  [[nodiscard]] const std::vector<float>& invSigma2() const noexcept { return extractor_.invSigma2(); }
   // For the decision task (one reader): the newest graph since its last call.
   [[nodiscard]] bool latest(std::shared_ptr<const ScoredGraph>& out) noexcept { return latest_.take(out); }
 

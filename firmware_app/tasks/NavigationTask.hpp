@@ -30,7 +30,7 @@
 #include "firmware_app/tasks/MapFrame.hpp"
 #include "firmware_app/tasks/MotorControlTask.hpp"
 #include "firmware_app/tasks/OdometryHistory.hpp"
-#include "firmware_app/tasks/SlamTasks.hpp"
+#include "firmware_app/tasks/TrackingTask.hpp"
 #include "realtime/queues/Mailbox.hpp"
 #include "realtime/time/Clock.hpp"
 

@@ -155,8 +155,10 @@ void Deployment::startTelemetry() {
 // The SLAM: the camera from DDS when slam.enabled, and its three tasks (idle without a camera).
 rt::StepResult Deployment::startSlam() {
   const SlamOptions& o = options_.slam;
+  const CameraOptions& c = options_.camera;
   rt::StepResult r{"SLAM camera", false, {}};
-  const sensors::CameraInput::Options cameraOptions{640, 480, static_cast<std::uint32_t>(table::kCameraFrames.capacity)};
+  const sensors::CameraInput::Options cameraOptions{static_cast<std::uint32_t>(c.width), static_cast<std::uint32_t>(c.height),
+                                                    static_cast<std::uint32_t>(table::kCameraFrames.capacity)};
   if (!o.enabled) {
     r.ok = true;
     r.message = "not configured (slam.enabled false): tracking and local_mapping idle";
@@ -169,15 +171,16 @@ rt::StepResult Deployment::startSlam() {
     } else {
       camera_ = std::move(std::get<std::unique_ptr<sensors::CameraInput>>(created));
       r.ok = true;
-      r.message = "rt/camera/{color,depth}/image_raw, 640x480, fx " + std::to_string(o.fx);
+      r.message = "rt/camera/{color,depth}/image_raw, " + std::to_string(c.width) + "x" + std::to_string(c.height) +
+                  ", fx " + std::to_string(c.fx);
     }
   }
   slam::RgbdCamera& cam = cam_;
-  cam.fx = o.fx;
-  cam.fy = o.fy;
-  cam.cx = o.cx;
-  cam.cy = o.cy;
-  cam.bf = 0.0762 * cam.fx;  // the Kinect v1's virtual baseline
+  cam.fx = c.fx;
+  cam.fy = c.fy;
+  cam.cx = c.cx;
+  cam.cy = c.cy;
+  cam.bf = c.baseline * c.fx;
   mappingPool_ = std::make_unique<MappingPool>(static_cast<std::uint32_t>(table::kMappingWorkPool.capacity));
   mappingJobs_ = std::make_unique<MappingQueue>(table::kMappingJobs.capacity);
   mappingDone_ = std::make_unique<MappingQueue>(table::kMappingDone.capacity);
@@ -194,17 +197,18 @@ rt::StepResult Deployment::startSlam() {
       r.message += "; " + std::get<std::string>(loaded) + ": no relocalisation, no loop closing";
     }
   }
-  const slam::OrbExtractor pyramid(slam::OrbOptions{}, 640, 480);
-  localMapping_ = std::make_unique<LocalMappingTask>(cam, pyramid.scales(), pyramid.invSigma2(), *mappingJobs_, *mappingDone_,
+  // slam.orb.*'s one scale pyramid, for every task that weighs observations by their octave.
+  const slam::ScalePyramid pyramid = slam::scalePyramid(o.orb);
+  localMapping_ = std::make_unique<LocalMappingTask>(cam, pyramid, *mappingJobs_, *mappingDone_,
                                                      scheduler_->notifier("tracking"));
-  loopClosing_ = std::make_unique<LoopClosingTask>(cam, pyramid.invSigma2(), *loopJobs_, *loopDone_, scheduler_->notifier("tracking"),
+  loopClosing_ = std::make_unique<LoopClosingTask>(cam, pyramid.invSigma2, *loopJobs_, *loopDone_, scheduler_->notifier("tracking"),
                                                    scheduler_->notifier("loop_closing"));
   slam::TrackerOptions trackerOptions;
   trackerOptions.odometry.Tbc = cameraInBase(CameraMount{});
   const bool odometry = o.wheelOdometry && motor_->active();
   if (camera_) r.message += odometry ? "; wheel odometry in tracking" : "; no wheel odometry in tracking";
   tracking_ = std::make_unique<TrackingTask>(
-      camera_.get(), cam, 640, 480,
+      camera_.get(), cam, o.orb, c.width, c.height,
       TrackingLinks{*mappingPool_, *mappingJobs_, *mappingDone_, scheduler_->notifier("local_mapping"), localMapping_->interrupt(),
                     *loopPool_, *loopJobs_, *loopDone_, scheduler_->notifier("loop_closing"), scheduler_->notifier("map_snapshot")},
       vocabulary_.get(), trackerOptions, odometry ? motor_.get() : nullptr);
@@ -217,7 +221,7 @@ rt::StepResult Deployment::startSlam() {
     else r.message += "; rt/explorb/pose_graph refused: " + std::get<dds::Status>(w).message();
   }
   const MissionOptions& m = options_.mission;
-  graph_ = std::make_unique<GraphTask>(tracking_->snapshots(), cam, pyramid.invSigma2(), std::move(graphWriter),
+  graph_ = std::make_unique<GraphTask>(tracking_->snapshots(), cam, pyramid.invSigma2, std::move(graphWriter),
                                        mapping::Pose2{m.startX, m.startY, m.startYaw}, &origins_);
   return r;
 }

@@ -17,7 +17,11 @@
 #include "firmware_app/tasks/MotorControlTask.hpp"
 #include "firmware_app/tasks/NavigationTask.hpp"
 #include "firmware_app/tasks/SensorInputTask.hpp"
-#include "firmware_app/tasks/SlamTasks.hpp"
+#include "firmware_app/tasks/CameraInputTask.hpp"
+#include "firmware_app/tasks/LocalMappingTask.hpp"
+#include "firmware_app/tasks/LoopClosingTask.hpp"
+#include "firmware_app/tasks/MapSnapshotTask.hpp"
+#include "firmware_app/tasks/TrackingTask.hpp"
 #include "firmware_app/tasks/TelemetryTask.hpp"
 #include "firmware_app/topology/TaskTable.hpp"
 #include "realtime/queues/MpmcQueue.hpp"
@@ -58,6 +62,7 @@ class Deployment {
   [[nodiscard]] MotorControlTask& motorControl() noexcept { return *motor_; }
   [[nodiscard]] const TrackingTask& tracking() const noexcept { return *tracking_; }
   [[nodiscard]] const LocalMappingTask& localMapping() const noexcept { return *localMapping_; }
+  [[nodiscard]] const LoopClosingTask& loopClosing() const noexcept { return *loopClosing_; }
   [[nodiscard]] bool placeRecognition() const noexcept { return vocabulary_ != nullptr; }
   [[nodiscard]] const GraphTask& graph() const noexcept { return *graph_; }
   [[nodiscard]] const slam::RgbdCamera& rgbdCamera() const noexcept { return cam_; }

@@ -54,6 +54,11 @@ TEST(Config, ShippedFileIsValidAndHoldsTheDefaults) {
   EXPECT_DOUBLE_EQ(o.run.durationS, d.run.durationS);
   EXPECT_EQ(o.realtime.prefaultHeapMiB, d.realtime.prefaultHeapMiB);
   EXPECT_EQ(o.demo.payloadKiB, d.demo.payloadKiB);
+  EXPECT_EQ(o.camera.width, d.camera.width);
+  EXPECT_DOUBLE_EQ(o.camera.baseline, d.camera.baseline);
+  EXPECT_EQ(o.slam.orb.features, d.slam.orb.features);
+  EXPECT_FLOAT_EQ(o.slam.orb.scaleFactor, d.slam.orb.scaleFactor);
+  EXPECT_EQ(o.slam.orb.fastMinThreshold, d.slam.orb.fastMinThreshold);
 }
 
 TEST(Config, ShippedSimulationFileIsValid) {
@@ -68,7 +73,7 @@ TEST(Config, ShippedSimulationFileIsValid) {
 
 TEST(Config, UnknownSectionAndKeyAreNamedWithTheAlternatives) {
   EXPECT_EQ(errorOf("rum: {duration_s: 1}\n"),
-            "test.yaml: unknown section 'rum'; expected one of: run, realtime, dds, can, slam, clock, mission, demo");
+            "test.yaml: unknown section 'rum'; expected one of: run, realtime, dds, can, slam, camera, clock, mission, demo");
   EXPECT_EQ(errorOf("realtime: {lock_memroy: true}\n"),
             "test.yaml: unknown key 'realtime.lock_memroy'; realtime accepts: lock_memory, "
             "prefault_heap_mib, sched_fifo, cpu_affinity, cpu_latency_qos");
@@ -86,7 +91,7 @@ TEST(Config, WrongTypesAreNamed) {
   EXPECT_EQ(errorOf("run: 5\n"),
             "test.yaml: run: expected a mapping of keys (duration_s, output_dir, finish_timeout_s), got \"5\"");
   EXPECT_EQ(errorOf("- a\n- b\n"),
-            "test.yaml: expected a mapping of sections (run, realtime, dds, can, slam, clock, mission, demo), got a list");
+            "test.yaml: expected a mapping of sections (run, realtime, dds, can, slam, camera, clock, mission, demo), got a list");
 }
 
 TEST(Config, OutOfRangeAndNonIntegerAreNamed) {
@@ -134,12 +139,34 @@ TEST(Config, MissionAndClockEntriesAreChecked) {
 
 TEST(Config, SlamEntriesAreChecked) {
   EXPECT_EQ(errorOf("slam: {enabled: maybe}\n"), "test.yaml: slam.enabled: expected true or false, got \"maybe\"");
-  EXPECT_EQ(errorOf("slam: {fx: 0}\n"), "test.yaml: slam.fx: expected a number in 1..100000 (px), got \"0\"");
-  const auto ok = parseConfig("slam: {enabled: true, cx: 320}\n", "test.yaml");
+  EXPECT_EQ(errorOf("camera: {fx: 0}\n"), "test.yaml: camera.fx: expected a number in 1..100000 (px), got \"0\"");
+  const auto ok = parseConfig("slam: {enabled: true}\ncamera: {cx: 320}\n", "test.yaml");
   ASSERT_TRUE(std::holds_alternative<Options>(ok));
   EXPECT_TRUE(std::get<Options>(ok).slam.enabled);
-  EXPECT_EQ(std::get<Options>(ok).slam.cx, 320.0);
-  EXPECT_EQ(std::get<Options>(ok).slam.fx, 525.0);
+  EXPECT_EQ(std::get<Options>(ok).camera.cx, 320.0);
+  EXPECT_EQ(std::get<Options>(ok).camera.fx, 525.0);
+}
+
+TEST(Config, OrbSettingsAreOneNestedEntryEach) {
+  const Options o = optionsOf("slam:\n  orb: {features: 500, scale_factor: 1.5, levels: 6, fast_threshold: 12,"
+                              " fast_min_threshold: 5}\ncamera: {width: 320, height: 240, baseline: 0.1}\n");
+  EXPECT_EQ(o.slam.orb.features, 500);
+  EXPECT_FLOAT_EQ(o.slam.orb.scaleFactor, 1.5F);
+  EXPECT_EQ(o.slam.orb.levels, 6);
+  EXPECT_EQ(o.slam.orb.fastThreshold, 12);
+  EXPECT_EQ(o.slam.orb.fastMinThreshold, 5);
+  EXPECT_EQ(o.camera.width, 320);
+  EXPECT_EQ(o.camera.height, 240);
+  EXPECT_DOUBLE_EQ(o.camera.baseline, 0.1);
+  EXPECT_EQ(errorOf("slam: {orb: {features: 10}}\n"),
+            "test.yaml: slam.orb.features: expected an integer in 50..20000 (keypoints per frame), got \"10\"");
+  EXPECT_EQ(errorOf("slam: {orb: {octaves: 3}}\n"),
+            "test.yaml: unknown key 'slam.orb.octaves'; slam.orb accepts: features, scale_factor, levels, fast_threshold,"
+            " fast_min_threshold");
+  EXPECT_EQ(errorOf("slam: {colour: 1}\n"),
+            "test.yaml: unknown key 'slam.colour'; slam accepts: enabled, orb, vocabulary, wheel_odometry");
+  EXPECT_EQ(errorOf("slam: {orb: {fast_threshold: 5, fast_min_threshold: 9}}\n"),
+            "test.yaml: slam.orb.fast_min_threshold: expected at most slam.orb.fast_threshold (5), got 9");
 }
 
 TEST(Config, BrokenYamlNamesTheLine) {

@@ -10,6 +10,7 @@
 #include <thread>
 
 #include "firmware_app/app/Report.hpp"
+#include "firmware_app/config/ConfigLoader.hpp"
 #include "tests/support/AllocCounter.hpp"
 
 namespace explorb::app {
@@ -61,6 +62,32 @@ TEST(Deployment, PipelineIsIntactAndWorkersDoNotAllocate) {
     if (c.what.find("released") != std::string::npos) continue;  // release counts: see the timing tests
     EXPECT_TRUE(c.ok) << c.what;
   }
+}
+
+// One entry changes the ORB settings for every user: the extractor tracking runs, and the scale
+// pyramid local mapping, loop closing and graph extraction weigh observations by.
+TEST(Deployment, OrbSettingsReachEveryUserFromOneConfigEntry) {
+  auto parsed = parseConfig("slam: {orb: {features: 500, scale_factor: 1.5, levels: 4}}\n", "test.yaml");
+  ASSERT_TRUE(std::holds_alternative<Options>(parsed));
+  Options o = std::get<Options>(parsed);
+  o.realtime = quietOptions().realtime;
+  Deployment d(o);
+  ASSERT_EQ(d.start(), "");
+  d.stop();
+  const slam::OrbExtractor& orb = d.tracking().extractor();
+  EXPECT_EQ(orb.options().features, 500);
+  int perLevel = 0;
+  for (const int n : orb.featuresPerLevel()) perLevel += n;
+  EXPECT_EQ(perLevel, 500) << "the extractor spreads 500 keypoints over its levels";
+  ASSERT_EQ(orb.scales().size(), 4u);
+  EXPECT_FLOAT_EQ(orb.scales()[1], 1.5F);
+  const std::vector<float> expected = {1.0F, 1.0F / 2.25F, 1.0F / (2.25F * 2.25F), 1.0F / (2.25F * 2.25F * 2.25F)};
+  for (const std::vector<float>* users : {&orb.invSigma2(), &d.localMapping().pyramid().invSigma2, &d.loopClosing().invSigma2(),
+                                          &d.graph().invSigma2(), &d.tracking().tracker().invSigma2()}) {
+    ASSERT_EQ(users->size(), expected.size());
+    for (std::size_t l = 0; l < expected.size(); ++l) EXPECT_FLOAT_EQ((*users)[l], expected[l]) << "level " << l;
+  }
+  EXPECT_FLOAT_EQ(d.localMapping().pyramid().scales[3], 1.5F * 1.5F * 1.5F);
 }
 
 TEST(Deployment, AMissionRouteThatCannotBeReadStopsTheStartUp) {

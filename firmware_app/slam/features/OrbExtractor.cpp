@@ -11,6 +11,7 @@
 #include <string>
 
 #include "firmware_app/slam/features/Quadtree.hpp"
+#include "firmware_app/slam/features/ScalePyramid.hpp"
 #include "firmware_app/slam/features/Rbrief.hpp"
 
 namespace explorb::slam {
@@ -157,11 +158,10 @@ void OrbExtractor::State::detect(Level& level) {
 OrbExtractor::OrbExtractor(const OrbOptions& options, int width, int height) {
   validate(options, width, height);
   std::vector<State::Level> levels(static_cast<std::size_t>(options.levels));
-  std::vector<float> scales(levels.size()), invSigma2(levels.size());
+  ScalePyramid pyramid = scalePyramid(options);
+  const std::vector<float>& scales = pyramid.scales;
   std::size_t candidateCapacity = 0;
   for (std::size_t l = 0; l < levels.size(); ++l) {
-    scales[l] = std::pow(options.scaleFactor, static_cast<float>(l));
-    invSigma2[l] = 1.0F / (scales[l] * scales[l]);
     const cv::Size s(static_cast<int>(std::lround(static_cast<float>(width) / scales[l])),
                      static_cast<int>(std::lround(static_cast<float>(height) / scales[l])));
     levels[l].image.create(s, CV_8UC1);
@@ -170,8 +170,8 @@ OrbExtractor::OrbExtractor(const OrbOptions& options, int width, int height) {
     candidateCapacity = std::max(candidateCapacity, maxCorners(levels[l].grid));
   }
   state_ = std::make_unique<State>(options, width, height, candidateCapacity);
-  state_->scales = std::move(scales);
-  state_->invSigma2 = std::move(invSigma2);
+  state_->scales = std::move(pyramid.scales);
+  state_->invSigma2 = std::move(pyramid.invSigma2);
   state_->perLevel = geometricSplit(options);
   for (std::size_t l = 0; l < levels.size(); ++l)
     levels[l].keypoints.reserve(static_cast<std::size_t>(state_->perLevel[l]) + 4);  // + the quadtree's overshoot

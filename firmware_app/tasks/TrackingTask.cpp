@@ -1,4 +1,4 @@
-#include "firmware_app/tasks/SlamTasks.hpp"
+#include "firmware_app/tasks/TrackingTask.hpp"
 
 #include <opencv2/imgproc.hpp>
 
@@ -6,12 +6,13 @@
 
 namespace explorb::app {
 
-TrackingTask::TrackingTask(sensors::CameraInput* in, const slam::RgbdCamera& cam, int width, int height, const TrackingLinks& links,
+TrackingTask::TrackingTask(sensors::CameraInput* in, const slam::RgbdCamera& cam, const slam::OrbOptions& orb, int width,
+                           int height, const TrackingLinks& links,
                            const slam::Vocabulary* vocabulary, const slam::TrackerOptions& options,
                            MotorControlTask* odometry)
     : in_(in),
       motor_(odometry),
-      orb_(slam::OrbOptions{}, width, height),
+      orb_(orb, width, height),
       tracker_(cam, orb_.scales(), orb_.invSigma2(), options, vocabulary),
       depthCamera_{cam.fx, cam.fy, cam.cx, cam.cy, CameraMount{}.forward, CameraMount{}.height},
       gray_(height, width, CV_8UC1),
@@ -158,42 +159,6 @@ void TrackingTask::publishSnapshot() {
     globalBa_.reset();
   }
   if (forReader) snapshots_.publish(std::move(s));
-}
-
-void LocalMappingTask::run(const rt::TaskContext&) noexcept {
-  rt::PoolPtr<slam::MappingWork> work;
-  while (in_.try_pop(work)) {
-    interrupt_.store(false, std::memory_order_relaxed);
-    slam::runMapping(*work, cam_, scales_, invSigma2_, adjuster_, slam::TrackerOptions{}.mapping, &interrupt_);
-    if (work->report.ba.interrupted) interrupted_.fetch_add(1, std::memory_order_relaxed);
-    if (out_.try_push(std::move(work))) tracking_.notify();
-  }
-}
-
-// A global BA's slice that did not finish stays here and goes on in the next run (the task
-// notifies itself), so tracking merges the whole BA once.
-void LoopClosingTask::run(const rt::TaskContext&) noexcept {
-  rt::PoolPtr<LoopJob> job = std::move(pending_);
-  while (job || in_.try_pop(job)) {
-    if (job->globalBa && job->map) {  // the copy is a run of its own (0.6 s on a big map)
-      slam::prepareGlobalBa(*job->map, cam_, invSigma2_, job->ba);
-      job->map.reset();
-      pending_ = std::move(job);
-      self_.notify();
-      return;
-    }
-    if (job->globalBa) {
-      if (!slam::runGlobalBa(job->ba, cam_, adjuster_, slam::kGlobalBaSliceMillis, &interrupt_)) {
-        pending_ = std::move(job);
-        self_.notify();
-        return;
-      }
-    } else {
-      slam::runLoop(job->loop, cam_, invSigma2_);
-    }
-    if (out_.try_push(std::move(job))) tracking_.notify();
-    job.reset();
-  }
 }
 
 }  // namespace explorb::app
