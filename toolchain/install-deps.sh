@@ -6,7 +6,7 @@ set -euo pipefail
 
 packages=(
   # build
-  build-essential cmake ninja-build pkg-config git
+  build-essential cmake ninja-build pkg-config git clang-format
   # libraries of the onboard binary and the simulator
   libeigen3-dev libopencv-dev liboctomap-dev libsuitesparse-dev
   cyclonedds-dev cyclonedds-tools libembree-dev libassimp-dev libtinyxml2-dev libyaml-cpp-dev

@@ -74,9 +74,9 @@ class Writer {
 };
 
 struct ReaderCounters {
-  std::uint64_t received{0};   // valid samples handed to the application
-  std::uint64_t rejected{0};   // samples that failed validation
-  std::uint64_t lost{0};       // samples Cyclone reports lost (best effort) or rejected
+  std::uint64_t received{0};  // valid samples handed to the application
+  std::uint64_t rejected{0};  // samples that failed validation
+  std::uint64_t lost{0};      // samples Cyclone reports lost (best effort) or rejected
 };
 
 template <typename T>

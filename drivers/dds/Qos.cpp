@@ -11,9 +11,12 @@ std::optional<QosProfile> qosProfileByName(std::string_view name) noexcept {
 
 std::string_view qosProfileName(QosProfile p) noexcept {
   switch (p) {
-    case QosProfile::Sensor: return "sensor";
-    case QosProfile::Reliable: return "state";
-    case QosProfile::Latched: return "latched";
+    case QosProfile::Sensor:
+      return "sensor";
+    case QosProfile::Reliable:
+      return "state";
+    case QosProfile::Latched:
+      return "latched";
   }
   return "?";
 }

@@ -14,7 +14,8 @@ namespace {
 
 std::variant<Entity, Status> topicFor(const Participant& p, std::string_view topic, std::string_view typeName) {
   const dds_topic_descriptor_t* desc = descriptorForType(typeName);
-  if (desc == nullptr) return Status{DDS_RETCODE_BAD_PARAMETER, "type " + std::string(typeName) + " is not one of ours"};
+  if (desc == nullptr)
+    return Status{DDS_RETCODE_BAD_PARAMETER, "type " + std::string(typeName) + " is not one of ours"};
   return detail::createTopic(p, desc, topic);
 }
 
@@ -110,7 +111,8 @@ Status RawWriter::write(const std::uint8_t* data, std::size_t size) const {
   iov.iov_base = const_cast<std::uint8_t*>(data);
   iov.iov_len = static_cast<ddsrt_iov_len_t>(size);
   ddsi_serdata* sd = ddsi_serdata_from_ser_iov(type_, SDK_DATA, 1, &iov, size);
-  if (sd == nullptr) return Status{DDS_RETCODE_BAD_PARAMETER, "serialized sample of " + std::to_string(size) + " bytes does not decode"};
+  if (sd == nullptr)
+    return Status{DDS_RETCODE_BAD_PARAMETER, "serialized sample of " + std::to_string(size) + " bytes does not decode"};
   return Status::check(dds_writecdr(writer_.get(), sd), "write serialized");  // takes the reference
 }
 

@@ -21,11 +21,11 @@ namespace explorb::dds {
 
 class RawReader {
  public:
-  static std::variant<RawReader, Status> create(const Participant& p, std::string_view topic,
-                                                std::string_view typeName, QosProfile profile);
+  static std::variant<RawReader, Status> create(const Participant& p, std::string_view topic, std::string_view typeName,
+                                                QosProfile profile);
   // Takes every available sample; fn(bytes, info) for each with valid data. Returns the count.
-  std::variant<std::size_t, Status> take(const std::function<void(const std::vector<std::uint8_t>&,
-                                                                  const dds_sample_info_t&)>& fn);
+  std::variant<std::size_t, Status> take(
+      const std::function<void(const std::vector<std::uint8_t>&, const dds_sample_info_t&)>& fn);
   [[nodiscard]] dds_entity_t get() const noexcept { return reader_.get(); }
 
  private:
@@ -37,8 +37,8 @@ class RawReader {
 
 class RawWriter {
  public:
-  static std::variant<RawWriter, Status> create(const Participant& p, std::string_view topic,
-                                                std::string_view typeName, QosProfile profile);
+  static std::variant<RawWriter, Status> create(const Participant& p, std::string_view topic, std::string_view typeName,
+                                                QosProfile profile);
   RawWriter(RawWriter&& o) noexcept;
   RawWriter& operator=(RawWriter&&) = delete;
   RawWriter(const RawWriter&) = delete;

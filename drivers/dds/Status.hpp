@@ -12,10 +12,10 @@ struct Status {
 
   [[nodiscard]] bool ok() const noexcept { return code >= 0; }
   // "create topic rt/scan: Bad Parameter" (Cyclone's text for the code).
-  [[nodiscard]] std::string message() const {
-    return context + ": " + (ok() ? "ok" : dds_strretcode(code));
+  [[nodiscard]] std::string message() const { return context + ": " + (ok() ? "ok" : dds_strretcode(code)); }
+  static Status check(dds_return_t rc, std::string what) {
+    return Status{rc < 0 ? rc : DDS_RETCODE_OK, std::move(what)};
   }
-  static Status check(dds_return_t rc, std::string what) { return Status{rc < 0 ? rc : DDS_RETCODE_OK, std::move(what)}; }
 };
 
 }  // namespace explorb::dds

@@ -37,9 +37,9 @@ using Command = explorb_msgs_msg_dds__Command_;
 template <typename T>
 struct TypeTraits;  // descriptor(): the Cyclone topic descriptor of T
 
-#define EXPLORB_DDS_TYPE(T, DESC)                                             \
-  template <>                                                                 \
-  struct TypeTraits<T> {                                                      \
+#define EXPLORB_DDS_TYPE(T, DESC)                                                \
+  template <>                                                                    \
+  struct TypeTraits<T> {                                                         \
     static const dds_topic_descriptor_t* descriptor() noexcept { return &DESC; } \
   }
 EXPLORB_DDS_TYPE(Image, sensor_msgs_msg_dds__Image__desc);

@@ -21,13 +21,14 @@ namespace {
 
 bool finite(double v) noexcept { return std::isfinite(v); }
 
-#define EXPLORB_CHECK(cond, ...) \
-  do {                           \
+#define EXPLORB_CHECK(cond, ...)                      \
+  do {                                                \
     if (!(cond)) return Verdict::reject(__VA_ARGS__); \
   } while (0)
 
 Verdict checkHeader(const Header& h, const char* type) noexcept {
-  EXPLORB_CHECK(h.stamp.nanosec < 1'000'000'000U, "%s: header.stamp.nanosec %u (expected < 1e9)", type, h.stamp.nanosec);
+  EXPLORB_CHECK(h.stamp.nanosec < 1'000'000'000U, "%s: header.stamp.nanosec %u (expected < 1e9)", type,
+                h.stamp.nanosec);
   EXPLORB_CHECK(h.frame_id != nullptr && std::strlen(h.frame_id) <= kMaxFrameIdLength,
                 "%s: header.frame_id missing or longer than %u", type, kMaxFrameIdLength);
   return Verdict::accept();
@@ -43,10 +44,10 @@ Verdict checkPose(const Pose& p, const char* what) noexcept {
   return Verdict::accept();
 }
 
-#define EXPLORB_HEADER(m, type)                          \
-  do {                                                   \
-    const Verdict hv = checkHeader((m).header, type);    \
-    if (!hv.ok) return hv;                               \
+#define EXPLORB_HEADER(m, type)                       \
+  do {                                                \
+    const Verdict hv = checkHeader((m).header, type); \
+    if (!hv.ok) return hv;                            \
   } while (0)
 
 }  // namespace
@@ -69,8 +70,8 @@ Verdict validate(const Image& m) noexcept {
   EXPLORB_CHECK(m.width > 0 && m.height > 0 && m.width <= kMaxImageSide && m.height <= kMaxImageSide,
                 "Image: %ux%u (expected 1..%u on each side)", m.width, m.height, kMaxImageSide);
   EXPLORB_CHECK(m.is_bigendian <= 1, "Image: is_bigendian %u (expected 0 or 1)", m.is_bigendian);
-  EXPLORB_CHECK(std::uint64_t{m.step} >= std::uint64_t{m.width} * bpp, "Image: step %u < width %u x %u bytes",
-                m.step, m.width, bpp);
+  EXPLORB_CHECK(std::uint64_t{m.step} >= std::uint64_t{m.width} * bpp, "Image: step %u < width %u x %u bytes", m.step,
+                m.width, bpp);
   EXPLORB_CHECK(std::uint64_t{m.data._length} == std::uint64_t{m.step} * m.height,
                 "Image: %u data bytes (expected step %u x height %u)", m.data._length, m.step, m.height);
   return Verdict::accept();
@@ -81,8 +82,10 @@ Verdict validate(const CameraInfo& m) noexcept {
   EXPLORB_CHECK(m.width > 0 && m.height > 0 && m.width <= kMaxImageSide && m.height <= kMaxImageSide,
                 "CameraInfo: %ux%u (expected 1..%u on each side)", m.width, m.height, kMaxImageSide);
   EXPLORB_CHECK(m.d._length <= 16, "CameraInfo: %u distortion coefficients (expected at most 16)", m.d._length);
-  for (std::uint32_t i = 0; i < m.d._length; ++i) EXPLORB_CHECK(finite(m.d._buffer[i]), "CameraInfo: d[%u] is not finite", i);
-  for (int i = 0; i < 9; ++i) EXPLORB_CHECK(finite(m.k[i]) && finite(m.r[i]), "CameraInfo: k or r[%d] is not finite", i);
+  for (std::uint32_t i = 0; i < m.d._length; ++i)
+    EXPLORB_CHECK(finite(m.d._buffer[i]), "CameraInfo: d[%u] is not finite", i);
+  for (int i = 0; i < 9; ++i)
+    EXPLORB_CHECK(finite(m.k[i]) && finite(m.r[i]), "CameraInfo: k or r[%d] is not finite", i);
   for (int i = 0; i < 12; ++i) EXPLORB_CHECK(finite(m.p[i]), "CameraInfo: p[%d] is not finite", i);
   EXPLORB_CHECK(m.k[0] > 0 && m.k[4] > 0, "CameraInfo: focal lengths fx %g, fy %g (expected > 0)", m.k[0], m.k[4]);
   return Verdict::accept();
@@ -93,9 +96,10 @@ Verdict validate(const LaserScan& m) noexcept {
   EXPLORB_CHECK(std::isfinite(m.angle_min) && std::isfinite(m.angle_max) && std::isfinite(m.angle_increment) &&
                     m.angle_increment != 0.0F,
                 "LaserScan: angles not finite or angle_increment 0");
-  EXPLORB_CHECK(std::isfinite(m.range_min) && std::isfinite(m.range_max) && m.range_min >= 0 && m.range_min < m.range_max,
-                "LaserScan: range_min %g, range_max %g (expected 0 <= min < max)", static_cast<double>(m.range_min),
-                static_cast<double>(m.range_max));
+  EXPLORB_CHECK(
+      std::isfinite(m.range_min) && std::isfinite(m.range_max) && m.range_min >= 0 && m.range_min < m.range_max,
+      "LaserScan: range_min %g, range_max %g (expected 0 <= min < max)", static_cast<double>(m.range_min),
+      static_cast<double>(m.range_max));
   EXPLORB_CHECK(m.ranges._length > 0 && m.ranges._length <= kMaxScanBeams, "LaserScan: %u ranges (expected 1..%u)",
                 m.ranges._length, kMaxScanBeams);
   const double span = static_cast<double>(m.angle_max) - static_cast<double>(m.angle_min);
@@ -109,8 +113,8 @@ Verdict validate(const LaserScan& m) noexcept {
 
 Verdict validate(const OccupancyGrid& m) noexcept {
   EXPLORB_HEADER(m, "OccupancyGrid");
-  EXPLORB_CHECK(std::isfinite(m.info.resolution) && m.info.resolution > 0, "OccupancyGrid: resolution %g (expected > 0)",
-                static_cast<double>(m.info.resolution));
+  EXPLORB_CHECK(std::isfinite(m.info.resolution) && m.info.resolution > 0,
+                "OccupancyGrid: resolution %g (expected > 0)", static_cast<double>(m.info.resolution));
   const std::uint64_t cells = std::uint64_t{m.info.width} * m.info.height;
   EXPLORB_CHECK(cells <= kMaxGridCells, "OccupancyGrid: %ux%u cells (expected at most %llu)", m.info.width,
                 m.info.height, static_cast<unsigned long long>(kMaxGridCells));
@@ -126,7 +130,8 @@ Verdict validate(const PoseStamped& m) noexcept {
 
 Verdict validate(const Twist& m) noexcept {
   const double v[] = {m.linear.x, m.linear.y, m.linear.z, m.angular.x, m.angular.y, m.angular.z};
-  for (double x : v) EXPLORB_CHECK(finite(x) && std::fabs(x) < 100.0, "Twist: component %g (expected finite, |v| < 100)", x);
+  for (double x : v)
+    EXPLORB_CHECK(finite(x) && std::fabs(x) < 100.0, "Twist: component %g (expected finite, |v| < 100)", x);
   return Verdict::accept();
 }
 
@@ -138,8 +143,10 @@ Verdict validate(const Clock& m) noexcept {
 
 Verdict validate(const State& m) noexcept {
   EXPLORB_HEADER(m, "State");
-  EXPLORB_CHECK(m.mission_state <= static_cast<std::uint8_t>(MissionState::Fault), "State: mission_state %u", m.mission_state);
-  EXPLORB_CHECK(m.tracking_state <= static_cast<std::uint8_t>(TrackingState::Lost), "State: tracking_state %u", m.tracking_state);
+  EXPLORB_CHECK(m.mission_state <= static_cast<std::uint8_t>(MissionState::Fault), "State: mission_state %u",
+                m.mission_state);
+  EXPLORB_CHECK(m.tracking_state <= static_cast<std::uint8_t>(TrackingState::Lost), "State: tracking_state %u",
+                m.tracking_state);
   EXPLORB_CHECK(finite(m.distance_travelled), "State: distance_travelled is not finite");
   return checkPose(m.pose, "State.pose");
 }
@@ -155,10 +162,12 @@ Verdict validate(const PoseGraph& m) noexcept {
   }
   for (std::uint32_t i = 0; i < m.edges._length; ++i) {
     const auto& e = m.edges._buffer[i];
-    EXPLORB_CHECK(finite(e.weight) && e.weight >= 0, "PoseGraph: edge %u weight %g (expected finite, >= 0)", i, e.weight);
+    EXPLORB_CHECK(finite(e.weight) && e.weight >= 0, "PoseGraph: edge %u weight %g (expected finite, >= 0)", i,
+                  e.weight);
     EXPLORB_CHECK(e.kind <= static_cast<std::uint8_t>(EdgeKind::LoopClosure), "PoseGraph: edge %u kind %u", i, e.kind);
   }
-  EXPLORB_CHECK(!std::isnan(m.log_spanning_trees) && !std::isnan(m.d_optimality), "PoseGraph: log t(G) or D-opt is NaN");
+  EXPLORB_CHECK(!std::isnan(m.log_spanning_trees) && !std::isnan(m.d_optimality),
+                "PoseGraph: log t(G) or D-opt is NaN");
   return Verdict::accept();
 }
 

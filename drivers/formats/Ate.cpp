@@ -22,7 +22,8 @@ std::variant<AteResult, std::string> absoluteTrajectoryError(const std::vector<t
     const auto lo = std::lower_bound(reference.begin(), reference.end(), estimate[e].stamp - maxDifference,
                                      [](const tum::StampedPose& p, double t) { return p.stamp < t; });
     for (auto it = lo; it != reference.end() && it->stamp <= estimate[e].stamp + maxDifference; ++it) {
-      candidates.push_back({std::fabs(it->stamp - estimate[e].stamp), static_cast<std::size_t>(it - reference.begin()), e});
+      candidates.push_back(
+          {std::fabs(it->stamp - estimate[e].stamp), static_cast<std::size_t>(it - reference.begin()), e});
     }
   }
   std::sort(candidates.begin(), candidates.end(), [](const Candidate& a, const Candidate& b) { return a.dt < b.dt; });

@@ -14,7 +14,7 @@ namespace explorb::formats {
 struct AteResult {
   std::size_t pairs{0};
   double rmse{0}, mean{0}, median{0}, max{0};  // m
-  double unalignedRmse{0};  // m, the same pairs before the alignment (for frames known to coincide)
+  double unalignedRmse{0};                     // m, the same pairs before the alignment (for frames known to coincide)
   Eigen::Isometry3d alignment{Eigen::Isometry3d::Identity()};  // reference = alignment * estimate
 };
 

@@ -35,7 +35,8 @@ namespace {
 constexpr std::string_view kVertexTag = "VERTEX_SE3:QUAT";
 constexpr std::string_view kEdgeTag = "EDGE_SE3:QUAT";
 constexpr std::string_view kVertexForm = "VERTEX_SE3:QUAT id x y z qx qy qz qw";
-constexpr std::string_view kEdgeForm = "EDGE_SE3:QUAT from to x y z qx qy qz qw and the 21 upper-triangle information values";
+constexpr std::string_view kEdgeForm =
+    "EDGE_SE3:QUAT from to x y z qx qy qz qw and the 21 upper-triangle information values";
 constexpr std::size_t kVertexFields = 1 + 1 + 7;
 constexpr std::size_t kEdgeFields = 1 + 2 + 7 + 21;
 constexpr double kUnitTolerance = 1e-3;
@@ -108,7 +109,8 @@ class Record {
     const Eigen::Quaterniond q(v[6], v[3], v[4], v[5]);
     if (std::fabs(q.norm() - 1) > kUnitTolerance) {
       std::ostringstream os;
-      os << "the quaternion has norm " << q.norm() << " (expected qx qy qz qw of unit length, within " << kUnitTolerance << ")";
+      os << "the quaternion has norm " << q.norm() << " (expected qx qy qz qw of unit length, within " << kUnitTolerance
+         << ")";
       error = os.str();
       return false;
     }
@@ -174,8 +176,8 @@ std::variant<PoseGraph, std::string> readG2o(std::istream& in, const std::string
       if (!r.id(1, v.id, error) || !r.pose(2, v.Twc, error)) return at(n, error);
       const auto [it, fresh] = vertexOf.try_emplace(v.id, static_cast<int>(g.vertices.size()), n);
       if (!fresh) {
-        return at(n, "vertex " + std::to_string(v.id) + " is already defined on line " + std::to_string(it->second.second) +
-                         " (expected unique vertex ids)");
+        return at(n, "vertex " + std::to_string(v.id) + " is already defined on line " +
+                         std::to_string(it->second.second) + " (expected unique vertex ids)");
       }
       g.vertices.push_back(v);
     } else if (r[0] == kEdgeTag) {
@@ -199,7 +201,8 @@ std::variant<PoseGraph, std::string> readG2o(std::istream& in, const std::string
       }
       edges.push_back(e);
     } else {
-      return at(n, "unsupported record '" + r[0] + "' (expected " + std::string(kVertexTag) + " or " + std::string(kEdgeTag) + ")");
+      return at(n, "unsupported record '" + r[0] + "' (expected " + std::string(kVertexTag) + " or " +
+                       std::string(kEdgeTag) + ")");
     }
   }
   if (in.bad()) return source + ": read error after line " + std::to_string(n);

@@ -13,7 +13,8 @@ double dOptimality(const Mat6& information) {
   // (one that extraction clipped to zero comes back as +-1e-16 of the norm), and its log would make
   // gamma rounding noise rather than 0.
   constexpr double kSingular = 1e-10;
-  if (eig.info() != Eigen::Success || eig.eigenvalues().minCoeff() <= kSingular * eig.eigenvalues().maxCoeff()) return 0;
+  if (eig.info() != Eigen::Success || eig.eigenvalues().minCoeff() <= kSingular * eig.eigenvalues().maxCoeff())
+    return 0;
   return std::exp(eig.eigenvalues().array().log().mean());
 }
 

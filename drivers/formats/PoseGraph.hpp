@@ -9,7 +9,6 @@
 #include <cstdint>
 #include <vector>
 
-
 namespace explorb::formats {
 
 using SE3 = Eigen::Isometry3d;

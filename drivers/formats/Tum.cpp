@@ -81,16 +81,17 @@ std::variant<Dataset, std::string> loadDataset(const std::string& dir, double ma
   const fs::path root(dir);
   if (!fs::is_directory(root)) return dir + ": not a folder (expected a TUM RGB-D dataset folder)";
   if (fs::exists(root / "associations.txt")) {
-    const std::string e = forEachLine(root / "associations.txt", [&](const std::vector<std::string>& f, int) -> std::string {
-      Frame fr;
-      if (f.size() != 4 || !number(f[0], fr.rgbStamp) || !number(f[2], fr.depthStamp)) {
-        return "expected \"rgb_timestamp rgb_file depth_timestamp depth_file\"";
-      }
-      fr.rgbPath = (root / f[1]).string();
-      fr.depthPath = (root / f[3]).string();
-      d.frames.push_back(std::move(fr));
-      return {};
-    });
+    const std::string e =
+        forEachLine(root / "associations.txt", [&](const std::vector<std::string>& f, int) -> std::string {
+          Frame fr;
+          if (f.size() != 4 || !number(f[0], fr.rgbStamp) || !number(f[2], fr.depthStamp)) {
+            return "expected \"rgb_timestamp rgb_file depth_timestamp depth_file\"";
+          }
+          fr.rgbPath = (root / f[1]).string();
+          fr.depthPath = (root / f[3]).string();
+          d.frames.push_back(std::move(fr));
+          return {};
+        });
     if (!e.empty()) return e;
   } else {
     auto rgb = readList(root / "rgb.txt");
@@ -113,7 +114,8 @@ std::variant<Dataset, std::string> loadDataset(const std::string& dir, double ma
       d.frames.push_back({c.t, dep[best].t, c.path, dep[best].path});
     }
   }
-  std::stable_sort(d.frames.begin(), d.frames.end(), [](const Frame& a, const Frame& b) { return a.rgbStamp < b.rgbStamp; });
+  std::stable_sort(d.frames.begin(), d.frames.end(),
+                   [](const Frame& a, const Frame& b) { return a.rgbStamp < b.rgbStamp; });
   if (d.frames.empty()) return dir + ": no colour/depth pairs";
   std::string error;
   d.intrinsics = readIntrinsics(root / "camera-intrinsics.txt", error);
@@ -127,7 +129,8 @@ std::variant<std::vector<StampedPose>, std::string> readTrajectory(const std::st
     double v[8];
     if (f.size() != 8) return "expected \"timestamp tx ty tz qx qy qz qw\"";
     for (int i = 0; i < 8; ++i) {
-      if (!number(f[static_cast<std::size_t>(i)], v[i])) return "not a number: '" + f[static_cast<std::size_t>(i)] + "'";
+      if (!number(f[static_cast<std::size_t>(i)], v[i]))
+        return "not a number: '" + f[static_cast<std::size_t>(i)] + "'";
     }
     Eigen::Quaterniond q(v[7], v[4], v[5], v[6]);
     if (std::fabs(q.norm() - 1) > 1e-3) return "the quaternion is not unit length";

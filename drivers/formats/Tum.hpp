@@ -24,9 +24,9 @@ struct Frame {
 
 struct Dataset {
   std::string dir;
-  std::vector<Frame> frames;            // in time order
+  std::vector<Frame> frames;             // in time order
   std::optional<Intrinsics> intrinsics;  // from camera-intrinsics.txt when present
-  double depthFactor{5000};             // depth PNG value per metre (TUM)
+  double depthFactor{5000};              // depth PNG value per metre (TUM)
 };
 
 // Pairs rgb.txt and depth.txt by nearest stamp (each image used once, |dt| <= maxDifference s),

@@ -13,19 +13,21 @@ rt::Nanos stampOf(const dds::Image& m) noexcept {
 
 }  // namespace
 
-std::variant<std::unique_ptr<CameraInput>, dds::Status> CameraInput::create(const dds::Participant& p, const Options& o) {
+std::variant<std::unique_ptr<CameraInput>, dds::Status> CameraInput::create(const dds::Participant& p,
+                                                                            const Options& o) {
   constexpr std::string_view kColor = "rt/camera/color/image_raw";
   constexpr std::string_view kDepth = "rt/camera/depth/image_raw";
   auto color = dds::Reader<dds::Image>::create(p, kColor, dds::qosOf(kColor));
   if (auto* s = std::get_if<dds::Status>(&color)) return *s;
   auto depth = dds::Reader<dds::Image>::create(p, kDepth, dds::qosOf(kDepth));
   if (auto* s = std::get_if<dds::Status>(&depth)) return *s;
-  return std::unique_ptr<CameraInput>(
-      new CameraInput(std::move(std::get<0>(color)), std::move(std::get<0>(depth)), o));
+  return std::unique_ptr<CameraInput>(new CameraInput(std::move(std::get<0>(color)), std::move(std::get<0>(depth)), o));
 }
 
 CameraInput::CameraInput(dds::Reader<dds::Image> color, dds::Reader<dds::Image> depth, const Options& o)
-    : options_(o), colorReader_(std::move(color)), depthReader_(std::move(depth)),
+    : options_(o),
+      colorReader_(std::move(color)),
+      depthReader_(std::move(depth)),
       pool_(o.poolFrames, o.maxWidth, o.maxHeight) {}
 
 bool CameraInput::fits(const dds::Image& m, const char* encoding, std::uint32_t bpp) const noexcept {

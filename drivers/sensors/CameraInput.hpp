@@ -22,7 +22,7 @@ namespace explorb::sensors {
 struct RgbdFrame {
   RgbdFrame(std::uint32_t maxWidth, std::uint32_t maxHeight)
       : color(std::size_t{maxWidth} * maxHeight * 3), depth(std::size_t{maxWidth} * maxHeight) {}
-  rt::Nanos stamp{0};             // header stamp of both images (sensor time)
+  rt::Nanos stamp{0};  // header stamp of both images (sensor time)
   std::uint32_t width{0};
   std::uint32_t height{0};
   std::vector<std::uint8_t> color;   // rgb8, width * height * 3 used
@@ -30,12 +30,12 @@ struct RgbdFrame {
 };
 
 struct CameraInputCounters {
-  std::uint64_t published{0};   // frames handed to the mailbox
-  std::uint64_t overwritten{0}; // published but replaced before tracking took them (latest wins)
-  std::uint64_t poolEmpty{0};   // pairs dropped because every frame was still in use
-  std::uint64_t unpaired{0};    // images whose partner never came (or came with another stamp)
-  std::uint64_t wrongFormat{0}; // valid images the camera path does not take (encoding, size)
-  std::uint64_t rejected{0};    // samples the DDS layer's validation refused
+  std::uint64_t published{0};    // frames handed to the mailbox
+  std::uint64_t overwritten{0};  // published but replaced before tracking took them (latest wins)
+  std::uint64_t poolEmpty{0};    // pairs dropped because every frame was still in use
+  std::uint64_t unpaired{0};     // images whose partner never came (or came with another stamp)
+  std::uint64_t wrongFormat{0};  // valid images the camera path does not take (encoding, size)
+  std::uint64_t rejected{0};     // samples the DDS layer's validation refused
 };
 
 class CameraInput {

@@ -43,7 +43,8 @@ std::size_t ScanInput::poll() {
   return n;
 }
 
-std::variant<std::unique_ptr<ClockInput>, dds::Status> ClockInput::create(const dds::Participant& p, rt::SimClock& clock) {
+std::variant<std::unique_ptr<ClockInput>, dds::Status> ClockInput::create(const dds::Participant& p,
+                                                                          rt::SimClock& clock) {
   constexpr std::string_view kClock = "rt/clock";
   auto r = dds::Reader<dds::Clock>::create(p, kClock, dds::qosOf(kClock));
   if (auto* s = std::get_if<dds::Status>(&r)) return *s;

@@ -19,7 +19,7 @@ namespace explorb::sensors {
 
 struct LaserScan {
   static constexpr int kMaxBeams = 2048;
-  rt::Nanos stamp{0};  // header stamp (sensor time)
+  rt::Nanos stamp{0};                                              // header stamp (sensor time)
   float angleMin{0}, angleIncrement{0}, rangeMin{0}, rangeMax{0};  // rad, m (REP 103, laser frame)
   int count{0};
   std::array<float, kMaxBeams> ranges{};  // m; inf/NaN: no return
@@ -28,7 +28,7 @@ struct LaserScan {
 class ScanInput {
  public:
   static std::variant<std::unique_ptr<ScanInput>, dds::Status> create(const dds::Participant& p);
-  std::size_t poll();  // wq:dds_io: scans published
+  std::size_t poll();                                                                // wq:dds_io: scans published
   [[nodiscard]] bool latest(LaserScan& out) noexcept { return mailbox_.take(out); }  // one real-time reader
   [[nodiscard]] std::uint64_t received() const noexcept { return received_.load(std::memory_order_relaxed); }
   [[nodiscard]] std::uint64_t rejected() const noexcept { return rejected_.load(std::memory_order_relaxed); }

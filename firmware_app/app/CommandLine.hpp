@@ -11,8 +11,8 @@ struct CommandLine {
   bool help{false};
   bool version{false};
   bool selfCheck{false};
-  std::string configPath;            // empty: built-in defaults
-  std::optional<double> durationS;   // overrides run.duration_s
+  std::string configPath;           // empty: built-in defaults
+  std::optional<double> durationS;  // overrides run.duration_s
 };
 
 struct UsageError {

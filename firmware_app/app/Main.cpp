@@ -53,13 +53,15 @@ Stop waitForStop(const sigset_t& signals, double seconds, const explorb::app::De
 bool finishLoopWork(const sigset_t& signals, const explorb::app::Deployment& d, double seconds) {
   using namespace explorb;
   const rt::Nanos end = rt::monotonicNow() + rt::fromSeconds(seconds);
-  if (d.tracking().counters().loopWorkOut.load()) std::cout << "route done; waiting for the loop's global BA\n" << std::flush;
+  if (d.tracking().counters().loopWorkOut.load())
+    std::cout << "route done; waiting for the loop's global BA\n" << std::flush;
   while (d.tracking().counters().loopWorkOut.load() && rt::monotonicNow() < end) {
     const timespec ts{0, 100 * 1000 * 1000};
     const int sig = sigtimedwait(&signals, nullptr, &ts);
     if (sig == SIGINT || sig == SIGTERM) return true;
   }
-  if (d.tracking().counters().loopWorkOut.load()) std::cout << "the global BA did not finish within " << seconds << " s\n";
+  if (d.tracking().counters().loopWorkOut.load())
+    std::cout << "the global BA did not finish within " << seconds << " s\n";
   return false;
 }
 
@@ -114,7 +116,8 @@ int main(int argc, char** argv) {
   }
   printStartup(std::cout, deployment);
   std::cout << "running " << (options.run.durationS > 0 ? std::to_string(options.run.durationS) + " s" : "until Ctrl-C")
-            << "...\n" << std::flush;
+            << "...\n"
+            << std::flush;
   const explorb::rt::Nanos runStart = explorb::rt::monotonicNow();
   const Stop why = waitForStop(signals, options.run.durationS, deployment);
   bool interrupted = why == Stop::Signal;
@@ -124,7 +127,9 @@ int main(int argc, char** argv) {
   }
   if (interrupted) deployment.navigation().requestStop(MissionEnd::Stopped);
   RunSummary summary;
-  summary.endReason = why == Stop::Mission ? toString(deployment.navigation().ended()) : interrupted ? "stopped" : "duration";
+  summary.endReason = why == Stop::Mission ? toString(deployment.navigation().ended())
+                      : interrupted        ? "stopped"
+                                           : "duration";
   summary.wallTimeS = explorb::rt::toSeconds(explorb::rt::monotonicNow() - runStart);
   summary.simTimeS = explorb::rt::toSeconds(deployment.missionClock().now());
   if (options.clock.source == "monotonic") summary.simTimeS = summary.wallTimeS;
@@ -138,9 +143,9 @@ int main(int argc, char** argv) {
   int shown = 0;
   while (deployment.nextOverrun(ev)) {
     if (++shown <= 10) {
-      std::cout << "budget overrun: " << ev.task->name << " took " << explorb::rt::toMillis(ev.exec)
-                << " ms (budget " << explorb::rt::toMillis(ev.task->budget) << " ms; its own CPU time "
-                << explorb::rt::toMillis(ev.cpu) << " ms)\n";
+      std::cout << "budget overrun: " << ev.task->name << " took " << explorb::rt::toMillis(ev.exec) << " ms (budget "
+                << explorb::rt::toMillis(ev.task->budget) << " ms; its own CPU time " << explorb::rt::toMillis(ev.cpu)
+                << " ms)\n";
     }
   }
   if (shown > 10) std::cout << "... and " << shown - 10 << " more budget overruns\n";

@@ -29,19 +29,16 @@ void printStartup(std::ostream& os, const Deployment& d) {
 
 void printTiming(std::ostream& os, const rt::Scheduler& s) {
   char line[256];
-  std::snprintf(line, sizeof line, "%-16s %-14s %8s %9s %9s %9s %9s %9s %7s %7s %7s %10s %10s\n", "task",
-                "worker", "runs", "budget", "last", "mean", "p50", "p99", "max", "over", "missed",
-                "skipped", "jit p99");
+  std::snprintf(line, sizeof line, "%-16s %-14s %8s %9s %9s %9s %9s %9s %7s %7s %7s %10s %10s\n", "task", "worker",
+                "runs", "budget", "last", "mean", "p50", "p99", "max", "over", "missed", "skipped", "jit p99");
   os << "timing (ms; over = runs over budget, missed = deadline misses, jit = start - release):\n" << line;
   for (std::size_t i = 0; i < s.taskCount(); ++i) {
     const rt::TaskSpec& t = s.task(i);
     const rt::TaskStatsSnapshot st = s.stats(i).snapshot();
-    std::snprintf(line, sizeof line,
-                  "%-16.*s %-14.*s %8llu %9s %9s %9s %9s %9s %7s %7llu %7llu %10llu %10s\n",
-                  static_cast<int>(t.name.size()), t.name.data(), static_cast<int>(t.worker.size()),
-                  t.worker.data(), static_cast<unsigned long long>(st.runs), ms(t.budget).c_str(),
-                  ms(st.lastExec).c_str(), ms(st.meanExec).c_str(), ms(st.p50Exec).c_str(),
-                  ms(st.p99Exec).c_str(), ms(st.maxExec).c_str(),
+    std::snprintf(line, sizeof line, "%-16.*s %-14.*s %8llu %9s %9s %9s %9s %9s %7s %7llu %7llu %10llu %10s\n",
+                  static_cast<int>(t.name.size()), t.name.data(), static_cast<int>(t.worker.size()), t.worker.data(),
+                  static_cast<unsigned long long>(st.runs), ms(t.budget).c_str(), ms(st.lastExec).c_str(),
+                  ms(st.meanExec).c_str(), ms(st.p50Exec).c_str(), ms(st.p99Exec).c_str(), ms(st.maxExec).c_str(),
                   static_cast<unsigned long long>(st.budgetOverruns),
                   static_cast<unsigned long long>(st.deadlineMisses),
                   static_cast<unsigned long long>(st.skippedReleases), ms(st.p99AbsJitter).c_str());
@@ -58,15 +55,16 @@ void printProgress(std::ostream& os, const Deployment& d, double wallS) {
     const rt::TaskStatsSnapshot st = s.stats(i).snapshot();
     if (st.budgetOverruns + st.skippedReleases == 0) continue;
     over += (over.empty() ? "" : ", ") + std::string(s.task(i).name) + " " + std::to_string(st.budgetOverruns) + "/" +
-            std::to_string(st.runs) + (st.skippedReleases > 0 ? " (" + std::to_string(st.skippedReleases) + " skipped)" : "");
+            std::to_string(st.runs) +
+            (st.skippedReleases > 0 ? " (" + std::to_string(st.skippedReleases) + " skipped)" : "");
   }
   char line[256];
   std::snprintf(line, sizeof line,
                 "progress: sim %.1f s, wall %.1f s (rtf %.2f), distance %.1f m, waypoint %d/%d, keyframes %llu, "
                 "loops %llu, tracking %s, over budget (runs over/runs): ",
-                simS, wallS, wallS > 0 ? simS / wallS : 0.0, d.health().distance(),
-                d.navigation().waypoint(), d.navigation().waypoints(),
-                static_cast<unsigned long long>(c.keyframes.load()), static_cast<unsigned long long>(c.loopsClosed.load()),
+                simS, wallS, wallS > 0 ? simS / wallS : 0.0, d.health().distance(), d.navigation().waypoint(),
+                d.navigation().waypoints(), static_cast<unsigned long long>(c.keyframes.load()),
+                static_cast<unsigned long long>(c.loopsClosed.load()),
                 slam::toString(static_cast<slam::TrackingState>(c.state.load())));
   os << line << (over.empty() ? "none" : over) << std::endl;
 }
@@ -78,12 +76,14 @@ void printSlam(std::ostream& os, const Deployment& d) {
   os << "SLAM: " << c.frames.load() << " frames, " << c.tracked.load() << " tracked, " << c.lost.load() << " lost, "
      << c.waiting.load() << " before initialisation ("
      << slam::toString(static_cast<slam::TrackingState>(c.state.load())) << " at the end); " << c.keyframes.load()
-     << " keyframes (" << c.mapped.load() << " mapped, " << d.localMapping().interrupted() << " BAs cut short), " << c.mapPoints.load() << " map points; camera: "
-     << in.published << " frames in, " << in.overwritten << " overwritten before tracking took them, "
-     << in.poolEmpty + in.unpaired + in.wrongFormat + in.rejected << " lost on the way\n";
-  os << "place recognition: " << (d.placeRecognition() ? "on" : "off") << "; " << c.relocalisations.load() << " relocalisations, "
-     << c.loopsClosed.load() << " loops closed (" << c.loopsRejected.load() << " candidates rejected), " << c.globalBas.load()
-     << " global BAs merged, " << c.refusedByOdometry.load() << " places refused by the odometry\n";
+     << " keyframes (" << c.mapped.load() << " mapped, " << d.localMapping().interrupted() << " BAs cut short), "
+     << c.mapPoints.load() << " map points; camera: " << in.published << " frames in, " << in.overwritten
+     << " overwritten before tracking took them, " << in.poolEmpty + in.unpaired + in.wrongFormat + in.rejected
+     << " lost on the way\n";
+  os << "place recognition: " << (d.placeRecognition() ? "on" : "off") << "; " << c.relocalisations.load()
+     << " relocalisations, " << c.loopsClosed.load() << " loops closed (" << c.loopsRejected.load()
+     << " candidates rejected), " << c.globalBas.load() << " global BAs merged, " << c.refusedByOdometry.load()
+     << " places refused by the odometry\n";
   const GraphCounters& g = d.graph().counters();
   os << "pose graph: " << g.graphs.load() << " extracted (" << g.published.load() << " published), the last with "
      << g.vertices.load() << " keyframes, " << g.edges.load() << " edges, log t(G) " << g.logTrees.load() << ", D-opt "
@@ -107,14 +107,14 @@ std::vector<Check> selfChecks(const Deployment& d, double durationS) {
   }
   if (d.camera() != nullptr) {
     const SlamCounters& c = d.tracking().counters();
-    out.push_back({"SLAM: " + std::to_string(c.frames.load()) + " camera frames tracked or reported lost",
-                   c.frames.load() > 0});
+    out.push_back(
+        {"SLAM: " + std::to_string(c.frames.load()) + " camera frames tracked or reported lost", c.frames.load() > 0});
   }
   const auto produced = d.producer().produced();
   const auto dropped = d.producer().dropped();
   const auto consumed = d.consumer().consumed();
-  out.push_back({"demo pipeline: produced " + std::to_string(produced) + " = consumed " +
-                     std::to_string(consumed) + " + dropped " + std::to_string(dropped),
+  out.push_back({"demo pipeline: produced " + std::to_string(produced) + " = consumed " + std::to_string(consumed) +
+                     " + dropped " + std::to_string(dropped),
                  produced == consumed + dropped && consumed > 0});
   out.push_back({"demo pipeline: " + std::to_string(d.consumer().corrupt()) + " corrupt, " +
                      std::to_string(d.consumer().outOfOrder()) + " out of order",

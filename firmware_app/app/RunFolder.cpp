@@ -35,14 +35,14 @@ std::string timingJson(const rt::Scheduler& s) {
     const rt::TaskSpec& t = s.task(i);
     const rt::TaskStatsSnapshot st = s.stats(i).snapshot();
     out += "    {\"name\": \"" + std::string(t.name) + "\", \"worker\": \"" + std::string(t.worker) +
-           "\", \"runs\": " + std::to_string(st.runs) + ", \"budget_ms\": " + ms(t.budget) + ", \"mean_ms\": " +
-           ms(st.meanExec) + ", \"p50_ms\": " + ms(st.p50Exec) + ", \"p99_ms\": " + ms(st.p99Exec) +
+           "\", \"runs\": " + std::to_string(st.runs) + ", \"budget_ms\": " + ms(t.budget) +
+           ", \"mean_ms\": " + ms(st.meanExec) + ", \"p50_ms\": " + ms(st.p50Exec) + ", \"p99_ms\": " + ms(st.p99Exec) +
            ", \"max_ms\": " + ms(st.maxExec) + ", \"overruns\": " + std::to_string(st.budgetOverruns) +
-           ", \"deadline_misses\": " + std::to_string(st.deadlineMisses) + ", \"misses_preempted\": " +
-           std::to_string(st.preemptedMisses) + ", \"overruns_stalled\": " + std::to_string(st.overrunsStalled) +
-           ", \"skipped\": " +
-           std::to_string(st.skippedReleases) + ", \"jitter_p99_ms\": " + ms(st.p99AbsJitter) + "}" +
-           (i + 1 < s.taskCount() ? ",\n" : "\n");
+           ", \"deadline_misses\": " + std::to_string(st.deadlineMisses) +
+           ", \"misses_preempted\": " + std::to_string(st.preemptedMisses) +
+           ", \"overruns_stalled\": " + std::to_string(st.overrunsStalled) +
+           ", \"skipped\": " + std::to_string(st.skippedReleases) + ", \"jitter_p99_ms\": " + ms(st.p99AbsJitter) +
+           "}" + (i + 1 < s.taskCount() ? ",\n" : "\n");
   }
   out += "  ]";
   if (const rt::StallWitness* w = s.stallWitness(); w != nullptr) {
@@ -68,7 +68,8 @@ std::string number(double v) {
 
 std::string robotJson(const Deployment& d, const RunSummary& r) {
   const SlamCounters& c = d.tracking().counters();
-  const sensors::CameraInputCounters cam = d.camera() != nullptr ? d.camera()->counters() : sensors::CameraInputCounters{};
+  const sensors::CameraInputCounters cam =
+      d.camera() != nullptr ? d.camera()->counters() : sensors::CameraInputCounters{};
   std::string out = "{\n";
   auto field = [&](const char* k, const std::string& v, bool last = false) {
     out += std::string("  \"") + k + "\": " + v + (last ? "\n" : ",\n");
@@ -83,8 +84,9 @@ std::string robotJson(const Deployment& d, const RunSummary& r) {
   field("frames", std::to_string(c.frames.load()));
   field("frames_tracked", std::to_string(c.tracked.load()));
   field("frames_lost", std::to_string(c.lost.load()));
-  field("frames_coasted", std::to_string(c.coasted.load()));    // OK on the wheel odometry alone
-  field("keyframes_bridged", std::to_string(c.bridged.load()));  // made on the dead reckoning: an unmapped view after one that did not track
+  field("frames_coasted", std::to_string(c.coasted.load()));  // OK on the wheel odometry alone
+  field("keyframes_bridged",
+        std::to_string(c.bridged.load()));  // made on the dead reckoning: an unmapped view after one that did not track
   field("visual_poses_rejected", std::to_string(c.rejected.load()));  // against the odometry or an impossible step
   field("tracking_lost_ever", c.lost.load() > 0 ? "true" : "false");
   field("frames_dropped", std::to_string(cam.overwritten + cam.poolEmpty));
@@ -100,7 +102,8 @@ std::string robotJson(const Deployment& d, const RunSummary& r) {
   field("distance_m", number(d.health().distance()));
   field("scans", std::to_string(d.scans() != nullptr ? d.scans()->received() : 0));
   const mapping::Pose2& origin = d.navigation().origin();
-  field("slam_origin", "{\"x\": " + number(origin.x) + ", \"y\": " + number(origin.y) + ", \"yaw\": " + number(origin.yaw) + "}");
+  field("slam_origin",
+        "{\"x\": " + number(origin.x) + ", \"y\": " + number(origin.y) + ", \"yaw\": " + number(origin.yaw) + "}");
   field("drives_stopped", d.drivesStopped() ? "true" : "false");
   field("faults_at_end", std::to_string(d.health().faults()));
   field("telemetry_published", std::to_string(d.telemetry().published()));
@@ -118,17 +121,19 @@ std::string robotJson(const Deployment& d, const RunSummary& r) {
   };
   std::vector<std::string> items;
   for (const mission::Event& e : d.navigation().events()) {
-    items.push_back("{\"t_s\": " + number(e.t_s) + ", \"event\": \"" + mission::toString(e.kind) + "\", \"waypoint\": " +
-                    std::to_string(e.waypoint) +
-                    (e.kind == mission::EventKind::Skipped ? std::string(", \"reason\": \"") + mission::toString(e.reason) + "\"" : "") +
+    items.push_back("{\"t_s\": " + number(e.t_s) + ", \"event\": \"" + mission::toString(e.kind) +
+                    "\", \"waypoint\": " + std::to_string(e.waypoint) +
+                    (e.kind == mission::EventKind::Skipped
+                         ? std::string(", \"reason\": \"") + mission::toString(e.reason) + "\""
+                         : "") +
                     ", \"x\": " + number(e.where.x) + ", \"y\": " + number(e.where.y) + "}");
   }
   field("events", list(items));
   items.clear();
   for (const ClosedLoop& l : d.tracking().loops()) {  // how far each loop moved the current keyframe
     items.push_back("{\"t_s\": " + number(l.stamp) + ", \"keyframe\": " + std::to_string(l.keyframe) +
-                    ", \"loop_keyframe\": " + std::to_string(l.loopKeyframe) + ", \"correction_m\": " + number(l.metres) +
-                    ", \"correction_rad\": " + number(l.radians) + "}");
+                    ", \"loop_keyframe\": " + std::to_string(l.loopKeyframe) +
+                    ", \"correction_m\": " + number(l.metres) + ", \"correction_rad\": " + number(l.radians) + "}");
   }
   field("loops", list(items), true);
   return out + "}\n";
@@ -148,14 +153,15 @@ std::variant<std::vector<std::string>, std::string> writeRunFolder(const std::st
   for (const auto& [stamp, Twc] : d.tracking().trajectory()) {
     base.push_back({stamp, baseInMap(Twc, CameraMount{}, d.navigation().origin())});
   }
-  if (std::string e = formats::tum::writeTrajectory((dir / "trajectory.tum").string(), base, "base_link in map"); !e.empty()) {
+  if (std::string e = formats::tum::writeTrajectory((dir / "trajectory.tum").string(), base, "base_link in map");
+      !e.empty()) {
     return e;
   }
   written.push_back("trajectory.tum");
 
   if (d.camera() != nullptr) {
     formats::PoseGraph g = graph::extractPoseGraph(*slam::takeSnapshot(d.tracking().tracker().map()), d.rgbdCamera(),
-                                                 d.tracking().tracker().invSigma2());
+                                                   d.tracking().tracker().invSigma2());
     // Vertices from the SLAM's world (its first camera frame) into the map; the edges are relative.
     const slam::SE3 Tms = mapFromSlam(CameraMount{}, d.navigation().origin());
     for (formats::Vertex& v : g.vertices) v.Twc = Tms * v.Twc;

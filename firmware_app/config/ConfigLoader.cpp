@@ -24,23 +24,20 @@ struct Entry {
   double min;
   double max;
   std::string_view unit;
-  std::function<void(Options&, double)> set;  // bools arrive as 0/1
+  std::function<void(Options&, double)> set;                    // bools arrive as 0/1
   std::function<void(Options&, const std::string&)> setText{};  // Kind::Text; max = longest length
 };
 
 const std::vector<Entry>& schema() {
   static const std::vector<Entry> entries = {
-      {"run", "duration_s", Kind::Number, 0.0, 86400.0, "s",
-       [](Options& o, double v) { o.run.durationS = v; }},
+      {"run", "duration_s", Kind::Number, 0.0, 86400.0, "s", [](Options& o, double v) { o.run.durationS = v; }},
       {"run", "output_dir", Kind::Text, 0, 4096, "characters (a folder)", nullptr,
        [](Options& o, const std::string& v) { o.run.outputDir = v; }},
       {"run", "finish_timeout_s", Kind::Number, 0, 3600, "s", [](Options& o, double v) { o.run.finishTimeoutS = v; }},
-      {"realtime", "lock_memory", Kind::Bool, 0, 1, "",
-       [](Options& o, double v) { o.realtime.lockMemory = v != 0.0; }},
+      {"realtime", "lock_memory", Kind::Bool, 0, 1, "", [](Options& o, double v) { o.realtime.lockMemory = v != 0.0; }},
       {"realtime", "prefault_heap_mib", Kind::Integer, 0, 4096, "MiB",
        [](Options& o, double v) { o.realtime.prefaultHeapMiB = static_cast<std::uint32_t>(v); }},
-      {"realtime", "sched_fifo", Kind::Bool, 0, 1, "",
-       [](Options& o, double v) { o.realtime.schedFifo = v != 0.0; }},
+      {"realtime", "sched_fifo", Kind::Bool, 0, 1, "", [](Options& o, double v) { o.realtime.schedFifo = v != 0.0; }},
       {"realtime", "cpu_affinity", Kind::Bool, 0, 1, "",
        [](Options& o, double v) { o.realtime.cpuAffinity = v != 0.0; }},
       {"realtime", "cpu_latency_qos", Kind::Bool, 0, 1, "",
@@ -63,12 +60,12 @@ const std::vector<Entry>& schema() {
        [](Options& o, double v) { o.can.leftNode = static_cast<std::uint32_t>(v); }},
       {"can", "right_node", Kind::Integer, 1, 127, "",
        [](Options& o, double v) { o.can.rightNode = static_cast<std::uint32_t>(v); }},
-      {"can", "counts_per_rev", Kind::Number, 1, 1e7, "counts",
-       [](Options& o, double v) { o.can.countsPerRev = v; }},
-      {"slam", "enabled", Kind::Bool, 0, 1, "",
-       [](Options& o, double v) { o.slam.enabled = v != 0.0; }},
-      {"camera", "width", Kind::Integer, 64, 4096, "px", [](Options& o, double v) { o.camera.width = static_cast<int>(v); }},
-      {"camera", "height", Kind::Integer, 48, 4096, "px", [](Options& o, double v) { o.camera.height = static_cast<int>(v); }},
+      {"can", "counts_per_rev", Kind::Number, 1, 1e7, "counts", [](Options& o, double v) { o.can.countsPerRev = v; }},
+      {"slam", "enabled", Kind::Bool, 0, 1, "", [](Options& o, double v) { o.slam.enabled = v != 0.0; }},
+      {"camera", "width", Kind::Integer, 64, 4096, "px",
+       [](Options& o, double v) { o.camera.width = static_cast<int>(v); }},
+      {"camera", "height", Kind::Integer, 48, 4096, "px",
+       [](Options& o, double v) { o.camera.height = static_cast<int>(v); }},
       {"camera", "fx", Kind::Number, 1, 1e5, "px", [](Options& o, double v) { o.camera.fx = v; }},
       {"camera", "fy", Kind::Number, 1, 1e5, "px", [](Options& o, double v) { o.camera.fy = v; }},
       {"camera", "cx", Kind::Number, 0, 1e5, "px", [](Options& o, double v) { o.camera.cx = v; }},
@@ -86,8 +83,7 @@ const std::vector<Entry>& schema() {
        [](Options& o, double v) { o.slam.orb.fastMinThreshold = static_cast<int>(v); }},
       {"slam", "vocabulary", Kind::Text, 0, 4096, "characters (a file path, or none)", nullptr,
        [](Options& o, const std::string& v) { o.slam.vocabulary = v; }},
-      {"slam", "wheel_odometry", Kind::Bool, 0, 1, "",
-       [](Options& o, double v) { o.slam.wheelOdometry = v != 0.0; }},
+      {"slam", "wheel_odometry", Kind::Bool, 0, 1, "", [](Options& o, double v) { o.slam.wheelOdometry = v != 0.0; }},
       {"clock", "source", Kind::Choice, 0, 16, "monotonic|rt_clock", nullptr,
        [](Options& o, const std::string& v) { o.clock.source = v; }},
       {"clock", "lost_after_s", Kind::Number, 0.1, 60, "s", [](Options& o, double v) { o.clock.lostAfterS = v; }},
@@ -99,8 +95,10 @@ const std::vector<Entry>& schema() {
       {"mission", "start_y", Kind::Number, -1e4, 1e4, "m", [](Options& o, double v) { o.mission.startY = v; }},
       {"mission", "start_yaw", Kind::Number, -7, 7, "rad", [](Options& o, double v) { o.mission.startYaw = v; }},
       {"mission", "max_linear", Kind::Number, 0.01, 2, "m/s", [](Options& o, double v) { o.mission.maxLinear = v; }},
-      {"mission", "max_angular", Kind::Number, 0.01, 5, "rad/s", [](Options& o, double v) { o.mission.maxAngular = v; }},
-      {"mission", "lost_timeout_s", Kind::Number, 0, 3600, "s", [](Options& o, double v) { o.mission.lostTimeoutS = v; }},
+      {"mission", "max_angular", Kind::Number, 0.01, 5, "rad/s",
+       [](Options& o, double v) { o.mission.maxAngular = v; }},
+      {"mission", "lost_timeout_s", Kind::Number, 0, 3600, "s",
+       [](Options& o, double v) { o.mission.lostTimeoutS = v; }},
       {"demo", "payload_kib", Kind::Integer, 1, 16384, "KiB",
        [](Options& o, double v) { o.demo.payloadKiB = static_cast<std::uint32_t>(v); }},
   };
@@ -110,15 +108,22 @@ const std::vector<Entry>& schema() {
 std::string expected(const Entry& e) {
   std::ostringstream os;
   switch (e.kind) {
-    case Kind::Bool: return "true or false";
-    case Kind::Text: os << "a string of at most " << e.max << " characters"; return os.str();
+    case Kind::Bool:
+      return "true or false";
+    case Kind::Text:
+      os << "a string of at most " << e.max << " characters";
+      return os.str();
     case Kind::Choice: {
       std::string list(e.unit);
       for (std::size_t at = list.find('|'); at != std::string::npos; at = list.find('|', at)) list.replace(at, 1, ", ");
       return "one of " + list;
     }
-    case Kind::Integer: os << "an integer in " << e.min << ".." << e.max; break;
-    case Kind::Number: os << "a number in " << e.min << ".." << e.max; break;
+    case Kind::Integer:
+      os << "an integer in " << e.min << ".." << e.max;
+      break;
+    case Kind::Number:
+      os << "a number in " << e.min << ".." << e.max;
+      break;
   }
   if (!e.unit.empty()) os << " (" << e.unit << ")";
   return os.str();
@@ -226,8 +231,8 @@ std::variant<Options, ConfigError> parseConfig(const std::string& text, const st
   try {
     root = YAML::Load(text);
   } catch (const YAML::ParserException& ex) {
-    return ConfigError{origin + ": not valid YAML at line " + std::to_string(ex.mark.line + 1) +
-                       ", column " + std::to_string(ex.mark.column + 1) + ": " + ex.msg};
+    return ConfigError{origin + ": not valid YAML at line " + std::to_string(ex.mark.line + 1) + ", column " +
+                       std::to_string(ex.mark.column + 1) + ": " + ex.msg};
   }
   Options options;
   if (root.IsNull()) return options;  // an empty file: all defaults
@@ -240,8 +245,8 @@ std::variant<Options, ConfigError> parseConfig(const std::string& text, const st
       return ConfigError{origin + ": unknown section '" + name + "'; expected one of: " + known("")};
     }
     if (!section.second.IsMap()) {
-      return ConfigError{origin + ": " + name + ": expected a mapping of keys (" + known(name) +
-                         "), got " + describe(section.second)};
+      return ConfigError{origin + ": " + name + ": expected a mapping of keys (" + known(name) + "), got " +
+                         describe(section.second)};
     }
     if (auto err = applySection(options, name, section.second, origin)) return *err;
   }

@@ -10,9 +10,9 @@
 namespace explorb::app {
 
 struct RunOptions {
-  double durationS{3.0};  // run.duration_s: how long --self-check runs (s); 0 with no --self-check = until Ctrl-C
-  std::string outputDir;  // run.output_dir: where the run folder goes (trajectory.tum, pose_graph.g2o,
-                          // timing.json, robot.json); "" = none
+  double durationS{3.0};       // run.duration_s: how long --self-check runs (s); 0 with no --self-check = until Ctrl-C
+  std::string outputDir;       // run.output_dir: where the run folder goes (trajectory.tum, pose_graph.g2o,
+                               // timing.json, robot.json); "" = none
   double finishTimeoutS{120};  // run.finish_timeout_s: after the route, how long a loop's global BA may take to finish
 };
 
@@ -27,32 +27,32 @@ struct MissionOptions {
   std::string route;         // mission.route: a routes/route.yaml (aws route_manager) or "x y" lines, map frame
   double startX{0}, startY{0}, startYaw{0};  // mission.start_x, _y, _yaw: the base's start pose in the map (m, rad)
   double maxLinear{0.2}, maxAngular{0.5};    // mission.max_linear (m/s), max_angular (rad/s): the paper's limits
-  double lostTimeoutS{10};   // mission.lost_timeout_s: tracking LOST this long (sim s) ends the mission
+  double lostTimeoutS{10};                   // mission.lost_timeout_s: tracking LOST this long (sim s) ends the mission
 };
 
 struct RealtimeOptions {
-  bool lockMemory{true};            // realtime.lock_memory: mlockall at start-up
+  bool lockMemory{true};              // realtime.lock_memory: mlockall at start-up
   std::uint32_t prefaultHeapMiB{64};  // realtime.prefault_heap_mib: heap touched at start-up
-  bool schedFifo{true};             // realtime.sched_fifo: use the task table's SCHED_FIFO priorities
-  bool cpuAffinity{true};           // realtime.cpu_affinity: use the task table's CPU pinning
-  bool cpuLatencyQos{true};         // realtime.cpu_latency_qos: hold /dev/cpu_dma_latency at 0
+  bool schedFifo{true};               // realtime.sched_fifo: use the task table's SCHED_FIFO priorities
+  bool cpuAffinity{true};             // realtime.cpu_affinity: use the task table's CPU pinning
+  bool cpuLatencyQos{true};           // realtime.cpu_latency_qos: hold /dev/cpu_dma_latency at 0
 };
 
 struct DdsOptions {
-  std::uint32_t domainId{0};   // dds.domain_id: DDS domain (0..232)
-  std::string deploymentXml;   // dds.deployment_xml: Cyclone XML fragment or file:// URI applied over the
-                               // embedded localhost-only configuration ("" = none; CYCLONEDDS_URI goes last)
+  std::uint32_t domainId{0};  // dds.domain_id: DDS domain (0..232)
+  std::string deploymentXml;  // dds.deployment_xml: Cyclone XML fragment or file:// URI applied over the
+                              // embedded localhost-only configuration ("" = none; CYCLONEDDS_URI goes last)
 };
 
 struct CanOptions {
-  std::string transport{"none"};          // can.transport: none | udp (cannelloni) | socketcan
-  std::string interface{"can0"};          // can.interface: SocketCAN interface
-  std::uint32_t udpLocalPort{20000};      // can.udp_local_port: where this end listens
-  std::string udpRemoteHost{"127.0.0.1"}; // can.udp_remote_host: the peer (simulator, cannelloni)
-  std::uint32_t udpRemotePort{20001};     // can.udp_remote_port
-  std::uint32_t leftNode{1};              // can.left_node: CANopen node id of the left drive
-  std::uint32_t rightNode{2};             // can.right_node
-  double countsPerRev{4096};              // can.counts_per_rev: encoder counts per wheel revolution
+  std::string transport{"none"};           // can.transport: none | udp (cannelloni) | socketcan
+  std::string interface { "can0" };        // can.interface: SocketCAN interface
+  std::uint32_t udpLocalPort{20000};       // can.udp_local_port: where this end listens
+  std::string udpRemoteHost{"127.0.0.1"};  // can.udp_remote_host: the peer (simulator, cannelloni)
+  std::uint32_t udpRemotePort{20001};      // can.udp_remote_port
+  std::uint32_t leftNode{1};               // can.left_node: CANopen node id of the left drive
+  std::uint32_t rightNode{2};              // can.right_node
+  double countsPerRev{4096};               // can.counts_per_rev: encoder counts per wheel revolution
 };
 
 // The RGB-D camera (SPEC section 6: the Kinect v1 of the paper's runs).
@@ -67,8 +67,8 @@ struct SlamOptions {
   // slam.orb.features, .scale_factor, .levels, .fast_threshold, .fast_min_threshold: the extractor's,
   // and the scale pyramid every observation is weighted by (slam/features/ScalePyramid.hpp).
   slam::OrbOptions orb;
-  std::string vocabulary;  // slam.vocabulary: the ORB vocabulary file; empty: the shipped one; none: no
-                           // place recognition (no relocalisation, no loop closing)
+  std::string vocabulary;    // slam.vocabulary: the ORB vocabulary file; empty: the shipped one; none: no
+                             // place recognition (no relocalisation, no loop closing)
   bool wheelOdometry{true};  // slam.wheel_odometry: the drives' odometry predicts, constrains and gates
                              // tracking (slam/tracking/OdometryPrior.hpp) when the drives run
 };

@@ -91,7 +91,9 @@ double BaseGraph::logTreesWith(int k, std::span<const WeightedEdge> edges) const
     if (old > 0 && std::find(touched.begin(), touched.end(), old) == touched.end()) touched.push_back(old);
   }
   const auto m = static_cast<Eigen::Index>(touched.size());
-  auto slot = [&](int v) { return static_cast<Eigen::Index>(std::find(touched.begin(), touched.end(), v) - touched.begin()); };
+  auto slot = [&](int v) {
+    return static_cast<Eigen::Index>(std::find(touched.begin(), touched.end(), v) - touched.begin());
+  };
   Eigen::MatrixXd Ln = Eigen::MatrixXd::Zero(k, k), C = Eigen::MatrixXd::Zero(m, k);
   Eigen::VectorXd W = Eigen::VectorXd::Zero(m);
   for (const WeightedEdge& e : edges) {

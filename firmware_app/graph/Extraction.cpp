@@ -105,8 +105,8 @@ Mat6 edgeInformation(const Mat6& block, const SE3& Tciw, const SE3& Tcjw) {
   return eig.eigenvectors() * eig.eigenvalues().cwiseMax(0.0).asDiagonal() * eig.eigenvectors().transpose();
 }
 
-PoseGraph extractPoseGraph(const slam::MapSnapshot& map, const slam::RgbdCamera& cam, const std::vector<float>& invSigma2,
-                           const ExtractionOptions& o) {
+PoseGraph extractPoseGraph(const slam::MapSnapshot& map, const slam::RgbdCamera& cam,
+                           const std::vector<float>& invSigma2, const ExtractionOptions& o) {
   PoseGraph g;
   for (const slam::MapSnapshot::KeyFrameView& k : map.keyframes) g.vertices.push_back({k.id, k.Tcw.inverse(), false});
   const ReducedCameraHessian h = reducedCameraHessian(map, cam, invSigma2, o.minShared);
@@ -114,8 +114,8 @@ PoseGraph extractPoseGraph(const slam::MapSnapshot& map, const slam::RgbdCamera&
     const int shared = h.shared.at(key);
     if (shared < o.minShared) continue;
     const auto [i, j] = key;
-    const Mat6 information =
-        edgeInformation(block, map.keyframes[static_cast<std::size_t>(i)].Tcw, map.keyframes[static_cast<std::size_t>(j)].Tcw);
+    const Mat6 information = edgeInformation(block, map.keyframes[static_cast<std::size_t>(i)].Tcw,
+                                             map.keyframes[static_cast<std::size_t>(j)].Tcw);
     Edge e;
     e.from = i;
     e.to = j;

@@ -23,12 +23,12 @@ namespace explorb::graph {
 
 // The graph's types are the floor's (drivers/formats/PoseGraph.hpp): g2o files and the ground
 // station carry the same.
+using formats::dOptimality;
 using formats::Edge;
 using formats::EdgeKind;
 using formats::Mat6;
 using formats::PoseGraph;
 using formats::Vertex;
-using formats::dOptimality;
 using slam::SE3;
 using slam::Vec3;
 

@@ -67,7 +67,8 @@ void IncrementalExtractor::startBuild(std::shared_ptr<const slam::MapSnapshot> m
 // and its snapshot becomes the reference (every edge stale: redone by edges()).
 void IncrementalExtractor::continueBuild() {
   const std::vector<slam::MapSnapshot::PointView>& points = buildTarget_->points;
-  for (int added = 0; buildNext_ < points.size() && (o_.rebuildSlicePoints <= 0 || added < o_.rebuildSlicePoints); ++buildNext_) {
+  for (int added = 0; buildNext_ < points.size() && (o_.rebuildSlicePoints <= 0 || added < o_.rebuildSlicePoints);
+       ++buildNext_) {
     const slam::MapSnapshot::PointView& p = points[buildNext_];
     if (p.count == 0) continue;
     ++added;
@@ -151,14 +152,18 @@ void IncrementalExtractor::markChangedKeyframes(const slam::MapSnapshot& before,
 }
 
 bool IncrementalExtractor::changed(int id) const noexcept {
-  return id >= 0 && static_cast<std::size_t>(id) < keyframeChanged_.size() && keyframeChanged_[static_cast<std::size_t>(id)] != 0;
+  return id >= 0 && static_cast<std::size_t>(id) < keyframeChanged_.size() &&
+         keyframeChanged_[static_cast<std::size_t>(id)] != 0;
 }
 
 bool IncrementalExtractor::pointChanged(const slam::MapSnapshot& mapBefore, const slam::MapSnapshot::PointView* before,
-                                        const slam::MapSnapshot& mapNow, const slam::MapSnapshot::PointView* now) const {
+                                        const slam::MapSnapshot& mapNow,
+                                        const slam::MapSnapshot::PointView* now) const {
   const bool was = before != nullptr && before->count != 0, is = now != nullptr && now->count != 0;
   if (!was && !is) return false;
-  if (was != is || before->Xw != now->Xw || !std::ranges::equal(mapBefore.observationsOf(*before), mapNow.observationsOf(*now))) return true;
+  if (was != is || before->Xw != now->Xw ||
+      !std::ranges::equal(mapBefore.observationsOf(*before), mapNow.observationsOf(*now)))
+    return true;
   // Same position, same observations: the term changes only with an observer's pose (or its existence).
   return std::ranges::any_of(mapNow.observationsOf(*now), [this](const auto& o) { return changed(o.first); });
 }
@@ -172,7 +177,8 @@ void IncrementalExtractor::addTerm(const slam::MapSnapshot& map, const std::vect
   observers_.clear();
   slam::Mat3 Hpp = slam::Mat3::Zero();
   for (const auto& [kf, kp] : map.observationsOf(p)) {
-    const int v = kf >= 0 && static_cast<std::size_t>(kf) < vertexById.size() ? vertexById[static_cast<std::size_t>(kf)] : -1;
+    const int v =
+        kf >= 0 && static_cast<std::size_t>(kf) < vertexById.size() ? vertexById[static_cast<std::size_t>(kf)] : -1;
     if (v < 0) continue;
     const slam::MapSnapshot::KeyFrameView& k = map.keyframes[static_cast<std::size_t>(v)];
     const slam::Observation obs = k.features->observation(static_cast<std::size_t>(kp), cam_, invSigma2_);

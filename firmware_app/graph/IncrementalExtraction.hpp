@@ -109,15 +109,15 @@ class IncrementalExtractor {
   IncrementalOptions o_;
   std::shared_ptr<const slam::MapSnapshot> previous_;  // the snapshot pairs_ is of (null: pairs_ serves nothing)
   std::vector<int> vertexBefore_, vertexNow_;  // keyframe id -> vertex index in previous_ / the new snapshot, -1: none
-  std::vector<char> keyframeChanged_;           // by id: moved, new or culled since previous_
+  std::vector<char> keyframeChanged_;          // by id: moved, new or culled since previous_
   PairTable pairs_;
   std::shared_ptr<const slam::MapSnapshot> buildTarget_;  // the snapshot a rebuild is of (null: none under way)
   std::vector<int> buildVertex_;                          // its keyframe index
   PairTable buildPairs_;                                  // the rebuild's table, whole once buildNext_ reaches the end
   std::size_t buildNext_{0};                              // the next of its points to add
-  std::vector<std::size_t> changedPoints_;      // scratch
-  std::vector<Observer> observers_;             // scratch
-  int sinceFull_{0};                            // runs since the last full rebuild
+  std::vector<std::size_t> changedPoints_;                // scratch
+  std::vector<Observer> observers_;                       // scratch
+  int sinceFull_{0};                                      // runs since the last full rebuild
   int pointsRecomputed_{0}, edgesRecomputed_{0};
   bool lastFull_{false}, fresh_{false};
 };

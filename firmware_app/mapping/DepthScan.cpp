@@ -30,8 +30,10 @@ int depthScan(const std::uint16_t* depth, int width, int height, const DepthCame
   }
   int seen = 0;
   for (float& r : out.ranges) {
-    if (r == kNone) r = 0.0F;
-    else ++seen;
+    if (r == kNone)
+      r = 0.0F;
+    else
+      ++seen;
   }
   return seen;
 }

@@ -82,8 +82,10 @@ void LidarGrid::castBeam(int x0, int y0, double ex, double ey, bool hit) {
     if (x < 0 || y < 0 || x >= n_ || y >= n_) return;  // left the grid: it never comes back (convex)
     float& cell = cells_[index(x, y)];
     if (x == x1 && y == y1) {
-      if (hit) cell = std::min(options_.clampMax, cell + options_.hit);
-      else if (!blind(x - x0, y - y0)) cell = std::max(options_.clampMin, cell + options_.miss);
+      if (hit)
+        cell = std::min(options_.clampMax, cell + options_.hit);
+      else if (!blind(x - x0, y - y0))
+        cell = std::max(options_.clampMin, cell + options_.miss);
       return;
     }
     if (k < steps - guard && !blind(x - x0, y - y0)) cell = std::max(options_.clampMin, cell + options_.miss);

@@ -13,11 +13,11 @@
 namespace explorb::mapping {
 
 struct GridOptions {
-  double sizeM{40.0};        // m, side of the square grid, centred on the map origin
-  double resolution{0.05};   // m per cell
-  float hit{0.85F};          // log-odds added to the cell a beam ends in (p 0.70)
-  float miss{-0.4F};         // log-odds added to each cell a beam crosses (p 0.40)
-  float clampMin{-2.0F};     // log-odds bounds, so that a changed world is relearnt in a few scans
+  double sizeM{40.0};       // m, side of the square grid, centred on the map origin
+  double resolution{0.05};  // m per cell
+  float hit{0.85F};         // log-odds added to the cell a beam ends in (p 0.70)
+  float miss{-0.4F};        // log-odds added to each cell a beam crosses (p 0.40)
+  float clampMin{-2.0F};    // log-odds bounds, so that a changed world is relearnt in a few scans
   float clampMax{3.5F};
   float occupiedAbove{0.6F};  // log-odds above which a cell is occupied (p > 0.65)
   float freeBelow{-0.6F};     // and below which it is free (p < 0.35); between: unknown
@@ -72,7 +72,7 @@ class LidarGrid {
   double res_;
   int n_;
   double originX_, originY_;
-  int blind2_;  // blindRadius squared, in cells
+  int blind2_;                // blindRadius squared, in cells
   std::vector<float> cells_;  // row-major, iy * n_ + ix
   std::uint64_t revision_{0};
 };

@@ -15,21 +15,30 @@ double distance(Point a, Point b) { return std::hypot(b.x - a.x, b.y - a.y); }
 
 const char* toString(EventKind k) noexcept {
   switch (k) {
-    case EventKind::Reached: return "reached";
-    case EventKind::Skipped: return "skipped";
-    case EventKind::Nudged: return "nudged";
-    case EventKind::Done: return "done";
+    case EventKind::Reached:
+      return "reached";
+    case EventKind::Skipped:
+      return "skipped";
+    case EventKind::Nudged:
+      return "nudged";
+    case EventKind::Done:
+      return "done";
   }
   return "?";
 }
 
 const char* toString(SkipReason r) noexcept {
   switch (r) {
-    case SkipReason::None: return "none";
-    case SkipReason::Timeout: return "timeout";
-    case SkipReason::NoPath: return "no path";
-    case SkipReason::Occupied: return "occupied";
-    case SkipReason::OutOfGrid: return "out of grid";
+    case SkipReason::None:
+      return "none";
+    case SkipReason::Timeout:
+      return "timeout";
+    case SkipReason::NoPath:
+      return "no path";
+    case SkipReason::Occupied:
+      return "occupied";
+    case SkipReason::OutOfGrid:
+      return "out of grid";
   }
   return "?";
 }
@@ -80,8 +89,10 @@ void RouteFollower::activate(double t) {
 
 void RouteFollower::finishWaypoint(double t, EventKind kind, SkipReason reason) {
   push({t, kind, reason, current_, route_[static_cast<std::size_t>(current_)]});
-  if (kind == EventKind::Reached) ++counters_.reached;
-  else ++counters_.skipped;
+  if (kind == EventKind::Reached)
+    ++counters_.reached;
+  else
+    ++counters_.skipped;
   ++current_;
   active_ = false;
   tracker_.clearPath();
@@ -145,8 +156,8 @@ Velocity RouteFollower::update(double t_s, const Pose2* poseOrNull, const Scan* 
   started_ = true;
   lastT_ = t_s;
   if (state_ == State::Done) return {};
-  if (poseOrNull == nullptr || scanOrNull == nullptr || !std::isfinite(poseOrNull->x) || !std::isfinite(poseOrNull->y) ||
-      !std::isfinite(poseOrNull->yaw)) {
+  if (poseOrNull == nullptr || scanOrNull == nullptr || !std::isfinite(poseOrNull->x) ||
+      !std::isfinite(poseOrNull->y) || !std::isfinite(poseOrNull->yaw)) {
     tracker_.stop();  // we command zero: the next command ramps up from rest
     return {};
   }

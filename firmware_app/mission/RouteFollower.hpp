@@ -69,8 +69,8 @@ struct Event {
 struct RouteCounters {
   int reached{0}, skipped{0}, nudged{0};
   int replans{0}, noPath{0};
-  double blocked_s{0};    // time the tracker held forward motion for an obstacle
-  int eventsDropped{0};   // events overwritten before the caller polled them
+  double blocked_s{0};   // time the tracker held forward motion for an obstacle
+  int eventsDropped{0};  // events overwritten before the caller polled them
 };
 
 class RouteFollower final : public navigation::GoalDriver {
@@ -92,7 +92,7 @@ class RouteFollower final : public navigation::GoalDriver {
   // (the command is then zero); a goal without a path gives zero too (`arrived` false).
   [[nodiscard]] Velocity driveTo(double t_s, const Pose2& pose, const Scan& scan, Point goal, bool& arrived) override;
 
-  // Obstacles the depth camera saw from `pose` (a virtual scan, nav/DepthScan): they go into a grid
+  // Obstacles the depth camera saw from `pose` (a virtual scan, mapping/DepthScan): they go into a grid
   // of their own that the planner reads beside the lidar's, so the lidar's beams passing over a
   // sill or under a shelf never clear what the camera saw there.
   void addObstacles(const Pose2& pose, const Scan& scan) { cameraGrid_.integrate(pose, scan); }
@@ -105,8 +105,8 @@ class RouteFollower final : public navigation::GoalDriver {
   [[nodiscard]] int waypointCount() const noexcept { return static_cast<int>(route_.size()); }
   [[nodiscard]] int reached() const noexcept { return counters_.reached; }
   [[nodiscard]] int skipped() const noexcept { return counters_.skipped; }
-  [[nodiscard]] Point target() const noexcept { return target_; }        // the current waypoint, nudged
-  [[nodiscard]] double distanceToWaypoint() const noexcept;                // from the last pose, m
+  [[nodiscard]] Point target() const noexcept { return target_; }  // the current waypoint, nudged
+  [[nodiscard]] double distanceToWaypoint() const noexcept;        // from the last pose, m
   [[nodiscard]] const RouteCounters& counters() const noexcept { return counters_; }
   [[nodiscard]] const std::vector<Point>& route() const noexcept { return route_; }
   [[nodiscard]] const LidarGrid& grid() const noexcept { return grid_; }
@@ -132,8 +132,8 @@ class RouteFollower final : public navigation::GoalDriver {
 
   State state_{State::Following};
   int current_{0};
-  bool active_{false};   // current_ has been set up (start time, target)
-  bool planned_{false};  // a plan was tried for current_
+  bool active_{false};     // current_ has been set up (start time, target)
+  bool planned_{false};    // a plan was tried for current_
   bool detouring_{false};  // the last command was a detour's: the route replans when it resumes
   Point detourGoal_{};
   bool nudged_{false};

@@ -21,10 +21,14 @@ constexpr float kTieBreak = 1.001F;
 
 const char* toString(PlanStatus s) noexcept {
   switch (s) {
-    case PlanStatus::Ok: return "ok";
-    case PlanStatus::NoPath: return "no path";
-    case PlanStatus::GoalOccupied: return "goal occupied";
-    case PlanStatus::OutOfGrid: return "out of grid";
+    case PlanStatus::Ok:
+      return "ok";
+    case PlanStatus::NoPath:
+      return "no path";
+    case PlanStatus::GoalOccupied:
+      return "goal occupied";
+    case PlanStatus::OutOfGrid:
+      return "out of grid";
   }
   return "?";
 }
@@ -150,7 +154,8 @@ void GridPlanner::distanceTransform() {
 
 bool GridPlanner::nearestSafe(Point p, double radius, Point& out) const noexcept {
   const Point o = grid_.origin();
-  const int cx = static_cast<int>(std::floor((p.x - o.x) / res_)), cy = static_cast<int>(std::floor((p.y - o.y) / res_));
+  const int cx = static_cast<int>(std::floor((p.x - o.x) / res_)),
+            cy = static_cast<int>(std::floor((p.y - o.y) / res_));
   const int r = static_cast<int>(std::ceil(radius / res_));
   double best = radius * radius;
   bool found = false;
@@ -207,7 +212,8 @@ int GridPlanner::heapPop() {
     for (;;) {
       int child = 2 * pos + 1;
       if (child >= heapSize_) break;
-      if (child + 1 < heapSize_ && heap_[static_cast<std::size_t>(child + 1)].f < heap_[static_cast<std::size_t>(child)].f) {
+      if (child + 1 < heapSize_ &&
+          heap_[static_cast<std::size_t>(child + 1)].f < heap_[static_cast<std::size_t>(child)].f) {
         ++child;
       }
       const HeapEntry& c = heap_[static_cast<std::size_t>(child)];
@@ -239,7 +245,8 @@ PlanStatus GridPlanner::plan(Point start, Point goal, Path& out) {
   const int n = n_, tx = t % n, ty = t / n;
   auto heuristic = [&](int x, int y) {  // octile distance, in cells
     const int dx = std::abs(x - tx), dy = std::abs(y - ty);
-    return kTieBreak * (static_cast<float>(std::max(dx, dy) - std::min(dx, dy)) + kSqrt2 * static_cast<float>(std::min(dx, dy)));
+    return kTieBreak *
+           (static_cast<float>(std::max(dx, dy) - std::min(dx, dy)) + kSqrt2 * static_cast<float>(std::min(dx, dy)));
   };
   // Leaving the forbidden band costs as much as the most penalised allowed cell, and then some.
   const float escapeCost = 2.0F * (1.0F + static_cast<float>(options_.comfortWeight));

@@ -86,9 +86,9 @@ class GridPlanner {
   const LidarGrid& grid_;
   const LidarGrid* overlay_;
   PlannerOptions options_;
-  int factor_;     // grid cells per planning cell, per side
-  double res_;     // m per planning cell
-  int n_;          // planning cells per side
+  int factor_;  // grid cells per planning cell, per side
+  double res_;  // m per planning cell
+  int n_;       // planning cells per side
   double hardLimit_;
   std::uint64_t revision_{0};
   bool fresh_{false};

@@ -140,8 +140,10 @@ Velocity PathTracker::update(const Pose2& pose, const Scan* scan, double dt_s) {
   const double dx = target_.x - p.x, dy = target_.y - p.y;
   const double lx = c * dx + sn * dy, ly = -sn * dx + c * dy;
   const double error = std::atan2(ly, lx);
-  if (std::fabs(error) > options_.turnInPlace) turning_ = true;
-  else if (std::fabs(error) < options_.turnInPlaceExit) turning_ = false;
+  if (std::fabs(error) > options_.turnInPlace)
+    turning_ = true;
+  else if (std::fabs(error) < options_.turnInPlaceExit)
+    turning_ = false;
 
   Velocity want;
   if (turning_) {
@@ -151,7 +153,7 @@ Velocity PathTracker::update(const Pose2& pose, const Scan* scan, double dt_s) {
     want.v = options_.maxLinear * approach;
     const double d2 = lx * lx + ly * ly;
     want.w = d2 > 1e-9 ? want.v * 2.0 * ly / d2 : 0.0;  // pure pursuit: curvature 2 y / L^2
-    if (std::fabs(want.w) > options_.maxAngular) {     // keep the curvature, slow down
+    if (std::fabs(want.w) > options_.maxAngular) {      // keep the curvature, slow down
       want.v *= options_.maxAngular / std::fabs(want.w);
       want.w = std::copysign(options_.maxAngular, want.w);
     }

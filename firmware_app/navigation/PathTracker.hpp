@@ -23,23 +23,23 @@
 namespace explorb::navigation {
 
 struct TrackerOptions {
-  double maxLinear{0.2};         // m/s
-  double maxAngular{0.5};        // rad/s
-  double maxLinearAccel{0.7};    // m/s^2, both ways in normal tracking (stops for safety are immediate)
-  double maxAngularAccel{0.7};   // rad/s^2
-  double lookahead{0.4};         // m of path ahead of the progress point
+  double maxLinear{0.2};        // m/s
+  double maxAngular{0.5};       // rad/s
+  double maxLinearAccel{0.7};   // m/s^2, both ways in normal tracking (stops for safety are immediate)
+  double maxAngularAccel{0.7};  // rad/s^2
+  double lookahead{0.4};        // m of path ahead of the progress point
   // Corners are driven as arcs, turning in place only for a heading error above 100 deg: a robot
   // that stopped and turned on the spot next to a white wall (the house's route) gave the visual
   // SLAM too little to track and it slipped 13 cm (ATE 6-8 cm over the loop); arcs keep texture
   // and parallax in view (ATE 0.9 cm).
-  double turnInPlace{1.75};      // rad of heading error above which v = 0 (100 deg: a 90 deg corner is an arc) ...
-  double turnInPlaceExit{0.6};   // ... until it is below this (hysteresis)
-  double headingGain{1.5};       // rad/s per rad when turning in place
-  double goalTolerance{0.28};    // m
-  double slowdown{0.5};          // m of path before the end over which v falls ...
-  double minApproach{0.25};      // ... to this fraction of maxLinear
-  double searchWindow{1.0};      // m ahead of the progress point searched for the robot's projection
-  double searchStep{0.05};       // m between the samples of that search
+  double turnInPlace{1.75};       // rad of heading error above which v = 0 (100 deg: a 90 deg corner is an arc) ...
+  double turnInPlaceExit{0.6};    // ... until it is below this (hysteresis)
+  double headingGain{1.5};        // rad/s per rad when turning in place
+  double goalTolerance{0.28};     // m
+  double slowdown{0.5};           // m of path before the end over which v falls ...
+  double minApproach{0.25};       // ... to this fraction of maxLinear
+  double searchWindow{1.0};       // m ahead of the progress point searched for the robot's projection
+  double searchStep{0.05};        // m between the samples of that search
   double searchHysteresis{0.05};  // m the distance may rise above its minimum before the search stops
   double cuspTolerance{0.1};      // m from a cusp at which the robot counts as having reached it
   // Safety stop.
@@ -84,8 +84,8 @@ class PathTracker {
   std::array<Point, Path::kCapacity> points_{};
   std::array<double, Path::kCapacity> arc_{};  // arc length at each point, m
   int size_{0};
-  double s_{0};      // progress, m; never decreases for one path
-  int segment_{0};   // the segment holding s_
+  double s_{0};     // progress, m; never decreases for one path
+  int segment_{0};  // the segment holding s_
   Point target_{};
   bool turning_{false};
   bool done_{false};

@@ -49,7 +49,7 @@ class Recovery {
 
   RecoveryOptions o_;
   Phase phase_{Phase::Turn};
-  double direction_{1};         // +1 counter-clockwise
+  double direction_{1};  // +1 counter-clockwise
   double lastYaw_{0}, turned_{0};
   double phaseSince_{0};
 };

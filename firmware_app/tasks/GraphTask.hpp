@@ -39,8 +39,12 @@ class GraphTask final : public rt::Runnable {
   // `origins`: the base's pose in the map where the SLAM started, when it is known (until then,
   // and without one, `start`).
   GraphTask(slam::SnapshotChannel& snapshots, const slam::RgbdCamera& cam, std::vector<float> invSigma2,
-            std::optional<dds::Writer<dds::PoseGraph>> writer, const mapping::Pose2& start, rt::Mailbox<mapping::Pose2>* origins)
-      : snapshots_(snapshots), extractor_(cam, std::move(invSigma2), extractorOptions()), writer_(std::move(writer)), origin_(start),
+            std::optional<dds::Writer<dds::PoseGraph>> writer, const mapping::Pose2& start,
+            rt::Mailbox<mapping::Pose2>* origins)
+      : snapshots_(snapshots),
+        extractor_(cam, std::move(invSigma2), extractorOptions()),
+        writer_(std::move(writer)),
+        origin_(start),
         origins_(origins) {}
   void run(const rt::TaskContext& ctx) noexcept override;
   [[nodiscard]] const GraphCounters& counters() const noexcept { return counters_; }
@@ -59,7 +63,7 @@ class GraphTask final : public rt::Runnable {
   }
 
   slam::SnapshotChannel& snapshots_;
-  graph::IncrementalExtractor extractor_;  // holds the previous snapshot between runs
+  graph::IncrementalExtractor extractor_;              // holds the previous snapshot between runs
   std::optional<dds::Writer<dds::PoseGraph>> writer_;  // none without DDS
   mapping::Pose2 origin_;
   rt::Mailbox<mapping::Pose2>* origins_;

@@ -22,9 +22,9 @@ struct HealthReport {
   rt::Nanos stamp{0};
   MotorStatus motor;
   bool motorActive{false};
-  double distance{0};     // m, wheel odometry
-  double clockAge{0};     // s of wall time since the last rt/clock (rt_clock only)
-  double scanAge{0};      // s of mission time since the last scan
+  double distance{0};  // m, wheel odometry
+  double clockAge{0};  // s of wall time since the last rt/clock (rt_clock only)
+  double scanAge{0};   // s of mission time since the last scan
   std::uint32_t faults{0};
 };
 
@@ -32,9 +32,15 @@ class HealthTask final : public rt::Runnable {
  public:
   // `clock` / `scans` null when absent; `clockInput` only under clock.source rt_clock.
   HealthTask(MotorControlTask& motor, NavigationTask& navigation, const sensors::ClockInput* clockInput,
-             const sensors::ScanInput* scans, const TrackingTask& tracking, const rt::Clock& missionClock, double clockLostAfterS)
-      : motor_(motor), navigation_(navigation), clockInput_(clockInput), scans_(scans), tracking_(tracking),
-        missionClock_(missionClock), clockLostAfter_(rt::fromSeconds(clockLostAfterS)) {}
+             const sensors::ScanInput* scans, const TrackingTask& tracking, const rt::Clock& missionClock,
+             double clockLostAfterS)
+      : motor_(motor),
+        navigation_(navigation),
+        clockInput_(clockInput),
+        scans_(scans),
+        tracking_(tracking),
+        missionClock_(missionClock),
+        clockLostAfter_(rt::fromSeconds(clockLostAfterS)) {}
   void run(const rt::TaskContext& ctx) noexcept override;
   [[nodiscard]] bool report(HealthReport& out) noexcept { return reports_.take(out); }  // one reader (telemetry)
   [[nodiscard]] std::uint32_t faults() const noexcept { return faults_.load(std::memory_order_relaxed); }

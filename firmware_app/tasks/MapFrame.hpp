@@ -18,7 +18,9 @@ struct CameraMount {
 // (Twc) in the SLAM's world to the map.
 [[nodiscard]] slam::SE3 mapFromSlam(const CameraMount& mount, const mapping::Pose2& origin) noexcept;
 // base_link in map from the SLAM's camera pose.
-[[nodiscard]] slam::SE3 baseInMap(const slam::SE3& Twc, const CameraMount& mount, const mapping::Pose2& origin) noexcept;
-[[nodiscard]] mapping::Pose2 basePose(const slam::SE3& Twc, const CameraMount& mount, const mapping::Pose2& origin) noexcept;
+[[nodiscard]] slam::SE3 baseInMap(const slam::SE3& Twc, const CameraMount& mount,
+                                  const mapping::Pose2& origin) noexcept;
+[[nodiscard]] mapping::Pose2 basePose(const slam::SE3& Twc, const CameraMount& mount,
+                                      const mapping::Pose2& origin) noexcept;
 
 }  // namespace explorb::app

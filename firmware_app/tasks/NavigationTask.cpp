@@ -6,11 +6,16 @@ namespace explorb::app {
 
 const char* toString(MissionEnd e) noexcept {
   switch (e) {
-    case MissionEnd::None: return "none";
-    case MissionEnd::RouteDone: return "route_done";
-    case MissionEnd::TrackingLost: return "tracking_lost";
-    case MissionEnd::SimulatorLost: return "simulator_lost";
-    case MissionEnd::Stopped: return "stopped";
+    case MissionEnd::None:
+      return "none";
+    case MissionEnd::RouteDone:
+      return "route_done";
+    case MissionEnd::TrackingLost:
+      return "tracking_lost";
+    case MissionEnd::SimulatorLost:
+      return "simulator_lost";
+    case MissionEnd::Stopped:
+      return "stopped";
   }
   return "?";
 }
@@ -62,7 +67,8 @@ mapping::Velocity NavigationTask::recover(rt::Nanos now, const mapping::Scan* sc
   const double t = rt::toSeconds(now), yaw = odometry_.newest().odometry.yaw;
   if (now == lostSince_) recovery_.start(t, yaw, out_.w);  // the first run LOST: out_ is the last command
   const mapping::Pose2 keyframe = basePose(pose_.recoveryTwc, CameraMount{}, origin_);
-  const mapping::Velocity v = recovery_.step(t, yaw, out_.base, pose_.haveRecovery ? &keyframe : nullptr, scan, *follower_);
+  const mapping::Velocity v =
+      recovery_.step(t, yaw, out_.base, pose_.haveRecovery ? &keyframe : nullptr, scan, *follower_);
   if (recovery_.failed()) finish(MissionEnd::TrackingLost);
   return v;
 }
@@ -73,7 +79,8 @@ void NavigationTask::run(const rt::TaskContext&) noexcept {
   havePose_ = havePose_ || newPose;
   if (StampedOdometry o; motor_.odometry(OdometryReader::Navigation, o)) odometry_.push(o);
   if (scans_ != nullptr && scans_->latest(scan_)) haveScan_ = true;
-  if (const auto stop = static_cast<MissionEnd>(stopRequest_.load(std::memory_order_relaxed)); stop != MissionEnd::None) {
+  if (const auto stop = static_cast<MissionEnd>(stopRequest_.load(std::memory_order_relaxed));
+      stop != MissionEnd::None) {
     finish(stop);
   }
 
@@ -85,7 +92,8 @@ void NavigationTask::run(const rt::TaskContext&) noexcept {
   const bool poseFresh = havePose_ && now - pose_.stamp <= stale;
   const bool scanFresh = haveScan_ && now - scan_.stamp <= stale;
   const bool fresh = ok && poseFresh && scanFresh;
-  const mapping::Scan scan{scan_.angleMin, scan_.angleIncrement, scan_.rangeMin, scan_.rangeMax, scan_.ranges.data(), scan_.count};
+  const mapping::Scan scan{scan_.angleMin, scan_.angleIncrement, scan_.rangeMin,
+                           scan_.rangeMax, scan_.ranges.data(),  scan_.count};
 
   mapping::Velocity cmd{0, 0};
   out_.state = MissionState::Idle;

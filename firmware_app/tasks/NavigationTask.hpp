@@ -2,15 +2,16 @@
 // navigation (SPEC section 3: 10 Hz, budget 20 ms, wq:nav): the mission's velocity. Takes the
 // newest SLAM pose (converted from the camera to the base) with its frame's depth obstacles, the
 // newest lidar scan and the mission clock (simulation time under clock.source rt_clock), runs the
-// route follower (nav/RouteFollower: occupancy grids from the scans and the depth, A*, a path
+// route follower (mission/RouteFollower: occupancy grids from the scans and the depth, A*, a path
 // tracker) and commands motor_control. It stops the
 // base whenever it cannot see: the pose or the scan older than kStaleS, tracking not OK, or health
 // asking for a stop. Tracking LOST starts the recovery (SPEC section 5) on the odometry's dead
-// reckoning (tracking tries every frame from it, and by relocalisation; nav/Recovery): a half turn
+// reckoning (tracking tries every frame from it, and by relocalisation; navigation/Recovery): a half turn
 // in place, on in the direction it was turning, so the camera sees another side; then a detour to
 // the keyframe within 2 m that sees the most map points (Tracker::recoveryKeyframe) and a turn to
 // its heading, so the camera sees what it saw; still LOST the mission's timeout after that, the
-// mission ends (SPEC section 8: never wander blind). Thin glue: the algorithms are nav/.
+// mission ends (SPEC section 8: never wander blind). Thin glue: the algorithms are in mapping/, navigation/ and
+// mission/.
 //
 // Before the map exists (a start facing far walls has too few keypoints with depth), the robot
 // looks around: it turns in place in steps of kLookStep, holding still kLookPause between them, for
@@ -44,34 +45,49 @@ enum class MissionEnd : std::uint8_t { None, RouteDone, TrackingLost, SimulatorL
 struct MissionStatus {
   rt::Nanos stamp{0};  // mission clock
   MissionState state{MissionState::Idle};
-  mapping::Pose2 base;     // base_link in map (from the SLAM)
-  double v{0}, w{0};   // commanded
+  mapping::Pose2 base;  // base_link in map (from the SLAM)
+  double v{0}, w{0};    // commanded
   int waypoint{0}, waypoints{0}, reached{0}, skipped{0};
 };
 
 class NavigationTask final : public rt::Runnable {
  public:
   static constexpr double kLookStep = 0.52, kLookPause = 1.5, kLookSpeed = 0.3;  // rad, s, rad/s
-  static constexpr double kStaleS = 0.3;  // the stream stops: the robot stops within 0.3 s + one period (SPEC: 200 ms of sim time after it is noticed)
+  static constexpr double kStaleS = 0.3;  // the stream stops: the robot stops within 0.3 s + one period (SPEC: 200 ms
+                                          // of sim time after it is noticed)
 
   // `follower` null: mission.mode none, the base is held still. `origins`: origin() is published
   // there once tracking started.
   NavigationTask(TrackingTask& tracking, sensors::ScanInput* scans, const rt::Clock& clock, MotorControlTask& motor,
                  std::unique_ptr<mission::RouteFollower> follower, const mapping::Pose2& start, double lostTimeoutS,
                  rt::Mailbox<mapping::Pose2>* origins = nullptr)
-      : tracking_(tracking), scans_(scans), clock_(clock), motor_(motor), follower_(std::move(follower)), start_(start),
-        recovery_(navigation::RecoveryOptions{.wait = lostTimeoutS}), origins_(origins) {}
+      : tracking_(tracking),
+        scans_(scans),
+        clock_(clock),
+        motor_(motor),
+        follower_(std::move(follower)),
+        start_(start),
+        recovery_(navigation::RecoveryOptions{.wait = lostTimeoutS}),
+        origins_(origins) {}
   void run(const rt::TaskContext& ctx) noexcept override;
 
   // Any thread.
-  void requestStop(MissionEnd why) noexcept { stopRequest_.store(static_cast<std::uint8_t>(why), std::memory_order_relaxed); }
-  [[nodiscard]] MissionEnd ended() const noexcept { return static_cast<MissionEnd>(end_.load(std::memory_order_acquire)); }
+  void requestStop(MissionEnd why) noexcept {
+    stopRequest_.store(static_cast<std::uint8_t>(why), std::memory_order_relaxed);
+  }
+  [[nodiscard]] MissionEnd ended() const noexcept {
+    return static_cast<MissionEnd>(end_.load(std::memory_order_acquire));
+  }
   [[nodiscard]] bool status(MissionStatus& out) noexcept { return status_.take(out); }  // one reader (telemetry)
   // base_link in the map at the SLAM's origin (the start pose until tracking started), after the workers stopped.
   [[nodiscard]] const mapping::Pose2& origin() const noexcept { return origin_; }
   [[nodiscard]] int waypoint() const noexcept { return waypoint_.load(std::memory_order_relaxed); }  // any thread
-  [[nodiscard]] int waypoints() const noexcept { return follower_ != nullptr ? static_cast<int>(follower_->route().size()) : 0; }
-  [[nodiscard]] const mission::RouteFollower* follower() const noexcept { return follower_.get(); }  // after the workers stopped
+  [[nodiscard]] int waypoints() const noexcept {
+    return follower_ != nullptr ? static_cast<int>(follower_->route().size()) : 0;
+  }
+  [[nodiscard]] const mission::RouteFollower* follower() const noexcept {
+    return follower_.get();
+  }  // after the workers stopped
   // The route's events (waypoints reached, skipped, nudged), after the workers stopped.
   [[nodiscard]] std::span<const mission::Event> events() const noexcept { return {log_.data(), events_}; }
   static constexpr std::size_t kMaxEvents = 256;

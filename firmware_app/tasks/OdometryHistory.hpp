@@ -29,8 +29,8 @@ class OdometryHistory {
   [[nodiscard]] const StampedOdometry& newest() const noexcept { return at(count_ - 1); }
 
   // The odometry at `t`: interpolated inside the history, extrapolated at the newest sample's
-  // velocity after it, the oldest before it; false when there is none. `maxGap`: a stamp further than this from the samples is refused
-  // (0: no limit).
+  // velocity after it, the oldest before it; false when there is none. `maxGap`: a stamp further than this from the
+  // samples is refused (0: no limit).
   [[nodiscard]] bool at(rt::Nanos t, can::Odometry& out, rt::Nanos maxGap = 0) const noexcept {
     if (count_ == 0) return false;
     const std::size_t oldest = count_ > kCapacity ? count_ - kCapacity : 0;
@@ -48,7 +48,8 @@ class OdometryHistory {
       const StampedOdometry& a = at(i - 1);
       if (t > b.stamp) break;
       if (t >= a.stamp) {
-        const double f = b.stamp > a.stamp ? static_cast<double>(t - a.stamp) / static_cast<double>(b.stamp - a.stamp) : 0.0;
+        const double f =
+            b.stamp > a.stamp ? static_cast<double>(t - a.stamp) / static_cast<double>(b.stamp - a.stamp) : 0.0;
         out = a.odometry;
         out.x += f * (b.odometry.x - a.odometry.x);
         out.y += f * (b.odometry.y - a.odometry.y);

@@ -68,22 +68,22 @@ struct TrackingLinks {
 struct SlamCounters {
   std::atomic<std::uint64_t> frames{0}, tracked{0}, lost{0}, waiting{0};  // waiting: before initialisation
   std::atomic<std::uint64_t> coasted{0}, rejected{0};  // tracked on the odometry alone; visual poses refused
-  std::atomic<std::uint64_t> bridged{0};  // keyframes made on the odometry's dead reckoning
+  std::atomic<std::uint64_t> bridged{0};               // keyframes made on the odometry's dead reckoning
   std::atomic<std::uint64_t> keyframes{0}, mapped{0}, mapPoints{0};
   std::atomic<std::uint64_t> relocalisations{0}, loopsClosed{0}, loopsRejected{0}, globalBas{0};
   std::atomic<std::uint64_t> refusedByOdometry{0};  // relocalisations and loops the odometry's gate refused
-  std::atomic<int> state{0};  // slam::TrackingState
-  std::atomic<bool> loopWorkOut{false};  // a loop's verification or its global BA is out (not merged yet)
+  std::atomic<int> state{0};                        // slam::TrackingState
+  std::atomic<bool> loopWorkOut{false};             // a loop's verification or its global BA is out (not merged yet)
 };
 
 // The newest tracked camera pose, for the one reader that steers by it (navigation).
 struct PoseEstimate {
-  rt::Nanos stamp{0};  // the frame's stamp (sensor time)
+  rt::Nanos stamp{0};                    // the frame's stamp (sensor time)
   slam::SE3 Twc{slam::SE3::Identity()};  // camera (optical frame) in the SLAM's world: its first keyframe
-  int state{0};        // slam::TrackingState of that frame (LOST with odometry: Twc is its dead reckoning)
+  int state{0};              // slam::TrackingState of that frame (LOST with odometry: Twc is its dead reckoning)
   bool haveRecovery{false};  // LOST: the recovery keyframe's camera pose (Tracker::recoveryKeyframe)
   slam::SE3 recoveryTwc{slam::SE3::Identity()};
-  mapping::DepthScan obstacles;  // the frame's depth as a virtual scan in base_link (nav/DepthScan)
+  mapping::DepthScan obstacles;  // the frame's depth as a virtual scan in base_link (mapping/DepthScan)
 };
 
 // Each tracked frame relative to its reference keyframe (ORB-SLAM2's SaveTrajectoryTUM), recorded

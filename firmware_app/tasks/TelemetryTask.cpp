@@ -12,9 +12,9 @@ void stampHeader(std_msgs_msg_dds__Header_& h, rt::Nanos t, const char* frame) n
 }
 
 std::uint8_t driveState(const can::WheelState& w, bool active) noexcept {
-  if (!active) return 0;               // DRIVE_UNKNOWN
-  if (!w.alive) return 4;              // DRIVE_LOST
-  if (w.faulted) return 3;             // DRIVE_FAULT
+  if (!active) return 0;                                           // DRIVE_UNKNOWN
+  if (!w.alive) return 4;                                          // DRIVE_LOST
+  if (w.faulted) return 3;                                         // DRIVE_FAULT
   return w.state == can::cia402::State::OperationEnabled ? 2 : 1;  // ENABLED : DISABLED
 }
 
@@ -23,8 +23,16 @@ std::uint8_t driveState(const can::WheelState& w, bool active) noexcept {
 TelemetryTask::TelemetryTask(TelemetryWriters writers, const rt::Scheduler& scheduler, NavigationTask& navigation,
                              HealthTask& health, const TrackingTask& tracking, const sensors::CameraInput* camera,
                              const sensors::ScanInput* scans)
-    : w_(std::move(writers)), scheduler_(scheduler), navigation_(navigation), health_(health), tracking_(tracking),
-      camera_(camera), scans_(scans), tasks_(scheduler.taskCount()), drives_(2), sensors_(2) {}
+    : w_(std::move(writers)),
+      scheduler_(scheduler),
+      navigation_(navigation),
+      health_(health),
+      tracking_(tracking),
+      camera_(camera),
+      scans_(scans),
+      tasks_(scheduler.taskCount()),
+      drives_(2),
+      sensors_(2) {}
 
 void TelemetryTask::count(const dds::Status& s) noexcept {
   (s.ok() ? published_ : failed_).fetch_add(1, std::memory_order_relaxed);
@@ -66,8 +74,18 @@ void TelemetryTask::publishTiming(rt::Nanos stamp) {
   for (std::size_t i = 0; i < tasks_.size(); ++i) {
     const rt::TaskSpec& t = scheduler_.task(i);
     const rt::TaskStatsSnapshot s = scheduler_.stats(i).snapshot();
-    tasks_[i] = {const_cast<char*>(t.name.data()), s.runs, t.budget, s.lastExec, s.meanExec, s.p50Exec, s.p99Exec,
-                 s.maxExec, s.budgetOverruns, s.deadlineMisses, s.skippedReleases, s.p99AbsJitter};
+    tasks_[i] = {const_cast<char*>(t.name.data()),
+                 s.runs,
+                 t.budget,
+                 s.lastExec,
+                 s.meanExec,
+                 s.p50Exec,
+                 s.p99Exec,
+                 s.maxExec,
+                 s.budgetOverruns,
+                 s.deadlineMisses,
+                 s.skippedReleases,
+                 s.p99AbsJitter};
   }
   dds::Timing m{};
   stampHeader(m.header, stamp, "");

@@ -21,8 +21,9 @@ struct TelemetryWriters {
 
 class TelemetryTask final : public rt::Runnable {
  public:
-  TelemetryTask(TelemetryWriters writers, const rt::Scheduler& scheduler, NavigationTask& navigation, HealthTask& health,
-                const TrackingTask& tracking, const sensors::CameraInput* camera, const sensors::ScanInput* scans);
+  TelemetryTask(TelemetryWriters writers, const rt::Scheduler& scheduler, NavigationTask& navigation,
+                HealthTask& health, const TrackingTask& tracking, const sensors::CameraInput* camera,
+                const sensors::ScanInput* scans);
   void run(const rt::TaskContext& ctx) noexcept override;
   [[nodiscard]] std::uint64_t published() const noexcept { return published_.load(std::memory_order_relaxed); }
   [[nodiscard]] std::uint64_t failed() const noexcept { return failed_.load(std::memory_order_relaxed); }

@@ -6,10 +6,9 @@
 
 namespace explorb::app {
 
-TrackingTask::TrackingTask(sensors::CameraInput* in, const slam::RgbdCamera& cam, const slam::OrbOptions& orb, int width,
-                           int height, const TrackingLinks& links,
-                           const slam::Vocabulary* vocabulary, const slam::TrackerOptions& options,
-                           MotorControlTask* odometry)
+TrackingTask::TrackingTask(sensors::CameraInput* in, const slam::RgbdCamera& cam, const slam::OrbOptions& orb,
+                           int width, int height, const TrackingLinks& links, const slam::Vocabulary* vocabulary,
+                           const slam::TrackerOptions& options, MotorControlTask* odometry)
     : in_(in),
       motor_(odometry),
       orb_(orb, width, height),
@@ -129,7 +128,8 @@ void TrackingTask::run(const rt::TaskContext&) noexcept {
     const int ref = tracker_.referenceKeyframe();
     const slam::SE3 Tcr = frame_.Tcw * tracker_.map().keyframe(ref).Tcw.inverse();
     if (recorded_.size() < recorded_.capacity()) {
-      recorded_.push_back({frame_.stamp, ref, Eigen::Quaternionf(Tcr.rotation().cast<float>()), Tcr.translation().cast<float>()});
+      recorded_.push_back(
+          {frame_.stamp, ref, Eigen::Quaternionf(Tcr.rotation().cast<float>()), Tcr.translation().cast<float>()});
     } else {
       ++notRecorded_;
     }

@@ -28,9 +28,9 @@ class TrackingTask final : public rt::Runnable {
  public:
   // Without a vocabulary: no relocalisation and no loops (the loop task then idles). `odometry`:
   // the drives whose wheel odometry tracking uses (options.odometry), null: none.
-  TrackingTask(sensors::CameraInput* in, const slam::RgbdCamera& cam, const slam::OrbOptions& orb, int width, int height,
-               const TrackingLinks& links, const slam::Vocabulary* vocabulary, const slam::TrackerOptions& options = {},
-               MotorControlTask* odometry = nullptr);
+  TrackingTask(sensors::CameraInput* in, const slam::RgbdCamera& cam, const slam::OrbOptions& orb, int width,
+               int height, const TrackingLinks& links, const slam::Vocabulary* vocabulary,
+               const slam::TrackerOptions& options = {}, MotorControlTask* odometry = nullptr);
   void run(const rt::TaskContext& ctx) noexcept override;
   [[nodiscard]] const SlamCounters& counters() const noexcept { return counters_; }
   [[nodiscard]] const slam::Tracker& tracker() const noexcept { return tracker_; }  // after the workers stopped
@@ -66,7 +66,7 @@ class TrackingTask final : public rt::Runnable {
   SlamCounters counters_;
   slam::SnapshotChannel snapshots_;
   slam::SnapshotPool snapshotPool_{5};  // written again once graph_extraction (two) and loop_closing let go
-  rt::PoolPtr<LoopJob> globalBa_;  // a global BA waiting for map_snapshot's copy of the map
+  rt::PoolPtr<LoopJob> globalBa_;       // a global BA waiting for map_snapshot's copy of the map
   rt::Mailbox<PoseEstimate> pose_;
   std::vector<TrackedFrame> recorded_;  // capacity reserved at construction
   std::uint64_t notRecorded_{0};

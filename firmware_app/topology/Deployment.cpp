@@ -29,8 +29,7 @@ Deployment::Deployment(const Options& options) : options_(options) {
 
 std::string Deployment::start() {
   if (!scheduler_->tableErrors().empty()) return "task table: " + scheduler_->tableErrors().front();
-  processSteps_ = rt::setupProcess({options_.realtime.lockMemory,
-                                    std::size_t{options_.realtime.prefaultHeapMiB} << 20,
+  processSteps_ = rt::setupProcess({options_.realtime.lockMemory, std::size_t{options_.realtime.prefaultHeapMiB} << 20,
                                     options_.realtime.cpuLatencyQos});
   processSteps_.push_back(startDds());
   processSteps_.push_back(startCan());
@@ -43,11 +42,9 @@ std::string Deployment::start() {
       !scheduler_->bind("sensor_input", *sensorInput_) || !scheduler_->bind("navigation", *navigation_) ||
       !scheduler_->bind("health", *health_) || !scheduler_->bind("telemetry", *telemetry_) ||
       !scheduler_->bind("camera_input", *cameraTask_) || !scheduler_->bind("tracking", *tracking_) ||
-      !scheduler_->bind("map_snapshot", *snapshotTask_) ||
-      !scheduler_->bind("local_mapping", *localMapping_) || !scheduler_->bind("graph_extraction", *graph_) ||
-      !scheduler_->bind("loop_closing", *loopClosing_) ||
-      !scheduler_->bind("demo_producer", *producer_) ||
-      !scheduler_->bind("demo_consumer", *consumer_)) {
+      !scheduler_->bind("map_snapshot", *snapshotTask_) || !scheduler_->bind("local_mapping", *localMapping_) ||
+      !scheduler_->bind("graph_extraction", *graph_) || !scheduler_->bind("loop_closing", *loopClosing_) ||
+      !scheduler_->bind("demo_producer", *producer_) || !scheduler_->bind("demo_consumer", *consumer_)) {
     return "the task table lacks a task the deployment binds";
   }
   scheduler_->setOverrunHook({&Deployment::onOverrun, this});
@@ -128,10 +125,11 @@ rt::StepResult Deployment::startMission() {
     r.message = "not configured (mission.mode none): the base is held still";
   }
   sensorInput_ = std::make_unique<SensorInputTask>(scans_.get(), clockInput_.get());
-  navigation_ = std::make_unique<NavigationTask>(*tracking_, scans_.get(), missionClock(), *motor_, std::move(follower),
-                                                 mapping::Pose2{m.startX, m.startY, m.startYaw}, m.lostTimeoutS, &origins_);
-  health_ = std::make_unique<HealthTask>(*motor_, *navigation_, clockInput_.get(), scans_.get(), *tracking_, missionClock(),
-                                         options_.clock.lostAfterS);
+  navigation_ =
+      std::make_unique<NavigationTask>(*tracking_, scans_.get(), missionClock(), *motor_, std::move(follower),
+                                       mapping::Pose2{m.startX, m.startY, m.startYaw}, m.lostTimeoutS, &origins_);
+  health_ = std::make_unique<HealthTask>(*motor_, *navigation_, clockInput_.get(), scans_.get(), *tracking_,
+                                         missionClock(), options_.clock.lostAfterS);
   return r;
 }
 
@@ -148,8 +146,8 @@ void Deployment::startTelemetry() {
     make(w.timing, "rt/explorb/timing");
     make(w.health, "rt/explorb/health");
   }
-  telemetry_ = std::make_unique<TelemetryTask>(std::move(w), *scheduler_, *navigation_, *health_, *tracking_, camera_.get(),
-                                               scans_.get());
+  telemetry_ = std::make_unique<TelemetryTask>(std::move(w), *scheduler_, *navigation_, *health_, *tracking_,
+                                               camera_.get(), scans_.get());
 }
 
 // The SLAM: the camera from DDS when slam.enabled, and its three tasks (idle without a camera).
@@ -157,7 +155,8 @@ rt::StepResult Deployment::startSlam() {
   const SlamOptions& o = options_.slam;
   const CameraOptions& c = options_.camera;
   rt::StepResult r{"SLAM camera", false, {}};
-  const sensors::CameraInput::Options cameraOptions{static_cast<std::uint32_t>(c.width), static_cast<std::uint32_t>(c.height),
+  const sensors::CameraInput::Options cameraOptions{static_cast<std::uint32_t>(c.width),
+                                                    static_cast<std::uint32_t>(c.height),
                                                     static_cast<std::uint32_t>(table::kCameraFrames.capacity)};
   if (!o.enabled) {
     r.ok = true;
@@ -199,26 +198,30 @@ rt::StepResult Deployment::startSlam() {
   }
   // slam.orb.*'s one scale pyramid, for every task that weighs observations by their octave.
   const slam::ScalePyramid pyramid = slam::scalePyramid(o.orb);
-  localMapping_ = std::make_unique<LocalMappingTask>(cam, pyramid, *mappingJobs_, *mappingDone_,
-                                                     scheduler_->notifier("tracking"));
-  loopClosing_ = std::make_unique<LoopClosingTask>(cam, pyramid.invSigma2, *loopJobs_, *loopDone_, scheduler_->notifier("tracking"),
-                                                   scheduler_->notifier("loop_closing"));
+  localMapping_ =
+      std::make_unique<LocalMappingTask>(cam, pyramid, *mappingJobs_, *mappingDone_, scheduler_->notifier("tracking"));
+  loopClosing_ =
+      std::make_unique<LoopClosingTask>(cam, pyramid.invSigma2, *loopJobs_, *loopDone_,
+                                        scheduler_->notifier("tracking"), scheduler_->notifier("loop_closing"));
   slam::TrackerOptions trackerOptions;
   trackerOptions.odometry.Tbc = cameraInBase(CameraMount{});
   const bool odometry = o.wheelOdometry && motor_->active();
   if (camera_) r.message += odometry ? "; wheel odometry in tracking" : "; no wheel odometry in tracking";
   tracking_ = std::make_unique<TrackingTask>(
       camera_.get(), cam, o.orb, c.width, c.height,
-      TrackingLinks{*mappingPool_, *mappingJobs_, *mappingDone_, scheduler_->notifier("local_mapping"), localMapping_->interrupt(),
-                    *loopPool_, *loopJobs_, *loopDone_, scheduler_->notifier("loop_closing"), scheduler_->notifier("map_snapshot")},
+      TrackingLinks{*mappingPool_, *mappingJobs_, *mappingDone_, scheduler_->notifier("local_mapping"),
+                    localMapping_->interrupt(), *loopPool_, *loopJobs_, *loopDone_,
+                    scheduler_->notifier("loop_closing"), scheduler_->notifier("map_snapshot")},
       vocabulary_.get(), trackerOptions, odometry ? motor_.get() : nullptr);
   cameraTask_ = std::make_unique<CameraInputTask>(camera_.get(), scheduler_->notifier("tracking"));
   snapshotTask_ = std::make_unique<MapSnapshotTask>(*tracking_);
   std::optional<dds::Writer<dds::PoseGraph>> graphWriter;
   if (camera_ && participant_) {
     auto w = dds::Writer<dds::PoseGraph>::create(*participant_, "rt/explorb/pose_graph", dds::QosProfile::Latched);
-    if (auto* ok = std::get_if<dds::Writer<dds::PoseGraph>>(&w)) graphWriter.emplace(std::move(*ok));
-    else r.message += "; rt/explorb/pose_graph refused: " + std::get<dds::Status>(w).message();
+    if (auto* ok = std::get_if<dds::Writer<dds::PoseGraph>>(&w))
+      graphWriter.emplace(std::move(*ok));
+    else
+      r.message += "; rt/explorb/pose_graph refused: " + std::get<dds::Status>(w).message();
   }
   const MissionOptions& m = options_.mission;
   graph_ = std::make_unique<GraphTask>(tracking_->snapshots(), cam, pyramid.invSigma2, std::move(graphWriter),
@@ -240,12 +243,16 @@ rt::StepResult Deployment::startCan() {
   if (c.transport == "udp") {
     auto t = can::UdpTransport::open({"0.0.0.0", static_cast<std::uint16_t>(c.udpLocalPort), c.udpRemoteHost,
                                       static_cast<std::uint16_t>(c.udpRemotePort)});
-    if (auto* e = std::get_if<std::string>(&t)) error = *e;
-    else bus = std::move(std::get<0>(t));
+    if (auto* e = std::get_if<std::string>(&t))
+      error = *e;
+    else
+      bus = std::move(std::get<0>(t));
   } else if (c.transport == "socketcan") {
     auto t = can::SocketCanTransport::open({c.interface, {}, false});
-    if (auto* e = std::get_if<std::string>(&t)) error = *e;
-    else bus = std::move(std::get<0>(t));
+    if (auto* e = std::get_if<std::string>(&t))
+      error = *e;
+    else
+      bus = std::move(std::get<0>(t));
   }
   if (bus) {
     const can::canopen::NodeId nodes[] = {o.leftNode, o.rightNode};

@@ -92,7 +92,7 @@ class Deployment {
   std::array<rt::WorkerSpec, std::size(table::kWorkers)> workers_{};
   std::vector<rt::StepResult> processSteps_;
   std::optional<dds::Participant> participant_;  // sensors, telemetry, the pose graph
-  std::unique_ptr<can::Transport> canBus_;        // the wheel drives' bus, when configured and answering
+  std::unique_ptr<can::Transport> canBus_;       // the wheel drives' bus, when configured and answering
   std::unique_ptr<MotorControlTask> motor_;
   rt::Mailbox<mapping::Pose2> origins_;  // navigation -> graph_extraction: where the SLAM's world is in the map
   std::unique_ptr<sensors::CameraInput> camera_;  // when slam.enabled and DDS is up
@@ -108,7 +108,7 @@ class Deployment {
   std::unique_ptr<LocalMappingTask> localMapping_;
   std::unique_ptr<GraphTask> graph_;
   slam::RgbdCamera cam_;
-  rt::SimClock simClock_;                          // follows rt/clock (clock.source rt_clock)
+  rt::SimClock simClock_;  // follows rt/clock (clock.source rt_clock)
   std::unique_ptr<sensors::ClockInput> clockInput_;
   std::unique_ptr<sensors::ScanInput> scans_;
   std::unique_ptr<SensorInputTask> sensorInput_;

@@ -15,6 +15,8 @@ namespace explorb::app::table {
 using rt::kNanosPerMilli;
 using rt::Trigger;
 
+// The table's columns are aligned by hand:
+// clang-format off
 // Workers, highest priority first. Priorities are SCHED_FIFO levels (used when the OS allows); 0 is
 // SCHED_OTHER.
 inline constexpr rt::WorkerSpec kWorkers[] = {
@@ -50,6 +52,8 @@ inline constexpr rt::TaskSpec kTasks[] = {
     {"demo_producer",    "wq:rate_ctrl",   Trigger::Periodic, 10 * kNanosPerMilli,  1 * kNanosPerMilli,  10},
     {"demo_consumer",    "wq:lp_default",  Trigger::Data,     0,                    5 * kNanosPerMilli,  10},
 };
+
+// clang-format on
 
 // The stall witness's threads (realtime/budget/StallWitness.hpp), one pinned to each CPU, above
 // every worker: each wakes every 2 ms; a wake-up over 1 ms late that its own run delay does not

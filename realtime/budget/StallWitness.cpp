@@ -53,8 +53,8 @@ void StallWitness::sweep(Nanos now) noexcept {
 }
 
 StallWitnessCounters StallWitness::counters() const noexcept {
-  return {wakeups_.load(std::memory_order_relaxed), stalls_.load(std::memory_order_relaxed),
-          longest_.load(std::memory_order_relaxed), total_.load(std::memory_order_relaxed),
+  return {wakeups_.load(std::memory_order_relaxed),         stalls_.load(std::memory_order_relaxed),
+          longest_.load(std::memory_order_relaxed),         total_.load(std::memory_order_relaxed),
           missesExplained_.load(std::memory_order_relaxed), overrunsExplained_.load(std::memory_order_relaxed)};
 }
 

@@ -8,9 +8,7 @@ void TaskStats::beginWrite() noexcept {
   seq_.store(seq_.load(std::memory_order_relaxed) + 1, std::memory_order_relaxed);
 }
 
-void TaskStats::endWrite() noexcept {
-  seq_.store(seq_.load(std::memory_order_relaxed) + 1, std::memory_order_release);
-}
+void TaskStats::endWrite() noexcept { seq_.store(seq_.load(std::memory_order_relaxed) + 1, std::memory_order_release); }
 
 void TaskStats::recordRun(Nanos exec, Nanos jitter, bool overBudget, bool missedDeadline, bool preempted) noexcept {
   beginWrite();

@@ -38,7 +38,7 @@ struct TaskStatsSnapshot {
   Nanos maxJitter{0};
   Nanos p50AbsJitter{0};
   Nanos p99AbsJitter{0};
-  bool consistent{true};             // false if the writer kept racing the reader (fields may mix runs)
+  bool consistent{true};  // false if the writer kept racing the reader (fields may mix runs)
 };
 
 // A run late in a way its worker cannot explain, for the stall witness (monotonic clock): a deadline

@@ -48,18 +48,16 @@ class Mailbox {
 
   // Samples overwritten before they were taken, and samples published; either side may read them.
   [[nodiscard]] std::uint64_t drops() const noexcept { return drops_.load(std::memory_order_relaxed); }
-  [[nodiscard]] std::uint64_t published() const noexcept {
-    return published_.load(std::memory_order_relaxed);
-  }
+  [[nodiscard]] std::uint64_t published() const noexcept { return published_.load(std::memory_order_relaxed); }
 
  private:
   static constexpr std::uint8_t kIndex = 0x3;
   static constexpr std::uint8_t kFresh = 0x4;
 
   std::array<T, 3> slots_{};
-  alignas(kCacheLine) std::uint8_t back_{0};                  // producer-owned slot
-  alignas(kCacheLine) std::atomic<std::uint8_t> middle_{1};   // shared slot index | fresh bit
-  alignas(kCacheLine) std::uint8_t front_{2};                 // consumer-owned slot
+  alignas(kCacheLine) std::uint8_t back_{0};                 // producer-owned slot
+  alignas(kCacheLine) std::atomic<std::uint8_t> middle_{1};  // shared slot index | fresh bit
+  alignas(kCacheLine) std::uint8_t front_{2};                // consumer-owned slot
   alignas(kCacheLine) std::atomic<std::uint64_t> drops_{0};
   std::atomic<std::uint64_t> published_{0};
 };

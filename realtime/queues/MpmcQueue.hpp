@@ -26,8 +26,7 @@ class MpmcQueue {
 
  public:
   explicit MpmcQueue(std::size_t capacity)
-      : mask_(std::bit_ceil(capacity < 2 ? std::size_t{2} : capacity) - 1),
-        cells_(new Cell[mask_ + 1]) {
+      : mask_(std::bit_ceil(capacity < 2 ? std::size_t{2} : capacity) - 1), cells_(new Cell[mask_ + 1]) {
     for (std::size_t i = 0; i <= mask_; ++i) cells_[i].seq.store(i, std::memory_order_relaxed);
   }
   MpmcQueue(const MpmcQueue&) = delete;
@@ -59,9 +58,7 @@ class MpmcQueue {
       }
     }
   }
-  [[nodiscard]] bool try_push(const T& v) noexcept(std::is_nothrow_copy_constructible_v<T>) {
-    return try_emplace(v);
-  }
+  [[nodiscard]] bool try_push(const T& v) noexcept(std::is_nothrow_copy_constructible_v<T>) { return try_emplace(v); }
   [[nodiscard]] bool try_push(T&& v) noexcept(std::is_nothrow_move_constructible_v<T>) {
     return try_emplace(std::move(v));
   }

@@ -16,7 +16,6 @@
 
 #include "realtime/queues/CacheLine.hpp"
 
-
 namespace explorb::rt {
 
 template <typename T>
@@ -61,7 +60,7 @@ class ObjectPool {
   template <typename... Args>
   explicit ObjectPool(std::uint32_t count, const Args&... args)
       : next_(std::make_unique<std::atomic<std::uint32_t>[]>(count)) {
-    objects_.reset(static_cast<T*>(::operator new(sizeof(T) * count, std::align_val_t{alignof(T)})));
+    objects_.reset(static_cast<T*>(::operator new (sizeof(T) * count, std::align_val_t{alignof(T)})));
     for (std::uint32_t i = 0; i < count; ++i) {
       ::new (static_cast<void*>(objects_.get() + i)) T(args...);
       next_[i].store(i + 1 == count ? kNone : i + 1, std::memory_order_relaxed);
@@ -99,14 +98,12 @@ class ObjectPool {
 
   [[nodiscard]] std::uint32_t size() const noexcept { return count_; }
   [[nodiscard]] std::size_t available() const noexcept { return available_.load(std::memory_order_relaxed); }
-  [[nodiscard]] std::uint64_t exhausted() const noexcept {
-    return exhausted_.load(std::memory_order_relaxed);
-  }
+  [[nodiscard]] std::uint64_t exhausted() const noexcept { return exhausted_.load(std::memory_order_relaxed); }
 
  private:
   friend class PoolPtr<T>;
   struct Delete {
-    void operator()(T* p) const noexcept { ::operator delete(p, std::align_val_t{alignof(T)}); }
+    void operator()(T* p) const noexcept { ::operator delete (p, std::align_val_t{alignof(T)}); }
   };
   T& at(std::uint32_t i) noexcept { return objects_[i]; }
   void release(std::uint32_t i) noexcept {

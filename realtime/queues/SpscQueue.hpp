@@ -30,8 +30,7 @@ class SpscQueue {
   static constexpr std::size_t kStorageAlign = alignof(T) > kCacheLine ? alignof(T) : kCacheLine;
 
  public:
-  explicit SpscQueue(std::size_t capacity)
-      : capacity_(capacity), slots_(capacity + 1), storage_(allocate(slots_)) {
+  explicit SpscQueue(std::size_t capacity) : capacity_(capacity), slots_(capacity + 1), storage_(allocate(slots_)) {
     assert(capacity >= 1);
   }
   SpscQueue(const SpscQueue&) = delete;
@@ -39,7 +38,7 @@ class SpscQueue {
   ~SpscQueue() {  // no other thread may use the queue any more: destroy what is left in place
     const std::size_t end = write_.load(std::memory_order_acquire);
     for (std::size_t i = read_.load(std::memory_order_relaxed); i != end; i = increment(i)) slot(i)->~T();
-    ::operator delete(storage_, std::align_val_t{kStorageAlign});
+    ::operator delete (storage_, std::align_val_t{kStorageAlign});
   }
 
   // Producer side.
@@ -55,9 +54,7 @@ class SpscQueue {
     write_.store(next, std::memory_order_release);
     return true;
   }
-  [[nodiscard]] bool try_push(const T& v) noexcept(std::is_nothrow_copy_constructible_v<T>) {
-    return try_emplace(v);
-  }
+  [[nodiscard]] bool try_push(const T& v) noexcept(std::is_nothrow_copy_constructible_v<T>) { return try_emplace(v); }
   [[nodiscard]] bool try_push(T&& v) noexcept(std::is_nothrow_move_constructible_v<T>) {
     return try_emplace(std::move(v));
   }
@@ -97,7 +94,7 @@ class SpscQueue {
 
  private:
   static T* allocate(std::size_t n) {
-    return static_cast<T*>(::operator new(n * sizeof(T), std::align_val_t{kStorageAlign}));
+    return static_cast<T*>(::operator new (n * sizeof(T), std::align_val_t{kStorageAlign}));
   }
   T* slot(std::size_t i) noexcept { return std::launder(storage_ + i); }
   std::size_t increment(std::size_t i) const noexcept { return i + 1 == slots_ ? 0 : i + 1; }

@@ -12,17 +12,16 @@
 
 namespace explorb::rt {
 
-Scheduler::Scheduler(std::span<const WorkerSpec> workers, std::span<const TaskSpec> tasks,
-                     Clock& trigger)
+Scheduler::Scheduler(std::span<const WorkerSpec> workers, std::span<const TaskSpec> tasks, Clock& trigger)
     : workers_(workers), tasks_(tasks), trigger_(trigger) {
   if (workers.empty()) errors_.push_back("the task table declares no workers");
   if (workers.size() > kMaxWorkers) {
-    errors_.push_back("the task table declares " + std::to_string(workers.size()) +
-                      " workers; at most " + std::to_string(kMaxWorkers) + " are supported");
+    errors_.push_back("the task table declares " + std::to_string(workers.size()) + " workers; at most " +
+                      std::to_string(kMaxWorkers) + " are supported");
   }
   if (tasks.size() > kMaxTasks) {
-    errors_.push_back("the task table declares " + std::to_string(tasks.size()) +
-                      " tasks; at most " + std::to_string(kMaxTasks) + " are supported");
+    errors_.push_back("the task table declares " + std::to_string(tasks.size()) + " tasks; at most " +
+                      std::to_string(kMaxTasks) + " are supported");
   }
   if (!errors_.empty()) return;
 
@@ -246,10 +245,12 @@ void* Scheduler::witnessMain(void* arg) noexcept {
     self.steps.push_back(setCpuAffinity(cpu));
     pinned = self.steps.back().ok;
     if (!pinned) self.steps.back().message += ": this CPU's stalls are not watched";
-    self.steps.push_back(fd >= 0 ? StepResult{"run delay", true, "read from /proc/thread-self/schedstat: the guest's own "
-                                                               "scheduling delays are not taken for stalls"}
-                                 : StepResult{"run delay", false, "no /proc/thread-self/schedstat: the witness stays off "
-                                                                "(it could not tell the guest's delays from stalls)"});
+    self.steps.push_back(fd >= 0 ? StepResult{"run delay", true,
+                                              "read from /proc/thread-self/schedstat: the guest's own "
+                                              "scheduling delays are not taken for stalls"}
+                                 : StepResult{"run delay", false,
+                                              "no /proc/thread-self/schedstat: the witness stays off "
+                                              "(it could not tell the guest's delays from stalls)"});
   } catch (...) {
   }
   self.ready.store(true, std::memory_order_release);

@@ -16,8 +16,8 @@ enum class Trigger : std::uint8_t {
 // One worker thread serving one work queue (PX4: wq:rate_ctrl, wq:lp_default, ...).
 struct WorkerSpec {
   std::string_view name;
-  int priority{0};          // SCHED_FIFO priority 1..99 when the OS allows it; 0 = SCHED_OTHER
-  int cpu{-1};              // CPU to pin to, -1 = no affinity
+  int priority{0};  // SCHED_FIFO priority 1..99 when the OS allows it; 0 = SCHED_OTHER
+  int cpu{-1};      // CPU to pin to, -1 = no affinity
   std::size_t stackBytes{256 * 1024};
 };
 
@@ -25,9 +25,9 @@ struct TaskSpec {
   std::string_view name;
   std::string_view worker;  // WorkerSpec::name of the work queue that runs it
   Trigger trigger{Trigger::Periodic};
-  Nanos period{0};          // periodic tasks: release period; data tasks: 0
-  Nanos budget{0};          // execution-time budget (wall time on the monotonic clock); 0 = none
-  int priority{0};          // order within its work queue: higher runs first when both are ready
+  Nanos period{0};  // periodic tasks: release period; data tasks: 0
+  Nanos budget{0};  // execution-time budget (wall time on the monotonic clock); 0 = none
+  int priority{0};  // order within its work queue: higher runs first when both are ready
 };
 
 // Passed to every run.

@@ -29,8 +29,7 @@ StepResult lockMemory() {
     rlimit lim{};
     getrlimit(RLIMIT_MEMLOCK, &lim);
     r.message = "refused (" + errnoText(err) + ", RLIMIT_MEMLOCK " +
-                (lim.rlim_cur == RLIM_INFINITY ? std::string("unlimited")
-                                               : std::to_string(lim.rlim_cur) + " B") +
+                (lim.rlim_cur == RLIM_INFINITY ? std::string("unlimited") : std::to_string(lim.rlim_cur) + " B") +
                 "): pages may be swapped out; grant CAP_IPC_LOCK or raise memlock";
   }
   return r;
@@ -161,8 +160,8 @@ StepResult prefaultStack(std::size_t bytes) {
     pthread_attr_getstack(&attr, &low, &size);
     pthread_attr_destroy(&attr);
     const char marker = 0;
-    const auto used = static_cast<std::size_t>(reinterpret_cast<std::uintptr_t>(&marker) -
-                                               reinterpret_cast<std::uintptr_t>(low));
+    const auto used =
+        static_cast<std::size_t>(reinterpret_cast<std::uintptr_t>(&marker) - reinterpret_cast<std::uintptr_t>(low));
     constexpr std::size_t kMargin = 32 * 1024;  // this frame, the callees, signal delivery
     const std::size_t usable = used > kMargin ? used - kMargin : 0;
     if (bytes > usable) {

@@ -10,7 +10,7 @@
 namespace explorb::rt {
 
 struct StepResult {
-  std::string step;     // e.g. "mlockall", "SCHED_FIFO 80 on wq:rate_ctrl"
+  std::string step;  // e.g. "mlockall", "SCHED_FIFO 80 on wq:rate_ctrl"
   bool ok{false};
   std::string message;  // what happened, or why the OS refused and what that means
 };

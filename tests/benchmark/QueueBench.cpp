@@ -207,8 +207,7 @@ void BM_Throughput(benchmark::State& state, unsigned producers, unsigned consume
     auto q = std::make_unique<Queue<T>>(producers);
     Padded<std::uint64_t> consumed, sum;
     Padded<bool> out_of_order;  // per consumer and producer, sequence numbers must increase
-    const double seconds = run_workers(producers + consumers, [&, per_producer, total,
-                                                               producers](unsigned id) {
+    const double seconds = run_workers(producers + consumers, [&, per_producer, total, producers](unsigned id) {
       if (id < producers) {
         const std::uint64_t tag = std::uint64_t{id} << kProducerShift;
         for (std::uint64_t i = 0; i < per_producer; ++i)
@@ -272,8 +271,7 @@ void BM_RoundTrip(benchmark::State& state) {
   }
   state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * kRoundTrips));
   if (state.iterations() > 0)
-    state.counters["ns_per_rt"] =
-        total_seconds * 1e9 / static_cast<double>(state.iterations() * kRoundTrips);
+    state.counters["ns_per_rt"] = total_seconds * 1e9 / static_cast<double>(state.iterations() * kRoundTrips);
 }
 
 // Registers ours and the peer as <name>/explorb and <name>/moodycamel, next to each other.
@@ -281,26 +279,22 @@ template <typename... Args>
 void register_pair(const std::string& name, void (*ours)(benchmark::State&, Args...),
                    void (*peer)(benchmark::State&, Args...), Args... args) {
   for (auto [impl, fn] : {std::pair{"/explorb", ours}, std::pair{"/moodycamel", peer}})
-    benchmark::RegisterBenchmark((name + impl).c_str(), fn, args...)
-        ->UseManualTime()->Unit(benchmark::kMillisecond);
+    benchmark::RegisterBenchmark((name + impl).c_str(), fn, args...)->UseManualTime()->Unit(benchmark::kMillisecond);
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
   using U64 = std::uint64_t;
-  register_pair("BM_SpscThroughput_u64", &BM_Throughput<ExplorbSpsc, U64>,
-                &BM_Throughput<MoodycamelSpsc, U64>, 1u, 1u);
+  register_pair("BM_SpscThroughput_u64", &BM_Throughput<ExplorbSpsc, U64>, &BM_Throughput<MoodycamelSpsc, U64>, 1u, 1u);
   register_pair("BM_SpscThroughput_64B", &BM_Throughput<ExplorbSpsc, Payload64>,
                 &BM_Throughput<MoodycamelSpsc, Payload64>, 1u, 1u);
-  register_pair("BM_SpscRoundTrip", &BM_RoundTrip<ExplorbSpsc, U64>,
-                &BM_RoundTrip<MoodycamelSpsc, U64>);
-  register_pair("BM_MpmcThroughput_1P1C", &BM_Throughput<ExplorbMpmc, U64>,
-                &BM_Throughput<MoodycamelMpmc, U64>, 1u, 1u);
-  register_pair("BM_MpmcThroughput_2P2C", &BM_Throughput<ExplorbMpmc, U64>,
-                &BM_Throughput<MoodycamelMpmc, U64>, 2u, 2u);
-  register_pair("BM_MpmcRoundTrip", &BM_RoundTrip<ExplorbMpmc, U64>,
-                &BM_RoundTrip<MoodycamelMpmc, U64>);
+  register_pair("BM_SpscRoundTrip", &BM_RoundTrip<ExplorbSpsc, U64>, &BM_RoundTrip<MoodycamelSpsc, U64>);
+  register_pair("BM_MpmcThroughput_1P1C", &BM_Throughput<ExplorbMpmc, U64>, &BM_Throughput<MoodycamelMpmc, U64>, 1u,
+                1u);
+  register_pair("BM_MpmcThroughput_2P2C", &BM_Throughput<ExplorbMpmc, U64>, &BM_Throughput<MoodycamelMpmc, U64>, 2u,
+                2u);
+  register_pair("BM_MpmcRoundTrip", &BM_RoundTrip<ExplorbMpmc, U64>, &BM_RoundTrip<MoodycamelMpmc, U64>);
 
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;

@@ -40,8 +40,8 @@ CanFrame frame(std::uint32_t id, std::uint8_t len, std::uint8_t seed) {
 }
 
 void flowing(SocketCanTransport& tx, SocketCanTransport& rx, SocketCanTransport& filtered) {
-  const CanFrame sent[] = {frame(0x080, 0, 0), frame(0x201, 6, 1), frame(0x181, 6, 7), frame(0x1ABCDE0F | kEffFlag, 3, 9),
-                           frame(0x701, 1, 5)};
+  const CanFrame sent[] = {frame(0x080, 0, 0), frame(0x201, 6, 1), frame(0x181, 6, 7),
+                           frame(0x1ABCDE0F | kEffFlag, 3, 9), frame(0x701, 1, 5)};
   for (const CanFrame& f : sent) {
     char what[48];
     std::snprintf(what, sizeof what, "send id 0x%X%s", f.canId(), f.extended() ? " (extended)" : "");
@@ -55,9 +55,10 @@ void flowing(SocketCanTransport& tx, SocketCanTransport& rx, SocketCanTransport&
   check(inOrder == 5, "all 5 frames received intact and in order (" + std::to_string(inOrder) + ")");
   CanFrame got;
   int heartbeats = 0, others = 0;
-  while (filtered.receive(got, 100 * rt::kNanosPerMilli)) (got.canId() >= 0x701 && got.canId() <= 0x77F ? heartbeats : others)++;
-  check(heartbeats == 1 && others == 0, "the 0x700 filter passed only the heartbeat (" + std::to_string(heartbeats) + ", " +
-                                            std::to_string(others) + " others)");
+  while (filtered.receive(got, 100 * rt::kNanosPerMilli))
+    (got.canId() >= 0x701 && got.canId() <= 0x77F ? heartbeats : others)++;
+  check(heartbeats == 1 && others == 0, "the 0x700 filter passed only the heartbeat (" + std::to_string(heartbeats) +
+                                            ", " + std::to_string(others) + " others)");
   check(tx.status().state == BusState::Active && rx.status().state == BusState::Active, "both transports active");
 }
 
@@ -71,7 +72,8 @@ int main(int argc, char** argv) {
   if (phase == "up" || phase == "again") {
     flowing(*tx, *rx, *filtered);
   } else if (phase == "down") {
-    check(tx->status().state == BusState::Down, std::string("a transport opened on a down link says ") + toString(tx->status().state));
+    check(tx->status().state == BusState::Down,
+          std::string("a transport opened on a down link says ") + toString(tx->status().state));
     const bool sent = tx->send(frame(0x201, 6, 1));
     check(!sent && tx->status().sendDropped == 1, "sending on a down link fails and is counted");
     CanFrame got;

@@ -45,8 +45,8 @@ void countOne() noexcept {
 void* allocate(std::size_t n, std::size_t align, bool nothrow) {
   countOne();
   if (n == 0) n = 1;
-  void* p = align <= alignof(std::max_align_t) ? std::malloc(n)
-                                                : std::aligned_alloc(align, (n + align - 1) / align * align);
+  void* p =
+      align <= alignof(std::max_align_t) ? std::malloc(n) : std::aligned_alloc(align, (n + align - 1) / align * align);
   if (p == nullptr && !nothrow) throw std::bad_alloc();
   return p;
 }

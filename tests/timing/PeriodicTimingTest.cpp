@@ -92,15 +92,16 @@ TEST(PeriodicTiming, HundredHertzForFiveSeconds) {
 
   const TaskStatsSnapshot st = s.stats(0).snapshot();
   const std::uint64_t releases = st.runs + st.skippedReleases;
-  const double lateFraction = static_cast<double>(st.skippedReleases + st.deadlineMisses) / static_cast<double>(releases);
+  const double lateFraction =
+      static_cast<double>(st.skippedReleases + st.deadlineMisses) / static_cast<double>(releases);
   std::printf("profile %s, %s\n", strict ? "strict" : "noisy", fifo ? "SCHED_FIFO 80" : "SCHED_OTHER (FIFO refused)");
-  std::printf("explorb worker: releases %llu (runs %llu, skipped %llu), deadline misses %llu, late %.1f %%, "
-              "jitter p50 %.3f ms p99 %.3f ms max %.3f ms, exec p99 %.3f ms\n",
-              static_cast<unsigned long long>(releases), static_cast<unsigned long long>(st.runs),
-              static_cast<unsigned long long>(st.skippedReleases),
-              static_cast<unsigned long long>(st.deadlineMisses), 100 * lateFraction,
-              toMillis(st.p50AbsJitter),
-              toMillis(st.p99AbsJitter), toMillis(st.maxJitter), toMillis(st.p99Exec));
+  std::printf(
+      "explorb worker: releases %llu (runs %llu, skipped %llu), deadline misses %llu, late %.1f %%, "
+      "jitter p50 %.3f ms p99 %.3f ms max %.3f ms, exec p99 %.3f ms\n",
+      static_cast<unsigned long long>(releases), static_cast<unsigned long long>(st.runs),
+      static_cast<unsigned long long>(st.skippedReleases), static_cast<unsigned long long>(st.deadlineMisses),
+      100 * lateFraction, toMillis(st.p50AbsJitter), toMillis(st.p99AbsJitter), toMillis(st.maxJitter),
+      toMillis(st.p99Exec));
   std::printf("bare clock_nanosleep peer: late %.1f %%, lateness p50 %.3f ms p99 %.3f ms max %.3f ms\n",
               100 * peer.lateFraction(), toMillis(peer.quantile(0.5)), toMillis(peer.quantile(0.99)),
               toMillis(peer.quantile(1.0)));

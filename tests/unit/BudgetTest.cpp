@@ -28,8 +28,7 @@ TEST(Histogram, BucketsTileTheRangeWithBoundedWidth) {
   }
   EXPECT_EQ(Histogram::bucketOf(-5), 0u);
   EXPECT_EQ(Histogram::bucketOf(Nanos{1} << 50), Histogram::kBuckets - 1) << "larger values clamp";
-  EXPECT_EQ(Histogram::lowerBound(Histogram::kBuckets - 1) + Histogram::width(Histogram::kBuckets - 1),
-            Nanos{1} << 43);
+  EXPECT_EQ(Histogram::lowerBound(Histogram::kBuckets - 1) + Histogram::width(Histogram::kBuckets - 1), Nanos{1} << 43);
 }
 
 TEST(Histogram, QuantilesWithinTheStatedError) {
@@ -110,7 +109,6 @@ TEST(TaskStats, ConcurrentReaderSeesConsistentSnapshots) {
   EXPECT_EQ(s.snapshot().runs, static_cast<std::uint64_t>(kRuns));
 }
 
-
 // The stall witness: a miss the machine's stall made late is counted preempted; one the stall
 // cannot account for, or one no stall overlaps, stays a miss of its own.
 constexpr Nanos kMs = kNanosPerMilli;
@@ -180,7 +178,7 @@ TEST(StallWitness, ALateWakeUpTheGuestCausedIsNoStall) {
   std::array<TaskStats, 1> stats;
   StallWitness w(stats, StallWitnessSpec{});
   const Nanos t0 = 9'000 * kMs;
-  w.observe(0, t0, t0 + 12 * kMs, 11'500'000);  // 12 ms late, 11.5 ms of it waiting runnable
+  w.observe(0, t0, t0 + 12 * kMs, 11'500'000);              // 12 ms late, 11.5 ms of it waiting runnable
   w.observe(0, t0 + 20 * kMs, t0 + 20 * kMs + 900'000, 0);  // 0.9 ms late: under the threshold
   recordMiss(stats[0], t0, 2 * kMs);
   w.sweep(t0 + 500 * kMs);
@@ -195,8 +193,8 @@ TEST(StallWitness, AStallExplainsOnlyTheRunsOfItsOwnCpu) {
   std::array<TaskStats, 3> stats;
   StallWitness w(stats, StallWitnessSpec{});
   const Nanos t0 = 7'000 * kMs;
-  w.observe(0, t0 + 2 * kMs, t0 + 2 * kMs, 0);    // CPU 0 on time
-  w.observe(1, t0 + 2 * kMs, t0 + 13 * kMs, 0);   // CPU 1 stood still for 11 ms
+  w.observe(0, t0 + 2 * kMs, t0 + 2 * kMs, 0);              // CPU 0 on time
+  w.observe(1, t0 + 2 * kMs, t0 + 13 * kMs, 0);             // CPU 1 stood still for 11 ms
   w.observe(StallWitness::kMaxCpus, t0, t0 + 50 * kMs, 0);  // no such witness: ignored
   recordMiss(stats[0], t0, 2 * kMs, 0);
   recordMiss(stats[1], t0, 2 * kMs, 1);

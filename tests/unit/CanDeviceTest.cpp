@@ -20,7 +20,8 @@ TEST(Cia402Drive, EnableSequenceFromSwitchOnDisabled) {
   d.setGoal(Cia402Drive::Goal::Enabled);
   EXPECT_EQ(d.controlword(ms(0)), cia402::kDisableVoltage) << "nothing is known about the drive yet";
   const State seq[] = {State::SwitchOnDisabled, State::ReadyToSwitchOn, State::SwitchedOn, State::OperationEnabled};
-  const std::uint16_t expected[] = {cia402::kShutdown, cia402::kSwitchOn, cia402::kEnableOperation, cia402::kEnableOperation};
+  const std::uint16_t expected[] = {cia402::kShutdown, cia402::kSwitchOn, cia402::kEnableOperation,
+                                    cia402::kEnableOperation};
   for (int i = 0; i < 4; ++i) {
     d.onStatusword(cia402::statuswordOf(seq[i]));
     EXPECT_EQ(d.controlword(ms(10 * i)), expected[i]) << cia402::toString(seq[i]);
@@ -83,7 +84,9 @@ TEST(DiffBase, OdometryStraightTurnAndCounterWrap) {
   const double perMetre = b.metresToCounts(1.0);
   // Start just below the wrap: 1 m straight ahead in 100 steps crosses INT32_MAX.
   const std::int64_t start = INT32_MAX - static_cast<std::int64_t>(perMetre / 2);
-  auto wrap = [](std::int64_t c) { return static_cast<std::int32_t>(static_cast<std::uint32_t>(static_cast<std::uint64_t>(c))); };
+  auto wrap = [](std::int64_t c) {
+    return static_cast<std::int32_t>(static_cast<std::uint32_t>(static_cast<std::uint64_t>(c)));
+  };
   b.updateOdometry(wrap(start), wrap(-start), 0.01);
   for (int i = 1; i <= 100; ++i) {
     const auto c = static_cast<std::int64_t>(std::llround(perMetre * i / 100));
@@ -94,7 +97,8 @@ TEST(DiffBase, OdometryStraightTurnAndCounterWrap) {
   EXPECT_NEAR(b.odometry().v, 1.0, 0.01);
   // A quarter turn in place: each wheel moves (pi/2) * 0.115 m, opposite ways.
   const auto arc = static_cast<std::int64_t>(std::llround(b.metresToCounts(M_PI / 2 * 0.115)));
-  const std::int64_t l = start + static_cast<std::int64_t>(std::llround(perMetre)), r = -start + static_cast<std::int64_t>(std::llround(perMetre));
+  const std::int64_t l = start + static_cast<std::int64_t>(std::llround(perMetre)),
+                     r = -start + static_cast<std::int64_t>(std::llround(perMetre));
   b.updateOdometry(wrap(l - arc), wrap(r + arc), 0.01);
   EXPECT_NEAR(b.odometry().yaw, M_PI / 2, 1e-3);
   EXPECT_NEAR(b.odometry().x, 1.0, 1e-3) << "no translation while turning in place";

@@ -142,7 +142,8 @@ TEST(Sdo, ExpeditedFramesByteForByte) {
   ASSERT_TRUE(abort);
   EXPECT_EQ(abort->value, static_cast<std::uint32_t>(SdoAbort::UnknownCommand));
   // An abort frame: 80 idx sub code.
-  const CanFrame ab = encodeResponse(1, {SdoResponse::Kind::Aborted, {0x6060, 0}, static_cast<std::uint32_t>(SdoAbort::ValueRange), 4});
+  const CanFrame ab =
+      encodeResponse(1, {SdoResponse::Kind::Aborted, {0x6060, 0}, static_cast<std::uint32_t>(SdoAbort::ValueRange), 4});
   EXPECT_EQ(ab.data[0], 0x80);
   EXPECT_EQ(getU32(&ab.data[4]), 0x06090030u);
   EXPECT_STREQ(describe(SdoAbort::ValueRange), "invalid value for parameter");
@@ -160,7 +161,8 @@ TEST(SdoClient, DoneAbortedTimedOutAndStrayAnswers) {
   EXPECT_EQ(c.response().value, 0x00020192u);
 
   ASSERT_TRUE(c.start({SdoRequest::Kind::Download, {0x6060, 0}, 9, 1}, ms(200)));
-  EXPECT_TRUE(c.onFrame(encodeResponse(1, {SdoResponse::Kind::Aborted, {0x6060, 0}, static_cast<std::uint32_t>(SdoAbort::ValueRange), 4})));
+  EXPECT_TRUE(c.onFrame(encodeResponse(
+      1, {SdoResponse::Kind::Aborted, {0x6060, 0}, static_cast<std::uint32_t>(SdoAbort::ValueRange), 4})));
   EXPECT_EQ(c.status(), SdoClient::Status::Aborted);
 
   ASSERT_TRUE(c.start({SdoRequest::Kind::Download, {0x1017, 0}, 100, 2}, ms(400)));

@@ -39,10 +39,10 @@ TEST(Cannelloni, EncodesTheWireFormatByteForByte) {
   const CanFrame frames[] = {frame(0x181, {0x27, 0x00, 0x10, 0x27, 0x00, 0x00}), frame(0x12345678 | kEffFlag, {})};
   std::array<std::uint8_t, 64> buf{};
   const std::size_t n = cannelloni::encode(frames, 7, buf);
-  const std::vector<std::uint8_t> expected = {
-      2, 0, 7, 0x00, 0x02,                                          // version, DATA, sequence, count
-      0x00, 0x00, 0x01, 0x81, 6, 0x27, 0x00, 0x10, 0x27, 0x00, 0x00,  // id big-endian, len, data
-      0x92, 0x34, 0x56, 0x78, 0};                                   // EFF flag kept in the id
+  const std::vector<std::uint8_t> expected = {2,    0,    7,    0x00, 0x02,  // version, DATA, sequence, count
+                                              0x00, 0x00, 0x01, 0x81, 6,    0x27,
+                                              0x00, 0x10, 0x27, 0x00, 0x00,  // id big-endian, len, data
+                                              0x92, 0x34, 0x56, 0x78, 0};    // EFF flag kept in the id
   ASSERT_EQ(n, expected.size());
   EXPECT_EQ(std::vector<std::uint8_t>(buf.begin(), buf.begin() + static_cast<std::ptrdiff_t>(n)), expected);
   cannelloni::DecodeResult r;
@@ -171,10 +171,11 @@ TEST(UdpTransport, MalformedDatagramsAndSequenceGapsAreCounted) {
   peer.sin_port = htons(p);
   ASSERT_EQ(::bind(raw, reinterpret_cast<sockaddr*>(&self), sizeof self), 0);
   auto sendRaw = [&](std::vector<std::uint8_t> d) {
-    ASSERT_EQ(::sendto(raw, d.data(), d.size(), 0, reinterpret_cast<sockaddr*>(&peer), sizeof peer), static_cast<ssize_t>(d.size()));
+    ASSERT_EQ(::sendto(raw, d.data(), d.size(), 0, reinterpret_cast<sockaddr*>(&peer), sizeof peer),
+              static_cast<ssize_t>(d.size()));
   };
-  sendRaw({9, 9, 9});                                       // garbage
-  sendRaw({2, 0, 10, 0, 1, 0, 0, 1, 0x81, 1, 0x55});        // sequence 10
+  sendRaw({9, 9, 9});                                             // garbage
+  sendRaw({2, 0, 10, 0, 1, 0, 0, 1, 0x81, 1, 0x55});              // sequence 10
   sendRaw({2, 0, 13, 0, 2, 0, 0, 1, 0x82, 0, 0, 0, 1, 0x83, 0});  // 13: two datagrams lost, two frames
   CanFrame got;
   std::vector<std::uint32_t> ids;

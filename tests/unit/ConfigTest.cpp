@@ -72,8 +72,9 @@ TEST(Config, ShippedSimulationFileIsValid) {
 }
 
 TEST(Config, UnknownSectionAndKeyAreNamedWithTheAlternatives) {
-  EXPECT_EQ(errorOf("rum: {duration_s: 1}\n"),
-            "test.yaml: unknown section 'rum'; expected one of: run, realtime, dds, can, slam, camera, clock, mission, demo");
+  EXPECT_EQ(
+      errorOf("rum: {duration_s: 1}\n"),
+      "test.yaml: unknown section 'rum'; expected one of: run, realtime, dds, can, slam, camera, clock, mission, demo");
   EXPECT_EQ(errorOf("realtime: {lock_memroy: true}\n"),
             "test.yaml: unknown key 'realtime.lock_memroy'; realtime accepts: lock_memory, "
             "prefault_heap_mib, sched_fifo, cpu_affinity, cpu_latency_qos");
@@ -91,7 +92,8 @@ TEST(Config, WrongTypesAreNamed) {
   EXPECT_EQ(errorOf("run: 5\n"),
             "test.yaml: run: expected a mapping of keys (duration_s, output_dir, finish_timeout_s), got \"5\"");
   EXPECT_EQ(errorOf("- a\n- b\n"),
-            "test.yaml: expected a mapping of sections (run, realtime, dds, can, slam, camera, clock, mission, demo), got a list");
+            "test.yaml: expected a mapping of sections (run, realtime, dds, can, slam, camera, clock, mission, demo), "
+            "got a list");
 }
 
 TEST(Config, OutOfRangeAndNonIntegerAreNamed) {
@@ -115,7 +117,8 @@ TEST(Config, CanEntriesAreChecked) {
   EXPECT_EQ(errorOf("can: {transport: ethercat}\n"),
             "test.yaml: can.transport: expected one of none, udp, socketcan, got \"ethercat\"");
   EXPECT_EQ(errorOf("can: {left_node: 128}\n"), "test.yaml: can.left_node: expected an integer in 1..127, got \"128\"");
-  EXPECT_EQ(errorOf("can: {udp_local_port: 0}\n"), "test.yaml: can.udp_local_port: expected an integer in 1..65535, got \"0\"");
+  EXPECT_EQ(errorOf("can: {udp_local_port: 0}\n"),
+            "test.yaml: can.udp_local_port: expected an integer in 1..65535, got \"0\"");
   const auto ok = parseConfig("can: {transport: udp, udp_remote_port: 21001}\n", "test.yaml");
   ASSERT_TRUE(std::holds_alternative<Options>(ok));
   EXPECT_EQ(std::get<Options>(ok).can.transport, "udp");
@@ -123,11 +126,16 @@ TEST(Config, CanEntriesAreChecked) {
 }
 
 TEST(Config, MissionAndClockEntriesAreChecked) {
-  EXPECT_EQ(errorOf("mission: {mode: explore}\n"), "test.yaml: mission.mode: expected one of none, route, got \"explore\"");
-  EXPECT_EQ(errorOf("clock: {source: gps}\n"), "test.yaml: clock.source: expected one of monotonic, rt_clock, got \"gps\"");
-  EXPECT_EQ(errorOf("mission: {max_linear: 3}\n"), "test.yaml: mission.max_linear: expected a number in 0.01..2 (m/s), got \"3\"");
-  const auto ok = parseConfig("run: {output_dir: /tmp/r}\nclock: {source: rt_clock}\n"
-                              "mission: {mode: route, route: r.yaml, start_yaw: 3.14159}\n", "test.yaml");
+  EXPECT_EQ(errorOf("mission: {mode: explore}\n"),
+            "test.yaml: mission.mode: expected one of none, route, got \"explore\"");
+  EXPECT_EQ(errorOf("clock: {source: gps}\n"),
+            "test.yaml: clock.source: expected one of monotonic, rt_clock, got \"gps\"");
+  EXPECT_EQ(errorOf("mission: {max_linear: 3}\n"),
+            "test.yaml: mission.max_linear: expected a number in 0.01..2 (m/s), got \"3\"");
+  const auto ok = parseConfig(
+      "run: {output_dir: /tmp/r}\nclock: {source: rt_clock}\n"
+      "mission: {mode: route, route: r.yaml, start_yaw: 3.14159}\n",
+      "test.yaml");
   ASSERT_TRUE(std::holds_alternative<Options>(ok));
   const Options& o = std::get<Options>(ok);
   EXPECT_EQ(o.run.outputDir, "/tmp/r");
@@ -148,8 +156,9 @@ TEST(Config, SlamEntriesAreChecked) {
 }
 
 TEST(Config, OrbSettingsAreOneNestedEntryEach) {
-  const Options o = optionsOf("slam:\n  orb: {features: 500, scale_factor: 1.5, levels: 6, fast_threshold: 12,"
-                              " fast_min_threshold: 5}\ncamera: {width: 320, height: 240, baseline: 0.1}\n");
+  const Options o = optionsOf(
+      "slam:\n  orb: {features: 500, scale_factor: 1.5, levels: 6, fast_threshold: 12,"
+      " fast_min_threshold: 5}\ncamera: {width: 320, height: 240, baseline: 0.1}\n");
   EXPECT_EQ(o.slam.orb.features, 500);
   EXPECT_FLOAT_EQ(o.slam.orb.scaleFactor, 1.5F);
   EXPECT_EQ(o.slam.orb.levels, 6);
@@ -160,9 +169,10 @@ TEST(Config, OrbSettingsAreOneNestedEntryEach) {
   EXPECT_DOUBLE_EQ(o.camera.baseline, 0.1);
   EXPECT_EQ(errorOf("slam: {orb: {features: 10}}\n"),
             "test.yaml: slam.orb.features: expected an integer in 50..20000 (keypoints per frame), got \"10\"");
-  EXPECT_EQ(errorOf("slam: {orb: {octaves: 3}}\n"),
-            "test.yaml: unknown key 'slam.orb.octaves'; slam.orb accepts: features, scale_factor, levels, fast_threshold,"
-            " fast_min_threshold");
+  EXPECT_EQ(
+      errorOf("slam: {orb: {octaves: 3}}\n"),
+      "test.yaml: unknown key 'slam.orb.octaves'; slam.orb accepts: features, scale_factor, levels, fast_threshold,"
+      " fast_min_threshold");
   EXPECT_EQ(errorOf("slam: {colour: 1}\n"),
             "test.yaml: unknown key 'slam.colour'; slam accepts: enabled, orb, vocabulary, wheel_odometry");
   EXPECT_EQ(errorOf("slam: {orb: {fast_threshold: 5, fast_min_threshold: 9}}\n"),

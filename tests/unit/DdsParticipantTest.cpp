@@ -29,9 +29,12 @@ TEST(DdsParticipant, RejectsAnOutOfRangeDomain) {
 }
 
 TEST(DdsParticipant, BadDeploymentXmlIsReportedWithCyclonesText) {
-  const auto r = Participant::create({199, "<CycloneDDS><Domain><General><NoSuchElement>1</NoSuchElement></General></Domain></CycloneDDS>"});
+  const auto r = Participant::create(
+      {199, "<CycloneDDS><Domain><General><NoSuchElement>1</NoSuchElement></General></Domain></CycloneDDS>"});
   ASSERT_TRUE(std::holds_alternative<Status>(r));
-  EXPECT_EQ(std::get<Status>(r).message().rfind("create DDS domain 199 (check the deployment XML and CYCLONEDDS_URI): ", 0), 0u)
+  EXPECT_EQ(
+      std::get<Status>(r).message().rfind("create DDS domain 199 (check the deployment XML and CYCLONEDDS_URI): ", 0),
+      0u)
       << std::get<Status>(r).message();
 }
 
@@ -63,9 +66,10 @@ TEST(DdsQos, ProfilesByNameCarryTheirPolicies) {
     int32_t depth;
     dds_durability_kind_t durability;
   };
-  for (const Expected& e : {Expected{QosProfile::Sensor, DDS_RELIABILITY_BEST_EFFORT, 1, DDS_DURABILITY_VOLATILE},
-                            Expected{QosProfile::Reliable, DDS_RELIABILITY_RELIABLE, 10, DDS_DURABILITY_VOLATILE},
-                            Expected{QosProfile::Latched, DDS_RELIABILITY_RELIABLE, 1, DDS_DURABILITY_TRANSIENT_LOCAL}}) {
+  for (const Expected& e :
+       {Expected{QosProfile::Sensor, DDS_RELIABILITY_BEST_EFFORT, 1, DDS_DURABILITY_VOLATILE},
+        Expected{QosProfile::Reliable, DDS_RELIABILITY_RELIABLE, 10, DDS_DURABILITY_VOLATILE},
+        Expected{QosProfile::Latched, DDS_RELIABILITY_RELIABLE, 1, DDS_DURABILITY_TRANSIENT_LOCAL}}) {
     const Qos q(e.profile);
     dds_reliability_kind_t rel{};
     dds_history_kind_t hist{};

@@ -38,7 +38,8 @@ double bruteForceTrees(int n, const std::vector<WeightedEdge>& edges) {
     bool tree = true;
     for (int e = 0; e < m && tree; ++e) {
       if ((mask & (1U << e)) == 0) continue;
-      const int a = find(parent, edges[static_cast<std::size_t>(e)].a), b = find(parent, edges[static_cast<std::size_t>(e)].b);
+      const int a = find(parent, edges[static_cast<std::size_t>(e)].a),
+                b = find(parent, edges[static_cast<std::size_t>(e)].b);
       tree = a != b;
       parent[static_cast<std::size_t>(a)] = b;
       product *= edges[static_cast<std::size_t>(e)].w;
@@ -132,7 +133,7 @@ TEST(BaseGraph, CandidateBranchesEqualAFullFactorisation) {
   std::vector<WeightedEdge> base;
   for (int v = 1; v < n; ++v) base.push_back({v - 1, v, static_cast<double>(1 + v % 7)});  // a trajectory: a chain
   std::uniform_int_distribution<int> old(0, n - 1);
-  for (int loop = 0; loop < 20; ++loop) base.push_back({old(rng), old(rng) , 0.5});
+  for (int loop = 0; loop < 20; ++loop) base.push_back({old(rng), old(rng), 0.5});
   base.erase(std::remove_if(base.begin(), base.end(), [](const WeightedEdge& e) { return e.a == e.b; }), base.end());
   BaseGraph g;
   ASSERT_TRUE(g.factorize(n, base));
@@ -140,14 +141,15 @@ TEST(BaseGraph, CandidateBranchesEqualAFullFactorisation) {
   std::uniform_real_distribution<double> w(0.1, 10);
   for (int trial = 0; trial < 60; ++trial) {
     const int k = 1 + trial % 8;
-    std::vector<WeightedEdge> branch{{n - 1 - trial % 3, n, w(rng)}};  // attached near the end
+    std::vector<WeightedEdge> branch{{n - 1 - trial % 3, n, w(rng)}};          // attached near the end
     for (int i = 1; i < k; ++i) branch.push_back({n + i - 1, n + i, w(rng)});  // odometry along the branch
     const int loops = trial % 4;  // loop closures into old vertices, vertex 0 among them sometimes
     for (int l = 0; l < loops; ++l) branch.push_back({n + l % k, trial % 5 == 0 ? 0 : old(rng), w(rng)});
     std::vector<WeightedEdge> all = base;
     all.insert(all.end(), branch.begin(), branch.end());
     const double full = logSpanningTrees(n + k, all);
-    EXPECT_NEAR(g.logTreesWith(k, branch), full, 1e-9 * std::fabs(full)) << "trial " << trial << ": " << k << " new, " << loops << " loops";
+    EXPECT_NEAR(g.logTreesWith(k, branch), full, 1e-9 * std::fabs(full))
+        << "trial " << trial << ": " << k << " new, " << loops << " loops";
   }
   const std::vector<WeightedEdge> dangling{{n - 1, n, 1}};  // vertex n + 1 has no edge
   EXPECT_EQ(g.logTreesWith(2, dangling), -std::numeric_limits<double>::infinity());

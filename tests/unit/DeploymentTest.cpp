@@ -82,8 +82,9 @@ TEST(Deployment, OrbSettingsReachEveryUserFromOneConfigEntry) {
   ASSERT_EQ(orb.scales().size(), 4u);
   EXPECT_FLOAT_EQ(orb.scales()[1], 1.5F);
   const std::vector<float> expected = {1.0F, 1.0F / 2.25F, 1.0F / (2.25F * 2.25F), 1.0F / (2.25F * 2.25F * 2.25F)};
-  for (const std::vector<float>* users : {&orb.invSigma2(), &d.localMapping().pyramid().invSigma2, &d.loopClosing().invSigma2(),
-                                          &d.graph().invSigma2(), &d.tracking().tracker().invSigma2()}) {
+  for (const std::vector<float>* users :
+       {&orb.invSigma2(), &d.localMapping().pyramid().invSigma2, &d.loopClosing().invSigma2(), &d.graph().invSigma2(),
+        &d.tracking().tracker().invSigma2()}) {
     ASSERT_EQ(users->size(), expected.size());
     for (std::size_t l = 0; l < expected.size(); ++l) EXPECT_FLOAT_EQ((*users)[l], expected[l]) << "level " << l;
   }
@@ -102,7 +103,7 @@ TEST(Deployment, AMissionRouteThatCannotBeReadStopsTheStartUp) {
 
 TEST(Deployment, BasePoseFollowsTheCameraMount) {
   const CameraMount mount;
-  const mapping::Pose2 start{1.0, 2.0, M_PI / 2};  // facing +y
+  const mapping::Pose2 start{1.0, 2.0, M_PI / 2};                    // facing +y
   mapping::Pose2 b = basePose(slam::SE3::Identity(), mount, start);  // the first camera frame: the start
   EXPECT_NEAR(b.x, 1.0, 1e-12);
   EXPECT_NEAR(b.y, 2.0, 1e-12);
@@ -120,7 +121,8 @@ TEST(Deployment, BasePoseFollowsTheCameraMount) {
   // at (1, 3.2), 0.21 m up, looking along map -x.
   const slam::SE3 Tmc = mapFromSlam(mount, start) * Twc;
   EXPECT_TRUE(Tmc.translation().isApprox(Eigen::Vector3d(1.0, 3.2, 0.21), 1e-9)) << Tmc.translation().transpose();
-  EXPECT_TRUE((Tmc.linear() * Eigen::Vector3d::UnitZ()).isApprox(-Eigen::Vector3d::UnitX(), 1e-9)) << "the optical axis";
+  EXPECT_TRUE((Tmc.linear() * Eigen::Vector3d::UnitZ()).isApprox(-Eigen::Vector3d::UnitX(), 1e-9))
+      << "the optical axis";
 }
 
 TEST(Deployment, PayloadsAreVerified) {

@@ -104,7 +104,8 @@ TEST(G2o, InformationIsTranslationFirstInTheFile) {
   writeG2o(out, h);
   std::istringstream lines(out.str());
   std::string line;
-  while (std::getline(lines, line) && line.rfind("EDGE_SE3:QUAT", 0) != 0) {}
+  while (std::getline(lines, line) && line.rfind("EDGE_SE3:QUAT", 0) != 0) {
+  }
   const std::vector<std::string> f = fieldsOf(line);
   ASSERT_EQ(f.size(), 31u) << line;
   const std::vector<std::string> info(f.begin() + 10, f.end());
@@ -143,7 +144,8 @@ TEST(G2o, EdgesCarryTheRelativePoseAndTheVertexIds) {
 }
 
 TEST(G2o, CommentsBlankLinesCrlfAndForwardReferencesRead) {
-  const std::string text = "# a pose graph\r\n\r\nEDGE_SE3:QUAT 4 2 " + kIdentity + " " + kUnitUpper + "  # before its vertices\r\n" +
+  const std::string text = "# a pose graph\r\n\r\nEDGE_SE3:QUAT 4 2 " + kIdentity + " " + kUnitUpper +
+                           "  # before its vertices\r\n" +
                            "VERTEX_SE3:QUAT 2 1 2 3 0 0 0 1.0005\r\n   \t\nVERTEX_SE3:QUAT 4 " + kIdentity + "\r\n";
   const auto g = read(text);
   ASSERT_TRUE(std::holds_alternative<PoseGraph>(g)) << std::get<std::string>(g);
@@ -166,15 +168,18 @@ TEST(G2o, MalformedRecordsAreNamedWithTheirLine) {
   const std::string edge = "EDGE_SE3:QUAT 1 2 " + kIdentity + " ";
   const std::vector<std::pair<std::string, std::string>> cases = {
       {v1 + v2 + "FIX 1\n", "test.g2o:4: unsupported record 'FIX' (expected VERTEX_SE3:QUAT or EDGE_SE3:QUAT)"},
-      {v1 + "VERTEX_SE2 2 0 0 0\n", "test.g2o:2: unsupported record 'VERTEX_SE2' (expected VERTEX_SE3:QUAT or EDGE_SE3:QUAT)"},
+      {v1 + "VERTEX_SE2 2 0 0 0\n",
+       "test.g2o:2: unsupported record 'VERTEX_SE2' (expected VERTEX_SE3:QUAT or EDGE_SE3:QUAT)"},
       {v1 + "VERTEX_SE3:QUAT 2 0 0 0 0 0 0\n",
        "test.g2o:2: VERTEX_SE3:QUAT with 7 values (expected VERTEX_SE3:QUAT id x y z qx qy qz qw)"},
       {v1 + v2 + edge + "1 0 0\n",
        "test.g2o:4: EDGE_SE3:QUAT with 12 values (expected EDGE_SE3:QUAT from to x y z qx qy qz qw and the 21"},
       {v1 + v2 + edge + kUnitUpper + " 1\n", "test.g2o:4: EDGE_SE3:QUAT with 31 values"},
-      {v1 + "VERTEX_SE3:QUAT 2 0 zero 0 0 0 0 1\n", "test.g2o:2: field 4 is not a number: 'zero' (expected a decimal number)"},
+      {v1 + "VERTEX_SE3:QUAT 2 0 zero 0 0 0 0 1\n",
+       "test.g2o:2: field 4 is not a number: 'zero' (expected a decimal number)"},
       {v1 + "VERTEX_SE3:QUAT 2 0 1.5.0 0 0 0 0 1\n", "test.g2o:2: field 4 is not a number: '1.5.0'"},
-      {v1 + "VERTEX_SE3:QUAT 2 0 0 nan 0 0 0 1\n", "test.g2o:2: field 5 is not finite: 'nan' (expected a finite number)"},
+      {v1 + "VERTEX_SE3:QUAT 2 0 0 nan 0 0 0 1\n",
+       "test.g2o:2: field 5 is not finite: 'nan' (expected a finite number)"},
       {v1 + v2 + edge + "1 0 0 0 0 0 1 0 0 0 0 1 0 0 0 1 0 0 1 0 inf\n", "test.g2o:4: field 31 is not finite: 'inf'"},
       {v1 + v2 + edge + "1 0 0 0 0 0 1 0 0 0 0 1 0 0 0 1 0 0 1 0 x\n", "test.g2o:4: field 31 is not a number: 'x'"},
       {v1 + "VERTEX_SE3:QUAT two " + kIdentity + "\n",
@@ -199,8 +204,8 @@ TEST(G2o, MalformedRecordsAreNamedWithTheirLine) {
 }
 
 TEST(G2o, AnInformationThatIsNotPositiveDefiniteWeighsNothing) {
-  const auto g = read("VERTEX_SE3:QUAT 1 " + kIdentity + "\nVERTEX_SE3:QUAT 2 " + kIdentity + "\nEDGE_SE3:QUAT 1 2 " + kIdentity +
-                      " 1 0 0 0 0 0 1 0 0 0 0 1 0 0 0 0 0 0 1 0 1\n");
+  const auto g = read("VERTEX_SE3:QUAT 1 " + kIdentity + "\nVERTEX_SE3:QUAT 2 " + kIdentity + "\nEDGE_SE3:QUAT 1 2 " +
+                      kIdentity + " 1 0 0 0 0 0 1 0 0 0 0 1 0 0 0 0 0 0 1 0 1\n");
   ASSERT_TRUE(std::holds_alternative<PoseGraph>(g)) << std::get<std::string>(g);
   EXPECT_EQ(std::get<PoseGraph>(g).edges.at(0).weight, 0.0);
 }

@@ -29,7 +29,8 @@ std::string errorOf(const std::variant<std::vector<Waypoint>, std::string>& r) {
 TEST(RouteFile, LoadsTheShippedRoutes) {
   const std::string house = dataDir() + "/worlds/small-house/routes/route.yaml";
   const std::string bookstore = dataDir() + "/worlds/bookstore/routes/route.yaml";
-  if (!std::filesystem::exists(house) || !std::filesystem::exists(bookstore)) GTEST_SKIP() << "no route files at " << house;
+  if (!std::filesystem::exists(house) || !std::filesystem::exists(bookstore))
+    GTEST_SKIP() << "no route files at " << house;
   const auto h = loadRoute(house);
   ASSERT_TRUE(std::holds_alternative<std::vector<Waypoint>>(h)) << errorOf(h);
   const auto& hp = std::get<std::vector<Waypoint>>(h);
@@ -43,7 +44,8 @@ TEST(RouteFile, LoadsTheShippedRoutes) {
 
 class RouteFiles : public ::testing::Test {
  protected:
-  std::filesystem::path dir = std::filesystem::temp_directory_path() / ("explorb-nav-routes-" + std::to_string(::getpid()));
+  std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / ("explorb-nav-routes-" + std::to_string(::getpid()));
   void SetUp() override { std::filesystem::create_directories(dir); }
   void TearDown() override { std::filesystem::remove_all(dir); }
   std::string write(const std::string& name, const std::string& text) {
@@ -53,9 +55,10 @@ class RouteFiles : public ::testing::Test {
 };
 
 TEST_F(RouteFiles, TextAndBlockYamlParse) {
-  const auto yaml = loadRoute(write("route.yaml", "mode: inorder\nposes:\n  - pose:\n      position:\n        x: 1.5\n"
-                                                  "        y: -2.0\n        z: 0.0\n  - pose:\n      position:\n"
-                                                  "        x: 3.0\n        y: 0.25\n        z: 0.0\n"));
+  const auto yaml = loadRoute(write("route.yaml",
+                                    "mode: inorder\nposes:\n  - pose:\n      position:\n        x: 1.5\n"
+                                    "        y: -2.0\n        z: 0.0\n  - pose:\n      position:\n"
+                                    "        x: 3.0\n        y: 0.25\n        z: 0.0\n"));
   ASSERT_TRUE(std::holds_alternative<std::vector<Waypoint>>(yaml)) << errorOf(yaml);
   ASSERT_EQ(std::get<std::vector<Waypoint>>(yaml).size(), 2u);
   EXPECT_EQ(std::get<std::vector<Waypoint>>(yaml)[1].y, 0.25);
@@ -66,10 +69,12 @@ TEST_F(RouteFiles, TextAndBlockYamlParse) {
 }
 
 TEST_F(RouteFiles, MalformedFilesNameTheFileTheLineAndWhatWasExpected) {
-  EXPECT_NE(errorOf(loadRoute(write("bad.txt", "1 2\n3 four\n"))).find("bad.txt:2: expected \"x y\""), std::string::npos);
+  EXPECT_NE(errorOf(loadRoute(write("bad.txt", "1 2\n3 four\n"))).find("bad.txt:2: expected \"x y\""),
+            std::string::npos);
   EXPECT_NE(errorOf(loadRoute(write("extra.txt", "1 2 3\n"))).find("extra.txt:1: expected"), std::string::npos);
   EXPECT_NE(errorOf(loadRoute(write("empty.txt", "# nothing\n"))).find("empty.txt: no waypoints"), std::string::npos);
-  EXPECT_NE(errorOf(loadRoute(write("nopos.yaml", "poses:\n  - pose: {}\n"))).find("nopos.yaml: poses[0] has no pose.position"),
+  EXPECT_NE(errorOf(loadRoute(write("nopos.yaml", "poses:\n  - pose: {}\n")))
+                .find("nopos.yaml: poses[0] has no pose.position"),
             std::string::npos);
   EXPECT_NE(errorOf(loadRoute(write("noposes.yaml", "mode: x\n"))).find("noposes.yaml: expected a 'poses' list"),
             std::string::npos);

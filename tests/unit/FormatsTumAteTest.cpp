@@ -56,7 +56,8 @@ TEST_F(TempDir, ListsPairByNearestStampAndBadLinesAreNamed) {
   write("associations.txt", "1.0 rgb/a.png 1.01\n");
   auto bad = tum::loadDataset(dir.string());
   ASSERT_TRUE(std::holds_alternative<std::string>(bad));
-  EXPECT_NE(std::get<std::string>(bad).find("associations.txt:1: expected \"rgb_timestamp rgb_file depth_timestamp depth_file\""),
+  EXPECT_NE(std::get<std::string>(bad).find(
+                "associations.txt:1: expected \"rgb_timestamp rgb_file depth_timestamp depth_file\""),
             std::string::npos)
       << std::get<std::string>(bad);
   auto missing = tum::loadDataset((dir / "nope").string());
@@ -88,7 +89,8 @@ TEST_F(TempDir, TrajectoriesRoundTrip) {
   EXPECT_NEAR(Eigen::AngleAxisd(b[7].pose.linear().transpose() * poses[7].pose.linear()).angle(), 0, 1e-6);
   write("bad.tum", "1 2 3\n");
   auto bad = tum::readTrajectory((dir / "bad.tum").string());
-  EXPECT_NE(std::get<std::string>(bad).find("bad.tum:1: expected \"timestamp tx ty tz qx qy qz qw\""), std::string::npos);
+  EXPECT_NE(std::get<std::string>(bad).find("bad.tum:1: expected \"timestamp tx ty tz qx qy qz qw\""),
+            std::string::npos);
 }
 
 TEST(Ate, RigidlyMovedCopyHasZeroErrorAndTheAlignmentUndoesTheMotion) {

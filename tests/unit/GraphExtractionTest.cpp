@@ -29,13 +29,15 @@ SE3 cameraAt(double x) {  // looking along world +z, moved along x
 
 // Keyframes at `xs`; point p (at depth `depth`, spread over the view) is seen by every keyframe
 // whose bit is set in seenBy[p]; observations exact, with depth, at octave p % 3.
-slam::MapSnapshot makeMap(const std::vector<double>& xs, const std::vector<unsigned>& seenBy, double depth, unsigned seed = 1) {
+slam::MapSnapshot makeMap(const std::vector<double>& xs, const std::vector<unsigned>& seenBy, double depth,
+                          unsigned seed = 1) {
   slam::MapSnapshot s;
   slam::RgbdCamera cam;
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> spread(-0.8, 0.8);
   std::vector<Vec3> X;
-  for (std::size_t p = 0; p < seenBy.size(); ++p) X.emplace_back(spread(rng) * depth * 0.5, spread(rng) * depth * 0.4, depth * (1 + 0.2 * spread(rng)));
+  for (std::size_t p = 0; p < seenBy.size(); ++p)
+    X.emplace_back(spread(rng) * depth * 0.5, spread(rng) * depth * 0.4, depth * (1 + 0.2 * spread(rng)));
   s.points.resize(X.size());
   std::vector<std::vector<slam::MapSnapshot::Observation>> observations(X.size());
   for (std::size_t k = 0; k < xs.size(); ++k) {
@@ -49,7 +51,8 @@ slam::MapSnapshot makeMap(const std::vector<double>& xs, const std::vector<unsig
       if ((seenBy[p] & (1U << k)) == 0) continue;
       const Vec3 Xc = kf.Tcw * X[p];
       const Vec3 uvr = cam.project(Xc);
-      f->keypoints.emplace_back(static_cast<float>(uvr.x()), static_cast<float>(uvr.y()), 31.0F, -1.0F, 0.0F, static_cast<int>(p % 3));
+      f->keypoints.emplace_back(static_cast<float>(uvr.x()), static_cast<float>(uvr.y()), 31.0F, -1.0F, 0.0F,
+                                static_cast<int>(p % 3));
       f->depth.push_back(static_cast<float>(Xc.z()));
       observations[p].emplace_back(kf.id, static_cast<int>(f->keypoints.size()) - 1);
       kf.points.push_back(static_cast<int>(p));
@@ -130,7 +133,8 @@ TEST(PoseGraphExtraction, EdgesExactlyWhereTheThresholdSays) {
 }
 
 double pairWeight(int shared, double depth) {
-  const slam::MapSnapshot s = makeMap({0, 0.25}, std::vector<unsigned>(static_cast<std::size_t>(shared), 0b11U), depth, 7);
+  const slam::MapSnapshot s =
+      makeMap({0, 0.25}, std::vector<unsigned>(static_cast<std::size_t>(shared), 0b11U), depth, 7);
   const PoseGraph g = extractPoseGraph(s, slam::RgbdCamera{}, kInvSigma2);
   return g.edges.size() == 1 ? g.edges[0].weight : -1;
 }
@@ -143,8 +147,8 @@ TEST(PoseGraphExtraction, WeightsGrowWithSharedPointsAndShrinkWithDistance) {
   const double near = pairWeight(120, 1.5), mid = pairWeight(120, 3.0), far = pairWeight(120, 4.5);
   EXPECT_GT(near, mid);
   EXPECT_GT(mid, far);
-  std::printf("[ edge weights ] 60/120/240 points at 2 m: %.3g %.3g %.3g; 120 points at 1.5/3/4.5 m: %.3g %.3g %.3g\n", w60, w120,
-              w240, near, mid, far);
+  std::printf("[ edge weights ] 60/120/240 points at 2 m: %.3g %.3g %.3g; 120 points at 1.5/3/4.5 m: %.3g %.3g %.3g\n",
+              w60, w120, w240, near, mid, far);
 }
 
 TEST(PoseGraphExtraction, AdjointMatchesConjugation) {
@@ -157,7 +161,6 @@ TEST(PoseGraphExtraction, AdjointMatchesConjugation) {
   EXPECT_LT((lhs.matrix() - rhs.matrix()).norm(), 1e-12);
 }
 
-
 TEST(PoseGraphExtraction, ANumericallySingularInformationWeighsNothing) {
   // An edge whose coupling had a negative eigenvalue: clipped to zero, the information comes back
   // with +-1e-16 of its norm there, and gamma must not depend on which.
@@ -168,7 +171,8 @@ TEST(PoseGraphExtraction, ANumericallySingularInformationWeighsNothing) {
   lambda(5) = 1e-6;  // 1e-12 of the largest: still rounding
   EXPECT_EQ(dOptimality(V * lambda.asDiagonal() * V.transpose()), 0);
   lambda(5) = 1;  // 1e-6 of the largest: information
-  EXPECT_NEAR(dOptimality(V * lambda.asDiagonal() * V.transpose()), std::pow(1e6 * 5e5 * 2e5 * 1e5 * 3e4, 1.0 / 6), 1e-6);
+  EXPECT_NEAR(dOptimality(V * lambda.asDiagonal() * V.transpose()), std::pow(1e6 * 5e5 * 2e5 * 1e5 * 3e4, 1.0 / 6),
+              1e-6);
 }
 
 // --- The incremental extractor against the full rebuild.
@@ -191,7 +195,8 @@ slam::MapSnapshot world() {
 // Keyframe `id` gone (culled, or not made yet): out of the keyframes and every point's observations.
 std::vector<std::vector<slam::MapSnapshot::Observation>> perPoint(const slam::MapSnapshot& s) {
   std::vector<std::vector<slam::MapSnapshot::Observation>> out;
-  for (const slam::MapSnapshot::PointView& p : s.points) out.emplace_back(s.observationsOf(p).begin(), s.observationsOf(p).end());
+  for (const slam::MapSnapshot::PointView& p : s.points)
+    out.emplace_back(s.observationsOf(p).begin(), s.observationsOf(p).end());
   return out;
 }
 
@@ -246,7 +251,8 @@ void expectSameAsFull(const IncrementalExtractor& x, const PoseGraph& incrementa
   const ReducedCameraHessian h = reducedCameraHessian(s, slam::RgbdCamera{}, kInvSigma2);
   for (const auto& [key, block] : h.offDiagonal) {
     int shared = -1;
-    const int a = s.keyframes[static_cast<std::size_t>(key.first)].id, b = s.keyframes[static_cast<std::size_t>(key.second)].id;
+    const int a = s.keyframes[static_cast<std::size_t>(key.first)].id,
+              b = s.keyframes[static_cast<std::size_t>(key.second)].id;
     const Mat6* mine = x.block(a, b, &shared);
     ASSERT_NE(mine, nullptr) << key.first << "-" << key.second;
     EXPECT_EQ(shared, h.shared.at(key));
@@ -286,7 +292,8 @@ TEST(IncrementalExtraction, EqualsTheFullRebuildThroughMovesNewAndCulledKeyframe
 
   // (c) Keyframe 120 with its new points (and new observations of old points).
   slam::MapSnapshot w = world();
-  for (std::size_t k = 0; k + 1 < w.keyframes.size(); ++k) w.keyframes[k] = s.keyframes[k];  // (b)'s poses, the same features
+  for (std::size_t k = 0; k + 1 < w.keyframes.size(); ++k)
+    w.keyframes[k] = s.keyframes[k];  // (b)'s poses, the same features
   for (std::size_t p = 0; p < s.points.size(); ++p) w.points[p].Xw = s.points[p].Xw;
   s = w;
   g = x.extract(std::make_shared<const slam::MapSnapshot>(s));

@@ -34,8 +34,7 @@ Bytes readFile(const std::string& path) {
 
 void writeFile(const std::string& path, const Bytes& bytes) {
   std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  out.write(reinterpret_cast<const char*>(bytes.data()),
-            static_cast<std::streamsize>(bytes.size()));
+  out.write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
 }
 
 uint64_t rd(const Bytes& b, size_t at, int size) {  // little-endian read for the checks below
@@ -56,35 +55,30 @@ struct Builder {
     return *this;
   }
   Builder& raw(const Bytes& x) { return b.insert(b.end(), x.begin(), x.end()), *this; }
-  Builder& str(const std::string& s) {
-    return u32(static_cast<uint32_t>(s.size())).raw(Bytes(s.begin(), s.end()));
-  }
-  Builder& record(uint8_t opcode, const Builder& content) {
-    return u8(opcode).u64(content.b.size()).raw(content.b);
-  }
+  Builder& str(const std::string& s) { return u32(static_cast<uint32_t>(s.size())).raw(Bytes(s.begin(), s.end())); }
+  Builder& record(uint8_t opcode, const Builder& content) { return u8(opcode).u64(content.b.size()).raw(content.b); }
 };
 Builder magic() { return Builder{}.raw(Bytes(mcap::kMagic.begin(), mcap::kMagic.end())); }
 Builder header(const std::string& profile, const std::string& library) {
   return Builder{}.record(0x01, Builder{}.str(profile).str(library));
 }
-Builder schemaRec(uint16_t id, const std::string& name, const std::string& enc,
-                  const std::string& data) {
+Builder schemaRec(uint16_t id, const std::string& name, const std::string& enc, const std::string& data) {
   return Builder{}.record(0x03, Builder{}.u16(id).str(name).str(enc).str(data));
 }
 Builder channelRec(uint16_t id, uint16_t schema, const std::string& topic, const std::string& enc,
                    const std::string& key, const std::string& value) {
   Builder map = Builder{}.str(key).str(value);
   const auto mapSize = static_cast<uint32_t>(map.b.size());
-  return Builder{}.record(
-    0x04, Builder{}.u16(id).u16(schema).str(topic).str(enc).u32(mapSize).raw(map.b));
+  return Builder{}.record(0x04, Builder{}.u16(id).u16(schema).str(topic).str(enc).u32(mapSize).raw(map.b));
 }
 Builder messageRec(uint16_t ch, uint32_t seq, uint64_t logT, uint64_t pubT, const Bytes& data) {
   return Builder{}.record(0x05, Builder{}.u16(ch).u32(seq).u64(logT).u64(pubT).raw(data));
 }
 Builder chunkRec(uint64_t start, uint64_t end, const Bytes& records, const std::string& compression,
                  uint64_t uncompressedSize, uint32_t crc) {
-  return Builder{}.record(0x06, Builder{}.u64(start).u64(end).u64(uncompressedSize).u32(crc)
-                                  .str(compression).u64(records.size()).raw(records));
+  return Builder{}.record(
+      0x06,
+      Builder{}.u64(start).u64(end).u64(uncompressedSize).u32(crc).str(compression).u64(records.size()).raw(records));
 }
 Builder dataEnd(uint32_t crc) { return Builder{}.record(0x0F, Builder{}.u32(crc)); }
 Builder footer(uint64_t summaryStart, uint64_t summaryOffsetStart, uint32_t crc) {
@@ -108,10 +102,10 @@ struct Sent {
 
 const std::string kStringMsg = "string data\n";
 const std::string kImageMsg =
-  "std_msgs/Header header\nuint32 height\nuint32 width\nstring encoding\nuint8 is_bigendian\n"
-  "uint32 step\nuint8[] data\n"
-  "================================================================================\n"
-  "MSG: std_msgs/Header\nbuiltin_interfaces/Time stamp\nstring frame_id\n";
+    "std_msgs/Header header\nuint32 height\nuint32 width\nstring encoding\nuint8 is_bigendian\n"
+    "uint32 step\nuint8[] data\n"
+    "================================================================================\n"
+    "MSG: std_msgs/Header\nbuiltin_interfaces/Time stamp\nstring frame_id\n";
 const std::string kQos = "- history: 3\n  depth: 0\n  reliability: 1\n  durability: 2\n";
 
 // Four channels (one silent, one without schema), messages of 0 B to 3 MiB, log times interleaved.
@@ -145,9 +139,8 @@ std::vector<Sent> writeSample(const std::string& path) {
 class McapTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("explorb_mcap_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    dir_ = fs::temp_directory_path() / ("explorb_mcap_" + std::to_string(::getpid()) + "_" +
+                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
     fs::remove_all(dir_);
     fs::create_directories(dir_);
   }
@@ -247,8 +240,8 @@ TEST_F(McapTest, MagicAndSummaryAreConsistent) {
   EXPECT_EQ(st.channelMessageCounts, perChannel);
   EXPECT_EQ(st.schemaCount, 2);
   EXPECT_EQ(st.channelCount, 4U);
-  const auto [first, last] = std::minmax_element(
-    sent.begin(), sent.end(), [](const Sent& x, const Sent& y) { return x.logTime < y.logTime; });
+  const auto [first, last] =
+      std::minmax_element(sent.begin(), sent.end(), [](const Sent& x, const Sent& y) { return x.logTime < y.logTime; });
   EXPECT_EQ(st.messageStartTimeNs, first->logTime);
   EXPECT_EQ(st.messageEndTimeNs, last->logTime);
   EXPECT_GE(st.chunkCount, 5U) << "the > 1 MiB messages must split the chunks";
@@ -369,8 +362,8 @@ TEST_F(McapTest, WriterApiErrors) {
 Bytes writeTiny(const std::string& path) {
   McapWriter w;
   EXPECT_EQ(w.open(path), "");
-  const uint16_t ch = w.addChannel(w.addSchema("std_msgs/msg/String", "ros2msg", kStringMsg),
-                                   "/chatter", "cdr", {{"k", "v"}});
+  const uint16_t ch =
+      w.addChannel(w.addSchema("std_msgs/msg/String", "ros2msg", kStringMsg), "/chatter", "cdr", {{"k", "v"}});
   const Bytes hi{0x00, 0x01, 0x00, 0x00, 0x03, 0x00, 0x00, 0x00, 'h', 'i', 0x00, 0x00};
   EXPECT_EQ(w.write(ch, 7, 1000, 999, hi.data(), hi.size()), "");
   EXPECT_EQ(w.close(), "");
@@ -382,7 +375,7 @@ TEST_F(McapTest, GoldenByteLayoutOfATinyFile) {
   const Bytes hi{0x00, 0x01, 0x00, 0x00, 0x03, 0x00, 0x00, 0x00, 'h', 'i', 0x00, 0x00};
   const Builder schema = schemaRec(1, "std_msgs/msg/String", "ros2msg", kStringMsg);  // 61 B
   const Builder channel = channelRec(1, 1, "/chatter", "cdr", "k", "v");              // 46 B
-  const Builder message = messageRec(1, 7, 1000, 999, hi);  // at 107 in the chunk's records
+  const Builder message = messageRec(1, 7, 1000, 999, hi);                            // at 107 in the chunk's records
   const Bytes records = Builder{}.raw(schema.b).raw(channel.b).raw(message.b).b;
   const uint32_t recordsCrc = mcap::crc32(records.data(), records.size());
   Builder e = magic().raw(header("ros2", "explorb-gs").b);  // Chunk at 39
@@ -391,10 +384,10 @@ TEST_F(McapTest, GoldenByteLayoutOfATinyFile) {
   e.raw(dataEnd(mcap::crc32(e.b.data(), e.b.size())).b);        // DataEnd at 269
   const uint64_t summaryStart = e.b.size();                     // 282
   e.raw(schema.b).raw(channel.b);
-  e.record(0x0B, Builder{}.u64(1).u16(1).u32(1).u32(0).u32(0).u32(1).u64(1000).u64(1000)
-                   .u32(10).u16(1).u64(1));  // Statistics at 389
-  e.record(0x08, Builder{}.u64(1000).u64(1000).u64(39).u64(199).u32(10).u16(1).u64(238).u64(31)
-                   .str("").u64(150).u64(150));  // ChunkIndex at 454
+  e.record(0x0B, Builder{}.u64(1).u16(1).u32(1).u32(0).u32(0).u32(1).u64(1000).u64(1000).u32(10).u16(1).u64(
+                     1));  // Statistics at 389
+  e.record(0x08, Builder{}.u64(1000).u64(1000).u64(39).u64(199).u32(10).u16(1).u64(238).u64(31).str("").u64(150).u64(
+                     150));                        // ChunkIndex at 454
   const uint64_t summaryOffsetStart = e.b.size();  // 537
   e.record(0x0E, Builder{}.u8(0x03).u64(282).u64(61));
   e.record(0x0E, Builder{}.u8(0x04).u64(343).u64(46));
@@ -407,12 +400,11 @@ TEST_F(McapTest, GoldenByteLayoutOfATinyFile) {
   ASSERT_EQ(e.b.size(), 678U);
   ASSERT_EQ(actual.size(), e.b.size());
   const auto diff = std::mismatch(actual.begin(), actual.end(), e.b.begin());
-  EXPECT_TRUE(diff.first == actual.end())
-    << "first difference at byte " << (diff.first - actual.begin());
+  EXPECT_TRUE(diff.first == actual.end()) << "first difference at byte " << (diff.first - actual.begin());
   // Literal spot checks: magic, Header (op 0x01, length 22, "ros2", "explorb-gs"), Chunk opcode.
-  const Bytes head{0x89, 'M', 'C', 'A', 'P', '0', '\r', '\n', 0x01, 22, 0, 0, 0, 0, 0, 0, 0,
-                   4, 0, 0, 0, 'r', 'o', 's', '2', 10, 0, 0, 0, 'e', 'x', 'p', 'l', 'o', 'r', 'b',
-                   '-', 'g', 's', 0x06};
+  const Bytes head{0x89, 'M', 'C', 'A', 'P', '0', '\r', '\n', 0x01, 22,  0,   0,   0, 0,
+                   0,    0,   0,   4,   0,   0,   0,    'r',  'o',  's', '2', 10,  0, 0,
+                   0,    'e', 'x', 'p', 'l', 'o', 'r',  'b',  '-',  'g', 's', 0x06};
   EXPECT_TRUE(std::equal(head.begin(), head.end(), actual.begin()));
   EXPECT_EQ(actual.at(269), 0x0F);
   EXPECT_EQ(actual.at(641), 0x02);
@@ -495,13 +487,11 @@ TEST_F(McapTest, ReadsHandMadeUnchunkedFilesAndRejectsCompression) {
   EXPECT_TRUE(Contains(openError(zstd.b), "chunk compression 'zstd' is not supported"));
 }
 
-
 // sim_bridge/ground/recording/testdata/reference-mcap-ts.mcap was written by the reference TypeScript
 // library (@mcap/core 2.2.2, which Foxglove Studio uses): one uncompressed chunk, channel ids from
 // 0, non-zero data section and summary CRCs.
 TEST_F(McapTest, ReadsAFileOfTheReferenceLibrary) {
-  const Bytes b =
-    readFile(EXPLORB_SOURCE_DIR "/sim_bridge/ground/recording/testdata/reference-mcap-ts.mcap");
+  const Bytes b = readFile(EXPLORB_SOURCE_DIR "/sim_bridge/ground/recording/testdata/reference-mcap-ts.mcap");
   ASSERT_EQ(b.size(), 849U);
   writeFile(file("ref.mcap"), b);
   McapReader r;

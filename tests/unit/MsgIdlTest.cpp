@@ -18,8 +18,8 @@ const std::string kDir = std::string(EXPLORB_SOURCE_DIR) + "/drivers/dds";
 
 std::string idlType(const std::string& msgType) {
   static const std::map<std::string, std::string> basic = {
-      {"bool", "boolean"}, {"byte", "octet"}, {"char", "uint8"}, {"float32", "float"}, {"float64", "double"},
-      {"int8", "int8"}, {"uint8", "uint8"}, {"int16", "int16"}, {"uint16", "uint16"}, {"int32", "int32"},
+      {"bool", "boolean"},  {"byte", "octet"},  {"char", "uint8"},    {"float32", "float"}, {"float64", "double"},
+      {"int8", "int8"},     {"uint8", "uint8"}, {"int16", "int16"},   {"uint16", "uint16"}, {"int32", "int32"},
       {"uint32", "uint32"}, {"int64", "int64"}, {"uint64", "uint64"}, {"string", "string"}};
   std::string t = msgType;
   const bool seq = t.size() > 2 && t.substr(t.size() - 2) == "[]";

@@ -25,7 +25,8 @@ struct Image {
     for (int v = 0; v < kHeight; ++v) {
       const double down = (v - kCamera.cy) / kCamera.fy;
       const double z = down > 0 ? kCamera.height / down : 0.0;
-      for (int u = 0; u < kWidth; ++u) at(u, v) = z >= 0.5 && z <= 4.5 ? static_cast<std::uint16_t>(std::lround(1000 * z)) : 0;
+      for (int u = 0; u < kWidth; ++u)
+        at(u, v) = z >= 0.5 && z <= 4.5 ? static_cast<std::uint16_t>(std::lround(1000 * z)) : 0;
     }
   }
   // A vertical face across columns [u0, u1) at optical depth z, between heights low and high above the floor.

@@ -1,7 +1,7 @@
-// Tests of firmware_app/{mapping,navigation,mission}: the lidar grid, the planner (a wall with a gap, an enclosed goal, clearance, a start inside the
-// inflation, a timing print across the whole grid), the tracker (a path that doubles back, the
-// safety stop) and the route follower closed-loop in a synthetic room with a lidar simulated by
-// casting rays against its walls, with no allocation in update() after the first call.
+// Tests of firmware_app/{mapping,navigation,mission}: the lidar grid, the planner (a wall with a gap, an enclosed goal,
+// clearance, a start inside the inflation, a timing print across the whole grid), the tracker (a path that doubles
+// back, the safety stop) and the route follower closed-loop in a synthetic room with a lidar simulated by casting rays
+// against its walls, with no allocation in update() after the first call.
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -91,7 +91,8 @@ struct Lidar {
     const double inc = 2 * M_PI / beams;
     for (int i = 0; i < beams; ++i) {
       const double r = w.cast({pose.x, pose.y}, pose.yaw - M_PI + i * inc);
-      ranges[static_cast<std::size_t>(i)] = r < rangeMax ? static_cast<float>(r) : std::numeric_limits<float>::infinity();
+      ranges[static_cast<std::size_t>(i)] =
+          r < rangeMax ? static_cast<float>(r) : std::numeric_limits<float>::infinity();
     }
     return {-M_PI, inc, rangeMin, rangeMax, ranges.data(), beams};
   }
@@ -100,8 +101,8 @@ struct Lidar {
 // A 6 m x 6 m room centred on the origin, split by a wall at x = 0 with a 1 m doorway at y 0.4..1.4.
 World roomWithDoorway() {
   World w;
-  w.walls = {{{-3, -3}, {3, -3}}, {{3, -3}, {3, 3}}, {{3, 3}, {-3, 3}}, {{-3, 3}, {-3, -3}},
-             {{0, -3}, {0, 0.4}}, {{0, 1.4}, {0, 3}}};
+  w.walls = {{{-3, -3}, {3, -3}}, {{3, -3}, {3, 3}},   {{3, 3}, {-3, 3}},
+             {{-3, 3}, {-3, -3}}, {{0, -3}, {0, 0.4}}, {{0, 1.4}, {0, 3}}};
   return w;
 }
 
@@ -117,8 +118,6 @@ double move(Pose2& p, Velocity cmd, double dt, const World& w) {
   }
   return lowest;
 }
-
-
 
 // --- LidarGrid ---------------------------------------------------------------------------------
 
@@ -192,7 +191,8 @@ double pathClearance(const Path& path, const std::vector<Segment>& walls) {
     const double len = distance(path[i - 1], path[i]);
     for (double s = 0; s <= len; s += 0.02) {
       const double t = len > 0 ? s / len : 0;
-      lowest = std::min(lowest, w.clearance({path[i - 1].x + t * (path[i].x - path[i - 1].x), path[i - 1].y + t * (path[i].y - path[i - 1].y)}));
+      lowest = std::min(lowest, w.clearance({path[i - 1].x + t * (path[i].x - path[i - 1].x),
+                                             path[i - 1].y + t * (path[i].y - path[i - 1].y)}));
     }
   }
   return lowest;
@@ -250,7 +250,7 @@ TEST(GridPlanner, AStartInsideTheInflationMayLeaveIt) {
   const Point start{-0.12, 0.0};  // 0.12 m from the wall: inside the 0.2 m hard limit
   EXPECT_FALSE(planner.safe(start));
   ASSERT_EQ(planner.plan(start, {-2.0, 1.0}, path), PlanStatus::Ok);
-  EXPECT_EQ(planner.plan(start, {2.0, 0.0}, path), PlanStatus::NoPath);  // but not through the wall
+  EXPECT_EQ(planner.plan(start, {2.0, 0.0}, path), PlanStatus::NoPath);         // but not through the wall
   EXPECT_EQ(planner.plan({-0.01, 0.0}, {2.0, 0.0}, path), PlanStatus::NoPath);  // not even from inside it
 }
 
@@ -259,8 +259,10 @@ TEST(GridPlanner, PlansAcrossTheWholeGridWithoutAllocating) {
   // A serpentine: seven walls across the grid, open alternately at the top and at the bottom.
   for (int k = 0; k < 7; ++k) {
     const double x = -15.0 + 5.0 * k;
-    if (k % 2 == 0) wall(grid, x, 17.0, 30.0);
-    else wall(grid, x, -30.0, -17.0);
+    if (k % 2 == 0)
+      wall(grid, x, 17.0, 30.0);
+    else
+      wall(grid, x, -30.0, -17.0);
   }
   GridPlanner planner(grid);
   planner.refresh();
@@ -287,8 +289,8 @@ TEST(GridPlanner, PlansAcrossTheWholeGridWithoutAllocating) {
   GridPlanner openPlanner(open);
   const double t0 = threadMs();
   EXPECT_EQ(openPlanner.plan({-19.5, -19.5}, {19.5, 19.5}, path), PlanStatus::Ok);
-  std::printf("  plan %-28s %-8s %6.2f ms CPU including its first refresh, %d cells expanded\n", "open grid, diagonal", "ok",
-              threadMs() - t0, openPlanner.expanded());
+  std::printf("  plan %-28s %-8s %6.2f ms CPU including its first refresh, %d cells expanded\n", "open grid, diagonal",
+              "ok", threadMs() - t0, openPlanner.expanded());
   // An enclosed goal: the search floods all it can reach before saying NoPath.
   for (double t = -0.5; t <= 0.5; t += 0.025) {
     grid.setOccupied({18.0 + t, 17.5});
@@ -425,7 +427,7 @@ struct DriveResult {
 };
 
 // The depth camera's virtual scan of `high`: obstacles above the lidar's plane, seen over the
-// camera's field of view between its blind 0.75 m and 3 m (a stand-in for nav/DepthScan on images).
+// camera's field of view between its blind 0.75 m and 3 m (a stand-in for mapping/DepthScan on images).
 struct DepthCameraStandIn {
   DepthScan out;
   const DepthScan& scan(const World& high, const Pose2& pose) {
@@ -474,8 +476,10 @@ TEST(RouteFollower, VisitsWaypointsOnBothSidesOfAWallThroughItsDoorway) {
   const World world = roomWithDoorway();
   RouteFollower follower({{2.0, -2.0}, {-2.0, 2.0}, {2.0, 2.0}});
   const DriveResult run = drive(follower, world, {-2.0, -2.0, 0.0}, 400.0);
-  std::printf("  route of 3 waypoints: %.1f s, %d replans, %.1f s blocked, lowest clearance %.3f m, slowest update %.2f ms CPU\n",
-              run.t, follower.counters().replans, follower.counters().blocked_s, run.lowestClearance, run.slowestMs);
+  std::printf(
+      "  route of 3 waypoints: %.1f s, %d replans, %.1f s blocked, lowest clearance %.3f m, slowest update %.2f ms "
+      "CPU\n",
+      run.t, follower.counters().replans, follower.counters().blocked_s, run.lowestClearance, run.slowestMs);
   EXPECT_TRUE(run.done) << "at waypoint " << follower.currentWaypoint() << " after " << run.t << " s";
   EXPECT_EQ(follower.reached(), 3);
   EXPECT_EQ(follower.skipped(), 0);
@@ -500,7 +504,8 @@ TEST(RouteFollower, KeepsClearOfAnObstacleOnlyTheDepthCameraSees) {
   // pass under it (and clear its cells in the lidar's grid every scan).
   const World world = roomWithDoorway();
   World bench;
-  bench.walls = {{{1.5, -2.0}, {1.5, 1.0}}, {{1.5, 1.0}, {1.8, 1.0}}, {{1.8, 1.0}, {1.8, -2.0}}, {{1.8, -2.0}, {1.5, -2.0}}};
+  bench.walls = {
+      {{1.5, -2.0}, {1.5, 1.0}}, {{1.5, 1.0}, {1.8, 1.0}}, {{1.8, 1.0}, {1.8, -2.0}}, {{1.8, -2.0}, {1.5, -2.0}}};
   for (const bool camera : {false, true}) {
     RouteFollower follower({{2.6, -0.5}, {0.7, -0.5}});
     const DriveResult run = drive(follower, world, {0.7, -0.5, 0.0}, 200.0, bench, camera);
@@ -573,7 +578,8 @@ TEST(RouteFollower, NudgesAnOccupiedWaypointAndSkipsUnreachableOnes) {
   EXPECT_TRUE(has(EventKind::Skipped, 1, SkipReason::NoPath));  // inside the box
   EXPECT_TRUE(has(EventKind::Skipped, 2, SkipReason::OutOfGrid));
   EXPECT_TRUE(has(EventKind::Reached, 3, SkipReason::None));
-  for (const Event& x : events) std::printf("  t %6.1f  %-8s waypoint %d  %s\n", x.t_s, toString(x.kind), x.waypoint, toString(x.reason));
+  for (const Event& x : events)
+    std::printf("  t %6.1f  %-8s waypoint %d  %s\n", x.t_s, toString(x.kind), x.waypoint, toString(x.reason));
 }
 
 TEST(RouteFollower, HoldsStillWithoutPoseOrScanAndGivesUpOnTimeout) {

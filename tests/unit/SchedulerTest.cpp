@@ -187,7 +187,8 @@ TEST(Scheduler, NoHeapAllocationOnWorkersAfterStartUp) {
   EXPECT_EQ(reports[2].worker, "stall_witness:0");
   for (std::size_t i = 2; i < reports.size(); ++i) {
     bool pinned = false;
-    for (const StepResult& step : reports[i].steps) pinned = pinned || (step.step.rfind("affinity cpu", 0) == 0 && step.ok);
+    for (const StepResult& step : reports[i].steps)
+      pinned = pinned || (step.step.rfind("affinity cpu", 0) == 0 && step.ok);
     EXPECT_TRUE(pinned) << reports[i].worker << " is pinned to its CPU";
   }
   s.stop();

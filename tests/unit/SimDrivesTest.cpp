@@ -68,7 +68,9 @@ class Rig {
     }
     return std::nullopt;
   }
-  void rpdo(std::uint16_t cw, std::int32_t target) { deliver(canopen::encode(drive.node(), canopen::Rpdo1{cw, target})); }
+  void rpdo(std::uint16_t cw, std::int32_t target) {
+    deliver(canopen::encode(drive.node(), canopen::Rpdo1{cw, target}));
+  }
 
   struct Tpdos {
     std::optional<canopen::Tpdo1> t1;
@@ -276,10 +278,10 @@ TEST(EmulatedDrive, SdoReadsEveryObject) {
     std::uint32_t value;
     std::uint8_t size;
   };
-  for (const Expect& e : {Expect{0x1000, 0x00020192, 4}, Expect{0x1017, 100, 2}, Expect{0x6040, 0, 2},
-                          Expect{0x6041, 0x0240, 2}, Expect{0x6060, 0, 1}, Expect{0x6061, 0, 1},
-                          Expect{0x6064, 0xFFFFFFFB, 4}, Expect{0x606C, 0, 4}, Expect{0x6083, 30000, 4},
-                          Expect{0x60FF, 0, 4}}) {
+  for (const Expect& e :
+       {Expect{0x1000, 0x00020192, 4}, Expect{0x1017, 100, 2}, Expect{0x6040, 0, 2}, Expect{0x6041, 0x0240, 2},
+        Expect{0x6060, 0, 1}, Expect{0x6061, 0, 1}, Expect{0x6064, 0xFFFFFFFB, 4}, Expect{0x606C, 0, 4},
+        Expect{0x6083, 30000, 4}, Expect{0x60FF, 0, 4}}) {
     const auto r = rig.sdo(readOf(e.index));
     ASSERT_TRUE(r) << std::hex << e.index;
     EXPECT_EQ(r->kind, SdoResponse::Kind::Uploaded) << std::hex << e.index;
@@ -484,9 +486,11 @@ TEST(EmulatedDrive, PositionExactAcrossInt32WrapAround) {
   EXPECT_EQ(t2->positionActual, rig.drive.positionCounts());
   EXPECT_EQ(t2->positionActual, static_cast<std::int32_t>(static_cast<std::uint32_t>(start + travelled)));
   // What a master does: the difference modulo 2^32.
-  const auto delta = static_cast<std::int32_t>(static_cast<std::uint32_t>(t2->positionActual) - static_cast<std::uint32_t>(start));
+  const auto delta =
+      static_cast<std::int32_t>(static_cast<std::uint32_t>(t2->positionActual) - static_cast<std::uint32_t>(start));
   EXPECT_EQ(delta, travelled);
-  EXPECT_NEAR(rig.drive.wheelAngle() - angle0, static_cast<double>(travelled) / 4096 * 2 * std::numbers::pi, 1e-3) << "unwrapped";
+  EXPECT_NEAR(rig.drive.wheelAngle() - angle0, static_cast<double>(travelled) / 4096 * 2 * std::numbers::pi, 1e-3)
+      << "unwrapped";
 }
 
 TEST(EmulatedDrive, QuickStopDeceleratesToZeroAndReenables) {

@@ -23,7 +23,8 @@ namespace {
 
 std::string worldsDir() {
   const char* env = std::getenv("EXPLORB_DATA_DIR");
-  return (env != nullptr && *env != '\0' ? std::string(env) : std::string(EXPLORB_SOURCE_DIR) + "/../shared/data") + "/worlds";
+  return (env != nullptr && *env != '\0' ? std::string(env) : std::string(EXPLORB_SOURCE_DIR) + "/../shared/data") +
+         "/worlds";
 }
 
 // Keypoints per image quadrant of a rendered view.
@@ -61,7 +62,8 @@ TEST(SimFeatures, HouseViewHasOrbFeaturesInEveryQuadrant) {
     int total = 0;
     const auto q = orbQuadrants(*house(), pose, total);
     EXPECT_GE(total, 500) << "pose " << pose.x << "," << pose.y;
-    for (int i = 0; i < 4; ++i) EXPECT_GE(q[static_cast<std::size_t>(i)], 20) << "quadrant " << i << " at pose " << pose.x << "," << pose.y;
+    for (int i = 0; i < 4; ++i)
+      EXPECT_GE(q[static_cast<std::size_t>(i)], 20) << "quadrant " << i << " at pose " << pose.x << "," << pose.y;
   }
 }
 
@@ -85,7 +87,8 @@ double repeatability(const World& w, const BasePose& a, const BasePose& b) {
   cv::BFMatcher(cv::NORM_HAMMING, true).match(desc[0], desc[1], matches);
   int good = 0;
   for (const cv::DMatch& m : matches) {
-    const cv::Point2f d = kp[0][static_cast<std::size_t>(m.queryIdx)].pt - kp[1][static_cast<std::size_t>(m.trainIdx)].pt;
+    const cv::Point2f d =
+        kp[0][static_cast<std::size_t>(m.queryIdx)].pt - kp[1][static_cast<std::size_t>(m.trainIdx)].pt;
     good += m.distance < 40 && std::hypot(d.x, d.y) < 20 ? 1 : 0;
   }
   return kp[0].empty() ? 0.0 : static_cast<double>(good) / static_cast<double>(kp[0].size());

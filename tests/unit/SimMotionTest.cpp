@@ -72,7 +72,8 @@ TEST(SimMotion, RollingGoesExactlyWhereTheWheelsTurnedWithNoRampsOfItsOwn) {
   const Collider c(w);
   DiffDrive d(c, {}, {0, 0, 0});
   const double half = M_PI * DriveLimits{}.wheelSeparation / 2;  // each wheel's travel for a half turn in place
-  for (int i = 0; i < 10; ++i) d.roll(-half / 10, half / 10, 0.01);  // in 0.1 s: the base's own ramp would allow 0.2 deg
+  for (int i = 0; i < 10; ++i)
+    d.roll(-half / 10, half / 10, 0.01);  // in 0.1 s: the base's own ramp would allow 0.2 deg
   EXPECT_NEAR(std::fabs(d.state().pose.yaw), M_PI, 1e-9);
   EXPECT_NEAR(d.state().pose.x, 0.0, 1e-12);
   for (int i = 0; i < 50; ++i) d.roll(0.02, 0.02, 0.01);  // 1 m straight on, at 2 m/s

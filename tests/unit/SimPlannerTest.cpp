@@ -41,7 +41,8 @@ TEST(SimPlanner, PathGoesRoundThePartitionAndStaysClear) {
     const Point2 a = (*path)[i - 1], b = (*path)[i];
     for (int k = 0; k <= 50; ++k) {
       const double t = k / 50.0;
-      EXPECT_GE(planner.clearance({a.x + t * (b.x - a.x), a.y + t * (b.y - a.y)}), 0.15) << "segment " << i << " t " << t;
+      EXPECT_GE(planner.clearance({a.x + t * (b.x - a.x), a.y + t * (b.y - a.y)}), 0.15)
+          << "segment " << i << " t " << t;
     }
   }
 }
@@ -88,7 +89,8 @@ TEST(SimPlanner, FigureEightFitsTheRoomAndReturnsToTheStart) {
 
 class WaypointFiles : public ::testing::Test {
  protected:
-  std::filesystem::path dir = std::filesystem::temp_directory_path() / ("explorb-waypoints-" + std::to_string(::getpid()));
+  std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / ("explorb-waypoints-" + std::to_string(::getpid()));
   void SetUp() override { std::filesystem::create_directories(dir); }
   void TearDown() override { std::filesystem::remove_all(dir); }
   std::string write(const std::string& name, const std::string& text) {
@@ -98,9 +100,10 @@ class WaypointFiles : public ::testing::Test {
 };
 
 TEST_F(WaypointFiles, RouteYamlAndTextParse) {
-  const auto yaml = loadWaypoints(write("route.yaml", "mode: inorder\nposes:\n  - pose:\n      position: {x: 1.5, y: -2.0, z: 0}\n"
-                                                       "      orientation: {x: 0, y: 0, z: 0, w: 1}\n"
-                                                       "  - pose:\n      position: {x: 3.0, y: 0.25, z: 0}\n"));
+  const auto yaml = loadWaypoints(write("route.yaml",
+                                        "mode: inorder\nposes:\n  - pose:\n      position: {x: 1.5, y: -2.0, z: 0}\n"
+                                        "      orientation: {x: 0, y: 0, z: 0, w: 1}\n"
+                                        "  - pose:\n      position: {x: 3.0, y: 0.25, z: 0}\n"));
   ASSERT_TRUE(std::holds_alternative<std::vector<Point2>>(yaml)) << std::get<std::string>(yaml);
   const auto& y = std::get<std::vector<Point2>>(yaml);
   ASSERT_EQ(y.size(), 2u);
@@ -116,10 +119,12 @@ TEST_F(WaypointFiles, BadFilesNameTheProblem) {
   auto error = [](const std::variant<std::vector<Point2>, std::string>& r) {
     return std::holds_alternative<std::string>(r) ? std::get<std::string>(r) : std::string("(parsed)");
   };
-  EXPECT_NE(error(loadWaypoints(write("bad.txt", "1 2\n3 four\n"))).find("bad.txt:2: expected \"x y\""), std::string::npos);
+  EXPECT_NE(error(loadWaypoints(write("bad.txt", "1 2\n3 four\n"))).find("bad.txt:2: expected \"x y\""),
+            std::string::npos);
   EXPECT_NE(error(loadWaypoints(write("extra.txt", "1 2 3\n"))).find("extra.txt:1"), std::string::npos);
   EXPECT_NE(error(loadWaypoints(write("empty.txt", "# nothing\n"))).find("no waypoints"), std::string::npos);
-  EXPECT_NE(error(loadWaypoints(write("r.yaml", "poses:\n  - pose: {}\n"))).find("poses[0] has no pose.position"), std::string::npos);
+  EXPECT_NE(error(loadWaypoints(write("r.yaml", "poses:\n  - pose: {}\n"))).find("poses[0] has no pose.position"),
+            std::string::npos);
   EXPECT_NE(error(loadWaypoints(write("n.yaml", "mode: x\n"))).find("expected a 'poses' list"), std::string::npos);
   EXPECT_NE(error(loadWaypoints((dir / "missing.txt").string())).find("missing.txt: cannot open"), std::string::npos);
 }

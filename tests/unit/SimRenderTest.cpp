@@ -25,11 +25,11 @@ World boxRoom() {
   World w;
   w.name = "box-room";
   w.materials = {Material{{0.8F, 0.2F, 0.2F}, -1}, Material{{0.5F, 0.5F, 0.5F}, -1}};
-  w.visual.push_back(box(3.0F, -2.1F, 0, 3.1F, 2.1F, 2.5F, 0));     // +x wall
-  w.visual.push_back(box(-3.1F, -2.1F, 0, -3.0F, 2.1F, 2.5F, 0));   // -x wall
-  w.visual.push_back(box(-3.1F, 2.0F, 0, 3.1F, 2.1F, 2.5F, 0));     // +y wall
-  w.visual.push_back(box(-3.1F, -2.1F, 0, 3.1F, -2.0F, 2.5F, 0));   // -y wall
-  w.visual.push_back(box(-3.1F, -2.1F, -0.1F, 3.1F, 2.1F, 0, 1));   // floor
+  w.visual.push_back(box(3.0F, -2.1F, 0, 3.1F, 2.1F, 2.5F, 0));    // +x wall
+  w.visual.push_back(box(-3.1F, -2.1F, 0, -3.0F, 2.1F, 2.5F, 0));  // -x wall
+  w.visual.push_back(box(-3.1F, 2.0F, 0, 3.1F, 2.1F, 2.5F, 0));    // +y wall
+  w.visual.push_back(box(-3.1F, -2.1F, 0, 3.1F, -2.0F, 2.5F, 0));  // -y wall
+  w.visual.push_back(box(-3.1F, -2.1F, -0.1F, 3.1F, 2.1F, 0, 1));  // floor
   w.ceilingHeight = 2.5F;
   w.minX = -3.1F;
   w.maxX = 3.1F;

@@ -116,7 +116,9 @@ std::string parseError(const std::vector<std::string>& args) {
 }
 
 TEST(SimCommandLine, OptionsAndTheirErrors) {
-  auto r = parseSimCommandLine({"run", "--world", "procedural", "--rtf", "0.5", "--domain", "7", "--noise", "off", "--camera", "paper720"}, "/data");
+  auto r = parseSimCommandLine(
+      {"run", "--world", "procedural", "--rtf", "0.5", "--domain", "7", "--noise", "off", "--camera", "paper720"},
+      "/data");
   ASSERT_TRUE(std::holds_alternative<SimOptions>(r)) << std::get<SimUsageError>(r).message;
   const SimOptions& o = std::get<SimOptions>(r);
   EXPECT_EQ(o.command, SimCommand::Run);
@@ -129,9 +131,11 @@ TEST(SimCommandLine, OptionsAndTheirErrors) {
 
   EXPECT_EQ(parseError({}), "a command is required (render, run, drive or route)");
   EXPECT_EQ(parseError({"fly"}), "unknown command 'fly' (expected render, run, drive or route)");
-  EXPECT_EQ(parseError({"render", "--pose", "1", "two", "3", "--out", "x"}), "bad value for --pose: expected --pose X Y YAW (m, m, rad)");
+  EXPECT_EQ(parseError({"render", "--pose", "1", "two", "3", "--out", "x"}),
+            "bad value for --pose: expected --pose X Y YAW (m, m, rad)");
   EXPECT_EQ(parseError({"render", "--rtf", "1", "--out", "x"}), "--rtf does not apply to render");
-  EXPECT_EQ(parseError({"run", "--rtf", "-1"}), "bad value for --rtf: expected --rtf R (0.01..100, or 0 for as fast as possible)");
+  EXPECT_EQ(parseError({"run", "--rtf", "-1"}),
+            "bad value for --rtf: expected --rtf R (0.01..100, or 0 for as fast as possible)");
   EXPECT_EQ(parseError({"run", "--domain"}), "--domain expects a value: --domain N (0..232)");
   EXPECT_EQ(parseError({"drive"}), "--out DIR is required for drive");
   EXPECT_EQ(parseError({"route"}), "--out DIR is required for route");

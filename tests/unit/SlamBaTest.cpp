@@ -34,7 +34,9 @@ SE3 lookAt(const Vec3& C, const Vec3& target) {
 }
 
 Vec3 centre(const SE3& Tcw) { return -Tcw.linear().transpose() * Tcw.translation(); }
-double angleDeg(const SE3& a, const SE3& b) { return Eigen::AngleAxisd(a.linear() * b.linear().transpose()).angle() * 180 / kPi; }
+double angleDeg(const SE3& a, const SE3& b) {
+  return Eigen::AngleAxisd(a.linear() * b.linear().transpose()).angle() * 180 / kPi;
+}
 
 struct SceneSpec {
   int cameras{8};
@@ -131,7 +133,9 @@ Errors difference(const std::vector<BaCamera>& ca, const std::vector<BaPoint>& p
   return e;
 }
 
-Errors errors(const Scene& sc, const std::vector<char>* kept = nullptr) { return difference(sc.cams, sc.pts, sc.truthCams, sc.truthPts, kept); }
+Errors errors(const Scene& sc, const std::vector<char>* kept = nullptr) {
+  return difference(sc.cams, sc.pts, sc.truthCams, sc.truthPts, kept);
+}
 
 // The points with at least two inlier observations: those a map keeps after the BA.
 std::vector<char> keptPoints(const Scene& sc) {
@@ -149,7 +153,8 @@ std::pair<double, int> chi2All(const Scene& sc, const std::vector<char>* kept = 
   for (size_t k = 0; k < sc.obs.size(); ++k) {
     if (kept != nullptr && !(*kept)[sc.obs[k].point]) continue;
     const BaObservation& o = sc.obs[k];
-    chi2 += reprojection(sc.cam, sc.cams[o.camera].Tcw, sc.pts[o.point].Xw, o.obs).residual.squaredNorm() * o.obs.information;
+    chi2 += reprojection(sc.cam, sc.cams[o.camera].Tcw, sc.pts[o.point].Xw, o.obs).residual.squaredNorm() *
+            o.obs.information;
     dims += o.obs.stereo ? 3 : 2;
   }
   return {chi2, dims};
@@ -194,13 +199,16 @@ TEST(SlamBa, ConvergesToTheTruthAndTheNoiseLevel) {
   const Errors after = errors(sc, &kept);
   const Errors gap = difference(sc.cams, sc.pts, fromTruth.cams, fromTruth.pts);
   const auto [chi2, dims] = chi2All(sc, &kept);  // every observation of the kept points, flags ignored
-  const double perDof = chi2 / (dims - 6 * (static_cast<int>(sc.cams.size()) - 1) - 3 * (static_cast<int>(sc.pts.size()) - dropped));
-  std::printf("[ BA 8 cams / 300 pts / %zu obs ] %d iterations, %.2f ms; against the truth: camera centre max %.2f -> %.2f mm, "
-              "rotation max %.3f -> %.4f deg, points rms %.1f -> %.2f mm (%d dropped); against the optimum reached from the truth: %.2e mm, "
-              "%.2e deg, %.2e mm; chi2 %.0f -> %.0f, chi2/dof (all obs of kept points) %.3f; flagged %d (%.1f %%)\n",
-              sc.obs.size(), rep.iterations, rep.millis, before.camMaxMm, after.camMaxMm, before.rotMaxDeg, after.rotMaxDeg,
-              before.pointRmsMm, after.pointRmsMm, dropped, gap.camMaxMm, gap.rotMaxDeg, gap.pointRmsMm, rep.initialChi2, rep.finalChi2, perDof,
-              rep.outliers, 100.0 * rep.outliers / static_cast<double>(sc.obs.size()));
+  const double perDof =
+      chi2 / (dims - 6 * (static_cast<int>(sc.cams.size()) - 1) - 3 * (static_cast<int>(sc.pts.size()) - dropped));
+  std::printf(
+      "[ BA 8 cams / 300 pts / %zu obs ] %d iterations, %.2f ms; against the truth: camera centre max %.2f -> %.2f mm, "
+      "rotation max %.3f -> %.4f deg, points rms %.1f -> %.2f mm (%d dropped); against the optimum reached from the "
+      "truth: %.2e mm, "
+      "%.2e deg, %.2e mm; chi2 %.0f -> %.0f, chi2/dof (all obs of kept points) %.3f; flagged %d (%.1f %%)\n",
+      sc.obs.size(), rep.iterations, rep.millis, before.camMaxMm, after.camMaxMm, before.rotMaxDeg, after.rotMaxDeg,
+      before.pointRmsMm, after.pointRmsMm, dropped, gap.camMaxMm, gap.rotMaxDeg, gap.pointRmsMm, rep.initialChi2,
+      rep.finalChi2, perDof, rep.outliers, 100.0 * rep.outliers / static_cast<double>(sc.obs.size()));
   EXPECT_LE(dropped, 3);
   EXPECT_FALSE(rep.interrupted);
   // The truth within the scene's own uncertainty (0.5-0.7 px noise, cameras 2.5 m from the points)...
@@ -243,8 +251,10 @@ TEST(SlamBa, OutliersAreFlaggedAfterTheFirstPhaseAndDoNotBias) {
   ba.optimize(first.cams, first.pts, first.obs, first.cam, onlyFirst);
   int caught = 0, falseAlarms = 0;
   for (size_t k = 0; k < first.obs.size(); ++k) {
-    if (first.injected[k]) caught += first.obs[k].inlier ? 0 : 1;
-    else falseAlarms += first.obs[k].inlier ? 0 : 1;
+    if (first.injected[k])
+      caught += first.obs[k].inlier ? 0 : 1;
+    else
+      falseAlarms += first.obs[k].inlier ? 0 : 1;
   }
   const int good = static_cast<int>(first.obs.size()) - injected;
 
@@ -266,22 +276,28 @@ TEST(SlamBa, OutliersAreFlaggedAfterTheFirstPhaseAndDoNotBias) {
     if (kept[j]) continue;
     ++dropped;
     bool hit = false;
-    for (size_t k = 0; k < start.obs.size(); ++k) hit = hit || (start.obs[k].point == static_cast<int>(j) && start.injected[k]);
+    for (size_t k = 0; k < start.obs.size(); ++k)
+      hit = hit || (start.obs[k].point == static_cast<int>(j) && start.injected[k]);
     droppedInnocent += hit ? 0 : 1;
   }
   const Errors robust = errors(full, &kept), reference = errors(clean, &kept), biased = errors(plain, &kept);
   const Errors bias = difference(full.cams, full.pts, clean.cams, clean.pts, &kept);
   const Errors lsBias = difference(plain.cams, plain.pts, clean.cams, clean.pts, &kept);
-  const int dof = rep.dimensions - 6 * (static_cast<int>(full.cams.size()) - 1) - 3 * (static_cast<int>(kept.size()) - dropped);
-  std::printf("[ BA outliers ] %d injected of %zu, %d flagged after phase 1 (%d false alarms of %d, %.1f %%); final flagged %d, "
-              "%d points dropped; chi2/dof (final inliers) %.3f\n"
-              "                against the truth: robust camera %.2f mm / %.4f deg, points %.2f mm; without the outliers %.2f mm / %.4f deg, "
-              "%.2f mm; least squares %.2f mm / %.4f deg, %.2f mm\n"
-              "                against the run without the outliers: robust %.2f mm / %.4f deg, points %.2f mm; least squares %.2f mm / %.4f deg, %.2f mm\n",
-              injected, start.obs.size(), caught, falseAlarms, good, 100.0 * falseAlarms / good, rep.outliers, dropped, rep.finalChi2 / dof,
-              robust.camMaxMm, robust.rotMaxDeg, robust.pointRmsMm, reference.camMaxMm, reference.rotMaxDeg, reference.pointRmsMm,
-              biased.camMaxMm, biased.rotMaxDeg, biased.pointRmsMm, bias.camMaxMm, bias.rotMaxDeg, bias.pointRmsMm, lsBias.camMaxMm,
-              lsBias.rotMaxDeg, lsBias.pointRmsMm);
+  const int dof =
+      rep.dimensions - 6 * (static_cast<int>(full.cams.size()) - 1) - 3 * (static_cast<int>(kept.size()) - dropped);
+  std::printf(
+      "[ BA outliers ] %d injected of %zu, %d flagged after phase 1 (%d false alarms of %d, %.1f %%); final flagged "
+      "%d, "
+      "%d points dropped; chi2/dof (final inliers) %.3f\n"
+      "                against the truth: robust camera %.2f mm / %.4f deg, points %.2f mm; without the outliers %.2f "
+      "mm / %.4f deg, "
+      "%.2f mm; least squares %.2f mm / %.4f deg, %.2f mm\n"
+      "                against the run without the outliers: robust %.2f mm / %.4f deg, points %.2f mm; least squares "
+      "%.2f mm / %.4f deg, %.2f mm\n",
+      injected, start.obs.size(), caught, falseAlarms, good, 100.0 * falseAlarms / good, rep.outliers, dropped,
+      rep.finalChi2 / dof, robust.camMaxMm, robust.rotMaxDeg, robust.pointRmsMm, reference.camMaxMm,
+      reference.rotMaxDeg, reference.pointRmsMm, biased.camMaxMm, biased.rotMaxDeg, biased.pointRmsMm, bias.camMaxMm,
+      bias.rotMaxDeg, bias.pointRmsMm, lsBias.camMaxMm, lsBias.rotMaxDeg, lsBias.pointRmsMm);
   EXPECT_EQ(caught, injected);
   EXPECT_LT(falseAlarms, static_cast<int>(0.07 * good));
   for (size_t k = 0; k < full.obs.size(); ++k) {
@@ -325,13 +341,14 @@ TEST(SlamBa, SchurComplementMatchesTheDenseInverse) {
     ASSERT_EQ(H.rows(), nc + np);
     EXPECT_LT(relative(h.H, H), 1e-12);
     EXPECT_LT((h.b - b).norm() / b.norm(), 1e-12);
-    const Eigen::MatrixXd Hcc = H.topLeftCorner(nc, nc), Hcp = H.topRightCorner(nc, np), Hpp = H.bottomRightCorner(np, np);
+    const Eigen::MatrixXd Hcc = H.topLeftCorner(nc, nc), Hcp = H.topRightCorner(nc, np),
+                          Hpp = H.bottomRightCorner(np, np);
     const Eigen::MatrixXd Hpp_inv = Hpp.inverse();
     const Eigen::MatrixXd reduced = Hcc - Hcp * Hpp_inv * Hcp.transpose();
     const Eigen::VectorXd gradient = b.head(nc) - Hcp * Hpp_inv * b.tail(np);
     const Eigen::MatrixXd mine(h.reduced);
-    std::printf("[ Schur robust=%d ] |S - S_dense| / |S_dense| = %.2e, gradient %.2e\n", robust, relative(mine, reduced),
-                (h.reducedGradient - gradient).norm() / gradient.norm());
+    std::printf("[ Schur robust=%d ] |S - S_dense| / |S_dense| = %.2e, gradient %.2e\n", robust,
+                relative(mine, reduced), (h.reducedGradient - gradient).norm() / gradient.norm());
     EXPECT_LT(relative(mine, reduced), 1e-9);
     EXPECT_LT((h.reducedGradient - gradient).norm() / gradient.norm(), 1e-9);
   }
@@ -346,11 +363,13 @@ TEST(SlamBa, CholmodLmStepMatchesADenseSolveOfTheFullSystem) {
       Eigen::MatrixXd H;
       Eigen::VectorXd b;
       denseNormalEquations(sc, robust, H, b);
-      for (Eigen::Index i = 0; i < H.rows(); ++i) H(i, i) += lambda * std::max(H(i, i), 1e-6);  // the documented damping
+      for (Eigen::Index i = 0; i < H.rows(); ++i)
+        H(i, i) += lambda * std::max(H(i, i), 1e-6);  // the documented damping
       const Eigen::VectorXd dense = H.ldlt().solve(-b);
       ASSERT_EQ(x.size(), dense.size());
       const double err = (x - dense).norm() / dense.norm();
-      std::printf("[ LM step lambda=%g robust=%d ] |x_cholmod - x_dense| / |x_dense| = %.2e (|x| = %.3g)\n", lambda, robust, err, dense.norm());
+      std::printf("[ LM step lambda=%g robust=%d ] |x_cholmod - x_dense| / |x_dense| = %.2e (|x| = %.3g)\n", lambda,
+                  robust, err, dense.norm());
       EXPECT_LT(err, 1e-8);
     }
   }
@@ -441,12 +460,14 @@ TEST(SlamBa, RelativePoseTermsHoldTheScaleMonoObservationsCannot) {
   Vec6 sigma;
   sigma << 0.005, 0.005, 0.005, 0.003, 0.003, 0.003;
   for (std::size_t i = 0; i + 1 < sc.cams.size(); ++i) {
-    odometry.push_back({static_cast<int>(i), static_cast<int>(i + 1), sc.truthCams[i].Tcw * sc.truthCams[i + 1].Tcw.inverse(),
+    odometry.push_back({static_cast<int>(i), static_cast<int>(i + 1),
+                        sc.truthCams[i].Tcw * sc.truthCams[i + 1].Tcw.inverse(),
                         sigma.cwiseAbs2().cwiseInverse().asDiagonal()});
   }
   const auto scale = [&](const std::vector<BaCamera>& cams) {  // mean distance from camera 0, against the truth
     double ratio = 0;
-    for (std::size_t i = 1; i < cams.size(); ++i) ratio += (centre(cams[i].Tcw) - C0).norm() / (centre(sc.truthCams[i].Tcw) - C0).norm();
+    for (std::size_t i = 1; i < cams.size(); ++i)
+      ratio += (centre(cams[i].Tcw) - C0).norm() / (centre(sc.truthCams[i].Tcw) - C0).norm();
     return ratio / static_cast<double>(cams.size() - 1);
   };
   BundleAdjuster ba;
@@ -523,8 +544,8 @@ TEST(SlamCholmod, LogDeterminantMatchesEigenAndDoesNotOverflow) {
   for (int k = 0; k < n; ++k) exact += std::log(3 - 2 * std::cos(k * kPi / n));
   CholmodFactor big;
   ASSERT_TRUE(big.factorize(L));
-  std::printf("[ logdet 2000x2000 path Laplacian + I ] cholmod %.9f, exact %.9f, exp(logdet) = %g\n", big.logDeterminant(), exact,
-              std::exp(big.logDeterminant()));
+  std::printf("[ logdet 2000x2000 path Laplacian + I ] cholmod %.9f, exact %.9f, exp(logdet) = %g\n",
+              big.logDeterminant(), exact, std::exp(big.logDeterminant()));
   EXPECT_TRUE(std::isinf(std::exp(exact)));  // det itself overflows a double
   EXPECT_NEAR(big.logDeterminant(), exact, 1e-9 * exact);
 

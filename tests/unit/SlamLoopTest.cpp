@@ -75,7 +75,8 @@ struct Scene {
 // A small vocabulary over the scene's descriptors, in "images" of 50.
 Vocabulary trainOn(const Scene& s) {
   std::vector<cv::Mat> images;
-  for (int r = 0; r < s.descriptors.rows; r += 50) images.push_back(s.descriptors.rowRange(r, std::min(r + 50, s.descriptors.rows)));
+  for (int r = 0; r < s.descriptors.rows; r += 50)
+    images.push_back(s.descriptors.rowRange(r, std::min(r + 50, s.descriptors.rows)));
   return Vocabulary::train(images, 8, 3);
 }
 
@@ -88,7 +89,8 @@ int addKeyframe(Map& map, const Scene& s, const Frame& f, const std::vector<int>
   const int kf = map.addKeyFrame(f, matched);
   for (std::size_t k = 0; k < seen.size(); ++k) {
     if (matched[k] >= 0) continue;
-    mapPointOf[static_cast<std::size_t>(seen[k])] = map.addPoint(drift * s.points[static_cast<std::size_t>(seen[k])], kf, static_cast<int>(k));
+    mapPointOf[static_cast<std::size_t>(seen[k])] =
+        map.addPoint(drift * s.points[static_cast<std::size_t>(seen[k])], kf, static_cast<int>(k));
   }
   return kf;
 }
@@ -157,7 +159,8 @@ void buildReturnAfterDrift(ReturnAfterDrift& r) {
   const Frame k = s.frame(kTruth, kTruth * finalDrift.inverse(), ids, seen);
   r.kfK = addKeyframe(map, s, k, seen, duplicateOf, finalDrift);
   const Vocabulary voc = trainOn(s);
-  for (int kf = 0; kf < map.keyframes(); ++kf) voc.transform(map.keyframe(kf).features->descriptors, map.keyframe(kf).bow, &map.keyframe(kf).words);
+  for (int kf = 0; kf < map.keyframes(); ++kf)
+    voc.transform(map.keyframe(kf).features->descriptors, map.keyframe(kf).bow, &map.keyframe(kf).words);
   r.place = place;
   r.aTruth = startTruth;
   r.kTruth = kTruth;
@@ -175,7 +178,8 @@ TEST(LoopClosing, ReturnAfterDriftIsVerifiedCorrectedAndFused) {
   LoopWork w;
   prepareLoop(map, kfK, {kfA}, LoopClosingOptions{}, w);
   runLoop(w, s.cam, kInvSigma2);
-  ASSERT_TRUE(w.report.closed) << w.report.wordMatches << " word matches, " << w.report.ransacInliers << " RANSAC inliers";
+  ASSERT_TRUE(w.report.closed) << w.report.wordMatches << " word matches, " << w.report.ransacInliers
+                               << " RANSAC inliers";
   EXPECT_EQ(w.report.loopKeyframe, kfA);
   EXPECT_GT(w.report.correctionMetres, 0.4);  // the drift it removed
   EXPECT_FALSE(applyLoop(map, w).empty());
@@ -192,7 +196,9 @@ TEST(LoopClosing, ReturnAfterDriftIsVerifiedCorrectedAndFused) {
   for (std::size_t kp = 0; kp < map.keyframe(kfK).points.size(); ++kp) {
     const int p = map.keyframe(kfK).points[kp];
     fused += p >= 0 && std::any_of(map.point(p).observations.begin(), map.point(p).observations.end(),
-                                   [&](const auto& o) { return o.first == kfA; }) ? 1 : 0;
+                                   [&](const auto& o) { return o.first == kfA; })
+                 ? 1
+                 : 0;
   }
   EXPECT_GT(fused, 200);
   expectConsistent(map);
@@ -289,12 +295,13 @@ TEST(LoopClosing, AnotherPlaceIsRejected) {
   Scene s;
   Map map;
   std::vector<int> seen, mapPointOf(700, -1);
-  const int kfA = addKeyframe(map, s, s.frame(pose(0, 0, 0), pose(0, 0, 0), s.block(pose(0, 0, 0), 300), seen), seen, mapPointOf,
-                              SE3::Identity());
-  const int kfK = addKeyframe(map, s, s.frame(pose(5, 5, 1), pose(5, 5, 1), s.block(pose(5, 5, 1), 300), seen), seen, mapPointOf,
-                              SE3::Identity());
+  const int kfA = addKeyframe(map, s, s.frame(pose(0, 0, 0), pose(0, 0, 0), s.block(pose(0, 0, 0), 300), seen), seen,
+                              mapPointOf, SE3::Identity());
+  const int kfK = addKeyframe(map, s, s.frame(pose(5, 5, 1), pose(5, 5, 1), s.block(pose(5, 5, 1), 300), seen), seen,
+                              mapPointOf, SE3::Identity());
   const Vocabulary voc = trainOn(s);
-  for (int kf = 0; kf < map.keyframes(); ++kf) voc.transform(map.keyframe(kf).features->descriptors, map.keyframe(kf).bow, &map.keyframe(kf).words);
+  for (int kf = 0; kf < map.keyframes(); ++kf)
+    voc.transform(map.keyframe(kf).features->descriptors, map.keyframe(kf).bow, &map.keyframe(kf).words);
   LoopWork w;
   prepareLoop(map, kfK, {kfA}, LoopClosingOptions{}, w);
   runLoop(w, s.cam, kInvSigma2);
@@ -337,7 +344,8 @@ TEST(GlobalBa, SlicesGoOnWithTheSameCopyAndMergeOnce) {
   EXPECT_LT(w.report.finalChi2, 0.01 * w.report.initialChi2);
   EXPECT_EQ(applyGlobalBa(map, w).size(), static_cast<std::size_t>(map.keyframes()));
   for (int k = 1; k < map.keyframes(); ++k) {
-    EXPECT_LT((map.keyframe(k).Tcw.translation() - truth[static_cast<std::size_t>(k)].translation()).norm(), 0.01) << k;  // from 0.03
+    EXPECT_LT((map.keyframe(k).Tcw.translation() - truth[static_cast<std::size_t>(k)].translation()).norm(), 0.01)
+        << k;  // from 0.03
   }
   // Stopped (shutdown): finished at once, after the one iteration a run always makes.
   GlobalBaWork again;
@@ -379,7 +387,8 @@ TEST(MapCorrection, KeyframesAndPointsMadeMeanwhileFollowTheirParentsAndReferenc
   // after the copy) and its points must follow keyframe 2, its parent.
   const SE3 W = pose(0.1, 0.2, 0.05);
   std::vector<KeyFrameCorrection> c;
-  for (int k = 0; k < 3; ++k) c.push_back({k, map.keyframe(k).Tcw, k == 0 ? map.keyframe(k).Tcw : map.keyframe(k).Tcw * W.inverse()});
+  for (int k = 0; k < 3; ++k)
+    c.push_back({k, map.keyframe(k).Tcw, k == 0 ? map.keyframe(k).Tcw : map.keyframe(k).Tcw * W.inverse()});
   ASSERT_EQ(map.keyframe(3).parent, 2);
   const SE3 before3 = map.keyframe(3).Tcw;
   int pointOf3 = -1;

@@ -131,7 +131,8 @@ Map sharedView(int n, int points) {
     std::vector<int> matched(static_cast<std::size_t>(points), -1);
     for (int i = 0; k > 0 && i < points; ++i) matched[static_cast<std::size_t>(i)] = i;
     const int id = map.addKeyFrame(f, matched);
-    for (int i = 0; k == 0 && i < points; ++i) (void)map.addPoint(Vec3(-1 + 2.0 * i / points, 0.3 * std::sin(i), 2.0), id, i);
+    for (int i = 0; k == 0 && i < points; ++i)
+      (void)map.addPoint(Vec3(-1 + 2.0 * i / points, 0.3 * std::sin(i), 2.0), id, i);
   }
   return map;
 }
@@ -154,7 +155,8 @@ TEST(Map, SpanningTreeCovisibilityAndErasure) {
   EXPECT_GT(map.version(), v);
   EXPECT_EQ(map.keyframe(0).covisibility.count(1), 0U);
   for (int p = 0; p < map.points(); ++p) {
-    for (const auto& [kf, kp] : map.point(p).observations) EXPECT_NE(kf, 1) << "no dangling observation of the erased keyframe";
+    for (const auto& [kf, kp] : map.point(p).observations)
+      EXPECT_NE(kf, 1) << "no dangling observation of the erased keyframe";
   }
   std::vector<int> covisible = map.covisible(2, 10);
   std::sort(covisible.begin(), covisible.end());
@@ -280,7 +282,8 @@ TEST(SnapshotPool, WritesASlotAgainOnlyOnceItsReadersLetGoAndThenAllocatesNoStor
   ASSERT_EQ(first->points.size(), fresh->points.size());
   for (std::size_t p = 0; p < fresh->points.size(); ++p) {
     EXPECT_EQ(first->points[p].Xw, fresh->points[p].Xw) << p;
-    EXPECT_TRUE(std::ranges::equal(first->observationsOf(first->points[p]), fresh->observationsOf(fresh->points[p]))) << p;
+    EXPECT_TRUE(std::ranges::equal(first->observationsOf(first->points[p]), fresh->observationsOf(fresh->points[p])))
+        << p;
   }
   EXPECT_EQ(first->observationsOf(first->points[8]).size(), 0U) << "the erased point's observations are gone";
 }

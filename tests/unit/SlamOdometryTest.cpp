@@ -127,7 +127,8 @@ struct Scene {
       const Vec3 uvr = cam.project(Xc);
       if (uvr.x() < 0 || uvr.y() < 0 || uvr.x() >= 640 || uvr.y() >= 480) continue;
       // Closer than from the first camera (where the map saw it at octave 0): a coarser octave.
-      const int octave = std::clamp(static_cast<int>(std::lround(std::log(points[i].norm() / Xc.z()) / std::log(1.2))), 0, 7);
+      const int octave =
+          std::clamp(static_cast<int>(std::lround(std::log(points[i].norm() / Xc.z()) / std::log(1.2))), 0, 7);
       f.keypoints.emplace_back(static_cast<float>(uvr.x()), static_cast<float>(uvr.y()), 31.0F, -1.0F, 0.0F, octave);
       f.depth.push_back(static_cast<float>(Xc.z()));
       f.descriptors.push_back(descriptors.row(static_cast<int>(i)));
@@ -239,7 +240,9 @@ TEST(TrackerOdometry, AViewThatSlidesAwayFromTheOdometryFrameByFrameIsRefused) {
   // wheels: each frame's step is within the odometry's gate from the frame before (3 sigma of
   // its 5 mrad floor), the sum since the reference keyframe is not from the third frame on.
   const auto never = [](int) { return false; };
-  const auto sliding = [](int k) { return cameraTcw(baseAt(k) * planarPose(0, 0, -0.0175 * std::clamp(k - 19, 0, 10))); };
+  const auto sliding = [](int k) {
+    return cameraTcw(baseAt(k) * planarPose(0, 0, -0.0175 * std::clamp(k - 19, 0, 10)));
+  };
   const Drive with = drive(true, 30, never, sliding);
   int refused = 0;
   for (int k = 22; k < 30; ++k) {  // the third frame of the slide on: 3 deg off since the keyframe
@@ -285,7 +288,8 @@ TEST(TrackerOdometry, AnUnmappedViewReachedThroughABlankOneIsBridgedOnTheDeadRec
   const auto blank = [](int k) { return k >= 10 && k < 30; };
   const auto truth = [](int k) { return cameraTcw(baseAt(k)); };
   const Drive with = drive(true, 45, blank, truth, {.unmappedFrom = 30});
-  for (int k = 10; k < 30; ++k) EXPECT_FALSE(with.results[static_cast<std::size_t>(k)].bridged) << k << ": no depth, no bridge";
+  for (int k = 10; k < 30; ++k)
+    EXPECT_FALSE(with.results[static_cast<std::size_t>(k)].bridged) << k << ": no depth, no bridge";
   const TrackingResult& bridged = with.results[30];
   EXPECT_TRUE(bridged.bridged);
   EXPECT_TRUE(bridged.keyframe);

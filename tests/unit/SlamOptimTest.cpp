@@ -45,12 +45,15 @@ TEST_P(Jacobians, AnalyticMatchesCentralDifferences) {
     const Vec3 plus = reprojection(cam, expSE3(d) * Tcw, Xw, o).residual;
     const Vec3 minus = reprojection(cam, expSE3(-d) * Tcw, Xw, o).residual;
     const Vec3 numeric = (plus - minus) / (2 * h);
-    EXPECT_TRUE(numeric.isApprox(t.dPose.col(k), 1e-5)) << "pose column " << k << "\n" << numeric.transpose() << "\n" << t.dPose.col(k).transpose();
+    EXPECT_TRUE(numeric.isApprox(t.dPose.col(k), 1e-5)) << "pose column " << k << "\n"
+                                                        << numeric.transpose() << "\n"
+                                                        << t.dPose.col(k).transpose();
   }
   for (int k = 0; k < 3; ++k) {
     Vec3 d = Vec3::Zero();
     d[k] = h;
-    const Vec3 numeric = (reprojection(cam, Tcw, Xw + d, o).residual - reprojection(cam, Tcw, Xw - d, o).residual) / (2 * h);
+    const Vec3 numeric =
+        (reprojection(cam, Tcw, Xw + d, o).residual - reprojection(cam, Tcw, Xw - d, o).residual) / (2 * h);
     EXPECT_TRUE(numeric.isApprox(t.dPoint.col(k), 1e-5)) << "point column " << k;
   }
   if (!stereo) {

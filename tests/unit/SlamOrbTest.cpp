@@ -27,7 +27,8 @@ namespace {
 
 std::string framesDir() {
   const char* env = std::getenv("EXPLORB_DATA_DIR");
-  const std::string data = env != nullptr && *env != '\0' ? std::string(env) : std::string(EXPLORB_SOURCE_DIR) + "/../shared/data";
+  const std::string data =
+      env != nullptr && *env != '\0' ? std::string(env) : std::string(EXPLORB_SOURCE_DIR) + "/../shared/data";
   return data + "/rgbd/7scenes-50/rgb";
 }
 
@@ -39,16 +40,15 @@ const std::vector<cv::Mat>& frames() {
     std::vector<std::filesystem::path> files;
     for (const auto& e : std::filesystem::directory_iterator(framesDir()))
       if (e.path().extension() == ".png") files.push_back(e.path());
-    std::sort(files.begin(), files.end(), [](const auto& a, const auto& b) {
-      return std::stod(a.stem().string()) < std::stod(b.stem().string());
-    });
+    std::sort(files.begin(), files.end(),
+              [](const auto& a, const auto& b) { return std::stod(a.stem().string()) < std::stod(b.stem().string()); });
     for (const auto& f : files) out.push_back(cv::imread(f.string(), cv::IMREAD_GRAYSCALE));
     return out;
   }();
   return loaded;
 }
 
-#define REQUIRE_FRAMES(n)                                                                      \
+#define REQUIRE_FRAMES(n) \
   if (frames().size() < (n)) GTEST_SKIP() << "needs " << (n) << " 7-Scenes frames under " << framesDir()
 
 struct Features {
@@ -91,7 +91,8 @@ cv::Mat syntheticScene() {
     if (i % 2 == 0)
       cv::rectangle(img, cv::Rect(c.x, c.y, rng.uniform(5, 40), rng.uniform(5, 40)), grey, cv::FILLED);
     else
-      cv::ellipse(img, c, cv::Size(rng.uniform(3, 25), rng.uniform(3, 25)), rng.uniform(0, 180), 0, 360, grey, cv::FILLED);
+      cv::ellipse(img, c, cv::Size(rng.uniform(3, 25), rng.uniform(3, 25)), rng.uniform(0, 180), 0, 360, grey,
+                  cv::FILLED);
   }
   cv::GaussianBlur(img, img, cv::Size(3, 3), 0.8);
   return img;
@@ -193,7 +194,8 @@ TEST(SlamOrb, ConsecutiveFramesMatchMostKeypoints) {
   const Features b = extract(orb, frames()[1]);
   const auto matches = mutualMatches(a.descriptors, b.descriptors, 50.0F);
   const auto consistent = std::count_if(matches.begin(), matches.end(), [&](const cv::DMatch& m) {
-    return cv::norm(a.keypoints[static_cast<std::size_t>(m.queryIdx)].pt - b.keypoints[static_cast<std::size_t>(m.trainIdx)].pt) < 20.0;
+    return cv::norm(a.keypoints[static_cast<std::size_t>(m.queryIdx)].pt -
+                    b.keypoints[static_cast<std::size_t>(m.trainIdx)].pt) < 20.0;
   });
   const double rate = static_cast<double>(consistent) / static_cast<double>(a.keypoints.size());
   std::printf("frames 0 -> 1: %zu mutual matches < 50, %ld within 20 px: %.1f %% of %zu keypoints\n", matches.size(),
@@ -252,7 +254,8 @@ TEST(SlamOrb, LowTextureImageStillGetsKeypointsThanksToTheFallbackThreshold) {
   OrbExtractor b(without, 640, 480);
   const Features fa = extract(a, img);
   const Features fb = extract(b, img);
-  std::printf("low texture: %zu keypoints with the fallback to 7, %zu without\n", fa.keypoints.size(), fb.keypoints.size());
+  std::printf("low texture: %zu keypoints with the fallback to 7, %zu without\n", fa.keypoints.size(),
+              fb.keypoints.size());
   EXPECT_GE(fa.keypoints.size(), 20U);
   EXPECT_GT(fa.keypoints.size(), fb.keypoints.size());
   EXPECT_EQ(fa.descriptors.rows, static_cast<int>(fa.keypoints.size()));
@@ -296,8 +299,8 @@ TEST(SlamOrb, WrongImageSizeOrTypeThrowsNamingTheExpectedOne) {
   OrbExtractor orb(OrbOptions{}, 640, 480);
   std::vector<cv::KeyPoint> kps;
   cv::Mat desc;
-  for (const cv::Mat& bad : {cv::Mat(240, 320, CV_8UC1, cv::Scalar(0)), cv::Mat(480, 640, CV_8UC3, cv::Scalar(0)),
-                             cv::Mat()}) {
+  for (const cv::Mat& bad :
+       {cv::Mat(240, 320, CV_8UC1, cv::Scalar(0)), cv::Mat(480, 640, CV_8UC3, cv::Scalar(0)), cv::Mat()}) {
     try {
       orb.extract(bad, kps, desc);
       ADD_FAILURE() << "no exception for " << bad.cols << "x" << bad.rows;
@@ -347,8 +350,8 @@ TEST(SlamOrb, AllocationsPerFrameAfterWarmUpAreBounded) {
 // cv::ORB::compute with the keypoints we give it (OpenCV 4.6, nlevels 1, level 0 keypoints): it keeps
 // every keypoint (ours lie >= edgeThreshold from the border, which is the border it filters by), keeps
 // their position and our angle (it does not recompute orientation), and its descriptor equals ours
-// (up to a bit or two, see below). We still compute descriptors ourselves: compute() rebuilds and blurs its own padded pyramid on every
-// call (allocating), drops keypoints closer than edgeThreshold to the level-0 border (in level-0
+// (up to a bit or two, see below). We still compute descriptors ourselves: compute() rebuilds and blurs its own padded
+// pyramid on every call (allocating), drops keypoints closer than edgeThreshold to the level-0 border (in level-0
 // pixels, so coarse-level keypoints near the border would go) and regroups keypoints by octave.
 TEST(SlamOrb, DescriptorsEqualOpenCvOrbComputeOnTheSameKeypoints) {
   const cv::Mat img = frames().empty() ? syntheticScene() : frames()[0];
@@ -410,10 +413,11 @@ TEST(SlamOrb, SpreadAndTimeComparedWithOpenCvOrb) {
     countOurs += static_cast<double>(ours.size());
     countTheirs += static_cast<double>(theirs.size());
   }
-  std::printf("over %d frames: ours %.0f keypoints, %.1f %% of 30 px cells, %.2f ms/frame; cv::ORB %.0f keypoints, "
-              "%.1f %% of cells, %.2f ms/frame (rough timing, shared machine)\n",
-              kFrames, countOurs / kFrames, 100.0 * spreadOurs / kFrames, msOurs / kFrames, countTheirs / kFrames,
-              100.0 * spreadTheirs / kFrames, msTheirs / kFrames);
+  std::printf(
+      "over %d frames: ours %.0f keypoints, %.1f %% of 30 px cells, %.2f ms/frame; cv::ORB %.0f keypoints, "
+      "%.1f %% of cells, %.2f ms/frame (rough timing, shared machine)\n",
+      kFrames, countOurs / kFrames, 100.0 * spreadOurs / kFrames, msOurs / kFrames, countTheirs / kFrames,
+      100.0 * spreadTheirs / kFrames, msTheirs / kFrames);
   EXPECT_GT(spreadOurs, spreadTheirs);
 }
 

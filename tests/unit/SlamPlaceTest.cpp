@@ -57,8 +57,8 @@ cv::Mat stack(const std::vector<cv::Mat>& rows) {
 
 // `images` images, each with `perCluster` noisy samples (`bits` flipped) of every centre, or of
 // every other centre on average with `halfOfThem` (so that words get idf weights above 0).
-std::vector<cv::Mat> clusteredImages(const std::vector<cv::Mat>& centres, int images, int perCluster, int bits, std::mt19937& rng,
-                                     bool halfOfThem = false) {
+std::vector<cv::Mat> clusteredImages(const std::vector<cv::Mat>& centres, int images, int perCluster, int bits,
+                                     std::mt19937& rng, bool halfOfThem = false) {
   std::vector<cv::Mat> out;
   for (int i = 0; i < images; ++i) {
     std::vector<cv::Mat> rows;
@@ -91,7 +91,9 @@ void expectClustersRecovered(const Vocabulary& v, const std::vector<cv::Mat>& ce
   }
 }
 
-std::string tempPath(const std::string& name) { return (fs::path(testing::TempDir()) / ("slam_place_" + name)).string(); }
+std::string tempPath(const std::string& name) {
+  return (fs::path(testing::TempDir()) / ("slam_place_" + name)).string();
+}
 
 std::vector<char> readBytes(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
@@ -249,7 +251,8 @@ TEST(Vocabulary, FeatureVectorGroupsKeypointsByNode) {
   for (const auto& [n, kp] : fv.entries) leaf[static_cast<std::size_t>(kp)] = n;
   for (int a = 0; a < 27; ++a) {
     for (int b = 0; b < 27; ++b) {
-      EXPECT_EQ(v.word(d.row(a)) == v.word(d.row(b)), leaf[static_cast<std::size_t>(a)] == leaf[static_cast<std::size_t>(b)]);
+      EXPECT_EQ(v.word(d.row(a)) == v.word(d.row(b)),
+                leaf[static_cast<std::size_t>(a)] == leaf[static_cast<std::size_t>(b)]);
     }
   }
 }
@@ -314,7 +317,8 @@ TEST(Vocabulary, LoadNamesTheFileAndWhatIsWrong) {
   EXPECT_EQ(loadError(missing), missing + ": not found");
 
   const std::string truncated = tempPath("truncated.bin");
-  writeBytes(truncated, std::vector<char>(bytes.begin(), bytes.begin() + static_cast<std::ptrdiff_t>(bytes.size() / 2)));
+  writeBytes(truncated,
+             std::vector<char>(bytes.begin(), bytes.begin() + static_cast<std::ptrdiff_t>(bytes.size() / 2)));
   EXPECT_EQ(loadError(truncated).rfind(truncated + ": truncated", 0), 0U) << loadError(truncated);
   writeBytes(truncated, std::vector<char>(bytes.begin(), bytes.begin() + 12));
   EXPECT_EQ(loadError(truncated).rfind(truncated + ": truncated", 0), 0U) << loadError(truncated);
@@ -388,7 +392,13 @@ TEST(KeyFrameDatabase, QueryCountsCommonWordsAndExcludes) {
   const BowVector q = bowOf({2, 3, 5});
   std::vector<KeyFrameDatabase::Candidate> out;
   std::vector<int> asked;
-  db.query(q, [&](int kf) { asked.push_back(kf); return false; }, out);
+  db.query(
+      q,
+      [&](int kf) {
+        asked.push_back(kf);
+        return false;
+      },
+      out);
   std::map<int, KeyFrameDatabase::Candidate> byKf;
   for (const auto& c : out) byKf.emplace(c.keyframe, c);
   ASSERT_EQ(byKf.size(), 3U);
@@ -399,7 +409,8 @@ TEST(KeyFrameDatabase, QueryCountsCommonWordsAndExcludes) {
   std::sort(asked.begin(), asked.end());
   EXPECT_EQ(asked, (std::vector<int>{0, 1, 5}));  // once per keyframe met
 
-  db.query(q, [](int kf) { return kf == 1; }, out);
+  db.query(
+      q, [](int kf) { return kf == 1; }, out);
   ASSERT_EQ(out.size(), 2U);
   for (const auto& c : out) EXPECT_NE(c.keyframe, 1);
   db.query(bowOf({9}), {}, out);

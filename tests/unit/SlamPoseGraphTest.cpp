@@ -46,7 +46,8 @@ PoseGraphEdge edge(const std::vector<SE3>& truth, int i, int j, const Vec6& nois
   PoseGraphEdge e;
   e.i = i;
   e.j = j;
-  e.Tij = orthonormalised(truth[static_cast<std::size_t>(i)] * truth[static_cast<std::size_t>(j)].inverse() * expSE3(noise));
+  e.Tij = orthonormalised(truth[static_cast<std::size_t>(i)] * truth[static_cast<std::size_t>(j)].inverse() *
+                          expSE3(noise));
   e.information = info;
   return e;
 }
@@ -64,8 +65,8 @@ double edgeChi2(const std::vector<SE3>& Tcw, const std::vector<PoseGraphEdge>& e
 
 TEST(Se3Log, InvertsExpIncludingNearZeroAndNearPi) {
   std::mt19937 rng(7);
-  std::vector<Vec6> cases = {Vec6::Zero(), twist(0, 0, 0, 1, -2, 3), twist(1e-9, 0, 0, 0.5, 0, 0), twist(0, 1e-6, 2e-6, 1, 1, 1),
-                             twist(0.3, -0.2, 0.1, 0.4, 0.5, -0.6)};
+  std::vector<Vec6> cases = {Vec6::Zero(), twist(0, 0, 0, 1, -2, 3), twist(1e-9, 0, 0, 0.5, 0, 0),
+                             twist(0, 1e-6, 2e-6, 1, 1, 1), twist(0.3, -0.2, 0.1, 0.4, 0.5, -0.6)};
   for (const double theta : {1e-3, 1e-2, 0.5, 2.0, kPi - 1e-3, kPi - 1e-6, kPi - 1e-9}) {
     for (int k = 0; k < 5; ++k) {
       Vec6 x = randomTwist(rng, 1, 1);
@@ -113,8 +114,12 @@ TEST(PoseGraph, EdgeJacobiansMatchNumeric) {
     const double h = 1e-6;
     for (int k = 0; k < 6; ++k) {
       const Vec6 d = h * Vec6::Unit(k);
-      nI.col(k) = (poseGraphEdgeTerms(expSE3(d) * Ti, Tj, Tij).error - poseGraphEdgeTerms(expSE3(-d) * Ti, Tj, Tij).error) / (2 * h);
-      nJ.col(k) = (poseGraphEdgeTerms(Ti, expSE3(d) * Tj, Tij).error - poseGraphEdgeTerms(Ti, expSE3(-d) * Tj, Tij).error) / (2 * h);
+      nI.col(k) =
+          (poseGraphEdgeTerms(expSE3(d) * Ti, Tj, Tij).error - poseGraphEdgeTerms(expSE3(-d) * Ti, Tj, Tij).error) /
+          (2 * h);
+      nJ.col(k) =
+          (poseGraphEdgeTerms(Ti, expSE3(d) * Tj, Tij).error - poseGraphEdgeTerms(Ti, expSE3(-d) * Tj, Tij).error) /
+          (2 * h);
     }
     EXPECT_LT((t.dI - nI).norm(), 1e-6 * (1 + nI.norm())) << "trial " << trial << "\n" << t.dI << "\n\n" << nI;
     EXPECT_LT((t.dJ - nJ).norm(), 1e-6 * (1 + nJ.norm())) << "trial " << trial << "\n" << t.dJ << "\n\n" << nJ;
@@ -127,7 +132,8 @@ std::vector<SE3> ringTruth(int n, double r, int laps = 1, double climb = 0) {
   for (int k = 0; k < n; ++k) {
     const double phi = 2 * kPi * laps * k / n;
     SE3 Twc = SE3::Identity();
-    Twc.linear() = (Eigen::AngleAxisd(-phi, Vec3::UnitY()) * Eigen::AngleAxisd(0.1 * std::sin(3 * phi), Vec3::UnitX())).toRotationMatrix();
+    Twc.linear() = (Eigen::AngleAxisd(-phi, Vec3::UnitY()) * Eigen::AngleAxisd(0.1 * std::sin(3 * phi), Vec3::UnitX()))
+                       .toRotationMatrix();
     Twc.translation() = Vec3(r * std::cos(phi), 0.1 * std::sin(5 * phi) + climb * k, r * std::sin(phi));
     Tcw.push_back(Twc.inverse());
   }
@@ -162,14 +168,18 @@ TEST(PoseGraph, RingWithDriftIsClosedByOneLoopEdge) {
   const PoseGraphReport rep = optimizePoseGraph(Tcw, fixed, edges);
   const double after = rmsCentreError(Tcw, truth);
   double worstOdometry = 0;
-  for (int k = 0; k + 1 < n; ++k) worstOdometry = std::max(worstOdometry, poseGraphEdgeTerms(Tcw[k], Tcw[k + 1], edges[k].Tij).error.norm());
+  for (int k = 0; k + 1 < n; ++k)
+    worstOdometry = std::max(worstOdometry, poseGraphEdgeTerms(Tcw[k], Tcw[k + 1], edges[k].Tij).error.norm());
   const double loopAfter = poseGraphEdgeTerms(Tcw[n - 1], Tcw[0], edges.back().Tij).error.norm();
-  std::printf("[ ring of %d ] %d iterations, %.2f ms, chi2 %.3g -> %.3g; rms centre error %.3f -> %.4f m; loop edge error %.3f -> %.2g, "
-              "worst odometry edge error 0 -> %.3g\n",
-              n, rep.iterations, rep.millis, rep.initialChi2, rep.finalChi2, before, after, loopBefore, loopAfter, worstOdometry);
+  std::printf(
+      "[ ring of %d ] %d iterations, %.2f ms, chi2 %.3g -> %.3g; rms centre error %.3f -> %.4f m; loop edge error %.3f "
+      "-> %.2g, "
+      "worst odometry edge error 0 -> %.3g\n",
+      n, rep.iterations, rep.millis, rep.initialChi2, rep.finalChi2, before, after, loopBefore, loopAfter,
+      worstOdometry);
   EXPECT_TRUE(rep.converged);
-  EXPECT_GT(before, 1.0);            // the drift is real: metres
-  EXPECT_LT(after, before / 10);     // and removed (what remains is the noise's random walk)
+  EXPECT_GT(before, 1.0);         // the drift is real: metres
+  EXPECT_LT(after, before / 10);  // and removed (what remains is the noise's random walk)
   EXPECT_LT(loopAfter, loopBefore / 20);
   // Spread over the ring: no edge takes the loop's error (each odometry edge about 1/49 of it).
   EXPECT_LT(worstOdometry, loopBefore / 10);
@@ -194,8 +204,10 @@ TEST(PoseGraph, FixedVerticesDoNotMoveAndVertexZeroIsHeldWhenNoneIs) {
   EXPECT_TRUE(rep.converged);
   EXPECT_LT(rep.finalChi2, rep.initialChi2);
   for (int v = 0; v < n; ++v) {
-    if (fixed[v]) EXPECT_TRUE(Tcw[v].matrix() == start[v].matrix()) << "fixed vertex " << v << " moved";
-    else EXPECT_FALSE(Tcw[v].isApprox(start[v], 1e-6)) << "free vertex " << v << " did not move";
+    if (fixed[v])
+      EXPECT_TRUE(Tcw[v].matrix() == start[v].matrix()) << "fixed vertex " << v << " moved";
+    else
+      EXPECT_FALSE(Tcw[v].isApprox(start[v], 1e-6)) << "free vertex " << v << " did not move";
   }
   // No vertex fixed: vertex 0 is held, the others move.
   Tcw = start;
@@ -233,7 +245,8 @@ TEST(PoseGraph, FiveHundredVerticesConverge) {
   const double sr = 0.003, st = 0.01;
   const Mat6 info = informationOf(sr, st);
   std::vector<PoseGraphEdge> odometry, edges;
-  for (int k = 0; k + 1 < n; ++k) odometry.push_back(edge(truth, k, k + 1, twist(0, 0.002, 0, 0, 0, 0.01) + randomTwist(rng, sr, st), info));
+  for (int k = 0; k + 1 < n; ++k)
+    odometry.push_back(edge(truth, k, k + 1, twist(0, 0.002, 0, 0, 0, 0.01) + randomTwist(rng, sr, st), info));
   edges = odometry;
   for (int k = 0; k < n; ++k)
     for (int d = 2; d <= 5 && k + d < n; ++d) edges.push_back(edge(truth, k, k + d, randomTwist(rng, sr, st), info));
@@ -244,9 +257,11 @@ TEST(PoseGraph, FiveHundredVerticesConverge) {
   const double before = rmsCentreError(Tcw, truth);
   const PoseGraphReport rep = optimizePoseGraph(Tcw, fixed, edges);
   const double after = rmsCentreError(Tcw, truth), atTruth = edgeChi2(truth, edges);
-  std::printf("[ %d vertices / %zu edges ] %d iterations, %.1f ms, chi2 %.4g -> %.4g (at the truth %.4g, %zu dof); "
-              "rms centre error %.3f -> %.4f m\n",
-              n, edges.size(), rep.iterations, rep.millis, rep.initialChi2, rep.finalChi2, atTruth, 6 * (edges.size() - n + 1), before, after);
+  std::printf(
+      "[ %d vertices / %zu edges ] %d iterations, %.1f ms, chi2 %.4g -> %.4g (at the truth %.4g, %zu dof); "
+      "rms centre error %.3f -> %.4f m\n",
+      n, edges.size(), rep.iterations, rep.millis, rep.initialChi2, rep.finalChi2, atTruth, 6 * (edges.size() - n + 1),
+      before, after);
   EXPECT_GT(edges.size(), 2800u);
   EXPECT_TRUE(rep.converged);
   EXPECT_LE(rep.finalChi2, atTruth);  // the optimum explains the measurements at least as well as the truth
@@ -336,7 +351,8 @@ Correspondences makeCorrespondences(std::mt19937& rng, int n, double outlierFrac
     const double sigma = 0.0015 * z * z;
     const bool bad = u(rng) < outlierFraction;
     c.a.push_back(p);
-    c.b.push_back(bad ? Vec3(5 * (u(rng) - 0.5), 4 * (u(rng) - 0.5), 1 + 4 * u(rng)) : Vec3(c.T * p + sigma * Vec3(g(rng), g(rng), g(rng))));
+    c.b.push_back(bad ? Vec3(5 * (u(rng) - 0.5), 4 * (u(rng) - 0.5), 1 + 4 * u(rng))
+                      : Vec3(c.T * p + sigma * Vec3(g(rng), g(rng), g(rng))));
     c.tolerance.push_back(7.815 * sigma * sigma);
     c.outlier.push_back(bad);
   }
@@ -350,8 +366,8 @@ TEST(RigidRansac, FindsTheMotionUnderSixtyPercentOutliers) {
   const RigidRansacResult r = ransacRigid(c.a, c.b, c.tolerance);
   const double rotErr = Eigen::AngleAxisd(r.T.linear() * c.T.linear().transpose()).angle();
   const double transErr = (r.T.translation() - c.T.translation()).norm();
-  std::printf("[ RANSAC 200 pairs, %d inliers ] found %d inliers in %d samples; error %.2f mrad, %.1f mm\n", truthInliers, r.inliers,
-              r.iterations, 1000 * rotErr, 1000 * transErr);
+  std::printf("[ RANSAC 200 pairs, %d inliers ] found %d inliers in %d samples; error %.2f mrad, %.1f mm\n",
+              truthInliers, r.inliers, r.iterations, 1000 * rotErr, 1000 * transErr);
   ASSERT_TRUE(r.found);
   EXPECT_LT(r.iterations, 300) << "the adaptive count stops early";
   EXPECT_LT(rotErr, 0.01);

@@ -185,7 +185,8 @@ TEST_F(WorkQueueTest, FullQueueRefusesMoreTasks) {
   std::vector<TaskSpec> specs(WorkQueue::kMaxTasks + 1, TaskSpec{"t", "wq", Trigger::Data, 0, 0, 0});
   std::vector<TaskStats> stats(specs.size());
   Recorder body("t", log);
-  for (std::size_t i = 0; i < WorkQueue::kMaxTasks; ++i) EXPECT_EQ(queue.add(specs[i], body, stats[i]), static_cast<int>(i));
+  for (std::size_t i = 0; i < WorkQueue::kMaxTasks; ++i)
+    EXPECT_EQ(queue.add(specs[i], body, stats[i]), static_cast<int>(i));
   EXPECT_EQ(queue.add(specs.back(), body, stats.back()), -1);
 }
 

@@ -65,15 +65,15 @@ const Loaded* loaded(const std::string& name, std::string& error) {
   return std::get_if<Loaded>(&entry);
 }
 
-#define LOAD_AWS_WORLD(var, name)                                                                 \
-  const std::string var##File = worldFilePath(name, awsOptions().dataDir);                         \
-  if (!fs::exists(var##File)) {                                                                    \
-    GTEST_SKIP() << "AWS world data missing: " << var##File                                        \
-                 << " not found (set EXPLORB_DATA_DIR to the folder holding worlds/)";            \
-  }                                                                                                \
-  std::string var##Error;                                                                          \
-  const Loaded* var##Ptr = loaded(name, var##Error);                                               \
-  ASSERT_NE(var##Ptr, nullptr) << var##Error;                                                      \
+#define LOAD_AWS_WORLD(var, name)                                                      \
+  const std::string var##File = worldFilePath(name, awsOptions().dataDir);             \
+  if (!fs::exists(var##File)) {                                                        \
+    GTEST_SKIP() << "AWS world data missing: " << var##File                            \
+                 << " not found (set EXPLORB_DATA_DIR to the folder holding worlds/)"; \
+  }                                                                                    \
+  std::string var##Error;                                                              \
+  const Loaded* var##Ptr = loaded(name, var##Error);                                   \
+  ASSERT_NE(var##Ptr, nullptr) << var##Error;                                          \
   const Loaded& var = *var##Ptr
 
 std::size_t countContaining(const std::vector<std::string>& list, const std::string& part) {
@@ -133,9 +133,9 @@ struct Expected {
 
 void expectWorld(const Loaded& l, const Expected& e) {
   const World& w = l.world;
-  std::cout << w.summary() << " in " << l.seconds << " s; footprint x " << w.minX << ".." << w.maxX << " y "
-            << w.minY << ".." << w.maxY << ", ceiling " << w.ceilingHeight << " m, " << w.visual.size()
-            << " visual meshes, " << w.materials.size() << " materials\n";
+  std::cout << w.summary() << " in " << l.seconds << " s; footprint x " << w.minX << ".." << w.maxX << " y " << w.minY
+            << ".." << w.maxY << ", ceiling " << w.ceilingHeight << " m, " << w.visual.size() << " visual meshes, "
+            << w.materials.size() << " materials\n";
   EXPECT_EQ(w.name, e.name);
   EXPECT_EQ(w.models, e.models);
   EXPECT_GT(w.visualTriangles(), e.minTriangles);
@@ -175,7 +175,9 @@ TEST(WorldLoader, SubstitutesExactlyTheMissingFilesOnce) {
   EXPECT_EQ(countContaining(hs, "DeskPortraitB_02/materials/textures/DeskPortraitB_02.jpg missing"), 1U);
   const auto& bs = b.world.substitutions;
   ASSERT_EQ(bs.size(), 2U);
-  EXPECT_EQ(countContaining(bs, "aws_BookshelfA_01_visual.DAE missing -> collision mesh aws_BookshelfA_01_collision.DAE"), 1U);
+  EXPECT_EQ(
+      countContaining(bs, "aws_BookshelfA_01_visual.DAE missing -> collision mesh aws_BookshelfA_01_collision.DAE"),
+      1U);
   EXPECT_EQ(countContaining(bs, "aws_Horologe_01.png missing -> procedural texture"), 1U);
   std::size_t shelves = 0;  // the four tall shelves are still seen, through their collision mesh
   for (const Mesh& m : b.world.visual) shelves += m.source.find("aws_BookshelfA_01_collision.DAE") != std::string::npos;
@@ -276,9 +278,12 @@ TEST_F(SyntheticWorld, PosesComposeAsSdfSays) {
     lo[0] = std::min(lo[0], v.x), lo[1] = std::min(lo[1], v.y), lo[2] = std::min(lo[2], v.z);
     hi[0] = std::max(hi[0], v.x), hi[1] = std::max(hi[1], v.y), hi[2] = std::max(hi[2], v.z);
   }
-  EXPECT_NEAR(lo[0], 9.0F, 1e-5F); EXPECT_NEAR(hi[0], 11.0F, 1e-5F);
-  EXPECT_NEAR(lo[1], 0.0F, 1e-5F); EXPECT_NEAR(hi[1], 1.0F, 1e-5F);
-  EXPECT_NEAR(lo[2], 0.75F, 1e-5F); EXPECT_NEAR(hi[2], 1.25F, 1e-5F);
+  EXPECT_NEAR(lo[0], 9.0F, 1e-5F);
+  EXPECT_NEAR(hi[0], 11.0F, 1e-5F);
+  EXPECT_NEAR(lo[1], 0.0F, 1e-5F);
+  EXPECT_NEAR(hi[1], 1.0F, 1e-5F);
+  EXPECT_NEAR(lo[2], 0.75F, 1e-5F);
+  EXPECT_NEAR(hi[2], 1.25F, 1e-5F);
   EXPECT_EQ(w.materials[static_cast<std::size_t>(w.visual[0].material)].diffuse[0], 1.0F);
   for (const Vec3f& v : w.collision[0].vertices) EXPECT_NEAR(std::hypot(v.x - 10.0F, v.y, v.z - 1.0F), 0.25F, 1e-5F);
   for (const Vec3f& v : w.visual[1].vertices) EXPECT_NEAR(std::hypot(v.x - 1.0F, v.y, v.z), 0.0F, 2e-3F);
@@ -298,7 +303,8 @@ TEST_F(SyntheticWorld, ErrorsNameTheFile) {
   expectError("nope.world", "", "not found");
   expectError("bad.world", "this is <not xml", "not valid XML");
   expectError("noworld.world", "<sdf version='1.6'><model name='x'/></sdf>", "no <sdf><world>");
-  expectError("empty.world", "<sdf><world name='default'><!-- <model name='a'/> --></world></sdf>", "placed no geometry");
+  expectError("empty.world", "<sdf><world name='default'><!-- <model name='a'/> --></world></sdf>",
+              "placed no geometry");
   WorldLoadOptions named;
   named.dataDir = path("nowhere");
   auto r = loadWorld("house", named);
@@ -339,7 +345,9 @@ bool sameWorld(const World& a, const World& b) {
     return x.size() == y.size() && x.type() == y.type() && x.isContinuous() && y.isContinuous() &&
            std::memcmp(x.data, y.data, x.total() * x.elemSize()) == 0;
   };
-  const auto sameMaterial = [](const Material& x, const Material& y) { return x.texture == y.texture && x.diffuse == y.diffuse; };
+  const auto sameMaterial = [](const Material& x, const Material& y) {
+    return x.texture == y.texture && x.diffuse == y.diffuse;
+  };
   return a.name == b.name && a.models == b.models && a.ceilingHeight == b.ceilingHeight &&
          std::equal(a.textures.begin(), a.textures.end(), b.textures.begin(), b.textures.end(), sameMat) &&
          std::equal(a.materials.begin(), a.materials.end(), b.materials.begin(), b.materials.end(), sameMaterial) &&

@@ -6,10 +6,14 @@ using canopen::NodeId;
 
 const char* toString(BaseMode m) noexcept {
   switch (m) {
-    case BaseMode::Enabling: return "enabling";
-    case BaseMode::Running: return "running";
-    case BaseMode::Stopping: return "stopping";
-    case BaseMode::Latched: return "latched";
+    case BaseMode::Enabling:
+      return "enabling";
+    case BaseMode::Running:
+      return "running";
+    case BaseMode::Stopping:
+      return "stopping";
+    case BaseMode::Latched:
+      return "latched";
   }
   return "?";
 }
@@ -21,9 +25,7 @@ BaseController::BaseController(const BaseControllerOptions& o) noexcept
       heartbeats_(nodes_, o.heartbeatTimeout),
       drives_{Cia402Drive(o.drive), Cia402Drive(o.drive)} {}
 
-int BaseController::wheelOf(NodeId node) const noexcept {
-  return node == nodes_[0] ? 0 : node == nodes_[1] ? 1 : -1;
-}
+int BaseController::wheelOf(NodeId node) const noexcept { return node == nodes_[0] ? 0 : node == nodes_[1] ? 1 : -1; }
 
 void BaseController::onFrame(const CanFrame& f, rt::Nanos now) noexcept {
   if (heartbeats_.onFrame(f, now)) return;
@@ -89,17 +91,23 @@ void BaseController::updateMode(rt::Nanos now) noexcept {
     allEnabled = allEnabled && drives_[w].enabled();
   }
   const BaseMode before = mode_;
-  if (latched || held_) mode_ = BaseMode::Latched;
-  else if (trouble) mode_ = BaseMode::Stopping;
-  else mode_ = allEnabled ? BaseMode::Running : BaseMode::Enabling;
+  if (latched || held_)
+    mode_ = BaseMode::Latched;
+  else if (trouble)
+    mode_ = BaseMode::Stopping;
+  else
+    mode_ = allEnabled ? BaseMode::Running : BaseMode::Enabling;
   if (mode_ == BaseMode::Stopping && before != BaseMode::Stopping) ++counters_.quickStops;
 
   for (std::size_t w = 0; w < 2; ++w) {
     Cia402Drive::Goal g = Cia402Drive::Goal::Enabled;
-    if (disabled_) g = Cia402Drive::Goal::Disabled;
-    else if (mode_ == BaseMode::Latched) g = Cia402Drive::Goal::QuickStop;
+    if (disabled_)
+      g = Cia402Drive::Goal::Disabled;
+    else if (mode_ == BaseMode::Latched)
+      g = Cia402Drive::Goal::QuickStop;
     // Stopping: the healthy drive holds a quick stop; the faulted one is brought back (reset, enable).
-    else if (mode_ == BaseMode::Stopping && !wheels_[w].faulted) g = Cia402Drive::Goal::QuickStop;
+    else if (mode_ == BaseMode::Stopping && !wheels_[w].faulted)
+      g = Cia402Drive::Goal::QuickStop;
     drives_[w].setGoal(g);
   }
 }
@@ -129,7 +137,8 @@ void BaseController::cycle(rt::Nanos now, const VelocityCommand& cmd, FrameBuffe
   }
 
   if (freshPosition_[0] && freshPosition_[1]) {
-    base_.updateOdometry(wheels_[0].position, wheels_[1].position, lastOdometry_ < 0 ? 0.0 : rt::toSeconds(now - lastOdometry_));
+    base_.updateOdometry(wheels_[0].position, wheels_[1].position,
+                         lastOdometry_ < 0 ? 0.0 : rt::toSeconds(now - lastOdometry_));
     lastOdometry_ = now;
     freshPosition_ = {false, false};
   }

@@ -38,10 +38,10 @@ struct VelocityCommand {
 };
 
 enum class BaseMode : std::uint8_t {
-  Enabling,   // drives on their way to operation enabled
-  Running,    // both enabled, following commands
-  Stopping,   // a fault: quick stop until every drive is back
-  Latched,    // a drive stays in fault after its resets, or the stop is held: stopped until released
+  Enabling,  // drives on their way to operation enabled
+  Running,   // both enabled, following commands
+  Stopping,  // a fault: quick stop until every drive is back
+  Latched,   // a drive stays in fault after its resets, or the stop is held: stopped until released
 };
 [[nodiscard]] const char* toString(BaseMode m) noexcept;
 

@@ -35,7 +35,9 @@ class Cia402Drive {
   [[nodiscard]] Goal goal() const noexcept { return goal_; }
   [[nodiscard]] int faultResets() const noexcept { return resetsInARow_; }
   // The retry limit was reached: no more fault resets until clearFaultLatch().
-  [[nodiscard]] bool faultLatched() const noexcept { return resetsInARow_ >= options_.maxFaultResets && state_ == cia402::State::Fault; }
+  [[nodiscard]] bool faultLatched() const noexcept {
+    return resetsInARow_ >= options_.maxFaultResets && state_ == cia402::State::Fault;
+  }
   void clearFaultLatch() noexcept { resetsInARow_ = 0; }
 
  private:

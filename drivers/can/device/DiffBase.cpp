@@ -18,8 +18,12 @@ std::int32_t delta(std::int32_t now, std::int32_t before) noexcept {
 
 }  // namespace
 
-double DiffBase::countsToMetres(double counts) const noexcept { return counts / g_.countsPerRev * M_PI * g_.wheelDiameter; }
-double DiffBase::metresToCounts(double metres) const noexcept { return metres / (M_PI * g_.wheelDiameter) * g_.countsPerRev; }
+double DiffBase::countsToMetres(double counts) const noexcept {
+  return counts / g_.countsPerRev * M_PI * g_.wheelDiameter;
+}
+double DiffBase::metresToCounts(double metres) const noexcept {
+  return metres / (M_PI * g_.wheelDiameter) * g_.countsPerRev;
+}
 
 WheelTargets DiffBase::command(double v, double w, double dt) noexcept {
   if (!std::isfinite(v) || !std::isfinite(w)) v = w = 0;  // never drive on a NaN
@@ -29,7 +33,8 @@ WheelTargets DiffBase::command(double v, double w, double dt) noexcept {
   w_ = towards(w_, w, g_.angularAccel * dt);
   const double left = metresToCounts(v_ - w_ * g_.wheelSeparation / 2);
   const double right = metresToCounts(v_ + w_ * g_.wheelSeparation / 2);
-  return {static_cast<std::int32_t>(std::lround(left)), static_cast<std::int32_t>(std::lround(g_.rightWheelInverted ? -right : right))};
+  return {static_cast<std::int32_t>(std::lround(left)),
+          static_cast<std::int32_t>(std::lround(g_.rightWheelInverted ? -right : right))};
 }
 
 void DiffBase::updateOdometry(std::int32_t leftCounts, std::int32_t rightCounts, double dt) noexcept {

@@ -19,12 +19,14 @@ std::string hex(std::uint32_t v, int digits) {
 }
 
 // One transfer, retried on timeout; other traffic on the bus (PDOs, heartbeats) is skipped.
-std::string transfer(Transport& bus, SdoClient& c, const SdoRequest& r, const DriveSetupOptions& o, std::uint32_t& value) {
+std::string transfer(Transport& bus, SdoClient& c, const SdoRequest& r, const DriveSetupOptions& o,
+                     std::uint32_t& value) {
   const std::string what = "drive " + std::to_string(c.server()) + ", object " + hex(r.address.index, 4) + ":" +
                            std::to_string(r.address.subIndex);
   for (int attempt = 0; attempt < o.attempts; ++attempt) {
     const auto frame = c.start(r, rt::monotonicNow());
-    if (!frame || !bus.send(*frame)) return what + ": cannot send the SDO request (bus " + toString(bus.status().state) + ")";
+    if (!frame || !bus.send(*frame))
+      return what + ": cannot send the SDO request (bus " + toString(bus.status().state) + ")";
     while (c.status() == SdoClient::Status::Pending) {
       CanFrame f;
       const rt::Nanos left = c.deadline() - rt::monotonicNow();
@@ -40,8 +42,8 @@ std::string transfer(Transport& bus, SdoClient& c, const SdoRequest& r, const Dr
       return what + ": the drive refused (" + hex(c.response().value, 8) + ", " + canopen::describe(code) + ")";
     }
   }
-  return what + ": no answer within " + std::to_string(o.sdoTimeout / rt::kNanosPerMilli) + " ms, " + std::to_string(o.attempts) +
-         " attempts (is the drive powered and on the bus?)";
+  return what + ": no answer within " + std::to_string(o.sdoTimeout / rt::kNanosPerMilli) + " ms, " +
+         std::to_string(o.attempts) + " attempts (is the drive powered and on the bus?)";
 }
 
 std::string configureOne(Transport& bus, canopen::NodeId node, const DriveSetupOptions& o) {
@@ -49,11 +51,21 @@ std::string configureOne(Transport& bus, canopen::NodeId node, const DriveSetupO
   using Kind = SdoRequest::Kind;
   std::uint32_t v = 0;
   if (auto e = transfer(bus, c, {Kind::Upload, {cia402::kDeviceType, 0}, 0, 4}, o, v); !e.empty()) return e;
-  if ((v & 0xFFFF) != 402) return "drive " + std::to_string(node) + ": device type " + hex(v, 8) + " is not a CiA 402 drive (expected profile 402 = 0x0192 in the low 16 bits)";
-  if (auto e = transfer(bus, c, {Kind::Download, {cia402::kModesOfOperation, 0}, static_cast<std::uint32_t>(cia402::kProfileVelocityMode), 1}, o, v); !e.empty()) return e;
+  if ((v & 0xFFFF) != 402)
+    return "drive " + std::to_string(node) + ": device type " + hex(v, 8) +
+           " is not a CiA 402 drive (expected profile 402 = 0x0192 in the low 16 bits)";
+  if (auto e = transfer(
+          bus, c,
+          {Kind::Download, {cia402::kModesOfOperation, 0}, static_cast<std::uint32_t>(cia402::kProfileVelocityMode), 1},
+          o, v);
+      !e.empty())
+    return e;
   if (auto e = transfer(bus, c, {Kind::Upload, {cia402::kModesDisplay, 0}, 0, 4}, o, v); !e.empty()) return e;
-  if (static_cast<std::int8_t>(v) != cia402::kProfileVelocityMode) return "drive " + std::to_string(node) + ": mode display 0x6061 = " + std::to_string(static_cast<std::int8_t>(v)) + " after setting profile velocity mode (3)";
-  if (auto e = transfer(bus, c, {Kind::Download, {cia402::kProducerHeartbeat, 0}, o.heartbeatMs, 2}, o, v); !e.empty()) return e;
+  if (static_cast<std::int8_t>(v) != cia402::kProfileVelocityMode)
+    return "drive " + std::to_string(node) + ": mode display 0x6061 = " + std::to_string(static_cast<std::int8_t>(v)) +
+           " after setting profile velocity mode (3)";
+  if (auto e = transfer(bus, c, {Kind::Download, {cia402::kProducerHeartbeat, 0}, o.heartbeatMs, 2}, o, v); !e.empty())
+    return e;
   return {};
 }
 
@@ -64,7 +76,8 @@ std::string configureDrives(Transport& bus, std::span<const canopen::NodeId> nod
     if (auto e = configureOne(bus, n, o); !e.empty()) return e;
   }
   for (const canopen::NodeId n : nodes) {
-    if (!bus.send(canopen::nmtCommand(canopen::NmtCommand::Start, n))) return "cannot send NMT start to drive " + std::to_string(n);
+    if (!bus.send(canopen::nmtCommand(canopen::NmtCommand::Start, n)))
+      return "cannot send NMT start to drive " + std::to_string(n);
   }
   return {};
 }

@@ -14,8 +14,8 @@ namespace explorb::can {
 
 struct DriveSetupOptions {
   rt::Nanos sdoTimeout{100 * rt::kNanosPerMilli};
-  int attempts{3};                  // per SDO transfer (a lost frame is retried)
-  std::uint16_t heartbeatMs{100};   // what the drives are told to produce
+  int attempts{3};                 // per SDO transfer (a lost frame is retried)
+  std::uint16_t heartbeatMs{100};  // what the drives are told to produce
 };
 
 // Empty string on success, else what failed.

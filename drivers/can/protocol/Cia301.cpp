@@ -33,7 +33,8 @@ std::optional<Heartbeat> parseHeartbeat(const CanFrame& f) noexcept {
     case NmtState::BootUp:
     case NmtState::Stopped:
     case NmtState::Operational:
-    case NmtState::PreOperational: return Heartbeat{*node, static_cast<NmtState>(s)};
+    case NmtState::PreOperational:
+      return Heartbeat{*node, static_cast<NmtState>(s)};
   }
   return std::nullopt;
 }

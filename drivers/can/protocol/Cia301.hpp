@@ -18,7 +18,13 @@ inline constexpr std::uint32_t kTpdo1 = 0x180, kRpdo1 = 0x200, kTpdo2 = 0x280, k
 inline constexpr std::uint32_t kSdoTx = 0x580, kSdoRx = 0x600;  // server -> client, client -> server
 inline constexpr std::uint32_t kHeartbeat = 0x700;
 
-enum class NmtCommand : std::uint8_t { Start = 0x01, Stop = 0x02, PreOperational = 0x80, ResetNode = 0x81, ResetCommunication = 0x82 };
+enum class NmtCommand : std::uint8_t {
+  Start = 0x01,
+  Stop = 0x02,
+  PreOperational = 0x80,
+  ResetNode = 0x81,
+  ResetCommunication = 0x82
+};
 // Heartbeat states (CiA 301 7.2.8.3.2.1).
 enum class NmtState : std::uint8_t { BootUp = 0x00, Stopped = 0x04, Operational = 0x05, PreOperational = 0x7F };
 
@@ -38,7 +44,7 @@ struct Heartbeat {
 
 struct Emergency {
   NodeId node;
-  std::uint16_t errorCode;   // 0x0000 = error reset / no error
+  std::uint16_t errorCode;  // 0x0000 = error reset / no error
   std::uint8_t errorRegister;
   std::uint8_t vendor[5];
 };

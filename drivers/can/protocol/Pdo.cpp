@@ -19,8 +19,12 @@ CanFrame wordAndLong(std::uint32_t cobId, std::uint16_t word, std::int32_t value
 
 }  // namespace
 
-CanFrame encode(NodeId node, const Rpdo1& p) noexcept { return wordAndLong(kRpdo1 + node, p.controlword, p.targetVelocity); }
-CanFrame encode(NodeId node, const Tpdo1& p) noexcept { return wordAndLong(kTpdo1 + node, p.statusword, p.velocityActual); }
+CanFrame encode(NodeId node, const Rpdo1& p) noexcept {
+  return wordAndLong(kRpdo1 + node, p.controlword, p.targetVelocity);
+}
+CanFrame encode(NodeId node, const Tpdo1& p) noexcept {
+  return wordAndLong(kTpdo1 + node, p.statusword, p.velocityActual);
+}
 
 CanFrame encode(NodeId node, const Tpdo2& p) noexcept {
   CanFrame f;

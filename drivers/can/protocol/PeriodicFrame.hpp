@@ -12,7 +12,8 @@ namespace explorb::can::canopen {
 
 class PeriodicFrame {
  public:
-  PeriodicFrame(CanFrame frame, rt::Nanos period, rt::Nanos start) noexcept : frame_(frame), period_(period), next_(start) {}
+  PeriodicFrame(CanFrame frame, rt::Nanos period, rt::Nanos start) noexcept
+      : frame_(frame), period_(period), next_(start) {}
 
   [[nodiscard]] std::optional<CanFrame> poll(rt::Nanos now) noexcept {
     if (now < next_) return std::nullopt;

@@ -4,7 +4,7 @@ namespace explorb::can::canopen {
 namespace {
 
 // Command specifiers: byte 0, bits 7..5.
-constexpr std::uint8_t kDownloadRequest = 1, kUploadRequest = 2;  // client
+constexpr std::uint8_t kDownloadRequest = 1, kUploadRequest = 2;    // client
 constexpr std::uint8_t kUploadResponse = 2, kDownloadResponse = 3;  // server
 constexpr std::uint8_t kAbort = 4;
 constexpr std::uint8_t kExpedited = 0x02, kSizeGiven = 0x01;
@@ -30,14 +30,22 @@ std::uint32_t truncated(std::uint32_t v, std::uint8_t size) noexcept {
 
 const char* describe(SdoAbort code) noexcept {
   switch (code) {
-    case SdoAbort::Timeout: return "SDO protocol timed out";
-    case SdoAbort::UnknownCommand: return "command specifier not valid or unknown";
-    case SdoAbort::ReadOnly: return "attempt to write a read-only object";
-    case SdoAbort::NoObject: return "object does not exist in the object dictionary";
-    case SdoAbort::LengthMismatch: return "length of service parameter does not match";
-    case SdoAbort::NoSubIndex: return "sub-index does not exist";
-    case SdoAbort::ValueRange: return "invalid value for parameter";
-    case SdoAbort::General: return "general error";
+    case SdoAbort::Timeout:
+      return "SDO protocol timed out";
+    case SdoAbort::UnknownCommand:
+      return "command specifier not valid or unknown";
+    case SdoAbort::ReadOnly:
+      return "attempt to write a read-only object";
+    case SdoAbort::NoObject:
+      return "object does not exist in the object dictionary";
+    case SdoAbort::LengthMismatch:
+      return "length of service parameter does not match";
+    case SdoAbort::NoSubIndex:
+      return "sub-index does not exist";
+    case SdoAbort::ValueRange:
+      return "invalid value for parameter";
+    case SdoAbort::General:
+      return "general error";
   }
   return "unknown abort code";
 }
@@ -46,8 +54,8 @@ CanFrame encodeRequest(NodeId server, const SdoRequest& r) noexcept {
   if (r.kind == SdoRequest::Kind::Upload) return sdoFrame(kSdoRx + server, kUploadRequest << 5, r.address, 0);
   const std::uint8_t size = r.size >= 1 && r.size <= 4 ? r.size : 4;
   const auto n = static_cast<std::uint8_t>(4 - size);
-  return sdoFrame(kSdoRx + server, static_cast<std::uint8_t>(kDownloadRequest << 5 | n << 2 | kExpedited | kSizeGiven), r.address,
-                  truncated(r.value, size));
+  return sdoFrame(kSdoRx + server, static_cast<std::uint8_t>(kDownloadRequest << 5 | n << 2 | kExpedited | kSizeGiven),
+                  r.address, truncated(r.value, size));
 }
 
 std::optional<SdoRequest> decodeRequest(const CanFrame& f, NodeId server, std::optional<SdoResponse>& abort) noexcept {
@@ -62,9 +70,12 @@ std::optional<SdoRequest> decodeRequest(const CanFrame& f, NodeId server, std::o
       const auto size = static_cast<std::uint8_t>((cmd & kSizeGiven) != 0 ? 4 - ((cmd >> 2) & 0x03) : 4);
       return SdoRequest{SdoRequest::Kind::Download, a, truncated(getU32(&f.data[4]), size), size};
     }
-    case kUploadRequest: return SdoRequest{SdoRequest::Kind::Upload, a, 0, 4};
-    case kAbort: return std::nullopt;  // the client gave up: nothing to answer
-    default: break;
+    case kUploadRequest:
+      return SdoRequest{SdoRequest::Kind::Upload, a, 0, 4};
+    case kAbort:
+      return std::nullopt;  // the client gave up: nothing to answer
+    default:
+      break;
   }
   abort = SdoResponse{SdoResponse::Kind::Aborted, a, static_cast<std::uint32_t>(SdoAbort::UnknownCommand), 4};
   return std::nullopt;
@@ -72,14 +83,17 @@ std::optional<SdoRequest> decodeRequest(const CanFrame& f, NodeId server, std::o
 
 CanFrame encodeResponse(NodeId server, const SdoResponse& r) noexcept {
   switch (r.kind) {
-    case SdoResponse::Kind::Downloaded: return sdoFrame(kSdoTx + server, kDownloadResponse << 5, r.address, 0);
+    case SdoResponse::Kind::Downloaded:
+      return sdoFrame(kSdoTx + server, kDownloadResponse << 5, r.address, 0);
     case SdoResponse::Kind::Uploaded: {
       const std::uint8_t size = r.size >= 1 && r.size <= 4 ? r.size : 4;
       const auto n = static_cast<std::uint8_t>(4 - size);
-      return sdoFrame(kSdoTx + server, static_cast<std::uint8_t>(kUploadResponse << 5 | n << 2 | kExpedited | kSizeGiven),
-                      r.address, truncated(r.value, size));
+      return sdoFrame(kSdoTx + server,
+                      static_cast<std::uint8_t>(kUploadResponse << 5 | n << 2 | kExpedited | kSizeGiven), r.address,
+                      truncated(r.value, size));
     }
-    case SdoResponse::Kind::Aborted: break;
+    case SdoResponse::Kind::Aborted:
+      break;
   }
   return sdoFrame(kSdoTx + server, kAbort << 5, r.address, r.value);
 }
@@ -90,7 +104,8 @@ std::optional<SdoResponse> decodeResponse(const CanFrame& f, NodeId server) noex
   const std::uint8_t cmd = f.data[0];
   const SdoAddress a = addressOf(f);
   switch (cmd >> 5) {
-    case kDownloadResponse: return SdoResponse{SdoResponse::Kind::Downloaded, a, 0, 0};
+    case kDownloadResponse:
+      return SdoResponse{SdoResponse::Kind::Downloaded, a, 0, 0};
     case kUploadResponse: {
       if ((cmd & kExpedited) == 0) {  // the server starts a segmented upload: more than 4 bytes
         return SdoResponse{SdoResponse::Kind::Aborted, a, static_cast<std::uint32_t>(SdoAbort::LengthMismatch), 4};
@@ -98,8 +113,10 @@ std::optional<SdoResponse> decodeResponse(const CanFrame& f, NodeId server) noex
       const auto size = static_cast<std::uint8_t>((cmd & kSizeGiven) != 0 ? 4 - ((cmd >> 2) & 0x03) : 4);
       return SdoResponse{SdoResponse::Kind::Uploaded, a, truncated(getU32(&f.data[4]), size), size};
     }
-    case kAbort: return SdoResponse{SdoResponse::Kind::Aborted, a, getU32(&f.data[4]), 4};
-    default: return std::nullopt;
+    case kAbort:
+      return SdoResponse{SdoResponse::Kind::Aborted, a, getU32(&f.data[4]), 4};
+    default:
+      return std::nullopt;
   }
 }
 

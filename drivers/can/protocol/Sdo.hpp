@@ -12,14 +12,14 @@ namespace explorb::can::canopen {
 
 // Abort codes used here (CiA 301 table 22).
 enum class SdoAbort : std::uint32_t {
-  Timeout = 0x05040000,             // SDO protocol timed out
-  UnknownCommand = 0x05040001,      // client/server command specifier not valid or unknown
-  ReadOnly = 0x06010002,            // attempt to write a read-only object
-  NoObject = 0x06020000,            // object does not exist in the object dictionary
-  LengthMismatch = 0x06070010,      // data type does not match, length of service parameter does not match
-  NoSubIndex = 0x06090011,          // sub-index does not exist
-  ValueRange = 0x06090030,          // invalid value for parameter
-  General = 0x08000000,             // general error
+  Timeout = 0x05040000,         // SDO protocol timed out
+  UnknownCommand = 0x05040001,  // client/server command specifier not valid or unknown
+  ReadOnly = 0x06010002,        // attempt to write a read-only object
+  NoObject = 0x06020000,        // object does not exist in the object dictionary
+  LengthMismatch = 0x06070010,  // data type does not match, length of service parameter does not match
+  NoSubIndex = 0x06090011,      // sub-index does not exist
+  ValueRange = 0x06090030,      // invalid value for parameter
+  General = 0x08000000,         // general error
 };
 [[nodiscard]] const char* describe(SdoAbort code) noexcept;
 
@@ -46,7 +46,8 @@ struct SdoResponse {
 [[nodiscard]] CanFrame encodeRequest(NodeId server, const SdoRequest& r) noexcept;
 // nullopt for a frame that is not a request to `server` or not an expedited one; `abort` is set
 // when the server must answer with an abort (e.g. a segmented transfer) instead.
-[[nodiscard]] std::optional<SdoRequest> decodeRequest(const CanFrame& f, NodeId server, std::optional<SdoResponse>& abort) noexcept;
+[[nodiscard]] std::optional<SdoRequest> decodeRequest(const CanFrame& f, NodeId server,
+                                                      std::optional<SdoResponse>& abort) noexcept;
 [[nodiscard]] CanFrame encodeResponse(NodeId server, const SdoResponse& r) noexcept;
 [[nodiscard]] std::optional<SdoResponse> decodeResponse(const CanFrame& f, NodeId server) noexcept;
 

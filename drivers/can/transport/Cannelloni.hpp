@@ -22,9 +22,9 @@ inline constexpr std::uint8_t kFdFlag = 0x80;
 std::size_t encode(std::span<const CanFrame> frames, std::uint8_t sequence, std::span<std::uint8_t> out) noexcept;
 
 struct DecodeResult {
-  std::size_t frames{0};     // classic frames handed to the sink
-  std::size_t skipped{0};    // well-formed frames this classic-CAN system does not take (CAN FD)
-  bool malformed{false};     // wrong version or op code, zero count, truncated, or len > 8 (classic)
+  std::size_t frames{0};   // classic frames handed to the sink
+  std::size_t skipped{0};  // well-formed frames this classic-CAN system does not take (CAN FD)
+  bool malformed{false};   // wrong version or op code, zero count, truncated, or len > 8 (classic)
   std::uint8_t sequence{0};
 };
 

@@ -20,7 +20,8 @@ static_assert(kEffFlag == CAN_EFF_FLAG && kRtrFlag == CAN_RTR_FLAG && kErrFlag =
               "CanFrame's flag bits are Linux's");
 
 std::variant<std::unique_ptr<SocketCanTransport>, std::string> SocketCanTransport::open(const SocketCanConfig& c) {
-  if (c.interface.empty() || c.interface.size() >= IFNAMSIZ) return "SocketCAN: bad interface name '" + c.interface + "'";
+  if (c.interface.empty() || c.interface.size() >= IFNAMSIZ)
+    return "SocketCAN: bad interface name '" + c.interface + "'";
   const int fd = ::socket(PF_CAN, SOCK_RAW | SOCK_NONBLOCK | SOCK_CLOEXEC, CAN_RAW);
   if (fd < 0) {
     const int e = errno;
@@ -44,7 +45,8 @@ std::variant<std::unique_ptr<SocketCanTransport>, std::string> SocketCanTranspor
   if (!c.filters.empty()) {
     std::vector<can_filter> f;
     for (const CanFilter& x : c.filters) f.push_back({x.id, x.mask});
-    if (::setsockopt(fd, SOL_CAN_RAW, CAN_RAW_FILTER, f.data(), static_cast<socklen_t>(f.size() * sizeof(can_filter))) != 0) {
+    if (::setsockopt(fd, SOL_CAN_RAW, CAN_RAW_FILTER, f.data(),
+                     static_cast<socklen_t>(f.size() * sizeof(can_filter))) != 0) {
       return std::string("SocketCAN: receive filters refused: ") + std::strerror(errno);
     }
   }
@@ -87,9 +89,12 @@ void SocketCanTransport::onErrorFrame(const CanFrame& f) noexcept {
   if ((cls & CAN_ERR_BUSOFF) != 0) s = BusState::BusOff;
   if ((cls & CAN_ERR_CRTL) != 0 && f.len > 1) {
     const std::uint8_t ctrl = f.data[1];
-    if ((ctrl & (CAN_ERR_CRTL_RX_PASSIVE | CAN_ERR_CRTL_TX_PASSIVE)) != 0) s = BusState::ErrorPassive;
-    else if ((ctrl & (CAN_ERR_CRTL_RX_WARNING | CAN_ERR_CRTL_TX_WARNING)) != 0) s = BusState::ErrorWarning;
-    else if (ctrl == CAN_ERR_CRTL_ACTIVE) s = BusState::Active;
+    if ((ctrl & (CAN_ERR_CRTL_RX_PASSIVE | CAN_ERR_CRTL_TX_PASSIVE)) != 0)
+      s = BusState::ErrorPassive;
+    else if ((ctrl & (CAN_ERR_CRTL_RX_WARNING | CAN_ERR_CRTL_TX_WARNING)) != 0)
+      s = BusState::ErrorWarning;
+    else if (ctrl == CAN_ERR_CRTL_ACTIVE)
+      s = BusState::Active;
   }
   if ((cls & CAN_ERR_RESTARTED) != 0) s = BusState::Active;
   counters_.state.store(s, std::memory_order_relaxed);

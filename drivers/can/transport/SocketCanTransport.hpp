@@ -20,7 +20,7 @@ struct CanFilter {
 };
 
 struct SocketCanConfig {
-  std::string interface{"can0"};
+  std::string interface { "can0" };
   std::vector<CanFilter> filters;  // empty: every frame
   bool receiveOwn{false};          // also receive the frames this socket sent (tests)
 };

@@ -11,7 +11,9 @@ struct Counters {
   std::atomic<BusState> state{BusState::Active};
   std::atomic<std::uint64_t> sent{0}, received{0}, sendDropped{0}, errorFrames{0}, malformed{0}, lost{0};
 
-  static void bump(std::atomic<std::uint64_t>& c, std::uint64_t n = 1) noexcept { c.fetch_add(n, std::memory_order_relaxed); }
+  static void bump(std::atomic<std::uint64_t>& c, std::uint64_t n = 1) noexcept {
+    c.fetch_add(n, std::memory_order_relaxed);
+  }
   [[nodiscard]] TransportStatus snapshot() const noexcept {
     TransportStatus s;
     s.state = state.load(std::memory_order_relaxed);

@@ -28,8 +28,10 @@ std::string where(const std::string& host, std::uint16_t port) { return host + "
 
 std::variant<std::unique_ptr<UdpTransport>, std::string> UdpTransport::open(const UdpConfig& c) {
   sockaddr_in local{}, remote{};
-  if (!toAddress(c.localAddress, c.localPort, local)) return "CAN over UDP: bad local address '" + c.localAddress + "' (expected IPv4 dotted quad)";
-  if (!toAddress(c.remoteAddress, c.remotePort, remote)) return "CAN over UDP: bad remote address '" + c.remoteAddress + "' (expected IPv4 dotted quad)";
+  if (!toAddress(c.localAddress, c.localPort, local))
+    return "CAN over UDP: bad local address '" + c.localAddress + "' (expected IPv4 dotted quad)";
+  if (!toAddress(c.remoteAddress, c.remotePort, remote))
+    return "CAN over UDP: bad remote address '" + c.remoteAddress + "' (expected IPv4 dotted quad)";
   const int fd = ::socket(AF_INET, SOCK_DGRAM | SOCK_NONBLOCK | SOCK_CLOEXEC, 0);
   if (fd < 0) return std::string("CAN over UDP: socket: ") + std::strerror(errno);
   std::unique_ptr<UdpTransport> t(new UdpTransport(fd));
@@ -39,7 +41,8 @@ std::variant<std::unique_ptr<UdpTransport>, std::string> UdpTransport::open(cons
     return "CAN over UDP: cannot bind " + where(c.localAddress, c.localPort) + ": " + std::strerror(errno);
   }
   if (::connect(fd, reinterpret_cast<const sockaddr*>(&remote), sizeof remote) != 0) {
-    return "CAN over UDP: cannot address the peer " + where(c.remoteAddress, c.remotePort) + ": " + std::strerror(errno);
+    return "CAN over UDP: cannot address the peer " + where(c.remoteAddress, c.remotePort) + ": " +
+           std::strerror(errno);
   }
   return t;
 }
@@ -67,7 +70,8 @@ bool UdpTransport::send(const CanFrame& frame) noexcept {
 
 bool UdpTransport::readDatagram(rt::Nanos timeout) noexcept {
   pollfd p{fd_, POLLIN, 0};
-  const timespec ts{static_cast<time_t>(timeout / rt::kNanosPerSecond), static_cast<long>(timeout % rt::kNanosPerSecond)};
+  const timespec ts{static_cast<time_t>(timeout / rt::kNanosPerSecond),
+                    static_cast<long>(timeout % rt::kNanosPerSecond)};
   if (timeout > 0 && ::ppoll(&p, 1, &ts, nullptr) <= 0) return false;
   std::array<std::uint8_t, 2048> buf;
   const ssize_t n = ::recv(fd_, buf.data(), buf.size(), MSG_DONTWAIT);
@@ -76,13 +80,17 @@ bool UdpTransport::readDatagram(rt::Nanos timeout) noexcept {
     return false;
   }
   pendingBegin_ = pendingEnd_ = 0;
-  const auto r = cannelloni::decode(std::span<const std::uint8_t>(buf.data(), static_cast<std::size_t>(n)), [&](const CanFrame& f) {
-    if (pendingEnd_ < pending_.size()) pending_[pendingEnd_++] = f;
-    else counters_.bump(counters_.lost);
-  });
+  const auto r = cannelloni::decode(std::span<const std::uint8_t>(buf.data(), static_cast<std::size_t>(n)),
+                                    [&](const CanFrame& f) {
+                                      if (pendingEnd_ < pending_.size())
+                                        pending_[pendingEnd_++] = f;
+                                      else
+                                        counters_.bump(counters_.lost);
+                                    });
   if (r.malformed) counters_.bump(counters_.malformed);
   if (r.frames > 0 || !r.malformed) {
-    if (rxSeen_ && r.sequence != rxExpected_) counters_.bump(counters_.lost, static_cast<std::uint8_t>(r.sequence - rxExpected_));
+    if (rxSeen_ && r.sequence != rxExpected_)
+      counters_.bump(counters_.lost, static_cast<std::uint8_t>(r.sequence - rxExpected_));
     rxSeen_ = true;
     rxExpected_ = static_cast<std::uint8_t>(r.sequence + 1);
     counters_.state.store(BusState::Active, std::memory_order_relaxed);  // the peer is there

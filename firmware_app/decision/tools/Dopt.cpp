@@ -94,11 +94,16 @@ int main(int argc, char** argv) {
       std::printf("%s", kUsage);
       return 0;
     }
-    if (arg == "--json") json = true;
-    else if (arg == "--all") all = true;
-    else if (!arg.empty() && arg[0] == '-') return usage("unknown argument '" + arg + "'");
-    else if (file.empty()) file = arg;
-    else return usage("one file only, got '" + file + "' and '" + arg + "'");
+    if (arg == "--json")
+      json = true;
+    else if (arg == "--all")
+      all = true;
+    else if (!arg.empty() && arg[0] == '-')
+      return usage("unknown argument '" + arg + "'");
+    else if (file.empty())
+      file = arg;
+    else
+      return usage("one file only, got '" + file + "' and '" + arg + "'");
   }
   if (file.empty()) return usage("no g2o file given");
 

@@ -49,8 +49,8 @@ std::vector<int> geometricSplit(const OrbOptions& o) {
   std::vector<int> perLevel;
   perLevel.reserve(static_cast<std::size_t>(o.levels));
   const float factor = 1.0F / o.scaleFactor;
-  float desired = static_cast<float>(o.features) * (1.0F - factor) /
-                  (1.0F - std::pow(factor, static_cast<float>(o.levels)));
+  float desired =
+      static_cast<float>(o.features) * (1.0F - factor) / (1.0F - std::pow(factor, static_cast<float>(o.levels)));
   int sum = 0;
   for (int l = 0; l + 1 < o.levels; ++l) {
     perLevel.push_back(static_cast<int>(std::lround(desired)));
@@ -89,8 +89,8 @@ std::size_t maxCorners(const CellGrid& g) {
 
 void OrbOptions::print(std::ostream& os) const {
   os << "orb: features " << features << ", scale factor " << scaleFactor << ", levels " << levels << ", FAST "
-     << fastThreshold << " (fallback " << fastMinThreshold << "), cells " << cellSize << " px, edge "
-     << edgeThreshold << " px, patch " << patchSize << " px\n";
+     << fastThreshold << " (fallback " << fastMinThreshold << "), cells " << cellSize << " px, edge " << edgeThreshold
+     << " px, patch " << patchSize << " px\n";
 }
 
 struct OrbExtractor::State {
@@ -106,14 +106,16 @@ struct OrbExtractor::State {
   std::vector<float> scales, invSigma2;
   std::vector<int> perLevel;
   std::vector<Level> levels;
-  std::vector<cv::KeyPoint> candidates;   // one level's corners before spreading
-  std::vector<cv::KeyPoint> fastCorners;  // cv::FAST's output for one level
+  std::vector<cv::KeyPoint> candidates;     // one level's corners before spreading
+  std::vector<cv::KeyPoint> fastCorners;    // cv::FAST's output for one level
   std::vector<std::uint8_t> cellHasStrong;  // per cell: holds a corner at fastThreshold
   QuadtreeDistributor quadtree;
   CircularPatch patch;
 
   State(const OrbOptions& o, int width, int height, std::size_t candidateCapacity)
-      : options(o), size(width, height), quadtree(candidateCapacity, static_cast<std::size_t>(o.features)),
+      : options(o),
+        size(width, height),
+        quadtree(candidateCapacity, static_cast<std::size_t>(o.features)),
         patch(o.patchSize / 2) {}
 
   void detect(Level& level);
@@ -189,8 +191,8 @@ void OrbExtractor::extract(const cv::Mat& gray, std::vector<cv::KeyPoint>& keypo
   State& st = *state_;
   if (gray.type() != CV_8UC1 || gray.cols != st.size.width || gray.rows != st.size.height) {
     std::ostringstream msg;
-    msg << "OrbExtractor::extract: expected a " << st.size.width << "x" << st.size.height
-        << " CV_8UC1 image, got " << gray.cols << "x" << gray.rows << " of type " << cv::typeToString(gray.type());
+    msg << "OrbExtractor::extract: expected a " << st.size.width << "x" << st.size.height << " CV_8UC1 image, got "
+        << gray.cols << "x" << gray.rows << " of type " << cv::typeToString(gray.type());
     throw std::invalid_argument(msg.str());
   }
 

@@ -20,16 +20,16 @@
 namespace explorb::slam {
 
 struct OrbOptions {
-  int features{1000};        // keypoints per image, over all levels
-  float scaleFactor{1.2F};   // scale between consecutive pyramid levels (> 1)
-  int levels{8};             // pyramid levels
-  int fastThreshold{20};     // FAST threshold (intensity difference, 1..254)
-  int fastMinThreshold{7};   // FAST threshold for cells without a corner at fastThreshold (<= fastThreshold;
-                             // equal disables the fallback)
-  int cellSize{30};          // side of the detection cells (px, at every level); cells are at most this big
-  int edgeThreshold{19};     // no keypoint closer than this to a level's border (px, >= 19 for the descriptor)
-  int patchSize{31};         // diameter of the orientation patch (odd, <= 2 * edgeThreshold - 1); also the
-                             // keypoint size at level 0
+  int features{1000};       // keypoints per image, over all levels
+  float scaleFactor{1.2F};  // scale between consecutive pyramid levels (> 1)
+  int levels{8};            // pyramid levels
+  int fastThreshold{20};    // FAST threshold (intensity difference, 1..254)
+  int fastMinThreshold{7};  // FAST threshold for cells without a corner at fastThreshold (<= fastThreshold;
+                            // equal disables the fallback)
+  int cellSize{30};         // side of the detection cells (px, at every level); cells are at most this big
+  int edgeThreshold{19};    // no keypoint closer than this to a level's border (px, >= 19 for the descriptor)
+  int patchSize{31};        // diameter of the orientation patch (odd, <= 2 * edgeThreshold - 1); also the
+                            // keypoint size at level 0
 
   void print(std::ostream& os) const;
 };
@@ -52,9 +52,9 @@ class OrbExtractor {
   // reused from call to call (the descriptor Mat keeps a capacity of options().features rows).
   void extract(const cv::Mat& gray, std::vector<cv::KeyPoint>& keypoints, cv::Mat& descriptors);
 
-  [[nodiscard]] const std::vector<float>& scales() const;     // scaleFactor^level
-  [[nodiscard]] const std::vector<float>& invSigma2() const;  // 1 / scale^2: information weight of an
-                                                              // observation at that octave
+  [[nodiscard]] const std::vector<float>& scales() const;          // scaleFactor^level
+  [[nodiscard]] const std::vector<float>& invSigma2() const;       // 1 / scale^2: information weight of an
+                                                                   // observation at that octave
   [[nodiscard]] const std::vector<int>& featuresPerLevel() const;  // target count per level (geometric series)
   [[nodiscard]] const OrbOptions& options() const;
 

@@ -32,9 +32,8 @@ void QuadtreeDistributor::add(const Node& node) {
     return;
   }
   open_.push_back(node);
-  std::push_heap(open_.begin(), open_.end(), [](const Node& a, const Node& b) {
-    return splitsLater(a.depth, a.count(), b.depth, b.count());
-  });
+  std::push_heap(open_.begin(), open_.end(),
+                 [](const Node& a, const Node& b) { return splitsLater(a.depth, a.count(), b.depth, b.count()); });
 }
 
 void QuadtreeDistributor::split(const Node& node, const std::vector<cv::KeyPoint>& candidates) {

@@ -11,6 +11,7 @@ namespace {
 // bit_pattern_31_ of OpenCV's modules/features2d/src/orb.cpp (BSD licence, Copyright (c) 2009 Willow
 // Garage, Inc.), read from the installed OpenCV 4.6 library so the bits equal cv::ORB's.
 // Values lie in [-13, 12].
+// clang-format off
 constexpr int kPattern[256 * 4] = {
     8, -3, 9, 5, 4, 2, 7, -12,
     -11, 9, -8, 2, 7, -12, 12, -13,
@@ -141,6 +142,7 @@ constexpr int kPattern[256 * 4] = {
     7, 3, 12, 4, 9, -7, 10, -2,
     7, 0, 12, -2, -1, -6, 0, -11,
 };
+// clang-format on
 
 }  // namespace
 
@@ -170,8 +172,8 @@ float CircularPatch::orientationDeg(const cv::Mat& image, cv::Point p) const {
     }
     m01 += v * rowDifference;
   }
-  float deg = static_cast<float>(std::atan2(static_cast<double>(m01), static_cast<double>(m10)) * 180.0 /
-                                 std::numbers::pi);
+  float deg =
+      static_cast<float>(std::atan2(static_cast<double>(m01), static_cast<double>(m10)) * 180.0 / std::numbers::pi);
   if (deg < 0.0F) deg += 360.0F;
   if (deg >= 360.0F) deg -= 360.0F;
   return deg;

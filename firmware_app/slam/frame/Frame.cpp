@@ -26,8 +26,8 @@ void FeatureGrid::build(const std::vector<cv::KeyPoint>& kps, int width, int hei
   }
 }
 
-void FeatureGrid::near(const std::vector<cv::KeyPoint>& kps, double u, double v, double radius, int minLevel, int maxLevel,
-                       std::vector<int>& out) const {
+void FeatureGrid::near(const std::vector<cv::KeyPoint>& kps, double u, double v, double radius, int minLevel,
+                       int maxLevel, std::vector<int>& out) const {
   out.clear();
   if (start_.empty()) return;  // never built
   const int x0 = std::max(0, static_cast<int>(std::floor((u - radius) / cellW_)));
@@ -58,8 +58,8 @@ Observation Frame::observation(std::size_t i, const RgbdCamera& cam, const std::
   return o;
 }
 
-void buildFrame(OrbExtractor& orb, const cv::Mat& gray, const cv::Mat& depth16, double depthFactor, double stamp, Frame& f,
-                double minDepth, double maxDepth) {
+void buildFrame(OrbExtractor& orb, const cv::Mat& gray, const cv::Mat& depth16, double depthFactor, double stamp,
+                Frame& f, double minDepth, double maxDepth) {
   f.stamp = stamp;
   f.width = gray.cols;
   f.height = gray.rows;

@@ -38,19 +38,20 @@ struct Frame {
   double stamp{0};
   int width{0}, height{0};
   std::vector<cv::KeyPoint> keypoints;
-  cv::Mat descriptors;        // N x 32, CV_8UC1
-  std::vector<float> depth;   // m per keypoint, 0 = no depth
+  cv::Mat descriptors;       // N x 32, CV_8UC1
+  std::vector<float> depth;  // m per keypoint, 0 = no depth
   FeatureGrid grid;
   SE3 Tcw{SE3::Identity()};
 
   [[nodiscard]] std::size_t size() const noexcept { return keypoints.size(); }
   // The observation of keypoint i for the residuals: (u, v, u_r) with its octave's information.
-  [[nodiscard]] Observation observation(std::size_t i, const RgbdCamera& cam, const std::vector<float>& invSigma2) const;
+  [[nodiscard]] Observation observation(std::size_t i, const RgbdCamera& cam,
+                                        const std::vector<float>& invSigma2) const;
 };
 
 // Fills `f` from a grey image and its registered depth image (CV_16UC1, value / depthFactor = m;
 // depths outside [minDepth, maxDepth] are ignored). The depth of a keypoint is read at its pixel.
-void buildFrame(OrbExtractor& orb, const cv::Mat& gray, const cv::Mat& depth16, double depthFactor, double stamp, Frame& f,
-                double minDepth = 0.3, double maxDepth = 6.0);
+void buildFrame(OrbExtractor& orb, const cv::Mat& gray, const cv::Mat& depth16, double depthFactor, double stamp,
+                Frame& f, double minDepth = 0.3, double maxDepth = 6.0);
 
 }  // namespace explorb::slam

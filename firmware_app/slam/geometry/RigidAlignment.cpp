@@ -10,13 +10,14 @@
 namespace explorb::slam {
 namespace {
 
-constexpr double kRankRatio = 1e-10;       // second / first singular value of C below this: rank < 2
-constexpr double kMinSampleSine2 = 1e-2;   // a sample's triangle: sine of its angle >= 0.1
-constexpr double kMinTolerance = 1e-12;    // m^2: the refit's weights are 1 / max(m_i, this)
+constexpr double kRankRatio = 1e-10;      // second / first singular value of C below this: rank < 2
+constexpr double kMinSampleSine2 = 1e-2;  // a sample's triangle: sine of its angle >= 0.1
+constexpr double kMinTolerance = 1e-12;   // m^2: the refit's weights are 1 / max(m_i, this)
 
 // Umeyama on the correspondences idx[0..count) (all of a when idx is null), weight(i) each.
 template <typename Weight>
-RigidFit umeyama(const std::vector<Vec3>& a, const std::vector<Vec3>& b, const std::size_t* idx, std::size_t count, Weight weight) {
+RigidFit umeyama(const std::vector<Vec3>& a, const std::vector<Vec3>& b, const std::size_t* idx, std::size_t count,
+                 Weight weight) {
   RigidFit fit;
   Vec3 muA = Vec3::Zero(), muB = Vec3::Zero();
   double sum = 0;
@@ -56,11 +57,13 @@ bool wellShaped(const Vec3& p0, const Vec3& p1, const Vec3& p2) {
 
 // Whether i and j can both be inliers of a rigid motion: it keeps |a_i - a_j|, and each end may
 // move by up to its tolerance.
-bool distancesAgree(const std::vector<Vec3>& a, const std::vector<Vec3>& b, const std::vector<double>& m, std::size_t i, std::size_t j) {
+bool distancesAgree(const std::vector<Vec3>& a, const std::vector<Vec3>& b, const std::vector<double>& m, std::size_t i,
+                    std::size_t j) {
   return std::fabs((a[i] - a[j]).norm() - (b[i] - b[j]).norm()) <= std::sqrt(m[i]) + std::sqrt(m[j]);
 }
 
-int countInliers(const SE3& T, const std::vector<Vec3>& a, const std::vector<Vec3>& b, const std::vector<double>& m, std::vector<char>& inlier) {
+int countInliers(const SE3& T, const std::vector<Vec3>& a, const std::vector<Vec3>& b, const std::vector<double>& m,
+                 std::vector<char>& inlier) {
   int n = 0;
   for (std::size_t i = 0; i < a.size(); ++i) {
     inlier[i] = (T * a[i] - b[i]).squaredNorm() <= m[i];
@@ -77,14 +80,15 @@ RigidFit fitRigid(const std::vector<Vec3>& a, const std::vector<Vec3>& b, const 
   return umeyama(a, b, nullptr, a.size(), [weights](std::size_t i) { return (*weights)[i]; });
 }
 
-std::optional<SE3> alignRigid(const std::vector<Vec3>& a, const std::vector<Vec3>& b, const std::vector<double>* weights) {
+std::optional<SE3> alignRigid(const std::vector<Vec3>& a, const std::vector<Vec3>& b,
+                              const std::vector<double>* weights) {
   const RigidFit fit = fitRigid(a, b, weights);
   if (!fit.unique) return std::nullopt;
   return fit.T;
 }
 
-RigidRansacResult ransacRigid(const std::vector<Vec3>& a, const std::vector<Vec3>& b, const std::vector<double>& maxSquaredError,
-                              const RigidRansacOptions& o) {
+RigidRansacResult ransacRigid(const std::vector<Vec3>& a, const std::vector<Vec3>& b,
+                              const std::vector<double>& maxSquaredError, const RigidRansacOptions& o) {
   RigidRansacResult r;
   const std::size_t n = a.size();
   r.inlier.assign(n, 0);
@@ -99,9 +103,13 @@ RigidRansacResult ransacRigid(const std::vector<Vec3>& a, const std::vector<Vec3
     ++r.iterations;
     std::size_t s[3];
     s[0] = draw();
-    do s[1] = draw(); while (s[1] == s[0]);
-    do s[2] = draw(); while (s[2] == s[0] || s[2] == s[1]);
-    if (!distancesAgree(a, b, m, s[0], s[1]) || !distancesAgree(a, b, m, s[0], s[2]) || !distancesAgree(a, b, m, s[1], s[2])) continue;
+    do s[1] = draw();
+    while (s[1] == s[0]);
+    do s[2] = draw();
+    while (s[2] == s[0] || s[2] == s[1]);
+    if (!distancesAgree(a, b, m, s[0], s[1]) || !distancesAgree(a, b, m, s[0], s[2]) ||
+        !distancesAgree(a, b, m, s[1], s[2]))
+      continue;
     if (!wellShaped(a[s[0]], a[s[1]], a[s[2]]) || !wellShaped(b[s[0]], b[s[1]], b[s[2]])) continue;
     const RigidFit fit = umeyama(a, b, s, 3, [](std::size_t) { return 1.0; });
     if (!fit.unique) continue;
@@ -121,7 +129,8 @@ RigidRansacResult ransacRigid(const std::vector<Vec3>& a, const std::vector<Vec3
   idx.reserve(static_cast<std::size_t>(bestCount));
   for (std::size_t i = 0; i < n; ++i)
     if (r.inlier[i]) idx.push_back(i);
-  const RigidFit refit = umeyama(a, b, idx.data(), idx.size(), [&m](std::size_t i) { return 1 / std::max(m[i], kMinTolerance); });
+  const RigidFit refit =
+      umeyama(a, b, idx.data(), idx.size(), [&m](std::size_t i) { return 1 / std::max(m[i], kMinTolerance); });
   if (refit.unique) {
     const int count = countInliers(refit.T, a, b, m, current);
     if (count >= bestCount) {
@@ -140,7 +149,8 @@ RigidRansacResult ransacRigid(const std::vector<Vec3>& a, const std::vector<Vec3
     if (r.inlier[i] != 0) cov += (b[i] - mean) * (b[i] - mean).transpose();
   }
   cov /= static_cast<double>(bestCount);
-  r.thickness = std::sqrt(std::max(0.0, Eigen::SelfAdjointEigenSolver<Mat3>(cov, Eigen::EigenvaluesOnly).eigenvalues()(0)));
+  r.thickness =
+      std::sqrt(std::max(0.0, Eigen::SelfAdjointEigenSolver<Mat3>(cov, Eigen::EigenvaluesOnly).eigenvalues()(0)));
   r.found = bestCount >= o.minInliers && r.thickness >= o.minThickness;
   return r;
 }

@@ -26,7 +26,8 @@ struct RigidFit {
   bool unique{false};
   int points{0};  // correspondences with a positive weight
 };
-[[nodiscard]] RigidFit fitRigid(const std::vector<Vec3>& a, const std::vector<Vec3>& b, const std::vector<double>* weights = nullptr);
+[[nodiscard]] RigidFit fitRigid(const std::vector<Vec3>& a, const std::vector<Vec3>& b,
+                                const std::vector<double>* weights = nullptr);
 
 // T minimising sum w_i |T a_i - b_i|^2 (rotation and translation, no scale; Umeyama with det fix);
 // nullopt if < 3 points or degenerate (collinear): fitRigid when unique. Weights >= 0 (null: all 1).
@@ -34,7 +35,7 @@ struct RigidFit {
                                             const std::vector<double>* weights = nullptr);
 
 struct RigidRansacOptions {
-  int maxIterations{300};   // samples drawn at most (degenerate ones included)
+  int maxIterations{300};    // samples drawn at most (degenerate ones included)
   double probability{0.99};  // of drawing at least one all-inlier sample, for the adaptive count
   int minInliers{20};
   std::uint32_t seed{1};
@@ -50,8 +51,8 @@ struct RigidRansacResult {
   SE3 T{SE3::Identity()};    // b ~ T a
   std::vector<char> inlier;  // per correspondence, for T (also when not found)
   int inliers{0};
-  int iterations{0};         // samples drawn
-  double thickness{0};       // of the inliers' b points (see minThickness)
+  int iterations{0};    // samples drawn
+  double thickness{0};  // of the inliers' b points (see minThickness)
 };
 
 // RANSAC over minimal 3-point samples; correspondence i is an inlier if |T a_i - b_i|^2 <= maxSquaredError[i]
@@ -67,6 +68,7 @@ struct RigidRansacResult {
 // With minThickness, found also needs the inliers to be that thick.
 // Sizes that differ, or fewer than 3 correspondences: not found, no iteration.
 [[nodiscard]] RigidRansacResult ransacRigid(const std::vector<Vec3>& a, const std::vector<Vec3>& b,
-                                            const std::vector<double>& maxSquaredError, const RigidRansacOptions& o = {});
+                                            const std::vector<double>& maxSquaredError,
+                                            const RigidRansacOptions& o = {});
 
 }  // namespace explorb::slam

@@ -29,7 +29,8 @@ using SE3 = Eigen::Isometry3d;
     R = Mat3::Identity() + W;
     V = Mat3::Identity() + 0.5 * W;
   } else {
-    const double a = std::sin(theta) / theta, b = (1 - std::cos(theta)) / (theta * theta), c = (1 - a) / (theta * theta);
+    const double a = std::sin(theta) / theta, b = (1 - std::cos(theta)) / (theta * theta),
+                 c = (1 - a) / (theta * theta);
     R = Mat3::Identity() + a * W + b * W * W;
     V = Mat3::Identity() + b * W + c * W * W;
   }

@@ -2,8 +2,8 @@
 
 namespace explorb::slam {
 
-void prepareGlobalBa(const MapSnapshot& map, const RgbdCamera& cam, const std::vector<float>& invSigma2, GlobalBaWork& w,
-                     int iterations) {
+void prepareGlobalBa(const MapSnapshot& map, const RgbdCamera& cam, const std::vector<float>& invSigma2,
+                     GlobalBaWork& w, int iterations) {
   w.epoch = map.epoch;
   w.iterations = iterations;
   w.slices = 0;

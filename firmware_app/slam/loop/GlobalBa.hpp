@@ -59,14 +59,14 @@ inline constexpr double kGlobalBaSliceMillis = 1500;  // within loop_closing's 2
 
 // The copy of every keyframe and point seen twice: from a snapshot (loop_closing makes it, off
 // tracking's thread: 0.6 s on a grown map of 1,286 keyframes and 594k points), or from the map itself.
-void prepareGlobalBa(const MapSnapshot& map, const RgbdCamera& cam, const std::vector<float>& invSigma2, GlobalBaWork& w,
-                     int iterations = kGlobalBaIterations);
+void prepareGlobalBa(const MapSnapshot& map, const RgbdCamera& cam, const std::vector<float>& invSigma2,
+                     GlobalBaWork& w, int iterations = kGlobalBaIterations);
 void prepareGlobalBa(const Map& map, const RgbdCamera& cam, const std::vector<float>& invSigma2, GlobalBaWork& w,
                      int iterations = kGlobalBaIterations);
 // One slice: robust iterations until w.iterations are done, the cost stops falling, `stop` is
 // set or the next one would end after sliceMillis (0: no limit). True when the work is finished.
-bool runGlobalBa(GlobalBaWork& w, const RgbdCamera& cam, BundleAdjuster& adjuster, double sliceMillis = kGlobalBaSliceMillis,
-                 const std::atomic<bool>* stop = nullptr);
+bool runGlobalBa(GlobalBaWork& w, const RgbdCamera& cam, BundleAdjuster& adjuster,
+                 double sliceMillis = kGlobalBaSliceMillis, const std::atomic<bool>* stop = nullptr);
 // Merges the result; returns the keyframes' poses before the merge, empty if it was stale.
 std::vector<SE3> applyGlobalBa(Map& map, const GlobalBaWork& w);
 

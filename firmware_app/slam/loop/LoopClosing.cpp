@@ -52,8 +52,8 @@ void matchByProjection(const LoopWork& w, const Frame& f, const SE3& Tcw, const 
     int best = 256, bestKp = -1;
     for (int j : near) {
       if (pointOfKp[static_cast<std::size_t>(j)] >= 0) continue;
-      const int d = cv::hal::normHamming(w.localDescriptors.ptr<uchar>(static_cast<int>(n)), f.descriptors.ptr<uchar>(j),
-                                         f.descriptors.cols);
+      const int d = cv::hal::normHamming(w.localDescriptors.ptr<uchar>(static_cast<int>(n)),
+                                         f.descriptors.ptr<uchar>(j), f.descriptors.cols);
       if (d < best) {
         best = d;
         bestKp = j;
@@ -73,14 +73,18 @@ std::optional<Verified> verify(const LoopWork& w, const LoopView& c, const std::
                                LoopReport& r) {
   const Frame& f = *w.current.features;
   std::vector<int> pointOfKp;
-  const int wordMatches = matchByWords(c.words, c.features->descriptors, c.points, w.current.words, f.descriptors, pointOfKp, o.words);
+  const int wordMatches =
+      matchByWords(c.words, c.features->descriptors, c.points, w.current.words, f.descriptors, pointOfKp, o.words);
   r.wordMatches = std::max(r.wordMatches, wordMatches);
   if (wordMatches < o.minWordMatches) return std::nullopt;
   // RANSAC on the pairs with depth: K's camera-frame point against the candidate's world point.
-  const DepthRansac depth = ransacOnDepth(f, pointOfKp, [&](int p) -> const Vec3* {
-    const auto it = local.find(p);
-    return it == local.end() ? nullptr : &w.localXw[it->second];
-  }, cam, o.ransac);
+  const DepthRansac depth = ransacOnDepth(
+      f, pointOfKp,
+      [&](int p) -> const Vec3* {
+        const auto it = local.find(p);
+        return it == local.end() ? nullptr : &w.localXw[it->second];
+      },
+      cam, o.ransac);
   const RigidRansacResult& ransac = depth.ransac;
   r.ransacInliers = std::max(r.ransacInliers, ransac.inliers);
   if (!ransac.found) return std::nullopt;
@@ -109,7 +113,8 @@ std::optional<Verified> verify(const LoopWork& w, const LoopView& c, const std::
 
 // The verified pose of K against the wheels' motion from the candidate (pose Tcw_c): the whole
 // motion by its chi2, and the position on its own.
-bool agreesWithOdometry(const SE3& Tcw_c, const SE3& verified, const OdometryStep& odometry, const LoopClosingOptions& o) {
+bool agreesWithOdometry(const SE3& Tcw_c, const SE3& verified, const OdometryStep& odometry,
+                        const LoopClosingOptions& o) {
   if (poseGraphEdgeChi2(Tcw_c, verified, {0, 1, odometry.Tij, odometry.information}) > o.odometryGateChi2) return false;
   const SE3 predicted = odometry.Tij.inverse() * Tcw_c;  // Tij = Tcw_c Tcw_K^-1
   const double off = (verified.inverse().translation() - predicted.inverse().translation()).norm();
@@ -135,7 +140,9 @@ void correct(LoopWork& w, const LoopView& loop, const SE3& verified, const LoopC
   const SE3 move = w.current.Tcw.inverse() * verified;  // T_i' = T_i T_K^-1 T_K'
   for (int kf : w.connected) {
     const auto it = index.find(kf);
-    if (it != index.end()) Tcw[static_cast<std::size_t>(it->second)] = orthonormalised(w.graphTcw[static_cast<std::size_t>(it->second)] * move);
+    if (it != index.end())
+      Tcw[static_cast<std::size_t>(it->second)] =
+          orthonormalised(w.graphTcw[static_cast<std::size_t>(it->second)] * move);
   }
   std::vector<PoseGraphEdge> edges;
   for (const auto& [a, b] : w.graphEdges) {
@@ -164,8 +171,8 @@ void correct(LoopWork& w, const LoopView& loop, const SE3& verified, const LoopC
 
 }  // namespace
 
-void prepareLoop(const Map& map, int keyframe, const std::vector<int>& candidates, const LoopClosingOptions& o, LoopWork& w,
-                 const OdometryOptions* odometry) {
+void prepareLoop(const Map& map, int keyframe, const std::vector<int>& candidates, const LoopClosingOptions& o,
+                 LoopWork& w, const OdometryOptions* odometry) {
   prepareVerification(map, keyframe, candidates, o, w, odometry);
   (void)prepareCorrection(map, o, w);
 }
@@ -212,7 +219,8 @@ bool prepareCorrection(const Map& map, const LoopClosingOptions& o, LoopWork& w)
     w.graphTcw.push_back(kf.Tcw);
     if (kf.parent >= 0 && !map.keyframe(kf.parent).bad) w.graphEdges.emplace_back(k, kf.parent);
     for (const auto& [other, shared] : kf.covisibility) {
-      if (other < k && shared >= o.strongCovisibility && other != kf.parent && !map.keyframe(other).bad) w.graphEdges.emplace_back(k, other);
+      if (other < k && shared >= o.strongCovisibility && other != kf.parent && !map.keyframe(other).bad)
+        w.graphEdges.emplace_back(k, other);
     }
     for (int other : kf.loops) {
       if (other < k && !map.keyframe(other).bad) w.graphEdges.emplace_back(k, other);
@@ -235,7 +243,8 @@ void fuse(LoopWork& w, const RgbdCamera& cam, const LoopClosingOptions& o) {
     pointOfKp.assign(v.points.size(), -1);
     matchByProjection(w, *v.features, *it->second, cam, o.fusionRadius, o, pointOfKp);
     for (std::size_t j = 0; j < pointOfKp.size(); ++j) {
-      if (pointOfKp[j] >= 0 && pointOfKp[j] != v.points[j]) w.fusion.push_back({v.keyframe, static_cast<int>(j), pointOfKp[j]});
+      if (pointOfKp[j] >= 0 && pointOfKp[j] != v.points[j])
+        w.fusion.push_back({v.keyframe, static_cast<int>(j), pointOfKp[j]});
     }
   }
 }

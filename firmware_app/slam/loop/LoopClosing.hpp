@@ -44,14 +44,14 @@ struct LoopClosingOptions {
   WordMatchOptions words;
   int minWordMatches{20};
   RigidRansacOptions ransac{300, 0.99, 20, 1, 0.1};  // inliers not all on one plane (the floor)
-  double projectionRadius{15};  // px, guided matching with the RANSAC pose
-  double fusionRadius{6};       // px, fusion into K's neighbourhood at the corrected poses
-  int projectionDistance{50};   // Hamming, ORB-SLAM2's TH_LOW
-  int minInliers{40};           // after the motion-only BA (ORB-SLAM2: 40 projected matches)
-  int strongCovisibility{100};  // shared points of an essential-graph covisibility edge
-  std::size_t loopNeighbours{5};  // of the candidate, joined to K's neighbourhood by loop edges
-  std::size_t groupSize{10};      // covisible keyframes of the candidate whose points are projected
-  double odometryGateChi2{22.46};  // the verified motion against the odometry's (6 dof, 99.9 %)
+  double projectionRadius{15};                       // px, guided matching with the RANSAC pose
+  double fusionRadius{6};                            // px, fusion into K's neighbourhood at the corrected poses
+  int projectionDistance{50};                        // Hamming, ORB-SLAM2's TH_LOW
+  int minInliers{40};                                // after the motion-only BA (ORB-SLAM2: 40 projected matches)
+  int strongCovisibility{100};                       // shared points of an essential-graph covisibility edge
+  std::size_t loopNeighbours{5};                     // of the candidate, joined to K's neighbourhood by loop edges
+  std::size_t groupSize{10};                         // covisible keyframes of the candidate whose points are projected
+  double odometryGateChi2{22.46};                    // the verified motion against the odometry's (6 dof, 99.9 %)
   // And the verified position alone within this many of the odometry's sigmas: the chi2 spreads
   // its 99.9 % over six axes, and in the bookstore an alike shelf 2.4 m off along one axis passed
   // it at 0.62 m (2 % of 31 m driven between the two keyframes).
@@ -76,8 +76,8 @@ struct LoopView {
   SE3 Tcw{SE3::Identity()};
   std::shared_ptr<const Frame> features;
   FeatureVector words;
-  std::vector<int> points;      // map point per keypoint, -1 = none
-  std::vector<int> neighbours;  // its best covisible keyframes
+  std::vector<int> points;               // map point per keypoint, -1 = none
+  std::vector<int> neighbours;           // its best covisible keyframes
   std::optional<OdometryStep> odometry;  // a candidate's: the odometry's motion from it to the current keyframe
 };
 
@@ -93,12 +93,12 @@ struct LoopWork {
   std::vector<int> graphKf;
   std::vector<SE3> graphTcw;
   std::vector<std::pair<int, int>> graphEdges;
-  std::vector<int> connected;  // K and every keyframe covisible with it
+  std::vector<int> connected;           // K and every keyframe covisible with it
   std::vector<LoopView> neighbourhood;  // their views (K first)
   // The result: the verified candidate (kept for the correction), then the correction.
   struct Verified {
-    std::size_t candidate{0};  // in `candidates`
-    SE3 Tcw{SE3::Identity()};  // K's pose from the candidate's points
+    std::size_t candidate{0};                  // in `candidates`
+    SE3 Tcw{SE3::Identity()};                  // K's pose from the candidate's points
     std::vector<std::pair<int, int>> matches;  // (keypoint of K, map point)
   };
   std::optional<Verified> verified;
@@ -112,8 +112,8 @@ struct LoopWork {
 
 // Both parts of the copy. `odometry`: the wheel odometry's model, to gate the candidates with
 // (none: no gate).
-void prepareLoop(const Map& map, int keyframe, const std::vector<int>& candidates, const LoopClosingOptions& o, LoopWork& w,
-                 const OdometryOptions* odometry = nullptr);
+void prepareLoop(const Map& map, int keyframe, const std::vector<int>& candidates, const LoopClosingOptions& o,
+                 LoopWork& w, const OdometryOptions* odometry = nullptr);
 // The first part: K's and the candidates' views and the points of the candidates' neighbourhoods.
 void prepareVerification(const Map& map, int keyframe, const std::vector<int>& candidates, const LoopClosingOptions& o,
                          LoopWork& w, const OdometryOptions* odometry = nullptr);

@@ -49,8 +49,9 @@ LoopDetection LoopDetector::detect(const Map& map, const KeyFrameDatabase& db, i
   }
   if (k.covisibility.empty()) minScore = 0;
   out.minScore = minScore;
-  db.query(k.bow, [&](int c) { return c == kf || map.keyframe(c).bad || k.covisibility.count(c) != 0; }, found_,
-           o_.commonWords);
+  db.query(
+      k.bow, [&](int c) { return c == kf || map.keyframe(c).bad || k.covisibility.count(c) != 0; }, found_,
+      o_.commonWords);
   const std::vector<int> candidates = bestOfGroups(map, found_, minScore, o_);
   out.queried = static_cast<int>(candidates.size());
 
@@ -64,8 +65,8 @@ LoopDetection LoopDetector::detect(const Map& map, const KeyFrameDatabase& db, i
     int consistency = 0;
     for (const Group& previous : groups_) {
       std::vector<int> shared;
-      std::set_intersection(g.keyframes.begin(), g.keyframes.end(), previous.keyframes.begin(), previous.keyframes.end(),
-                            std::back_inserter(shared));
+      std::set_intersection(g.keyframes.begin(), g.keyframes.end(), previous.keyframes.begin(),
+                            previous.keyframes.end(), std::back_inserter(shared));
       if (!shared.empty()) consistency = std::max(consistency, previous.consistency + 1);
     }
     g.consistency = consistency;
@@ -84,7 +85,8 @@ void LoopDetector::closed(int kf) {
 std::vector<int> relocalisationCandidates(const Map& map, const KeyFrameDatabase& db, const BowVector& bow,
                                           const LoopDetectorOptions& o) {
   std::vector<KeyFrameDatabase::Candidate> found;
-  db.query(bow, [&](int c) { return map.keyframe(c).bad; }, found, o.commonWords);
+  db.query(
+      bow, [&](int c) { return map.keyframe(c).bad; }, found, o.commonWords);
   return bestOfGroups(map, found, 0, o);
 }
 

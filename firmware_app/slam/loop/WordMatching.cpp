@@ -50,8 +50,9 @@ int matchByWords(const FeatureVector& wordsA, const cv::Mat& descriptorsA, const
   return matches;
 }
 
-DepthRansac ransacOnDepth(const Frame& f, const std::vector<int>& pointOfKp, const std::function<const Vec3*(int)>& positionOf,
-                          const RgbdCamera& cam, const RigidRansacOptions& o) {
+DepthRansac ransacOnDepth(const Frame& f, const std::vector<int>& pointOfKp,
+                          const std::function<const Vec3*(int)>& positionOf, const RgbdCamera& cam,
+                          const RigidRansacOptions& o) {
   DepthRansac out;
   std::vector<Vec3> a, b;
   std::vector<double> tolerance;

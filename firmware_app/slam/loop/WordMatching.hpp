@@ -34,7 +34,8 @@ struct DepthRansac {
   RigidRansacResult ransac;
   std::vector<int> keypoints;
 };
-DepthRansac ransacOnDepth(const Frame& f, const std::vector<int>& pointOfKp, const std::function<const Vec3*(int)>& positionOf,
-                          const RgbdCamera& cam, const RigidRansacOptions& o);
+DepthRansac ransacOnDepth(const Frame& f, const std::vector<int>& pointOfKp,
+                          const std::function<const Vec3*(int)>& positionOf, const RgbdCamera& cam,
+                          const RigidRansacOptions& o);
 
 }  // namespace explorb::slam

@@ -83,7 +83,8 @@ void Map::updateNormalAndRange(int point) {
 
 void Map::eraseObservation(int point, int keyframe) {
   MapPoint& p = points_[static_cast<std::size_t>(point)];
-  const auto it = std::find_if(p.observations.begin(), p.observations.end(), [&](const auto& o) { return o.first == keyframe; });
+  const auto it =
+      std::find_if(p.observations.begin(), p.observations.end(), [&](const auto& o) { return o.first == keyframe; });
   if (it == p.observations.end()) return;
   KeyFrame& kf = keyframes_[static_cast<std::size_t>(keyframe)];
   kf.points[static_cast<std::size_t>(it->second)] = -1;

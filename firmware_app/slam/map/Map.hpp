@@ -27,9 +27,9 @@ struct MapPoint {
   Vec3 normal{0, 0, 1};                           // mean viewing direction (point minus camera centre)
   double minDistance{0}, maxDistance{0};          // m: where ORB's pyramid can still see it
   bool bad{false};
-  int firstKeyframe{0};                           // the keyframe it was created in
-  int visible{1}, found{1};                       // frames it projected into / was matched in (culling)
-  int lastSearchFrame{-1};                        // tracking's de-duplication mark
+  int firstKeyframe{0};      // the keyframe it was created in
+  int visible{1}, found{1};  // frames it projected into / was matched in (culling)
+  int lastSearchFrame{-1};   // tracking's de-duplication mark
 };
 
 struct KeyFrame {
@@ -37,13 +37,13 @@ struct KeyFrame {
   double stamp{0};
   SE3 Tcw{SE3::Identity()};
   std::shared_ptr<const Frame> features;  // keypoints, descriptors, depth, grid: immutable
-  std::vector<int> points;          // map point per keypoint, -1 = none
-  std::map<int, int> covisibility;  // other keyframe -> shared map points
-  int parent{-1};                   // spanning tree: the keyframe it shared most points with when made
-  std::vector<int> loops;           // keyframes it closed a loop with (edges of the essential graph)
-  BowVector bow;                    // its words (place recognition), empty without a vocabulary
-  FeatureVector words;              // its keypoints by vocabulary node (matching by words)
-  bool bad{false};                  // culled as redundant: no observations, out of every graph
+  std::vector<int> points;                // map point per keypoint, -1 = none
+  std::map<int, int> covisibility;        // other keyframe -> shared map points
+  int parent{-1};                         // spanning tree: the keyframe it shared most points with when made
+  std::vector<int> loops;                 // keyframes it closed a loop with (edges of the essential graph)
+  BowVector bow;                          // its words (place recognition), empty without a vocabulary
+  FeatureVector words;                    // its keypoints by vocabulary node (matching by words)
+  bool bad{false};                        // culled as redundant: no observations, out of every graph
   // The wheel odometry when it was made (optim/OdometryPrior.hpp), when the frame had it: base_link
   // in the odometry frame, and the path length and rotation driven since tracking started.
   bool hasOdometry{false};
@@ -95,7 +95,10 @@ class Map {
   // Counts the map-wide corrections (a loop closed, a global BA merged): work prepared under an
   // older epoch (a local-mapping window) describes a map that has moved since and is not merged.
   [[nodiscard]] std::uint64_t epoch() const noexcept { return epoch_; }
-  void newEpoch() noexcept { ++epoch_; ++version_; }
+  void newEpoch() noexcept {
+    ++epoch_;
+    ++version_;
+  }
   // The spanning tree's children of `kf`.
   [[nodiscard]] std::vector<int> children(int kf) const;
 

@@ -39,10 +39,10 @@ struct MapSnapshot {
     Vec3 Xw{0, 0, 0};
     std::uint32_t first{0}, count{0};  // its observations in `observations`; none: erased
   };
-  std::uint64_t version{0}, epoch{0};  // Map::version() and Map::epoch() when it was taken
-  std::vector<KeyFrameView> keyframes;                // the keyframes not culled, by id
-  std::vector<PointView> points;                      // indexed by map point id
-  std::vector<Observation> observations;              // every point's, point after point
+  std::uint64_t version{0}, epoch{0};     // Map::version() and Map::epoch() when it was taken
+  std::vector<KeyFrameView> keyframes;    // the keyframes not culled, by id
+  std::vector<PointView> points;          // indexed by map point id
+  std::vector<Observation> observations;  // every point's, point after point
 
   [[nodiscard]] std::span<const Observation> observationsOf(const PointView& p) const noexcept {
     return {observations.data() + p.first, p.count};
@@ -76,10 +76,10 @@ class SnapshotPool {
 class SnapshotChannel {
  public:
   using Ptr = std::shared_ptr<const MapSnapshot>;
-  void request() noexcept { wanted_.store(true, std::memory_order_release); }  // reader
-  [[nodiscard]] bool take(Ptr& out) noexcept { return mailbox_.take(out); }    // reader
+  void request() noexcept { wanted_.store(true, std::memory_order_release); }                     // reader
+  [[nodiscard]] bool take(Ptr& out) noexcept { return mailbox_.take(out); }                       // reader
   [[nodiscard]] bool wanted() const noexcept { return wanted_.load(std::memory_order_acquire); }  // owner
-  void publish(Ptr s) noexcept {                                                // owner
+  void publish(Ptr s) noexcept {                                                                  // owner
     wanted_.store(false, std::memory_order_release);
     mailbox_.publish(std::move(s));
   }

@@ -20,7 +20,7 @@ struct CullingOptions {
   int probationKeyframes{3};  // a point leaves the recent list this many keyframes after its creation
   double redundantShare{0.9};
   int redundantObservers{3};
-  double closeDepth{3.0};     // m: only close points decide redundancy (ORB-SLAM2's ThDepth)
+  double closeDepth{3.0};  // m: only close points decide redundancy (ORB-SLAM2's ThDepth)
 };
 
 // Culls the points of `recent` (ids, updated: erased and graduated points leave it) as of keyframe

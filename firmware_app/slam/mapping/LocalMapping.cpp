@@ -94,8 +94,9 @@ void prepareMapping(const Map& map, int keyframe, const RgbdCamera& cam, const s
   if (odometry != nullptr) tieByOdometry(map, *odometry, w);
 }
 
-void runMapping(MappingWork& w, const RgbdCamera& cam, const std::vector<float>& scales, const std::vector<float>& invSigma2,
-                BundleAdjuster& adjuster, const LocalMappingOptions& o, const std::atomic<bool>* stop) {
+void runMapping(MappingWork& w, const RgbdCamera& cam, const std::vector<float>& scales,
+                const std::vector<float>& invSigma2, BundleAdjuster& adjuster, const LocalMappingOptions& o,
+                const std::atomic<bool>* stop) {
   triangulate(w.views, cam, scales, triangulationOptions(o), w.created);
   w.report.created = static_cast<int>(w.created.size());
   for (std::size_t n = 0; n < w.created.size(); ++n) {  // the new points join the adjustment
@@ -156,7 +157,8 @@ LocalMappingReport applyMapping(Map& map, const MappingWork& w) {
 }
 
 LocalMappingReport localMapping(Map& map, int keyframe, const RgbdCamera& cam, const std::vector<float>& scales,
-                                const std::vector<float>& invSigma2, BundleAdjuster& adjuster, const LocalMappingOptions& o) {
+                                const std::vector<float>& invSigma2, BundleAdjuster& adjuster,
+                                const LocalMappingOptions& o) {
   MappingWork w;
   prepareMapping(map, keyframe, cam, invSigma2, o, w);
   runMapping(w, cam, scales, invSigma2, adjuster, o);

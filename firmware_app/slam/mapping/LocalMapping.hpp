@@ -33,17 +33,17 @@ struct LocalMappingOptions {
 
 struct LocalMappingReport {
   int freeKeyframes{0}, fixedKeyframes{0}, points{0}, observations{0};
-  int created{0};  // new points by triangulation
-  int odometryTerms{0};  // consecutive keyframes tied by the wheel odometry
-  int removed{0};  // observations rejected by the BA (applyMapping: those still present)
+  int created{0};                           // new points by triangulation
+  int odometryTerms{0};                     // consecutive keyframes tied by the wheel odometry
+  int removed{0};                           // observations rejected by the BA (applyMapping: those still present)
   int culledPoints{0}, culledKeyframes{0};  // by the map's owner after the merge (mapping/Culling.hpp)
-  bool stale{false};  // not merged: a loop or a global BA moved the map since the copy
+  bool stale{false};                        // not merged: a loop or a global BA moved the map since the copy
   BaReport ba;
 };
 
 struct MappingWork {
   int keyframe{-1};
-  std::uint64_t epoch{0};  // the map's (Map::epoch): a window moved by a loop since is not merged
+  std::uint64_t epoch{0};                // the map's (Map::epoch): a window moved by a loop since is not merged
   std::vector<TriangulationView> views;  // views[0]: the keyframe
   std::vector<NewPoint> created;
   // The BA problem: cameras with their keyframe ids, points with their map ids (-1 - n: the n-th
@@ -63,8 +63,9 @@ struct MappingWork {
 void prepareMapping(const Map& map, int keyframe, const RgbdCamera& cam, const std::vector<float>& invSigma2,
                     const LocalMappingOptions& o, MappingWork& w, const OdometryOptions* odometry = nullptr);
 // Local-mapping side: triangulation, then the BA (interruptible between iterations by `stop`).
-void runMapping(MappingWork& w, const RgbdCamera& cam, const std::vector<float>& scales, const std::vector<float>& invSigma2,
-                BundleAdjuster& adjuster, const LocalMappingOptions& o, const std::atomic<bool>* stop = nullptr);
+void runMapping(MappingWork& w, const RgbdCamera& cam, const std::vector<float>& scales,
+                const std::vector<float>& invSigma2, BundleAdjuster& adjuster, const LocalMappingOptions& o,
+                const std::atomic<bool>* stop = nullptr);
 // Tracking side: merges the result into the map; returns the report with `removed` counted.
 LocalMappingReport applyMapping(Map& map, const MappingWork& w);
 

@@ -43,8 +43,8 @@ bool triangulatePair(const SE3& T1, const Vec3& x1, const SE3& T2, const Vec3& x
 }
 
 // Whether the view sees X at its keypoint `i` within the chi-square bound (3-dof with depth).
-bool reprojects(const RgbdCamera& cam, const TriangulationView& view, int i, const Vec3& X, const std::vector<float>& scales,
-                double chi2Mono) {
+bool reprojects(const RgbdCamera& cam, const TriangulationView& view, int i, const Vec3& X,
+                const std::vector<float>& scales, double chi2Mono) {
   const Vec3 Xc = view.Tcw * X;
   if (Xc.z() <= 0) return false;
   const Vec3 uvr = cam.project(Xc);
@@ -60,7 +60,8 @@ bool reprojects(const RgbdCamera& cam, const TriangulationView& view, int i, con
 // The best free keypoint of `b` for each free keypoint of `a` along its epipolar line (descriptor
 // distance and ratio test), each keypoint of `b` kept for the closest: best2[j] = (distance, i).
 void epipolarMatches(const TriangulationView& a, const TriangulationView& b, const RgbdCamera& cam,
-                     const std::vector<float>& scales, const TriangulationOptions& o, std::vector<std::pair<int, int>>& best2) {
+                     const std::vector<float>& scales, const TriangulationOptions& o,
+                     std::vector<std::pair<int, int>>& best2) {
   const Mat3 Kinv = (Mat3() << 1 / cam.fx, 0, -cam.cx / cam.fx, 0, 1 / cam.fy, -cam.cy / cam.fy, 0, 0, 1).finished();
   const Mat3 K = (Mat3() << cam.fx, 0, cam.cx, 0, cam.fy, cam.cy, 0, 0, 1).finished();
   const SE3 T21 = b.Tcw * a.Tcw.inverse();
@@ -131,7 +132,8 @@ bool pointOf(const TriangulationView& a, int i, const TriangulationView& b, int 
 
 }  // namespace
 
-void triangulationViews(const Map& map, int keyframe, const TriangulationOptions& o, std::vector<TriangulationView>& views) {
+void triangulationViews(const Map& map, int keyframe, const TriangulationOptions& o,
+                        std::vector<TriangulationView>& views) {
   thread_local std::vector<int> neighbours;
   map.covisible(keyframe, o.neighbours, neighbours);
   views.resize(neighbours.size() + 1);

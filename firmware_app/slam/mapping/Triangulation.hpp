@@ -37,7 +37,8 @@ struct TriangulationOptions {
 };
 
 // The views of `keyframe` (first) and its covisible neighbours, from the map as it stands.
-void triangulationViews(const Map& map, int keyframe, const TriangulationOptions& o, std::vector<TriangulationView>& views);
+void triangulationViews(const Map& map, int keyframe, const TriangulationOptions& o,
+                        std::vector<TriangulationView>& views);
 
 // New points between views[0] and each other view, into `out`; marks the keypoints they take as no
 // longer free. Touches no map: the local-mapping task runs it on its own copy of the views.

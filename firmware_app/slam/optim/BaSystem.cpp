@@ -110,7 +110,8 @@ void BaSystem::setup(const std::vector<BaCamera>& cams, const std::vector<BaPoin
   t.reserve(blockRow_.size() * 36);
   for (size_t b = 0; b < blockRow_.size(); ++b)
     for (int k = 0; k < 6; ++k)
-      for (int r = 0; r < (blockRow_[b] == blockCol_[b] ? k + 1 : 6); ++r) t.emplace_back(6 * blockRow_[b] + r, 6 * blockCol_[b] + k, 1.0);
+      for (int r = 0; r < (blockRow_[b] == blockCol_[b] ? k + 1 : 6); ++r)
+        t.emplace_back(6 * blockRow_[b] + r, 6 * blockCol_[b] + k, 1.0);
   S_.resize(6 * nc(), 6 * nc());
   S_.setFromTriplets(t.begin(), t.end());
   S_.makeCompressed();
@@ -120,7 +121,8 @@ void BaSystem::setup(const std::vector<BaCamera>& cams, const std::vector<BaPoin
       const int col = 6 * blockCol_[b] + k;
       const int* first = S_.innerIndexPtr() + S_.outerIndexPtr()[col];
       const int* last = S_.innerIndexPtr() + S_.outerIndexPtr()[col + 1];
-      blockOffset_[b * 6 + static_cast<size_t>(k)] = static_cast<int>(std::lower_bound(first, last, 6 * blockRow_[b]) - S_.innerIndexPtr());
+      blockOffset_[b * 6 + static_cast<size_t>(k)] =
+          static_cast<int>(std::lower_bound(first, last, 6 * blockRow_[b]) - S_.innerIndexPtr());
     }
   }
 
@@ -143,7 +145,8 @@ int BaSystem::linearize(const RgbdCamera& cam, const std::vector<SE3>& Tcw, cons
   int used = 0;
   for (size_t a = 0; a < act_.size(); ++a) {
     const BaObservation& o = obs[static_cast<size_t>(act_[a])];
-    const ReprojectionTerms t = reprojection(cam, Tcw[static_cast<size_t>(o.camera)], Xw[static_cast<size_t>(o.point)], o.obs);
+    const ReprojectionTerms t =
+        reprojection(cam, Tcw[static_cast<size_t>(o.camera)], Xw[static_cast<size_t>(o.point)], o.obs);
     if (!t.inFront) continue;
     ++used;
     const double e2 = t.residual.squaredNorm() * o.obs.information;
@@ -163,7 +166,8 @@ int BaSystem::linearize(const RgbdCamera& cam, const std::vector<SE3>& Tcw, cons
   for (size_t r = 0; r < relBlock_.size(); ++r) {
     const PoseGraphEdge& e = (*rel_)[r];
     if (!validCamera(e.i, Tcw.size()) || !validCamera(e.j, Tcw.size()) || e.i == e.j) continue;
-    const PoseGraphEdgeTerms t = poseGraphEdgeTerms(Tcw[static_cast<size_t>(e.i)], Tcw[static_cast<size_t>(e.j)], e.Tij);
+    const PoseGraphEdgeTerms t =
+        poseGraphEdgeTerms(Tcw[static_cast<size_t>(e.i)], Tcw[static_cast<size_t>(e.j)], e.Tij);
     const int ci = camVar_[static_cast<size_t>(e.i)], cj = camVar_[static_cast<size_t>(e.j)];
     if (ci >= 0) {
       U_[ci].noalias() += t.dI.transpose() * e.information * t.dI;
@@ -174,8 +178,8 @@ int BaSystem::linearize(const RgbdCamera& cam, const std::vector<SE3>& Tcw, cons
       gc_.segment<6>(6 * cj).noalias() += t.dJ.transpose() * e.information * t.error;
     }
     if (relBlock_[r] >= 0) {  // the block (row, column) = (smaller, larger) free index
-      relCoupling_[r].noalias() = ci < cj ? Mat6(t.dI.transpose() * e.information * t.dJ)
-                                          : Mat6(t.dJ.transpose() * e.information * t.dI);
+      relCoupling_[r].noalias() =
+          ci < cj ? Mat6(t.dI.transpose() * e.information * t.dJ) : Mat6(t.dJ.transpose() * e.information * t.dI);
     }
   }
   return used;
@@ -228,7 +232,8 @@ bool BaSystem::solve(double lambda, Eigen::VectorXd& dc, Eigen::VectorXd& dp) {
   for (int p = 0; p < np(); ++p) {
     if (!Vok_[p]) continue;
     Vec3 r = -gp_.segment<3>(3 * p);
-    for (int e = edgeStart_[p]; e < edgeStart_[p + 1]; ++e) r.noalias() -= W_[e].transpose() * dc.segment<6>(6 * edgeCam_[e]);
+    for (int e = edgeStart_[p]; e < edgeStart_[p + 1]; ++e)
+      r.noalias() -= W_[e].transpose() * dc.segment<6>(6 * edgeCam_[e]);
     dp.segment<3>(3 * p).noalias() = Vinv_[p] * r;
   }
   return dp.allFinite();

@@ -64,8 +64,8 @@ class BaSystem {
   std::vector<int> blockRow_, blockCol_;  // blocks of S: the nc diagonal ones first
   std::vector<int> blockOffset_;          // per block and column k: index of its first value in S_
   const std::vector<PoseGraphEdge>* rel_{nullptr};
-  std::vector<int> relBlock_;             // per relative term between two free cameras: its block of S, else -1
-  std::vector<Mat6> relCoupling_;         // its (row camera, column camera) block dR^T Info dC
+  std::vector<int> relBlock_;      // per relative term between two free cameras: its block of S, else -1
+  std::vector<Mat6> relCoupling_;  // its (row camera, column camera) block dR^T Info dC
   SparseMatrixd S_;
 
   // Linearisation and assembly.

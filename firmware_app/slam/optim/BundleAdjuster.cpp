@@ -28,7 +28,8 @@ double chi2(const RgbdCamera& cam, const SE3& Tcw, const Vec3& Xw, const Observa
 }
 
 Cost evaluate(const RgbdCamera& cam, const std::vector<SE3>& Tcw, const std::vector<Vec3>& Xw,
-              const std::vector<BaObservation>& obs, const std::vector<char>& active, bool robust, const BaOptions& opt) {
+              const std::vector<BaObservation>& obs, const std::vector<char>& active, bool robust,
+              const BaOptions& opt) {
   Cost c;
   for (size_t k = 0; k < obs.size(); ++k) {
     if (!active[k]) continue;
@@ -90,9 +91,9 @@ BundleAdjuster::~BundleAdjuster() = default;
 
 int BundleAdjuster::analyses() const noexcept { return system_->analyses(); }
 
-BaReport BundleAdjuster::optimize(std::vector<BaCamera>& cams, std::vector<BaPoint>& pts, std::vector<BaObservation>& obs,
-                                  const RgbdCamera& cam, const BaOptions& o, const std::atomic<bool>* stop,
-                                  const std::vector<PoseGraphEdge>* relative) {
+BaReport BundleAdjuster::optimize(std::vector<BaCamera>& cams, std::vector<BaPoint>& pts,
+                                  std::vector<BaObservation>& obs, const RgbdCamera& cam, const BaOptions& o,
+                                  const std::atomic<bool>* stop, const std::vector<PoseGraphEdge>* relative) {
   const auto t0 = std::chrono::steady_clock::now();
   BaReport report;
   BaSystem& sys = *system_;
@@ -113,7 +114,9 @@ BaReport BundleAdjuster::optimize(std::vector<BaCamera>& cams, std::vector<BaPoi
     double lambda = o.initialLambda;
     Cost current = evaluate(cam, Tcw, Xw, obs, active, robust, o);
     current.value += relativeCost(Tcw, relative);
-    const auto sinceStart = [&] { return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count(); };
+    const auto sinceStart = [&] {
+      return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    };
     for (int it = 0; it < iterations; ++it) {
       // With a time limit: no iteration that would end after it, judged by the mean so far.
       const double elapsed = sinceStart();
@@ -166,7 +169,8 @@ BaReport BundleAdjuster::optimize(std::vector<BaCamera>& cams, std::vector<BaPoi
   if (!report.interrupted && o.refineIterations > 0) {
     for (size_t k = 0; k < obs.size(); ++k) {
       if (!active[k]) continue;
-      const double e2 = chi2(cam, Tcw[static_cast<size_t>(obs[k].camera)], Xw[static_cast<size_t>(obs[k].point)], obs[k].obs);
+      const double e2 =
+          chi2(cam, Tcw[static_cast<size_t>(obs[k].camera)], Xw[static_cast<size_t>(obs[k].point)], obs[k].obs);
       active[k] = e2 >= 0 && e2 <= threshold(obs[k].obs, o);
     }
     phase(o.refineIterations, o.robustRefine);
@@ -210,8 +214,8 @@ BaHessian BundleAdjuster::hessian(const std::vector<BaCamera>& cams, const std::
 }
 
 Eigen::VectorXd BundleAdjuster::step(const std::vector<BaCamera>& cams, const std::vector<BaPoint>& pts,
-                                     const std::vector<BaObservation>& obs, const RgbdCamera& cam, double lambda, bool robust,
-                                     const BaOptions& o) {
+                                     const std::vector<BaObservation>& obs, const RgbdCamera& cam, double lambda,
+                                     bool robust, const BaOptions& o) {
   BaSystem& sys = *system_;
   linearizeAt(sys, cams, pts, obs, cam, BaWeights{robust, o.chi2Stereo, o.chi2Mono});
   Eigen::VectorXd dc, dp;

@@ -45,22 +45,22 @@ struct BaPoint {
 };
 
 struct BaObservation {
-  int camera{0};      // index into cams
-  int point{0};       // index into pts
+  int camera{0};  // index into cams
+  int point{0};   // index into pts
   Observation obs;
   bool inlier{true};  // in: use it; out: passed the chi-square test at the result (and in front)
 };
 
 struct BaOptions {
-  int iterations{5};          // first phase (robust)
-  int refineIterations{10};   // second phase, after excluding the outliers; 0: no second phase
-  double chi2Stereo{7.815};   // 95 % of chi-square, 3 dof
-  double chi2Mono{5.991};     // 95 %, 2 dof
+  int iterations{5};         // first phase (robust)
+  int refineIterations{10};  // second phase, after excluding the outliers; 0: no second phase
+  double chi2Stereo{7.815};  // 95 % of chi-square, 3 dof
+  double chi2Mono{5.991};    // 95 %, 2 dof
   double initialLambda{1e-3};
-  bool robust{true};          // Huber in the first phase
-  bool robustRefine{false};   // Huber in the second phase too (ORB-SLAM2 drops the kernel there)
-  double maxMillis{0};        // > 0: no iteration (but the first) that would end later, by the mean so far, and no
-                              // retry of a refused step that would: interrupted (the estimate is the last accepted one)
+  bool robust{true};         // Huber in the first phase
+  bool robustRefine{false};  // Huber in the second phase too (ORB-SLAM2 drops the kernel there)
+  double maxMillis{0};       // > 0: no iteration (but the first) that would end later, by the mean so far, and no
+                             // retry of a refused step that would: interrupted (the estimate is the last accepted one)
 };
 
 struct BaReport {
@@ -76,9 +76,9 @@ struct BaReport {
 
 // The Gauss-Newton system of a problem at its current estimate (no damping).
 struct BaHessian {
-  std::vector<int> cameras;  // cams index of each free camera, in block order
-  std::vector<int> points;   // pts index of each free point, in block order
-  SparseMatrixd reduced;     // H_cc - H_cp H_pp^-1 H_cp^T: full symmetric, 6 x 6 blocks
+  std::vector<int> cameras;         // cams index of each free camera, in block order
+  std::vector<int> points;          // pts index of each free point, in block order
+  SparseMatrixd reduced;            // H_cc - H_cp H_pp^-1 H_cp^T: full symmetric, 6 x 6 blocks
   Eigen::VectorXd reducedGradient;  // b_c - H_cp H_pp^-1 b_p
   // Only when asked (dense: small problems): H = [H_cc H_cp; H_cp^T H_pp], b = J^T W r.
   Eigen::MatrixXd H;

@@ -9,7 +9,8 @@ SE3 planarPose(double x, double y, double yaw) noexcept {
   return T;
 }
 
-OdometryStep odometryStep(const SE3& Twb_i, const SE3& Twb_j, double driven, double turned, const OdometryOptions& o) noexcept {
+OdometryStep odometryStep(const SE3& Twb_i, const SE3& Twb_j, double driven, double turned,
+                          const OdometryOptions& o) noexcept {
   OdometryStep s;
   s.Tij = orthonormalised(o.Tbc.inverse() * Twb_i.inverse() * Twb_j * o.Tbc);
   // The base's covariance in base_link, twist order (omega, v): roll, pitch, yaw, x, y, z.

@@ -17,25 +17,25 @@
 namespace explorb::slam {
 
 struct OdometryOptions {
-  SE3 Tbc{SE3::Identity()};       // the camera (optical frame) in base_link
+  SE3 Tbc{SE3::Identity()};        // the camera (optical frame) in base_link
   double sigmaTranslation{0.003};  // m per prediction, floor
   // A differential drive on a flat indoor floor: 1-2 % of the distance, a few % of the angle
   // (Kobuki-class encoders; a visual scale or heading drift beyond these is the images' error).
-  double translationRate{0.02};    // of the distance driven
-  double sigmaRotation{0.005};     // rad, floor (the odometry's and the camera's stamps differ by a few ms)
-  double rotationRate{0.05};       // of the angle turned
-  double sigmaPlane{0.005};        // m and rad: height, roll and pitch
-  double gateChi2{22.46};          // 6 dof, 99.9 %
-  int coastFrames{30};             // frames the pose may run on odometry alone before LOST (1 s at 30 Hz)
+  double translationRate{0.02};  // of the distance driven
+  double sigmaRotation{0.005};   // rad, floor (the odometry's and the camera's stamps differ by a few ms)
+  double rotationRate{0.05};     // of the angle turned
+  double sigmaPlane{0.005};      // m and rad: height, roll and pitch
+  double gateChi2{22.46};        // 6 dof, 99.9 %
+  int coastFrames{30};           // frames the pose may run on odometry alone before LOST (1 s at 30 Hz)
   // A view that has not tracked for bridgeAfterFrames frames but has bridgePoints close keypoints
   // with depth (a part of the building not mapped yet, reached through a sector without texture
   // or depth) starts a keyframe on the dead reckoning, while that is shorter than bridgeDriven and
   // bridgeTurned since the last tracked frame (tracking/Tracker.hpp: the map bridged on the odometry).
   int bridgeAfterFrames{10};
   int bridgePoints{150};
-  double bridgeDriven{1.0};        // m
-  double bridgeTurned{3.2};        // rad: a half turn in place and a little
-  double maxKeyframeGap{2.0};      // m: consecutive keyframes further apart are not tied in the local BA
+  double bridgeDriven{1.0};    // m
+  double bridgeTurned{3.2};    // rad: a half turn in place and a little
+  double maxKeyframeGap{2.0};  // m: consecutive keyframes further apart are not tied in the local BA
 };
 
 // base_link in the odometry frame.
@@ -54,7 +54,7 @@ struct OdometryStep {
 
 // The camera pose predicted from `lastTcw` (seen with the base at `lastTwb`) for the base now at
 // `Twb`, with its information (tracking's prior).
-[[nodiscard]] PosePrior odometryPrior(const SE3& lastTcw, const SE3& lastTwb, const SE3& Twb, double driven, double turned,
-                                      const OdometryOptions& o) noexcept;
+[[nodiscard]] PosePrior odometryPrior(const SE3& lastTcw, const SE3& lastTwb, const SE3& Twb, double driven,
+                                      double turned, const OdometryOptions& o) noexcept;
 
 }  // namespace explorb::slam

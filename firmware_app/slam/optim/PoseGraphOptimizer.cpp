@@ -41,7 +41,8 @@ Mat3 leftJacobianQ(const Vec3& w, const Vec3& v) {
 // by an edge) and where each block's columns start in it.
 class PoseGraphSystem {
  public:
-  PoseGraphSystem(const std::vector<SE3>& Tcw, const std::vector<char>& fixed, const std::vector<PoseGraphEdge>& edges) {
+  PoseGraphSystem(const std::vector<SE3>& Tcw, const std::vector<char>& fixed,
+                  const std::vector<PoseGraphEdge>& edges) {
     const auto n = Tcw.size();
     bool anyFixed = false;
     for (std::size_t v = 0; v < n && v < fixed.size(); ++v) anyFixed = anyFixed || fixed[v] != 0;
@@ -52,7 +53,8 @@ class PoseGraphSystem {
     }
     for (std::size_t k = 0; k < edges.size(); ++k) {
       const PoseGraphEdge& e = edges[k];
-      if (e.i < 0 || e.j < 0 || e.i == e.j || static_cast<std::size_t>(e.i) >= n || static_cast<std::size_t>(e.j) >= n) continue;
+      if (e.i < 0 || e.j < 0 || e.i == e.j || static_cast<std::size_t>(e.i) >= n || static_cast<std::size_t>(e.j) >= n)
+        continue;
       valid_.push_back(static_cast<int>(k));
     }
     // Off-diagonal blocks: one per unordered pair of free vertices (duplicate edges share one).
@@ -83,7 +85,8 @@ class PoseGraphSystem {
     t.reserve(blockRow_.size() * 36);
     for (std::size_t b = 0; b < blockRow_.size(); ++b)
       for (int k = 0; k < 6; ++k)
-        for (int r = 0; r < (blockRow_[b] == blockCol_[b] ? k + 1 : 6); ++r) t.emplace_back(6 * blockRow_[b] + r, 6 * blockCol_[b] + k, 1.0);
+        for (int r = 0; r < (blockRow_[b] == blockCol_[b] ? k + 1 : 6); ++r)
+          t.emplace_back(6 * blockRow_[b] + r, 6 * blockCol_[b] + k, 1.0);
     H_.resize(6 * nf_, 6 * nf_);
     H_.setFromTriplets(t.begin(), t.end());
     H_.makeCompressed();
@@ -93,7 +96,8 @@ class PoseGraphSystem {
         const int col = 6 * blockCol_[b] + k;
         const int* first = H_.innerIndexPtr() + H_.outerIndexPtr()[col];
         const int* last = H_.innerIndexPtr() + H_.outerIndexPtr()[col + 1];
-        blockOffset_[b * 6 + static_cast<std::size_t>(k)] = static_cast<int>(std::lower_bound(first, last, 6 * blockRow_[b]) - H_.innerIndexPtr());
+        blockOffset_[b * 6 + static_cast<std::size_t>(k)] =
+            static_cast<int>(std::lower_bound(first, last, 6 * blockRow_[b]) - H_.innerIndexPtr());
       }
     }
     blocks_.resize(blockRow_.size());
@@ -118,11 +122,13 @@ class PoseGraphSystem {
     double sum = 0;
     for (std::size_t q = 0; q < valid_.size(); ++q) {
       const PoseGraphEdge& e = edges[static_cast<std::size_t>(valid_[q])];
-      const PoseGraphEdgeTerms t = poseGraphEdgeTerms(Tcw[static_cast<std::size_t>(e.i)], Tcw[static_cast<std::size_t>(e.j)], e.Tij);
+      const PoseGraphEdgeTerms t =
+          poseGraphEdgeTerms(Tcw[static_cast<std::size_t>(e.i)], Tcw[static_cast<std::size_t>(e.j)], e.Tij);
       const Vec6 infoError = e.information * t.error;
       sum += t.error.dot(infoError);
       const int a = var_[static_cast<std::size_t>(e.i)], b = var_[static_cast<std::size_t>(e.j)];
-      const Eigen::Matrix<double, 6, 6> AtInfo = t.dI.transpose() * e.information, BtInfo = t.dJ.transpose() * e.information;
+      const Eigen::Matrix<double, 6, 6> AtInfo = t.dI.transpose() * e.information,
+                                        BtInfo = t.dJ.transpose() * e.information;
       if (a >= 0) {
         blocks_[static_cast<std::size_t>(a)].noalias() += AtInfo * t.dI;
         g_.segment<6>(6 * a).noalias() += t.dI.transpose() * infoError;
@@ -133,8 +139,10 @@ class PoseGraphSystem {
       }
       if (edgeBlock_[q] >= 0) {
         Mat6& block = blocks_[static_cast<std::size_t>(edgeBlock_[q])];  // (min, max) of the two free vertices
-        if (a < b) block.noalias() += AtInfo * t.dJ;
-        else block.noalias() += BtInfo * t.dI;
+        if (a < b)
+          block.noalias() += AtInfo * t.dJ;
+        else
+          block.noalias() += BtInfo * t.dI;
       }
     }
     return sum;
@@ -198,7 +206,8 @@ PoseGraphEdgeTerms poseGraphEdgeTerms(const SE3& Tcw_i, const SE3& Tcw_j, const 
   PoseGraphEdgeTerms t;
   t.error = logSE3(E);
   const Mat6 Jinv = leftJacobianInverseSE3(t.error);
-  // T_i <- exp(d) T_i: E <- Ad(T_ij^-1) d applied on the left of E; T_j <- exp(d) T_j: E <- E exp(-d) = exp(-Ad(E) d) E.
+  // T_i <- exp(d) T_i: E <- Ad(T_ij^-1) d applied on the left of E; T_j <- exp(d) T_j: E <- E exp(-d) = exp(-Ad(E) d)
+  // E.
   t.dI = Jinv * adjointSE3(TijInv);
   t.dJ = -Jinv * adjointSE3(E);
   return t;

@@ -35,21 +35,21 @@
 namespace explorb::slam {
 
 struct PoseGraphEdge {
-  int i{0}, j{0};                 // vertices
-  SE3 Tij{SE3::Identity()};       // measured relative motion Tcw_i * Tcw_j^-1 (camera j to camera i)
+  int i{0}, j{0};            // vertices
+  SE3 Tij{SE3::Identity()};  // measured relative motion Tcw_i * Tcw_j^-1 (camera j to camera i)
   Eigen::Matrix<double, 6, 6> information{Eigen::Matrix<double, 6, 6>::Identity()};  // of the twist error (omega, v)
 };
 
 struct PoseGraphOptions {
-  int iterations{20};         // linearisations at most
+  int iterations{20};  // linearisations at most
   double initialLambda{1e-6};
 };
 
 struct PoseGraphReport {
-  int iterations{0};                // linearisations done
+  int iterations{0};                    // linearisations done
   double initialChi2{0}, finalChi2{0};  // sum over the (valid) edges of e^T Info e
-  double millis{0};                 // wall time of the call
-  bool converged{false};            // stopped by a convergence test, not by the iteration limit
+  double millis{0};                     // wall time of the call
+  bool converged{false};                // stopped by a convergence test, not by the iteration limit
 };
 
 // Optimises the free poses in place (see above).

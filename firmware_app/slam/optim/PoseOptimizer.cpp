@@ -6,9 +6,7 @@
 namespace explorb::slam {
 namespace {
 
-double chi2Of(const ReprojectionTerms& t, const PoseMatch& m) {
-  return t.residual.squaredNorm() * m.obs.information;
-}
+double chi2Of(const ReprojectionTerms& t, const PoseMatch& m) { return t.residual.squaredNorm() * m.obs.information; }
 
 }  // namespace
 
@@ -39,7 +37,7 @@ PoseResult optimizePose(const RgbdCamera& cam, const SE3& initialTcw, std::span<
         b.noalias() += w * t.dPose.transpose() * t.residual;
         ++used;
       }
-      if (used < 3) break;  // under-determined: keep the pose, the caller sees few inliers
+      if (used < 3) break;     // under-determined: keep the pose, the caller sees few inliers
       if (prior != nullptr) {  // r = log(Tcw Tprior^-1), dr/dxi = I to first order
         H += prior->information;
         b.noalias() += prior->information * logSE3(result.Tcw * prior->Tcw.inverse());

@@ -11,20 +11,21 @@
 namespace explorb::slam {
 
 struct Observation {
-  Vec3 z{0, 0, 0};       // u, v, u_r (u_r unused when !stereo)
-  bool stereo{false};    // the keypoint had a valid depth
-  double information{1}; // 1 / sigma^2 of its octave
+  Vec3 z{0, 0, 0};        // u, v, u_r (u_r unused when !stereo)
+  bool stereo{false};     // the keypoint had a valid depth
+  double information{1};  // 1 / sigma^2 of its octave
 };
 
 struct ReprojectionTerms {
-  Vec3 residual;                          // rows beyond dim() are zero
-  Eigen::Matrix<double, 3, 6> dPose;      // dr / dxi
-  Mat3 dPoint;                            // dr / dXw
-  bool inFront{false};                    // the point is in front of the camera
+  Vec3 residual;                      // rows beyond dim() are zero
+  Eigen::Matrix<double, 3, 6> dPose;  // dr / dxi
+  Mat3 dPoint;                        // dr / dXw
+  bool inFront{false};                // the point is in front of the camera
   [[nodiscard]] int dim(const Observation& o) const { return o.stereo ? 3 : 2; }
 };
 
-[[nodiscard]] inline ReprojectionTerms reprojection(const RgbdCamera& cam, const SE3& Tcw, const Vec3& Xw, const Observation& o) {
+[[nodiscard]] inline ReprojectionTerms reprojection(const RgbdCamera& cam, const SE3& Tcw, const Vec3& Xw,
+                                                    const Observation& o) {
   ReprojectionTerms t;
   const Vec3 Xc = Tcw * Xw;
   t.inFront = Xc.z() > 1e-6;

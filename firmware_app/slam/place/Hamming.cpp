@@ -8,7 +8,8 @@ namespace {
 [[gnu::always_inline]] inline Nearest scan(const std::uint64_t* q, const std::uint64_t* c, std::uint32_t n) noexcept {
   Nearest best{0, 257};
   for (std::uint32_t i = 0; i < n; ++i, c += 4) {
-    const int d = std::popcount(q[0] ^ c[0]) + std::popcount(q[1] ^ c[1]) + std::popcount(q[2] ^ c[2]) + std::popcount(q[3] ^ c[3]);
+    const int d = std::popcount(q[0] ^ c[0]) + std::popcount(q[1] ^ c[1]) + std::popcount(q[2] ^ c[2]) +
+                  std::popcount(q[3] ^ c[3]);
     if (d < best.distance) best = {i, d};
   }
   return best;

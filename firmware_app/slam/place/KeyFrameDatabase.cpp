@@ -42,7 +42,8 @@ void KeyFrameDatabase::erase(int keyframe) {
 }
 
 const BowVector* KeyFrameDatabase::bow(int keyframe) const {
-  if (keyframe < 0 || static_cast<std::size_t>(keyframe) >= present_.size() || present_[static_cast<std::size_t>(keyframe)] == 0) {
+  if (keyframe < 0 || static_cast<std::size_t>(keyframe) >= present_.size() ||
+      present_[static_cast<std::size_t>(keyframe)] == 0) {
     return nullptr;
   }
   return &bows_[static_cast<std::size_t>(keyframe)];

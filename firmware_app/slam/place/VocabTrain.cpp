@@ -62,7 +62,8 @@ std::string extract(const std::string& dir, int every, std::vector<cv::Mat>& ima
     const cv::Mat gray = cv::imread(fr.rgbPath, cv::IMREAD_GRAYSCALE);
     const cv::Mat depth = cv::imread(fr.depthPath, cv::IMREAD_UNCHANGED);
     if (gray.empty() || depth.empty() || depth.type() != CV_16UC1 || depth.size() != gray.size()) {
-      return fr.rgbPath + " / " + fr.depthPath + ": cannot read (expected 8-bit colour and 16-bit depth of the same size)";
+      return fr.rgbPath + " / " + fr.depthPath +
+             ": cannot read (expected 8-bit colour and 16-bit depth of the same size)";
     }
     if (!orb || gray.cols != frame.width || gray.rows != frame.height) {
       try {
@@ -90,7 +91,8 @@ int main(int argc, char** argv) {
   std::vector<std::string> dirs;
   for (std::size_t i = 0; i < a.size(); ++i) {
     const bool hasValue = i + 1 < a.size();
-    if (a[i] == "--out" && hasValue) out = a[++i];
+    if (a[i] == "--out" && hasValue)
+      out = a[++i];
     else if (a[i] == "--k" && hasValue) {
       if (!integer(a[++i], 2, Vocabulary::kMaxK, k)) {
         return usage("--k expects an integer in [2, " + std::to_string(Vocabulary::kMaxK) + "]");
@@ -125,13 +127,14 @@ int main(int argc, char** argv) {
   const double extractS = secondsSince(t0);
 
   const auto t1 = std::chrono::steady_clock::now();
-  const Vocabulary vocabulary = Vocabulary::train(images, static_cast<int>(k), static_cast<int>(levels), static_cast<std::uint32_t>(seed));
+  const Vocabulary vocabulary =
+      Vocabulary::train(images, static_cast<int>(k), static_cast<int>(levels), static_cast<std::uint32_t>(seed));
   const double trainS = secondsSince(t1);
   if (const std::string e = vocabulary.save(out); !e.empty()) return fail(e);
   std::error_code ec;
   const auto bytes = std::filesystem::file_size(out, ec);
-  std::printf("%zu images, %zu descriptors, k %lld, levels %lld, seed %lld: %d words\n", images.size(), descriptors, k, levels, seed,
-              vocabulary.words());
+  std::printf("%zu images, %zu descriptors, k %lld, levels %lld, seed %lld: %d words\n", images.size(), descriptors, k,
+              levels, seed, vocabulary.words());
   std::printf("time: extraction %.1f s, training %.1f s\n", extractS, trainS);
   std::printf("vocabulary: %s (%llu bytes)\n", out.c_str(), static_cast<unsigned long long>(ec ? 0 : bytes));
   return 0;

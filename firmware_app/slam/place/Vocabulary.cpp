@@ -52,8 +52,8 @@ void putU64(std::string& out, std::uint64_t v) {
   for (int i = 0; i < 8; ++i) out.push_back(static_cast<char>((v >> (8 * i)) & 0xFFU));
 }
 std::uint32_t getU32(const unsigned char* p) {
-  return static_cast<std::uint32_t>(p[0]) | static_cast<std::uint32_t>(p[1]) << 8 | static_cast<std::uint32_t>(p[2]) << 16 |
-         static_cast<std::uint32_t>(p[3]) << 24;
+  return static_cast<std::uint32_t>(p[0]) | static_cast<std::uint32_t>(p[1]) << 8 |
+         static_cast<std::uint32_t>(p[2]) << 16 | static_cast<std::uint32_t>(p[3]) << 24;
 }
 std::uint64_t getU64(const unsigned char* p) {
   return static_cast<std::uint64_t>(getU32(p)) | static_cast<std::uint64_t>(getU32(p + 4)) << 32;
@@ -105,8 +105,10 @@ void Vocabulary::transform(const cv::Mat& descriptors, BowVector& bow, FeatureVe
   std::size_t out = 0;
   double total = 0;
   for (std::size_t i = 0; i < v.size(); ++i) {
-    if (out > 0 && v[out - 1].first == v[i].first) v[out - 1].second += v[i].second;
-    else v[out++] = v[i];
+    if (out > 0 && v[out - 1].first == v[i].first)
+      v[out - 1].second += v[i].second;
+    else
+      v[out++] = v[i];
     total += static_cast<double>(v[i].second);
   }
   v.resize(out);
@@ -127,9 +129,12 @@ double Vocabulary::score(const BowVector& a, const BowVector& b) {
   double s = 0;
   auto i = a.words.begin(), j = b.words.begin();
   while (i != a.words.end() && j != b.words.end()) {
-    if (i->first < j->first) ++i;
-    else if (j->first < i->first) ++j;
-    else s += static_cast<double>(std::min((i++)->second, (j++)->second));
+    if (i->first < j->first)
+      ++i;
+    else if (j->first < i->first)
+      ++j;
+    else
+      s += static_cast<double>(std::min((i++)->second, (j++)->second));
   }
   return std::clamp(s, 0.0, 1.0);
 }
@@ -165,23 +170,28 @@ std::variant<Vocabulary, std::string> Vocabulary::load(const std::string& path) 
   const std::size_t size = bytes.size();
   const unsigned char* p = bytes.data();
 
-  if (size >= sizeof kMagic && std::memcmp(p, kMagic, sizeof kMagic) != 0) return fail("bad magic (not an explorb ORB vocabulary)");
+  if (size >= sizeof kMagic && std::memcmp(p, kMagic, sizeof kMagic) != 0)
+    return fail("bad magic (not an explorb ORB vocabulary)");
   if (size < kHeaderBytes) return fail("truncated (" + std::to_string(size) + " bytes, shorter than the header)");
   const std::uint32_t version = getU32(p + 8), k = getU32(p + 12), levels = getU32(p + 16), nodes = getU32(p + 20),
                       words = getU32(p + 24);
   if (version != kVersion) return fail("unsupported version " + std::to_string(version) + " (expected 1)");
-  if (k < 2 || k > kMaxK || levels < 1 || levels > kMaxLevels || nodes < 2 || nodes > kMaxNodes || words < 1 || words >= nodes) {
-    return fail("inconsistent sizes in the header (k " + std::to_string(k) + ", levels " + std::to_string(levels) + ", nodes " +
-                std::to_string(nodes) + ", words " + std::to_string(words) + ")");
+  if (k < 2 || k > kMaxK || levels < 1 || levels > kMaxLevels || nodes < 2 || nodes > kMaxNodes || words < 1 ||
+      words >= nodes) {
+    return fail("inconsistent sizes in the header (k " + std::to_string(k) + ", levels " + std::to_string(levels) +
+                ", nodes " + std::to_string(nodes) + ", words " + std::to_string(words) + ")");
   }
   const std::size_t expected = kHeaderBytes + nodes * kNodeBytes + words * std::size_t{4} + kChecksumBytes;
   if (size < expected) {
-    return fail("truncated (" + std::to_string(size) + " bytes, the header announces " + std::to_string(expected) + ")");
+    return fail("truncated (" + std::to_string(size) + " bytes, the header announces " + std::to_string(expected) +
+                ")");
   }
   if (size > expected) {
-    return fail("inconsistent sizes (" + std::to_string(size) + " bytes, the header announces " + std::to_string(expected) + ")");
+    return fail("inconsistent sizes (" + std::to_string(size) + " bytes, the header announces " +
+                std::to_string(expected) + ")");
   }
-  if (fnv1a(p, size - kChecksumBytes) != getU64(p + size - kChecksumBytes)) return fail("checksum mismatch (corrupted)");
+  if (fnv1a(p, size - kChecksumBytes) != getU64(p + size - kChecksumBytes))
+    return fail("checksum mismatch (corrupted)");
 
   Vocabulary v;
   v.k_ = static_cast<int>(k);
@@ -202,9 +212,12 @@ std::variant<Vocabulary, std::string> Vocabulary::load(const std::string& path) 
   for (std::size_t n = 0; n < nodes; ++n) {
     const std::uint32_t c = v.childCount_[n];
     if (c > k) return inconsistent("node " + str(n) + " has " + str(c) + " children, k is " + str(k));
-    if (c == 0) ++leaves;
-    else if (next <= n || next + c > nodes) return inconsistent("the children of node " + str(n) + " are out of range");
-    else if (depth[n] + 1 > levels) return inconsistent("node " + str(n) + " is deeper than " + str(levels) + " levels");
+    if (c == 0)
+      ++leaves;
+    else if (next <= n || next + c > nodes)
+      return inconsistent("the children of node " + str(n) + " are out of range");
+    else if (depth[n] + 1 > levels)
+      return inconsistent("node " + str(n) + " is deeper than " + str(levels) + " levels");
     for (std::uint32_t i = 0; i < c; ++i) depth[next + i] = depth[n] + 1;
     next += c;
   }
@@ -213,7 +226,8 @@ std::variant<Vocabulary, std::string> Vocabulary::load(const std::string& path) 
   v.idf_.resize(words);
   for (std::size_t w = 0; w < words; ++w, q += 4) {
     v.idf_[w] = std::bit_cast<float>(getU32(q));
-    if (!std::isfinite(v.idf_[w]) || v.idf_[w] < 0) return inconsistent("the idf of word " + str(w) + " is not a finite weight >= 0");
+    if (!std::isfinite(v.idf_[w]) || v.idf_[w] < 0)
+      return inconsistent("the idf of word " + str(w) + " is not a finite weight >= 0");
   }
   v.index();
   return v;

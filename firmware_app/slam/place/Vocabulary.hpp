@@ -21,10 +21,11 @@
 // source tree, with:
 //   build/bin/explorb-sim drive --world house --path ../shared/data/worlds/small-house/routes/route.yaml
 //       --duration 100 --out /tmp/voc-house
-//   printf '1.64 1.58\n5.10 0.88\n6.15 -6.42\n1.90 -0.38\n-6.32 -0.93\n-3.84 -5.32\n-7.34 -5.42\n-3.40 2.22\n-6.80 5.45\n-3.35 5.79\n'
+//   printf '1.64 1.58\n5.10 0.88\n6.15 -6.42\n1.90 -0.38\n-6.32 -0.93\n-3.84 -5.32\n-7.34
+//   -5.42\n-3.40 2.22\n-6.80 5.45\n-3.35 5.79\n'
 //       > /tmp/bookstore-route.txt
-//   build/bin/explorb-sim drive --world bookstore --path /tmp/bookstore-route.txt --duration 85 --out /tmp/voc-bookstore
-//   build/bin/explorb-vocab-train --out firmware_app/slam/place/orb-vocabulary.bin --k 10 --levels 4
+//   build/bin/explorb-sim drive --world bookstore --path /tmp/bookstore-route.txt --duration 85 --out
+//   /tmp/voc-bookstore build/bin/explorb-vocab-train --out firmware_app/slam/place/orb-vocabulary.bin --k 10 --levels 4
 //       --every 10 --seed 1 /tmp/voc-house /tmp/voc-bookstore
 // 557 images (301 + 256), 509,255 descriptors, 10,000 words, 440,032 bytes; training 5.4 s (plus
 // 9.5 s of ORB extraction) on one core. explorb-sim drive writes nothing when its path follower
@@ -60,7 +61,7 @@ struct FeatureVector {
 
 class Vocabulary {
  public:
-  static constexpr int kMaxK = 64;        // branching factor limits of train() and load()
+  static constexpr int kMaxK = 64;  // branching factor limits of train() and load()
   static constexpr int kMaxLevels = 10;
 
   Vocabulary() = default;  // empty: words() == 0

@@ -36,7 +36,8 @@ int distance(const std::uint64_t* a, const std::uint64_t* b) { return hamming::n
 
 class VocabularyBuilder {
  public:
-  VocabularyBuilder(const std::vector<std::uint64_t>& data, int k, std::uint32_t seed) : data_(data), k_(k), seed_(seed) {}
+  VocabularyBuilder(const std::vector<std::uint64_t>& data, int k, std::uint32_t seed)
+      : data_(data), k_(k), seed_(seed) {}
 
   // Grows the tree of `v` (holding the root only) to `levels`, breadth-first.
   void build(Vocabulary& v, int levels) {
@@ -66,8 +67,10 @@ class VocabularyBuilder {
     if (m < 2) return;
     Centres centres;
     std::vector<std::uint32_t> label(m);
-    if (m <= static_cast<std::size_t>(k_)) distinct(r, centres, label);
-    else kMajority(node, r, centres, label);
+    if (m <= static_cast<std::size_t>(k_))
+      distinct(r, centres, label);
+    else
+      kMajority(node, r, centres, label);
     // Drop empty clusters, then order the members by cluster (stable: deterministic).
     const std::uint32_t clusters = count(centres);
     std::vector<std::size_t> size(clusters, 0);
@@ -77,7 +80,7 @@ class VocabularyBuilder {
     for (std::size_t c = 0; c < clusters; ++c) {
       if (size[c] > 0) renumber[c] = children++;
     }
-    if (children < 2) return;  // one distinct descriptor: a leaf
+    if (children < 2) return;                                      // one distinct descriptor: a leaf
     std::vector<std::size_t> start(std::size_t{children} + 1, 0);  // child c owns order_[start[c], start[c + 1])
     start[0] = r.begin;
     for (std::size_t c = 0; c < clusters; ++c) {
@@ -180,7 +183,8 @@ class VocabularyBuilder {
 };
 
 Vocabulary Vocabulary::train(const std::vector<cv::Mat>& images, int k, int levels, std::uint32_t seed) {
-  if (k < 2 || k > kMaxK) throw std::invalid_argument("Vocabulary::train: k must be in [2, " + std::to_string(kMaxK) + "]");
+  if (k < 2 || k > kMaxK)
+    throw std::invalid_argument("Vocabulary::train: k must be in [2, " + std::to_string(kMaxK) + "]");
   if (levels < 1 || levels > kMaxLevels) {
     throw std::invalid_argument("Vocabulary::train: levels must be in [1, " + std::to_string(kMaxLevels) + "]");
   }
@@ -189,7 +193,8 @@ Vocabulary Vocabulary::train(const std::vector<cv::Mat>& images, int k, int leve
   for (std::size_t i = 0; i < images.size(); ++i) {
     const cv::Mat& d = images[i];
     if (!d.empty() && (d.type() != CV_8UC1 || d.cols != 32)) {
-      throw std::invalid_argument("Vocabulary::train: image " + std::to_string(i) + " is not an N x 32 CV_8UC1 descriptor matrix");
+      throw std::invalid_argument("Vocabulary::train: image " + std::to_string(i) +
+                                  " is not an N x 32 CV_8UC1 descriptor matrix");
     }
     for (int r = 0; r < d.rows; ++r) {
       std::uint64_t q[4];
@@ -230,7 +235,8 @@ Vocabulary Vocabulary::train(const std::vector<cv::Mat>& images, int k, int leve
   }
   const double n = static_cast<double>(images.size());
   v.idf_.resize(words);
-  for (std::size_t w = 0; w < words; ++w) v.idf_[w] = static_cast<float>(std::log(n / std::max(1.0, static_cast<double>(seenIn[w]))));
+  for (std::size_t w = 0; w < words; ++w)
+    v.idf_[w] = static_cast<float>(std::log(n / std::max(1.0, static_cast<double>(seenIn[w]))));
   return v;
 }
 

@@ -79,7 +79,9 @@ struct RunOptions {
 const tum::StampedPose* closest(const std::vector<tum::StampedPose>& truth, double stamp) {
   const tum::StampedPose* best = nullptr;
   for (const tum::StampedPose& p : truth) {
-    if (std::fabs(p.stamp - stamp) <= 0.05 && (best == nullptr || std::fabs(p.stamp - stamp) < std::fabs(best->stamp - stamp))) best = &p;
+    if (std::fabs(p.stamp - stamp) <= 0.05 &&
+        (best == nullptr || std::fabs(p.stamp - stamp) < std::fabs(best->stamp - stamp)))
+      best = &p;
   }
   return best;
 }
@@ -100,9 +102,10 @@ void compareFits(const Map& map, const RgbdCamera& cam, const std::vector<float>
   if (trueTcw.empty()) return;
   const ObservationFit e = observationFit(map, cam, invSigma2, estimated, adjuster);
   const ObservationFit g = observationFit(map, cam, invSigma2, trueTcw, adjuster);
-  std::printf("observation fit (chi2 per inlier, points re-optimised): estimated keyframes %.4f (%d inliers, %d outliers), "
-              "true keyframes %.4f (%d inliers, %d outliers)\n",
-              e.chi2PerObservation, e.inliers, e.outliers, g.chi2PerObservation, g.inliers, g.outliers);
+  std::printf(
+      "observation fit (chi2 per inlier, points re-optimised): estimated keyframes %.4f (%d inliers, %d outliers), "
+      "true keyframes %.4f (%d inliers, %d outliers)\n",
+      e.chi2PerObservation, e.inliers, e.outliers, g.chi2PerObservation, g.inliers, g.outliers);
 }
 
 // A tracked frame, kept relative to its reference keyframe until the end.
@@ -113,8 +116,8 @@ struct TrackedFrame {
 };
 
 struct SlamRun {
-  std::vector<tum::StampedPose> poses;              // camera to world
-  std::vector<std::pair<double, double>> loops;     // the stamps of each closed loop's two keyframes
+  std::vector<tum::StampedPose> poses;           // camera to world
+  std::vector<std::pair<double, double>> loops;  // the stamps of each closed loop's two keyframes
 };
 
 // Loop closing and the global BA after a mapped keyframe, inline.
@@ -131,14 +134,17 @@ bool closeLoops(Tracker& tracker, const RgbdCamera& cam, const std::vector<float
   loopMs.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
   const LoopReport& r = loop.report;
   if (!closed) {
-    std::printf("%.3f loop candidate for keyframe %d rejected: %d candidates, best %d word matches, %d RANSAC inliers, %d inliers\n",
-                stamp, r.keyframe, r.candidates, r.wordMatches, r.ransacInliers, r.inliers);
+    std::printf(
+        "%.3f loop candidate for keyframe %d rejected: %d candidates, best %d word matches, %d RANSAC inliers, %d "
+        "inliers\n",
+        stamp, r.keyframe, r.candidates, r.wordMatches, r.ransacInliers, r.inliers);
     return false;
   }
-  std::printf("%.3f loop closed: keyframe %d with keyframe %d, %d inliers; the map had drifted %.3f m and %.1f deg; "
-              "verification %.1f ms, essential graph %.1f ms (%d iterations)\n",
-              stamp, r.keyframe, r.loopKeyframe, r.inliers, r.correctionMetres, r.correctionRadians * 180 / M_PI, r.verifyMs,
-              r.optimiseMs, r.poseGraph.iterations);
+  std::printf(
+      "%.3f loop closed: keyframe %d with keyframe %d, %d inliers; the map had drifted %.3f m and %.1f deg; "
+      "verification %.1f ms, essential graph %.1f ms (%d iterations)\n",
+      stamp, r.keyframe, r.loopKeyframe, r.inliers, r.correctionMetres, r.correctionRadians * 180 / M_PI, r.verifyMs,
+      r.optimiseMs, r.poseGraph.iterations);
   loops.emplace_back(tracker.map().keyframe(r.keyframe).stamp, tracker.map().keyframe(r.loopKeyframe).stamp);
   const auto t1 = std::chrono::steady_clock::now();
   GlobalBaWork ba;
@@ -147,8 +153,8 @@ bool closeLoops(Tracker& tracker, const RgbdCamera& cam, const std::vector<float
   }
   tracker.applyGlobalBa(ba);
   globalBaMs.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t1).count());
-  std::printf("%.3f global BA: %zu keyframes, %zu points, %d iterations in %d slices, %.1f ms\n", stamp, ba.cams.size(), ba.pts.size(),
-              ba.report.iterations, ba.slices, globalBaMs.back());
+  std::printf("%.3f global BA: %zu keyframes, %zu points, %d iterations in %d slices, %.1f ms\n", stamp, ba.cams.size(),
+              ba.pts.size(), ba.report.iterations, ba.slices, globalBaMs.back());
   return true;
 }
 
@@ -195,11 +201,12 @@ std::variant<SlamRun, std::string> runSlam(const std::string& dir, const RunOpti
     cv::Mat gray = cv::imread(fr.rgbPath, cv::IMREAD_GRAYSCALE);
     cv::Mat depth = cv::imread(fr.depthPath, cv::IMREAD_UNCHANGED);
     if (gray.empty() || depth.empty() || depth.type() != CV_16UC1 || depth.size() != gray.size()) {
-      return fr.rgbPath + " / " + fr.depthPath + ": cannot read (expected 8-bit colour and 16-bit depth of the same size)";
+      return fr.rgbPath + " / " + fr.depthPath +
+             ": cannot read (expected 8-bit colour and 16-bit depth of the same size)";
     }
     const double t = fr.rgbStamp - t0Stamp;
     if (t >= ro.noDepthFrom && t < ro.noDepthTo) depth.setTo(0);  // a depth blackout
-    if (t >= ro.blankFrom && t < ro.blankTo) {  // a blank wall 1.5 m ahead
+    if (t >= ro.blankFrom && t < ro.blankTo) {                    // a blank wall 1.5 m ahead
       gray.setTo(128);
       depth.setTo(static_cast<int>(1.5 * ds.depthFactor));
     }
@@ -227,20 +234,21 @@ std::variant<SlamRun, std::string> runSlam(const std::string& dir, const RunOpti
     }
     if (ro.verbose) {
       const Vec3 c = frame.Tcw.inverse().translation();
-      std::printf("%.3f %s matches %d inliers %d kf %d%s  t %.3f %.3f %.3f\n", fr.rgbStamp, toString(r.state), r.matches, r.inliers,
-                  r.keyframe ? 1 : 0, r.relocalised ? " relocalised" : "", c.x(), c.y(), c.z());
+      std::printf("%.3f %s matches %d inliers %d kf %d%s  t %.3f %.3f %.3f\n", fr.rgbStamp, toString(r.state),
+                  r.matches, r.inliers, r.keyframe ? 1 : 0, r.relocalised ? " relocalised" : "", c.x(), c.y(), c.z());
     }
     if (r.relocalised && lastPose) {  // how far from the last tracked pose, as a speed: a robot's, or a wild jump
       const double metres = (frame.Tcw.inverse().translation() - lastPose->inverse().translation()).norm();
       const double seconds = fr.rgbStamp - lastStamp;
-      std::printf("%.3f relocalised with %d inliers, %.3f m from the last tracked pose %.2f s before (%.3f m/s)\n", fr.rgbStamp,
-                  r.inliers, metres, seconds, metres / seconds);
+      std::printf("%.3f relocalised with %d inliers, %.3f m from the last tracked pose %.2f s before (%.3f m/s)\n",
+                  fr.rgbStamp, r.inliers, metres, seconds, metres / seconds);
     }
     if (r.state == TrackingState::Ok) {
       if (lastPose) {  // not across a loop correction: it moves the estimate, not the camera
         const SE3 step = frame.Tcw * lastPose->inverse();
         const double frames = static_cast<double>(index - lastIndex);
-        maxStep = std::max(maxStep, (frame.Tcw.inverse().translation() - lastPose->inverse().translation()).norm() / frames);
+        maxStep =
+            std::max(maxStep, (frame.Tcw.inverse().translation() - lastPose->inverse().translation()).norm() / frames);
         maxTurn = std::max(maxTurn, Eigen::AngleAxisd(step.linear()).angle() / frames);
       }
       lastPose = frame.Tcw;
@@ -254,25 +262,30 @@ std::variant<SlamRun, std::string> runSlam(const std::string& dir, const RunOpti
   }
   if (ro.truth != nullptr) compareFits(tracker.map(), cam, orb.invSigma2(), adjuster, *ro.truth);
   std::vector<tum::StampedPose>& poses = run.poses;
-  for (const TrackedFrame& f : tracked) poses.push_back({f.stamp, (f.Tcr * tracker.map().keyframe(f.keyframe).Tcw).inverse()});
-  const Percentiles e = percentiles(extractMs), t = percentiles(trackMs), m = percentiles(mappingMs), d = percentiles(detectMs),
-                    l = percentiles(loopMs),
-                    g = percentiles(globalBaMs);
+  for (const TrackedFrame& f : tracked)
+    poses.push_back({f.stamp, (f.Tcr * tracker.map().keyframe(f.keyframe).Tcw).inverse()});
+  const Percentiles e = percentiles(extractMs), t = percentiles(trackMs), m = percentiles(mappingMs),
+                    d = percentiles(detectMs), l = percentiles(loopMs), g = percentiles(globalBaMs);
   const PlaceCounters& pc = tracker.placeCounters();
   const int points = tracker.map().livePoints();
-  std::printf("%zu frames: %zu tracked, %d not (LOST or before initialisation); %d keyframes (%d culled), %d map points (%d culled)\n",
-              ds.frames.size(), poses.size(), lost, keyframes, culledKeyframes, points, culledPoints);
-  std::printf("loops: %d closed, %d candidates rejected, %d global BAs, %d stale; %d relocalisations in %d LOST frames tried; "
-              "%d keyframe windows stale; %d keyframes checked for a loop\n",
-              pc.loopsClosed, pc.loopsRejected, pc.globalBas, pc.staleWork, pc.relocalisations, pc.relocalisationAttempts, staleMapping,
-              pc.loopQueries);
+  std::printf(
+      "%zu frames: %zu tracked, %d not (LOST or before initialisation); %d keyframes (%d culled), %d map points (%d "
+      "culled)\n",
+      ds.frames.size(), poses.size(), lost, keyframes, culledKeyframes, points, culledPoints);
+  std::printf(
+      "loops: %d closed, %d candidates rejected, %d global BAs, %d stale; %d relocalisations in %d LOST frames tried; "
+      "%d keyframe windows stale; %d keyframes checked for a loop\n",
+      pc.loopsClosed, pc.loopsRejected, pc.globalBas, pc.staleWork, pc.relocalisations, pc.relocalisationAttempts,
+      staleMapping, pc.loopQueries);
   std::printf("largest step between tracked frames: %.4f m and %.2f deg per frame\n", maxStep, maxTurn * 180 / M_PI);
   std::printf("timing (ms)      p50      p99      max\n");
   std::printf("  ORB frame  %8.2f %8.2f %8.2f\n", e.p50, e.p99, e.max);
   std::printf("  tracking   %8.2f %8.2f %8.2f\n", t.p50, t.p99, t.max);
-  std::printf("  mapping    %8.2f %8.2f %8.2f   (per keyframe: triangulation, local BA, loop detection)\n", m.p50, m.p99, m.max);
+  std::printf("  mapping    %8.2f %8.2f %8.2f   (per keyframe: triangulation, local BA, loop detection)\n", m.p50,
+              m.p99, m.max);
   std::printf("  detection  %8.2f %8.2f %8.2f   (per keyframe: loop candidates by words)\n", d.p50, d.p99, d.max);
-  std::printf("  loop       %8.2f %8.2f %8.2f   (per candidate: verification, essential graph, fusion)\n", l.p50, l.p99, l.max);
+  std::printf("  loop       %8.2f %8.2f %8.2f   (per candidate: verification, essential graph, fusion)\n", l.p50, l.p99,
+              l.max);
   std::printf("  global BA  %8.2f %8.2f %8.2f\n", g.p50, g.p99, g.max);
   return run;
 }
@@ -314,21 +327,31 @@ int main(int argc, char** argv) {
   RunOptions ro;
   for (std::size_t i = 0; i < a.size(); ++i) {
     const bool hasValue = i + 1 < a.size();
-    double* target = a[i] == "--fx" ? &k.fx : a[i] == "--fy" ? &k.fy : a[i] == "--cx" ? &k.cx : a[i] == "--cy" ? &k.cy : nullptr;
+    double* target = a[i] == "--fx"   ? &k.fx
+                     : a[i] == "--fy" ? &k.fy
+                     : a[i] == "--cx" ? &k.cx
+                     : a[i] == "--cy" ? &k.cy
+                                      : nullptr;
     if (target != nullptr && hasValue) {
       if (!number(a[++i], *target)) return usage(a[i - 1] + " expects a number");
       ++intrinsicFlags;
-    } else if (a[i] == "--ate" && hasValue) reference = a[++i];
-    else if (a[i] == "--traj" && hasValue) estimate = a[++i];
-    else if (a[i] == "--tum" && hasValue) dir = a[++i];
-    else if (a[i] == "--out" && hasValue) out = a[++i];
+    } else if (a[i] == "--ate" && hasValue)
+      reference = a[++i];
+    else if (a[i] == "--traj" && hasValue)
+      estimate = a[++i];
+    else if (a[i] == "--tum" && hasValue)
+      dir = a[++i];
+    else if (a[i] == "--out" && hasValue)
+      out = a[++i];
     else if (a[i] == "--max-difference" && hasValue) {
-      if (!number(a[++i], maxDifference) || !(maxDifference > 0 && maxDifference < 10)) return usage("--max-difference expects seconds in (0, 10)");
+      if (!number(a[++i], maxDifference) || !(maxDifference > 0 && maxDifference < 10))
+        return usage("--max-difference expects seconds in (0, 10)");
     } else if (a[i] == "--vocabulary" && hasValue) {
       ro.vocabulary = a[++i];
     } else if (a[i] == "--loop-after" && hasValue) {
       double n = 0;
-      if (!number(a[++i], n) || n < 1 || n > 1000 || n != std::floor(n)) return usage("--loop-after expects a whole number of keyframes in [1, 1000]");
+      if (!number(a[++i], n) || n < 1 || n > 1000 || n != std::floor(n))
+        return usage("--loop-after expects a whole number of keyframes in [1, 1000]");
       ro.loopAfter = static_cast<int>(n);
     } else if ((a[i] == "--blank" || a[i] == "--no-depth") && i + 2 < a.size()) {
       double& from = a[i] == "--blank" ? ro.blankFrom : ro.noDepthFrom;
@@ -337,13 +360,18 @@ int main(int argc, char** argv) {
         return usage(a[i] + " expects FROM TO seconds with 0 <= FROM < TO");
       }
       i += 2;
-    } else if (a[i] == "--json") json = true;
-    else if (a[i] == "--verbose") verbose = true;
-    else return usage("bad or incomplete argument '" + a[i] + "'");
+    } else if (a[i] == "--json")
+      json = true;
+    else if (a[i] == "--verbose")
+      verbose = true;
+    else
+      return usage("bad or incomplete argument '" + a[i] + "'");
   }
   if (intrinsicFlags != 0 && intrinsicFlags != 4) return usage("give all of --fx --fy --cx --cy, or none");
-  if (dir.empty() && (reference.empty() || estimate.empty())) return usage("--tum DIR, or --ate GROUNDTRUTH with --traj ESTIMATE");
-  if (!dir.empty() && !estimate.empty()) return usage("--traj is for evaluating an existing trajectory, not with --tum");
+  if (dir.empty() && (reference.empty() || estimate.empty()))
+    return usage("--tum DIR, or --ate GROUNDTRUTH with --traj ESTIMATE");
+  if (!dir.empty() && !estimate.empty())
+    return usage("--traj is for evaluating an existing trajectory, not with --tum");
 
   std::vector<tum::StampedPose> truth, est;
   if (!reference.empty()) {  // before the run: a bad file fails at once
@@ -373,11 +401,11 @@ int main(int argc, char** argv) {
   if (auto* e = std::get_if<std::string>(&ate)) return fail(*e);
   const explorb::formats::AteResult& r = std::get<explorb::formats::AteResult>(ate);
   if (json) {
-    std::printf("{\"pairs\": %zu, \"rmse_m\": %.6f, \"mean_m\": %.6f, \"median_m\": %.6f, \"max_m\": %.6f}\n", r.pairs, r.rmse, r.mean,
-                r.median, r.max);
+    std::printf("{\"pairs\": %zu, \"rmse_m\": %.6f, \"mean_m\": %.6f, \"median_m\": %.6f, \"max_m\": %.6f}\n", r.pairs,
+                r.rmse, r.mean, r.median, r.max);
   } else {
-    std::printf("ATE over %zu pose pairs: RMSE %.4f m, mean %.4f m, median %.4f m, max %.4f m\n", r.pairs, r.rmse, r.mean,
-                r.median, r.max);
+    std::printf("ATE over %zu pose pairs: RMSE %.4f m, mean %.4f m, median %.4f m, max %.4f m\n", r.pairs, r.rmse,
+                r.mean, r.median, r.max);
   }
   return 0;
 }

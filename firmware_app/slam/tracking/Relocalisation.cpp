@@ -26,11 +26,13 @@ int Tracker::relocalise(Frame& f) {
     for (int& p : keyframePoints_) {
       if (p >= 0 && map_.point(p).bad) p = -1;
     }
-    if (matchByWords(kf.words, kf.features->descriptors, keyframePoints_, frameWords_, f.descriptors, pointOfKp_) < 15) continue;
+    if (matchByWords(kf.words, kf.features->descriptors, keyframePoints_, frameWords_, f.descriptors, pointOfKp_) < 15)
+      continue;
     RigidRansacOptions ro;
     ro.minInliers = 10;
     ro.minThickness = 0.1;  // not all on the floor: see RigidRansacOptions
-    const DepthRansac depth = ransacOnDepth(f, pointOfKp_, [&](int p) { return &map_.point(p).Xw; }, cam_, ro);
+    const DepthRansac depth = ransacOnDepth(
+        f, pointOfKp_, [&](int p) { return &map_.point(p).Xw; }, cam_, ro);
     const RigidRansacResult& ransac = depth.ransac;
     if (!ransac.found) continue;
     matched_.assign(f.size(), -1);

@@ -10,15 +10,18 @@ namespace explorb::slam {
 
 const char* toString(TrackingState s) noexcept {
   switch (s) {
-    case TrackingState::NotInitialized: return "not initialised";
-    case TrackingState::Ok: return "OK";
-    case TrackingState::Lost: return "LOST";
+    case TrackingState::NotInitialized:
+      return "not initialised";
+    case TrackingState::Ok:
+      return "OK";
+    case TrackingState::Lost:
+      return "LOST";
   }
   return "?";
 }
 
-Tracker::Tracker(const RgbdCamera& cam, std::vector<float> scales, std::vector<float> invSigma2, const TrackerOptions& o,
-                 const Vocabulary* vocabulary)
+Tracker::Tracker(const RgbdCamera& cam, std::vector<float> scales, std::vector<float> invSigma2,
+                 const TrackerOptions& o, const Vocabulary* vocabulary)
     : cam_(cam),
       scales_(std::move(scales)),
       invSigma2_(std::move(invSigma2)),
@@ -43,7 +46,8 @@ void Tracker::collectLocalPoints() {
   localPoints_.clear();
   map_.covisible(referenceKf_, o_.localKeyframes, localKeyframes_);
   localKeyframes_.push_back(referenceKf_);
-  for (int k = map_.keyframes() - 1; k >= 0 && k >= map_.keyframes() - 3; --k) localKeyframes_.push_back(k);  // the newest, too
+  for (int k = map_.keyframes() - 1; k >= 0 && k >= map_.keyframes() - 3; --k)
+    localKeyframes_.push_back(k);  // the newest, too
   ++searchStamp_;
   for (int k : localKeyframes_) {
     for (int p : map_.keyframe(k).points) {
@@ -68,7 +72,8 @@ int Tracker::searchByProjection(const Frame& f, double radius, bool countVisible
     // ORB-SLAM2's frustum test: within the point's scale range and seen from its side (60 deg).
     const Vec3 ray = mp.Xw - centre;
     const double distance = ray.norm();
-    if (distance < 0.8 * mp.minDistance || distance > 1.2 * mp.maxDistance || ray.dot(mp.normal) < 0.5 * distance) continue;
+    if (distance < 0.8 * mp.minDistance || distance > 1.2 * mp.maxDistance || ray.dot(mp.normal) < 0.5 * distance)
+      continue;
     if (countVisible) ++mp.visible;
     const int level = map_.predictLevel(mp, distance);
     const double r = radius * static_cast<double>(scales_[static_cast<std::size_t>(level)]);
@@ -164,7 +169,8 @@ void Tracker::insertKeyframe(const Frame& f) {
   for (std::size_t n = 0; n < fresh.size(); ++n) {
     if (static_cast<double>(fresh[n].first) > o_.closeDepth && n >= 100) break;
     const cv::KeyPoint& k = f.keypoints[static_cast<std::size_t>(fresh[n].second)];
-    recentPoints_.push_back(map_.addPoint(Twc * cam_.unproject(k.pt.x, k.pt.y, static_cast<double>(fresh[n].first)), kf, fresh[n].second));
+    recentPoints_.push_back(
+        map_.addPoint(Twc * cam_.unproject(k.pt.x, k.pt.y, static_cast<double>(fresh[n].first)), kf, fresh[n].second));
   }
   referenceKf_ = kf;
   lastKfFrame_ = frameIndex_;
@@ -282,7 +288,8 @@ TrackingResult Tracker::track(Frame& f, const SE3* Twb) {
     // The motion model first; when it explains the matches poorly (a hand-held camera's jerk, a
     // blurred frame), the last pose with a wider window; the better of the two is kept. Lost: the
     // last good pose only.
-    if (state_ == TrackingState::Ok) inliers = trackFrom(f, orthonormalised(velocity_ * lastTcw_), o_.searchRadius, r.matches);
+    if (state_ == TrackingState::Ok)
+      inliers = trackFrom(f, orthonormalised(velocity_ * lastTcw_), o_.searchRadius, r.matches);
     if (state_ != TrackingState::Ok || inliers < o_.minInliers * 3 || inliers < r.matches / 2) {
       const SE3 keepTcw = f.Tcw;
       keepMatched_ = matched_;

@@ -47,19 +47,19 @@ enum class TrackingState { NotInitialized, Ok, Lost };
 [[nodiscard]] const char* toString(TrackingState s) noexcept;
 
 struct TrackerOptions {
-  int initialPoints{300};          // keypoints with depth needed to start the map
-  std::size_t localKeyframes{20};  // covisible keyframes of the reference keyframe in the local map
-  double searchRadius{7};          // px at octave 0, motion-model search (ORB-SLAM2's RGB-D value;
-                                   // doubled when few matches)
-  double refineRadius{5};          // px at octave 0, local-map search after the first optimisation
-  int maxDistance{100};            // Hamming, ORB-SLAM2's TH_HIGH
-  double ratio{0.9};               // best / second best within the window
-  int minInliers{30};              // after the local-map optimisation
-  double closeDepth{3.0};          // m: "close" points (ORB-SLAM2's ThDepth x baseline)
-  double maxStepRotation{0.17};     // rad per frame: a solution that turns the camera further is
-  double maxStepTranslation{0.15};  // wrong (10 deg, 4.5 m/s at 30 Hz), and so is one moving further
-  int maxFramesBetweenKeyframes{10};  // ORB-SLAM2 waits fps (30) frames; a keyframe every third
-                                      // of a second measured better on 7-Scenes
+  int initialPoints{300};                   // keypoints with depth needed to start the map
+  std::size_t localKeyframes{20};           // covisible keyframes of the reference keyframe in the local map
+  double searchRadius{7};                   // px at octave 0, motion-model search (ORB-SLAM2's RGB-D value;
+                                            // doubled when few matches)
+  double refineRadius{5};                   // px at octave 0, local-map search after the first optimisation
+  int maxDistance{100};                     // Hamming, ORB-SLAM2's TH_HIGH
+  double ratio{0.9};                        // best / second best within the window
+  int minInliers{30};                       // after the local-map optimisation
+  double closeDepth{3.0};                   // m: "close" points (ORB-SLAM2's ThDepth x baseline)
+  double maxStepRotation{0.17};             // rad per frame: a solution that turns the camera further is
+  double maxStepTranslation{0.15};          // wrong (10 deg, 4.5 m/s at 30 Hz), and so is one moving further
+  int maxFramesBetweenKeyframes{10};        // ORB-SLAM2 waits fps (30) frames; a keyframe every third
+                                            // of a second measured better on 7-Scenes
   std::size_t relocalisationCandidates{5};  // keyframes tried per LOST frame, best words first
   int relocalisationInliers{50};            // after the local map (ORB-SLAM2's value)
   double recoveryRadius{2.0};               // m: SPEC section 5's recovery keyframes
@@ -84,7 +84,7 @@ struct PlaceCounters {
   int loopQueries{0}, loopCandidates{0},  // keyframes looked up, those with a consistent candidate
       loopsClosed{0}, loopsRejected{0}, globalBas{0}, staleWork{0};
   int relocalisationAttempts{0}, relocalisations{0};
-  int refusedByOdometry{0};  // relocalisations and loops the images verified and the odometry's gate refused
+  int refusedByOdometry{0};   // relocalisations and loops the images verified and the odometry's gate refused
   double lastDetectionMs{0};  // loop detection of the last mapped keyframe
 };
 
@@ -117,7 +117,7 @@ class Tracker {
   bool applyLoop(const LoopWork& w);
   // After a closed loop: the global BA (loop/GlobalBa.hpp), merged once when all its slices are done.
   [[nodiscard]] bool globalBaDue() const noexcept { return globalBaDue_; }
-  void prepareGlobalBa(GlobalBaWork& w);  // the copy here, now
+  void prepareGlobalBa(GlobalBaWork& w);                   // the copy here, now
   void globalBaTaken() noexcept { globalBaDue_ = false; }  // the caller copies the map itself (a snapshot)
   bool applyGlobalBa(const GlobalBaWork& w);
   [[nodiscard]] bool loopOut() const noexcept { return loopOut_; }
@@ -175,7 +175,7 @@ class Tracker {
   bool haveAnchor_{false}, odometrySeen_{false}, haveTwb_{false};
   double driven_{0}, turned_{0};
   double drivenTotal_{0}, turnedTotal_{0};  // since tracking started (kept on the keyframes)
-  int coasted_{0};        // frames in a row on the prediction alone
+  int coasted_{0};                          // frames in a row on the prediction alone
   int recoveryKf_{-1};
   bool rejected_{false};  // this frame's
   PosePrior prior_;

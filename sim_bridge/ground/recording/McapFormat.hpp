@@ -43,10 +43,10 @@ inline constexpr uint64_t kMessageFixedSize = 22;   // channel_id, sequence, log
 inline constexpr uint64_t kFooterContentSize = 20;  // summary_start, summary_offset_start, crc
 
 constexpr const char* opName(uint8_t opcode) {
-  constexpr std::array<const char*, 16> kNames{
-    "opcode 0x00", "Header", "Footer", "Schema", "Channel", "Message", "Chunk", "MessageIndex",
-    "ChunkIndex", "Attachment", "AttachmentIndex", "Statistics", "Metadata", "MetadataIndex",
-    "SummaryOffset", "DataEnd"};
+  constexpr std::array<const char*, 16> kNames{"opcode 0x00", "Header",        "Footer",          "Schema",
+                                               "Channel",     "Message",       "Chunk",           "MessageIndex",
+                                               "ChunkIndex",  "Attachment",    "AttachmentIndex", "Statistics",
+                                               "Metadata",    "MetadataIndex", "SummaryOffset",   "DataEnd"};
   return opcode < kNames.size() ? kNames[opcode] : "unknown record";
 }
 
@@ -76,10 +76,10 @@ class Crc32 {
     uint32_t c = state_;
     const auto& t = kCrcTables;
     for (; size >= 8; data += 8, size -= 8) {
-      const uint32_t lo = c ^ (uint32_t{data[0]} | uint32_t{data[1]} << 8 |
-                               uint32_t{data[2]} << 16 | uint32_t{data[3]} << 24);
-      c = t[7][lo & 0xFFU] ^ t[6][(lo >> 8) & 0xFFU] ^ t[5][(lo >> 16) & 0xFFU] ^ t[4][lo >> 24] ^
-          t[3][data[4]] ^ t[2][data[5]] ^ t[1][data[6]] ^ t[0][data[7]];
+      const uint32_t lo =
+          c ^ (uint32_t{data[0]} | uint32_t{data[1]} << 8 | uint32_t{data[2]} << 16 | uint32_t{data[3]} << 24);
+      c = t[7][lo & 0xFFU] ^ t[6][(lo >> 8) & 0xFFU] ^ t[5][(lo >> 16) & 0xFFU] ^ t[4][lo >> 24] ^ t[3][data[4]] ^
+          t[2][data[5]] ^ t[1][data[6]] ^ t[0][data[7]];
     }
     for (; size > 0; ++data, --size) c = t[0][(c ^ *data) & 0xFFU] ^ (c >> 8);
     state_ = c;

@@ -34,8 +34,8 @@ std::string hex8(uint8_t v) {
 }
 
 std::string truncated(uint64_t offset, uint8_t opcode, uint64_t length, uint64_t remaining) {
-  return "truncated record at byte offset " + num(offset) + " (" + opName(opcode) + " declares " +
-         num(length) + " content bytes, only " + num(remaining) + " remain)";
+  return "truncated record at byte offset " + num(offset) + " (" + opName(opcode) + " declares " + num(length) +
+         " content bytes, only " + num(remaining) + " remain)";
 }
 
 }  // namespace
@@ -121,8 +121,8 @@ std::string McapReader::scan() {
       return truncated(pos, opcode, length, remaining - mcap::kRecordHeaderSize);
     }
     if (!sawHeader_ && opcode != mcap::op::kHeader) {
-      return "the first record (byte offset 8) is " + std::string(opName(opcode)) + " (" +
-             hex8(opcode) + "), expected a Header (0x01)";
+      return "the first record (byte offset 8) is " + std::string(opName(opcode)) + " (" + hex8(opcode) +
+             "), expected a Header (0x01)";
     }
     content.resize(static_cast<size_t>(length));
     if (length > 0 && std::fread(content.data(), 1, content.size(), f) != content.size()) {
@@ -132,8 +132,8 @@ std::string McapReader::scan() {
     if (!sawDataEnd_ && opcode == mcap::op::kDataEnd && length >= 4) {
       const uint32_t stored = le32(content.data());
       if (stored != 0 && stored != dataCrc.value()) {
-        return "data section CRC mismatch: DataEnd at byte offset " + num(pos) + " stores " +
-               hex32(stored) + ", the data section hashes to " + hex32(dataCrc.value());
+        return "data section CRC mismatch: DataEnd at byte offset " + num(pos) + " stores " + hex32(stored) +
+               ", the data section hashes to " + hex32(dataCrc.value());
       }
     } else if (!sawDataEnd_) {
       dataCrc.update(head.data(), head.size());
@@ -146,14 +146,13 @@ std::string McapReader::scan() {
   }
 }
 
-std::string McapReader::handleRecord(uint8_t opcode, uint64_t recordOffset,
-                                     const uint8_t* content, uint64_t length, bool inChunk) {
+std::string McapReader::handleRecord(uint8_t opcode, uint64_t recordOffset, const uint8_t* content, uint64_t length,
+                                     bool inChunk) {
   Cursor c(content, length);
-  const std::string where = std::string(opName(opcode)) + " record at byte offset " +
-                            num(recordOffset);
+  const std::string where = std::string(opName(opcode)) + " record at byte offset " + num(recordOffset);
   const auto malformed = [&](const char* what) { return "malformed " + where + ": " + what; };
-  if (inChunk && (opcode == mcap::op::kHeader || opcode == mcap::op::kFooter ||
-                  opcode == mcap::op::kChunk || opcode == mcap::op::kDataEnd)) {
+  if (inChunk && (opcode == mcap::op::kHeader || opcode == mcap::op::kFooter || opcode == mcap::op::kChunk ||
+                  opcode == mcap::op::kDataEnd)) {
     return where + " is not allowed inside a chunk";
   }
   switch (opcode) {
@@ -172,8 +171,8 @@ std::string McapReader::handleRecord(uint8_t opcode, uint64_t recordOffset,
     }
     case mcap::op::kChannel: {
       McapChannel ch;
-      if (!c.uint(ch.id) || !c.uint(ch.schemaId) || !c.str(ch.topic) ||
-          !c.str(ch.messageEncoding) || !readStringMap(c, ch.metadata)) {
+      if (!c.uint(ch.id) || !c.uint(ch.schemaId) || !c.str(ch.topic) || !c.str(ch.messageEncoding) ||
+          !readStringMap(c, ch.metadata)) {
         return malformed("fields overrun it");
       }
       channels_.try_emplace(ch.id, std::move(ch));
@@ -182,13 +181,11 @@ std::string McapReader::handleRecord(uint8_t opcode, uint64_t recordOffset,
     case mcap::op::kMessage: {
       if (sawDataEnd_) return where + " follows the DataEnd record";
       Entry e{};
-      if (!c.uint(e.channelId) || !c.uint(e.sequence) || !c.uint(e.logTimeNs) ||
-          !c.uint(e.publishTimeNs)) {
+      if (!c.uint(e.channelId) || !c.uint(e.sequence) || !c.uint(e.logTimeNs) || !c.uint(e.publishTimeNs)) {
         return malformed("shorter than its 22 fixed bytes");
       }
       if (channels_.count(e.channelId) == 0) {
-        return where + " refers to channel id " + num(e.channelId) +
-               ", which no earlier Channel record defines";
+        return where + " refers to channel id " + num(e.channelId) + ", which no earlier Channel record defines";
       }
       e.dataOffset = recordOffset + mcap::kRecordHeaderSize + mcap::kMessageFixedSize;
       e.dataSize = length - mcap::kMessageFixedSize;
@@ -207,10 +204,9 @@ std::string McapReader::handleRecord(uint8_t opcode, uint64_t recordOffset,
     case mcap::op::kStatistics: {
       if (inChunk) return {};
       McapStatistics s;
-      if (!c.uint(s.messageCount) || !c.uint(s.schemaCount) || !c.uint(s.channelCount) ||
-          !c.uint(s.attachmentCount) || !c.uint(s.metadataCount) || !c.uint(s.chunkCount) ||
-          !c.uint(s.messageStartTimeNs) || !c.uint(s.messageEndTimeNs) ||
-          !readIdMap(c, s.channelMessageCounts)) {
+      if (!c.uint(s.messageCount) || !c.uint(s.schemaCount) || !c.uint(s.channelCount) || !c.uint(s.attachmentCount) ||
+          !c.uint(s.metadataCount) || !c.uint(s.chunkCount) || !c.uint(s.messageStartTimeNs) ||
+          !c.uint(s.messageEndTimeNs) || !readIdMap(c, s.channelMessageCounts)) {
         return malformed("fields overrun it");
       }
       statistics_ = std::move(s);
@@ -220,9 +216,8 @@ std::string McapReader::handleRecord(uint8_t opcode, uint64_t recordOffset,
     case mcap::op::kChunkIndex: {
       if (inChunk) return {};
       McapChunkIndex ci;
-      if (!c.uint(ci.messageStartTimeNs) || !c.uint(ci.messageEndTimeNs) ||
-          !c.uint(ci.chunkStartOffset) || !c.uint(ci.chunkLength) ||
-          !readIdMap(c, ci.messageIndexOffsets) || !c.uint(ci.messageIndexLength) ||
+      if (!c.uint(ci.messageStartTimeNs) || !c.uint(ci.messageEndTimeNs) || !c.uint(ci.chunkStartOffset) ||
+          !c.uint(ci.chunkLength) || !readIdMap(c, ci.messageIndexOffsets) || !c.uint(ci.messageIndexLength) ||
           !c.str(ci.compression) || !c.uint(ci.compressedSize) || !c.uint(ci.uncompressedSize)) {
         return malformed("fields overrun it");
       }
@@ -236,8 +231,7 @@ std::string McapReader::handleRecord(uint8_t opcode, uint64_t recordOffset,
 
 // Chunk (op=0x06): message_start_time, message_end_time, uncompressed_size u64,
 // uncompressed_crc u32, compression String, records (uint64 length-prefixed).
-std::string McapReader::handleChunk(uint64_t recordOffset, const uint8_t* content,
-                                    uint64_t length) {
+std::string McapReader::handleChunk(uint64_t recordOffset, const uint8_t* content, uint64_t length) {
   Cursor c(content, length);
   const std::string where = "Chunk at byte offset " + num(recordOffset);
   uint64_t startNs = 0;
@@ -246,8 +240,8 @@ std::string McapReader::handleChunk(uint64_t recordOffset, const uint8_t* conten
   uint32_t storedCrc = 0;
   std::string compression;
   uint64_t recordsLength = 0;
-  if (!c.uint(startNs) || !c.uint(endNs) || !c.uint(uncompressedSize) || !c.uint(storedCrc) ||
-      !c.str(compression) || !c.uint(recordsLength)) {
+  if (!c.uint(startNs) || !c.uint(endNs) || !c.uint(uncompressedSize) || !c.uint(storedCrc) || !c.str(compression) ||
+      !c.uint(recordsLength)) {
     return "malformed " + where + ": fields overrun it";
   }
   if (!compression.empty()) {
@@ -266,8 +260,8 @@ std::string McapReader::handleChunk(uint64_t recordOffset, const uint8_t* conten
   if (storedCrc != 0) {
     const uint32_t computed = mcap::crc32(records, static_cast<size_t>(recordsLength));
     if (computed != storedCrc) {
-      return "CRC mismatch in " + where + ": uncompressed_crc is " + hex32(storedCrc) +
-             ", the records hash to " + hex32(computed);
+      return "CRC mismatch in " + where + ": uncompressed_crc is " + hex32(storedCrc) + ", the records hash to " +
+             hex32(computed);
     }
   }
   for (uint64_t p = 0; p < recordsLength;) {
@@ -278,11 +272,9 @@ std::string McapReader::handleChunk(uint64_t recordOffset, const uint8_t* conten
     const uint8_t opcode = records[p];
     const uint64_t inner = le64(records + p + 1);
     if (inner > remaining - mcap::kRecordHeaderSize) {
-      return truncated(recordsOffset + p, opcode, inner, remaining - mcap::kRecordHeaderSize) +
-             " inside the " + where;
+      return truncated(recordsOffset + p, opcode, inner, remaining - mcap::kRecordHeaderSize) + " inside the " + where;
     }
-    std::string err = handleRecord(opcode, recordsOffset + p,
-                                   records + p + mcap::kRecordHeaderSize, inner, true);
+    std::string err = handleRecord(opcode, recordsOffset + p, records + p + mcap::kRecordHeaderSize, inner, true);
     if (!err.empty()) return err;
     p += mcap::kRecordHeaderSize + inner;
   }
@@ -290,8 +282,7 @@ std::string McapReader::handleChunk(uint64_t recordOffset, const uint8_t* conten
 }
 
 // Footer (op=0x02): summary_start u64, summary_offset_start u64, summary_crc u32; then the magic.
-std::string McapReader::handleFooter(uint64_t recordOffset, const uint8_t* content,
-                                     uint64_t length) {
+std::string McapReader::handleFooter(uint64_t recordOffset, const uint8_t* content, uint64_t length) {
   const std::string where = "Footer at byte offset " + num(recordOffset);
   Cursor c(content, length);
   uint64_t summaryStart = 0;
@@ -303,8 +294,8 @@ std::string McapReader::handleFooter(uint64_t recordOffset, const uint8_t* conte
   const uint64_t end = recordOffset + mcap::kRecordHeaderSize + length;
   const uint64_t after = fileSize_ - end;
   if (after < mcap::kMagic.size()) {
-    return "truncated file: the closing magic at byte offset " + num(end) + " is cut off (" +
-           num(after) + " of 8 bytes)";
+    return "truncated file: the closing magic at byte offset " + num(end) + " is cut off (" + num(after) +
+           " of 8 bytes)";
   }
   std::array<uint8_t, 8> magic{};
   if (std::string err = readAt(end, magic.data(), magic.size()); !err.empty()) return err;
@@ -313,20 +304,16 @@ std::string McapReader::handleFooter(uint64_t recordOffset, const uint8_t* conte
     return num(after - 8) + " unexpected bytes after the closing magic at byte offset " + num(end);
   }
   if (summaryStart != 0 && (!sawDataEnd_ || summaryStart != dataEndEnd_)) {
-    return where + ": summary_start " + num(summaryStart) +
-           " does not point just past a DataEnd record";
+    return where + ": summary_start " + num(summaryStart) + " does not point just past a DataEnd record";
   }
   const uint64_t lowest = std::max<uint64_t>(summaryStart, 8);
-  if (summaryOffsetStart != 0 &&
-      (summaryOffsetStart < lowest || summaryOffsetStart > recordOffset)) {
+  if (summaryOffsetStart != 0 && (summaryOffsetStart < lowest || summaryOffsetStart > recordOffset)) {
     return where + ": summary_offset_start " + num(summaryOffsetStart) + " is out of range";
   }
   if (summaryCrc == 0) return {};
   // summary_crc covers the summary (or, without one, the summary offsets, or else just the
   // Footer) up to and including the Footer's summary_offset_start field.
-  const uint64_t from = summaryStart != 0 ? summaryStart
-                        : summaryOffsetStart != 0 ? summaryOffsetStart
-                                                  : recordOffset;
+  const uint64_t from = summaryStart != 0 ? summaryStart : summaryOffsetStart != 0 ? summaryOffsetStart : recordOffset;
   mcap::Crc32 crc;
   std::vector<uint8_t> block(64 * 1024);
   for (uint64_t p = from; p < recordOffset;) {
@@ -341,8 +328,8 @@ std::string McapReader::handleFooter(uint64_t recordOffset, const uint8_t* conte
   mcap::putBytes(head, content, 16);
   crc.update(head);
   if (crc.value() != summaryCrc) {
-    return "summary CRC mismatch: " + where + " stores " + hex32(summaryCrc) +
-           ", the summary hashes to " + hex32(crc.value());
+    return "summary CRC mismatch: " + where + " stores " + hex32(summaryCrc) + ", the summary hashes to " +
+           hex32(crc.value());
   }
   return {};
 }

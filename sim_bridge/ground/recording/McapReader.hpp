@@ -77,8 +77,8 @@ class McapReader {
 
   std::string scan();
   std::string readAt(uint64_t offset, uint8_t* out, size_t size);
-  std::string handleRecord(uint8_t opcode, uint64_t recordOffset, const uint8_t* content,
-                           uint64_t length, bool inChunk);
+  std::string handleRecord(uint8_t opcode, uint64_t recordOffset, const uint8_t* content, uint64_t length,
+                           bool inChunk);
   std::string handleChunk(uint64_t recordOffset, const uint8_t* content, uint64_t length);
   std::string handleFooter(uint64_t recordOffset, const uint8_t* content, uint64_t length);
 

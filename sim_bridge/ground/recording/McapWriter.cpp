@@ -51,8 +51,7 @@ std::string McapWriter::emit(const uint8_t* data, size_t size) {
   return {};
 }
 
-std::string McapWriter::open(const std::string& path, const std::string& profile,
-                             const std::string& library) {
+std::string McapWriter::open(const std::string& path, const std::string& profile, const std::string& library) {
   if (file_) return "McapWriter: already open (" + partPath_ + ")";
   if (path.empty()) return "McapWriter: empty path";
   try {
@@ -78,8 +77,7 @@ std::string McapWriter::open(const std::string& path, const std::string& profile
   }
 }
 
-uint16_t McapWriter::addSchema(std::string_view name, std::string_view encoding,
-                               std::string_view data) {
+uint16_t McapWriter::addSchema(std::string_view name, std::string_view encoding, std::string_view data) {
   if (!file_ || schemas_.size() >= std::numeric_limits<uint16_t>::max()) return 0;
   if (std::max({name.size(), encoding.size(), data.size()}) > kMaxString) return 0;
   try {
@@ -95,8 +93,7 @@ uint16_t McapWriter::addSchema(std::string_view name, std::string_view encoding,
   }
 }
 
-uint16_t McapWriter::addChannel(uint16_t schemaId, std::string_view topic,
-                                std::string_view messageEncoding,
+uint16_t McapWriter::addChannel(uint16_t schemaId, std::string_view topic, std::string_view messageEncoding,
                                 const std::map<std::string, std::string>& metadata) {
   if (!file_ || channels_.size() >= std::numeric_limits<uint16_t>::max()) return 0;
   if (schemaId > schemas_.size()) return 0;
@@ -148,8 +145,8 @@ void McapWriter::appendChannel(std::vector<uint8_t>& out, const McapChannel& cha
   mcap::endRecord(out, content);
 }
 
-std::string McapWriter::write(uint16_t channelId, uint32_t sequence, uint64_t logTimeNs,
-                              uint64_t publishTimeNs, const uint8_t* data, size_t size) {
+std::string McapWriter::write(uint16_t channelId, uint32_t sequence, uint64_t logTimeNs, uint64_t publishTimeNs,
+                              const uint8_t* data, size_t size) {
   if (!file_) return "McapWriter: not open";
   if (!error_.empty()) return error_;
   if (channelId == 0 || channelId > channels_.size()) {
@@ -207,10 +204,10 @@ std::string McapWriter::flushChunk() {
   mcap::putU64(head, 8 + 8 + 8 + 4 + 4 + 8 + uint64_t{chunk_.size()});
   mcap::putU64(head, chunkStartNs_);
   mcap::putU64(head, chunkEndNs_);
-  mcap::putU64(head, chunk_.size());  // uncompressed_size
+  mcap::putU64(head, chunk_.size());                              // uncompressed_size
   mcap::putU32(head, mcap::crc32(chunk_.data(), chunk_.size()));  // uncompressed_crc
-  mcap::putStr(head, "");             // compression: none
-  mcap::putU64(head, chunk_.size());  // records length
+  mcap::putStr(head, "");                                         // compression: none
+  mcap::putU64(head, chunk_.size());                              // records length
   McapChunkIndex index;
   index.chunkStartOffset = offset_;
   if (std::string err = emit(head); !err.empty()) return err;

@@ -57,8 +57,8 @@ class McapWriter {
 
   // Appends one message (log times need not be ordered). Returns "" or the error; after an I/O
   // error every call returns it and the file stays a ".part".
-  std::string write(uint16_t channelId, uint32_t sequence, uint64_t logTimeNs,
-                    uint64_t publishTimeNs, const uint8_t* data, size_t size);
+  std::string write(uint16_t channelId, uint32_t sequence, uint64_t logTimeNs, uint64_t publishTimeNs,
+                    const uint8_t* data, size_t size);
 
   // Writes the last chunk, the summary and the footer, flushes, renames ".part" to the final name.
   // Returns "" or the error (then the ".part" file is left for inspection).
@@ -93,7 +93,7 @@ class McapWriter {
   std::unique_ptr<std::FILE, FileCloser> file_;
   std::string path_;
   std::string partPath_;
-  std::string error_;  // sticky I/O error
+  std::string error_;    // sticky I/O error
   uint64_t offset_ = 0;  // bytes written so far
   mcap::Crc32 crc_;      // data section CRC, then (after DataEnd) the summary CRC
 

@@ -14,7 +14,8 @@ const char* reportUsageText() {
          "  --world, --data and --seed as for explorb-sim: the world the run was simulated in.\n"
          "--world defaults to the house when the AWS worlds are found, else the built-in procedural world.\n"
          "--data (the folder holding worlds/) defaults to $EXPLORB_DATA_DIR, else the source tree's ../shared/data.\n"
-         "Exit codes: 0 ok, 1 an input file is missing or malformed (or an output cannot be written), 2 bad command line.\n";
+         "Exit codes: 0 ok, 1 an input file is missing or malformed (or an output cannot be written), 2 bad command "
+         "line.\n";
 }
 
 std::variant<ReportOptions, UsageError> parseReportCommandLine(const std::vector<std::string>& args,
@@ -41,7 +42,8 @@ std::variant<ReportOptions, UsageError> parseReportCommandLine(const std::vector
       } else {
         std::uint32_t seed = 0;
         const auto [end, ec] = std::from_chars(v.data(), v.data() + v.size(), seed);
-        if (ec != std::errc() || end != v.data() + v.size()) return UsageError{"bad value for --seed: expected " + std::string(form)};
+        if (ec != std::errc() || end != v.data() + v.size())
+          return UsageError{"bad value for --seed: expected " + std::string(form)};
         o.world.seed = seed;
       }
     } else if (!a.empty() && a[0] == '-') {

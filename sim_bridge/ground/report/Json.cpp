@@ -53,16 +53,21 @@ void Value::push(Value v) { items_.push_back(std::move(v)); }
 
 std::string Value::describe() const {
   switch (type_) {
-    case Type::Null: return "null";
-    case Type::Bool: return bool_ ? "true" : "false";
+    case Type::Null:
+      return "null";
+    case Type::Bool:
+      return bool_ ? "true" : "false";
     case Type::Number: {
       std::array<char, 32> buf{};
       const auto [end, ec] = std::to_chars(buf.data(), buf.data() + buf.size(), number_);
       return "the number " + std::string(buf.data(), ec == std::errc() ? end : buf.data());
     }
-    case Type::String: return "the string \"" + string_ + "\"";
-    case Type::Array: return "an array";
-    case Type::Object: return "an object";
+    case Type::String:
+      return "the string \"" + string_ + "\"";
+    case Type::Array:
+      return "an array";
+    case Type::Object:
+      return "an object";
   }
   return "a value";
 }
@@ -300,14 +305,30 @@ class Parser {
       if (pos_ >= text_.size()) continue;  // reported as unterminated above
       const char e = text_[pos_++];
       switch (e) {
-        case '"': out += '"'; break;
-        case '\\': out += '\\'; break;
-        case '/': out += '/'; break;
-        case 'b': out += '\b'; break;
-        case 'f': out += '\f'; break;
-        case 'n': out += '\n'; break;
-        case 'r': out += '\r'; break;
-        case 't': out += '\t'; break;
+        case '"':
+          out += '"';
+          break;
+        case '\\':
+          out += '\\';
+          break;
+        case '/':
+          out += '/';
+          break;
+        case 'b':
+          out += '\b';
+          break;
+        case 'f':
+          out += '\f';
+          break;
+        case 'n':
+          out += '\n';
+          break;
+        case 'r':
+          out += '\r';
+          break;
+        case 't':
+          out += '\t';
+          break;
         case 'u': {
           std::uint32_t cp = 0;
           if (!hex4(cp)) {
@@ -330,7 +351,8 @@ class Parser {
         }
         default:
           --pos_;
-          fail("unknown escape '\\" + std::string(1, e) + "' (expected one of \\\" \\\\ \\/ \\b \\f \\n \\r \\t \\uXXXX)");
+          fail("unknown escape '\\" + std::string(1, e) +
+               "' (expected one of \\\" \\\\ \\/ \\b \\f \\n \\r \\t \\uXXXX)");
           return out;
       }
     }
@@ -353,11 +375,21 @@ void putString(std::string& out, const std::string& s) {
   out += '"';
   for (const char c : s) {
     switch (c) {
-      case '"': out += "\\\""; break;
-      case '\\': out += "\\\\"; break;
-      case '\n': out += "\\n"; break;
-      case '\r': out += "\\r"; break;
-      case '\t': out += "\\t"; break;
+      case '"':
+        out += "\\\"";
+        break;
+      case '\\':
+        out += "\\\\";
+        break;
+      case '\n':
+        out += "\\n";
+        break;
+      case '\r':
+        out += "\\r";
+        break;
+      case '\t':
+        out += "\\t";
+        break;
       default:
         if (static_cast<unsigned char>(c) < 0x20) {
           std::array<char, 8> buf{};
@@ -386,10 +418,18 @@ void putNumber(std::string& out, double v) {
 void put(std::string& out, const Value& v, int indent) {
   const std::string pad(static_cast<std::size_t>(indent + 2), ' ');
   switch (v.type()) {
-    case Value::Type::Null: out += "null"; return;
-    case Value::Type::Bool: out += v.asBool() ? "true" : "false"; return;
-    case Value::Type::Number: putNumber(out, v.asNumber()); return;
-    case Value::Type::String: putString(out, v.asString()); return;
+    case Value::Type::Null:
+      out += "null";
+      return;
+    case Value::Type::Bool:
+      out += v.asBool() ? "true" : "false";
+      return;
+    case Value::Type::Number:
+      putNumber(out, v.asNumber());
+      return;
+    case Value::Type::String:
+      putString(out, v.asString());
+      return;
     case Value::Type::Array:
       if (v.items().empty()) {
         out += "[]";

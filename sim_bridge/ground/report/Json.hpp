@@ -35,7 +35,7 @@ class Value {
   [[nodiscard]] bool asBool() const { return bool_; }
   [[nodiscard]] double asNumber() const { return number_; }
   [[nodiscard]] const std::string& asString() const { return string_; }
-  [[nodiscard]] const std::vector<Value>& items() const { return items_; }      // Array
+  [[nodiscard]] const std::vector<Value>& items() const { return items_; }       // Array
   [[nodiscard]] const std::vector<Member>& members() const { return members_; }  // Object, in file order
   [[nodiscard]] int line() const { return line_; }  // 1-based line where the value starts; 0 = built, not read
 

@@ -42,7 +42,6 @@ std::variant<report::Background, std::string> background(const sim::WorldChoice&
   return report::rasterisedBackground(world, start.x(), start.y());
 }
 
-
 int fail(const std::string& message) {
   std::fprintf(stderr, "explorb-report: %s\n", message.c_str());
   return 1;
@@ -74,8 +73,9 @@ int main(int argc, char** argv) {
 
   if (const auto* simWorld = run.sim.isObject() ? run.sim.find("world") : nullptr;
       simWorld != nullptr && simWorld->isString() && simWorld->asString() != world.name) {
-    std::fprintf(stderr, "explorb-report: warning: sim.json says the run was in %s, the report draws %s (see --world, --seed)\n",
-                 simWorld->asString().c_str(), world.name.c_str());
+    std::fprintf(
+        stderr, "explorb-report: warning: sim.json says the run was in %s, the report draws %s (see --world, --seed)\n",
+        simWorld->asString().c_str(), world.name.c_str());
   }
 
   auto chosen = background(o.world, world, run);
@@ -83,17 +83,21 @@ int main(int argc, char** argv) {
   const report::Background& background = std::get<report::Background>(chosen);
 
   const report::TrajectoryErrors errors = report::trajectoryErrors(run);
-  const std::string metrics = report::json::dump(report::metricsJson(run, errors, {world.name, background.description}));
+  const std::string metrics =
+      report::json::dump(report::metricsJson(run, errors, {world.name, background.description}));
   std::vector<std::uint8_t> png;
   if (!cv::imencode(".png", report::drawMap(background, run, errors), png)) return fail("cannot encode map.png");
 
   const fs::path dir(o.runDir);
-  if (std::string e = formats::writeFileAtomically(dir / "map.png", std::string_view(reinterpret_cast<const char*>(png.data()), png.size())); !e.empty()) return fail(e);
+  if (std::string e = formats::writeFileAtomically(
+          dir / "map.png", std::string_view(reinterpret_cast<const char*>(png.data()), png.size()));
+      !e.empty())
+    return fail(e);
   if (std::string e = formats::writeFileAtomically(dir / "metrics.json", metrics); !e.empty()) return fail(e);
 
   if (errors.ate) {
-    std::printf("ATE %.4f m RMSE over %zu pairs (SE(3)-aligned), %.4f m unaligned\n", errors.ate->rmse, errors.ate->pairs,
-                errors.unalignedRmse.value_or(0.0));
+    std::printf("ATE %.4f m RMSE over %zu pairs (SE(3)-aligned), %.4f m unaligned\n", errors.ate->rmse,
+                errors.ate->pairs, errors.unalignedRmse.value_or(0.0));
   } else {
     std::fprintf(stderr, "explorb-report: no ATE: %s\n", errors.ateError.c_str());
   }
@@ -106,7 +110,8 @@ int main(int argc, char** argv) {
     for (const report::InputFile& f : run.files) {
       if (!f.error.empty()) std::fprintf(stderr, "explorb-report: %s\n", f.error.c_str());
     }
-    std::fprintf(stderr, "explorb-report: the report is incomplete (metrics.json \"files\" and \"file_errors\" say why)\n");
+    std::fprintf(stderr,
+                 "explorb-report: the report is incomplete (metrics.json \"files\" and \"file_errors\" say why)\n");
     return 1;
   }
   return 0;

@@ -119,8 +119,8 @@ double scaleBarLength(double widthM) {
   return best;
 }
 
-void drawPolyline(cv::Mat& img, const View& view, const std::vector<formats::tum::StampedPose>& poses, const cv::Scalar& colour,
-                  int thickness) {
+void drawPolyline(cv::Mat& img, const View& view, const std::vector<formats::tum::StampedPose>& poses,
+                  const cv::Scalar& colour, int thickness) {
   std::vector<cv::Point> pts;
   pts.reserve(poses.size());
   for (const auto& p : poses) pts.push_back(view.px(p.pose.translation().x(), p.pose.translation().y()));
@@ -144,8 +144,10 @@ std::vector<LegendRow> legendRows(const RunFolder& run, const TrajectoryErrors& 
   using S = LegendRow::Sample;
   std::vector<LegendRow> rows;
   if (errors.ate) {
-    rows.push_back({formatted("ATE %.3f m RMSE (SE(3)-aligned, %zu pairs)", errors.ate->rmse, errors.ate->pairs), S::None, {}, 1});
-    if (errors.unalignedRmse) rows.push_back({formatted("unaligned: %.3f m RMSE", *errors.unalignedRmse), S::None, {}, 1});
+    rows.push_back(
+        {formatted("ATE %.3f m RMSE (SE(3)-aligned, %zu pairs)", errors.ate->rmse, errors.ate->pairs), S::None, {}, 1});
+    if (errors.unalignedRmse)
+      rows.push_back({formatted("unaligned: %.3f m RMSE", *errors.unalignedRmse), S::None, {}, 1});
   } else {
     rows.push_back({"ATE n/a: " + errors.ateError.substr(0, errors.ateError.find(" (")), S::None, {}, 1});
   }
@@ -157,10 +159,14 @@ std::vector<LegendRow> legendRows(const RunFolder& run, const TrajectoryErrors& 
   rows.push_back({"ground truth" + status("ground_truth.tum"), S::Line, kGroundTruthColour, 1});
   rows.push_back({"estimate (trajectory.tum)" + status("trajectory.tum"), S::Line, kEstimateColour, 2});
   if (run.poseGraph) {
-    rows.push_back({"keyframes, camera position (" + std::to_string(run.poseGraph->vertices.size()) + ")", S::Dot, kVertexColour, 1});
+    rows.push_back({"keyframes, camera position (" + std::to_string(run.poseGraph->vertices.size()) + ")", S::Dot,
+                    kVertexColour, 1});
     if (wHi > 0) {
-      rows.push_back({"edges (" + std::to_string(run.poseGraph->edges.size()) + ") by weight, log " + formatted("%.3g..%.3g", wLo, wHi),
-                      S::ColourBar, {}, 1});
+      rows.push_back({"edges (" + std::to_string(run.poseGraph->edges.size()) + ") by weight, log " +
+                          formatted("%.3g..%.3g", wLo, wHi),
+                      S::ColourBar,
+                      {},
+                      1});
     }
   } else {
     rows.push_back({"pose graph: " + std::string(toString(run.file("pose_graph.g2o").status)), S::None, {}, 1});
@@ -174,7 +180,8 @@ cv::Mat legendPanel(const std::vector<LegendRow>& rows, const Ui& ui, double pxP
   using S = LegendRow::Sample;
   const int pad = ui.line / 2, sample = 3 * ui.line;
   int textW = 0, base = 0;
-  for (const LegendRow& r : rows) textW = std::max(textW, cv::getTextSize(r.text, cv::FONT_HERSHEY_SIMPLEX, ui.font, ui.thick, &base).width);
+  for (const LegendRow& r : rows)
+    textW = std::max(textW, cv::getTextSize(r.text, cv::FONT_HERSHEY_SIMPLEX, ui.font, ui.thick, &base).width);
   const double barM = scaleBarLength(mapWidth / pxPerM);
   const int bar = static_cast<int>(std::lround(barM * pxPerM));
   const std::string label = barM >= 1 ? formatted("%.0f m", barM) : formatted("%.1f m", barM);
@@ -187,21 +194,31 @@ cv::Mat legendPanel(const std::vector<LegendRow>& rows, const Ui& ui, double pxP
     const int y = pad + static_cast<int>(i) * ui.line + ui.line / 2;  // the row's middle
     const int x0 = pad, x1 = x0 + sample;
     switch (r.sample) {
-      case S::Line: cv::line(panel, {x0, y}, {x1, y}, r.colour, r.thickness * ui.thick, cv::LINE_AA); break;
-      case S::Dot: cv::circle(panel, {(x0 + x1) / 2, y}, 2 + ui.thick, r.colour, cv::FILLED, cv::LINE_AA); break;
-      case S::Marker: cv::drawMarker(panel, {(x0 + x1) / 2, y}, r.colour, cv::MARKER_TRIANGLE_UP, ui.line * 3 / 4, 2 * ui.thick); break;
+      case S::Line:
+        cv::line(panel, {x0, y}, {x1, y}, r.colour, r.thickness * ui.thick, cv::LINE_AA);
+        break;
+      case S::Dot:
+        cv::circle(panel, {(x0 + x1) / 2, y}, 2 + ui.thick, r.colour, cv::FILLED, cv::LINE_AA);
+        break;
+      case S::Marker:
+        cv::drawMarker(panel, {(x0 + x1) / 2, y}, r.colour, cv::MARKER_TRIANGLE_UP, ui.line * 3 / 4, 2 * ui.thick);
+        break;
       case S::ColourBar:
         for (int x = x0; x <= x1; ++x) {
-          cv::line(panel, {x, y - ui.line / 4}, {x, y + ui.line / 4}, weightColour(static_cast<double>(x - x0) / (x1 - x0)), 1);
+          cv::line(panel, {x, y - ui.line / 4}, {x, y + ui.line / 4},
+                   weightColour(static_cast<double>(x - x0) / (x1 - x0)), 1);
         }
         break;
-      case S::None: break;
+      case S::None:
+        break;
     }
     const int tx = r.sample == S::None ? x0 : x1 + pad;
-    cv::putText(panel, r.text, {tx, y + ui.line / 4}, cv::FONT_HERSHEY_SIMPLEX, ui.font, kTextColour, ui.thick, cv::LINE_AA);
+    cv::putText(panel, r.text, {tx, y + ui.line / 4}, cv::FONT_HERSHEY_SIMPLEX, ui.font, kTextColour, ui.thick,
+                cv::LINE_AA);
   }
   // The scale bar: its ends ticked upwards, its length to its right.
-  const int bx0 = pad, bx1 = bx0 + bar, by = pad + static_cast<int>(rows.size()) * ui.line + ui.line * 3 / 4, tick = ui.line / 3;
+  const int bx0 = pad, bx1 = bx0 + bar, by = pad + static_cast<int>(rows.size()) * ui.line + ui.line * 3 / 4,
+            tick = ui.line / 3;
   cv::line(panel, {bx0, by}, {bx1, by}, kTextColour, 2 * ui.thick);
   cv::line(panel, {bx0, by - tick}, {bx0, by}, kTextColour, 2 * ui.thick);
   cv::line(panel, {bx1, by - tick}, {bx1, by}, kTextColour, 2 * ui.thick);
@@ -214,7 +231,8 @@ cv::Mat legendPanel(const std::vector<LegendRow>& rows, const Ui& ui, double pxP
 std::optional<Eigen::Vector2d> startPosition(const RunFolder& run) {
   const auto& poses = !run.groundTruth.empty() ? run.groundTruth : run.estimate;
   if (poses.empty()) return std::nullopt;
-  const auto first = std::min_element(poses.begin(), poses.end(), [](const auto& a, const auto& b) { return a.stamp < b.stamp; });
+  const auto first =
+      std::min_element(poses.begin(), poses.end(), [](const auto& a, const auto& b) { return a.stamp < b.stamp; });
   return first->pose.translation().head<2>();
 }
 
@@ -227,7 +245,9 @@ std::variant<Background, std::string> loadMapServerMap(const std::string& yamlPa
     const YAML::Node root = YAML::LoadFile(yamlPath);
     if (!root.IsMap()) return yamlPath + ": expected a map_server map description (image, resolution, origin, ...)";
     for (const char* key : {"image", "resolution", "origin", "occupied_thresh", "free_thresh"}) {
-      if (!root[key]) return yamlPath + ": no '" + key + "' (expected map_server's image, resolution, origin, occupied_thresh, free_thresh)";
+      if (!root[key])
+        return yamlPath + ": no '" + key +
+               "' (expected map_server's image, resolution, origin, occupied_thresh, free_thresh)";
     }
     image = root["image"].as<std::string>();
     bg.resolution = root["resolution"].as<double>();
@@ -250,7 +270,8 @@ std::variant<Background, std::string> loadMapServerMap(const std::string& yamlPa
   if (!(bg.resolution > 0) || !std::isfinite(bg.originX) || !std::isfinite(bg.originY)) {
     return yamlPath + ": expected a positive resolution and a finite origin";
   }
-  if (originYaw != 0) return yamlPath + ": origin yaw " + formatted("%g", originYaw) + " (expected 0: rotated maps are not drawn)";
+  if (originYaw != 0)
+    return yamlPath + ": origin yaw " + formatted("%g", originYaw) + " (expected 0: rotated maps are not drawn)";
   if (negate != 0 && negate != 1) return yamlPath + ": negate " + std::to_string(negate) + " (expected 0 or 1)";
   if (!(free >= 0 && free <= occupied && occupied <= 1)) {
     return yamlPath + ": expected 0 <= free_thresh <= occupied_thresh <= 1";
@@ -273,8 +294,10 @@ std::variant<Background, std::string> loadMapServerMap(const std::string& yamlPa
 }
 
 Background rasterisedBackground(const sim::World& world, double startX, double startY) {
-  const sim::FreeSpaceGrid grid = sim::rasteriseCollision(world, kRobotHeights, kRasterResolution, static_cast<float>(kMarginM));
-  const std::vector<std::uint8_t> reachable = grid.reachableFrom(static_cast<float>(startX), static_cast<float>(startY));
+  const sim::FreeSpaceGrid grid =
+      sim::rasteriseCollision(world, kRobotHeights, kRasterResolution, static_cast<float>(kMarginM));
+  const std::vector<std::uint8_t> reachable =
+      grid.reachableFrom(static_cast<float>(startX), static_cast<float>(startY));
   Background bg;
   bg.resolution = grid.resolution;
   bg.originX = grid.originX;
@@ -283,7 +306,9 @@ Background rasterisedBackground(const sim::World& world, double startX, double s
   for (int r = 0; r < grid.rows; ++r) {
     for (int c = 0; c < grid.cols; ++c) {
       const auto i = static_cast<std::size_t>(r * grid.cols + c);
-      bg.image.at<cv::Vec3b>(grid.rows - 1 - r, c) = grid.occupied[i] != 0 ? kOccupied : reachable[i] != 0 ? kFree : kUnknown;
+      bg.image.at<cv::Vec3b>(grid.rows - 1 - r, c) = grid.occupied[i] != 0 ? kOccupied
+                                                     : reachable[i] != 0   ? kFree
+                                                                           : kUnknown;
     }
   }
   bg.description = "collision geometry of " + world.name + " cut at 0.05..0.45 m";
@@ -326,8 +351,8 @@ cv::Mat drawMap(const Background& background, const RunFolder& run, const Trajec
     for (const formats::Edge& e : g.edges) {
       const auto& a = g.vertices[static_cast<std::size_t>(e.from)].Twc.translation();
       const auto& b = g.vertices[static_cast<std::size_t>(e.to)].Twc.translation();
-      const cv::Scalar colour =
-          e.weight > 0 ? weightColour(logSpan > 0 ? (std::log(e.weight) - logLo) / logSpan : 1.0) : kUninformativeColour;
+      const cv::Scalar colour = e.weight > 0 ? weightColour(logSpan > 0 ? (std::log(e.weight) - logLo) / logSpan : 1.0)
+                                             : kUninformativeColour;
       cv::line(img, view.px(a.x(), a.y()), view.px(b.x(), b.y()), colour, 2 * ui.thick, cv::LINE_AA);
     }
   }
@@ -336,7 +361,8 @@ cv::Mat drawMap(const Background& background, const RunFolder& run, const Trajec
   drawPolyline(img, view, run.groundTruth, kGroundTruthColour, ui.thick);
   if (run.poseGraph) {
     for (const formats::Vertex& v : run.poseGraph->vertices) {
-      cv::circle(img, view.px(v.Twc.translation().x(), v.Twc.translation().y()), 2 + ui.thick, kVertexColour, cv::FILLED, cv::LINE_AA);
+      cv::circle(img, view.px(v.Twc.translation().x(), v.Twc.translation().y()), 2 + ui.thick, kVertexColour,
+                 cv::FILLED, cv::LINE_AA);
     }
   }
   if (const auto start = startPosition(run)) {
@@ -345,7 +371,8 @@ cv::Mat drawMap(const Background& background, const RunFolder& run, const Trajec
   // The legend and the scale bar below the map, so that they hide nothing of it.
   const cv::Mat panel = legendPanel(legendRows(run, errors, wLo, wHi), ui, view.pxPerM, img.cols);
   if (panel.cols > img.cols) {
-    cv::copyMakeBorder(img, img, 0, 0, 0, panel.cols - img.cols, cv::BORDER_CONSTANT, cv::Scalar(kUnknown[0], kUnknown[1], kUnknown[2]));
+    cv::copyMakeBorder(img, img, 0, 0, 0, panel.cols - img.cols, cv::BORDER_CONSTANT,
+                       cv::Scalar(kUnknown[0], kUnknown[1], kUnknown[2]));
   }
   cv::vconcat(img, panel, img);
   return img;

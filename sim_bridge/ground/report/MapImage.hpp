@@ -25,10 +25,10 @@ constexpr double kMarginM = 1.0;
 constexpr int kMinWidthPx = 800;
 
 struct Background {
-  cv::Mat image;             // CV_8UC3 BGR; row 0 is the largest y (north up)
-  double resolution{0.05};   // m per pixel
+  cv::Mat image;                  // CV_8UC3 BGR; row 0 is the largest y (north up)
+  double resolution{0.05};        // m per pixel
   double originX{0}, originY{0};  // world position of the bottom-left pixel's outer corner, m
-  std::string description;   // for metrics.json: where it came from
+  std::string description;        // for metrics.json: where it came from
 };
 
 // A map_server map: the YAML's image (relative to the YAML's folder), resolution, origin (yaw must

@@ -9,7 +9,6 @@
 namespace explorb::report {
 namespace {
 
-
 json::Value count(std::size_t n) { return json::Value::number(static_cast<double>(n)); }
 
 }  // namespace
@@ -22,7 +21,8 @@ TrajectoryErrors trajectoryErrors(const RunFolder& run) {
       return out;
     }
   }
-  for (const auto& [name, poses] : {std::pair{"trajectory.tum", &run.estimate}, std::pair{"ground_truth.tum", &run.groundTruth}}) {
+  for (const auto& [name, poses] :
+       {std::pair{"trajectory.tum", &run.estimate}, std::pair{"ground_truth.tum", &run.groundTruth}}) {
     if (poses->empty()) {
       out.ateError = std::string(name) + " holds no poses";
       return out;

@@ -16,8 +16,8 @@ constexpr double kMaxStampDifference = 0.02;  // s, estimate to ground truth
 
 struct TrajectoryErrors {
   std::optional<formats::AteResult> ate;  // empty when a trajectory is not ok or fewer than 3 poses associate
-  std::string ateError;                      // why it is empty
-  std::optional<double> unalignedRmse;       // m, over the same pairs; empty with the ATE
+  std::string ateError;                   // why it is empty
+  std::optional<double> unalignedRmse;    // m, over the same pairs; empty with the ATE
 };
 
 [[nodiscard]] TrajectoryErrors trajectoryErrors(const RunFolder& run);
@@ -28,6 +28,7 @@ struct ReportContext {
 };
 
 // The document written as metrics.json (keys in a fixed order; absent things are null).
-[[nodiscard]] json::Value metricsJson(const RunFolder& run, const TrajectoryErrors& errors, const ReportContext& context);
+[[nodiscard]] json::Value metricsJson(const RunFolder& run, const TrajectoryErrors& errors,
+                                      const ReportContext& context);
 
 }  // namespace explorb::report

@@ -25,35 +25,40 @@ struct FieldSpec {
 
 // robot.json's fields the report copies (the onboard binary's run summary).
 constexpr FieldSpec kRobotFields[] = {
-    {"end_reason", Kind::String},       {"keyframes", Kind::Count},         {"map_points", Kind::Count},
-    {"loop_closures", Kind::Count},     {"relocalisations", Kind::Count},   {"frames", Kind::Count},
-    {"frames_lost", Kind::Count},       {"frames_dropped", Kind::Count},    {"waypoints_reached", Kind::Count},
-    {"waypoints_skipped", Kind::Count}, {"distance_m", Kind::Amount},       {"sim_time_s", Kind::Amount},
-    {"wall_time_s", Kind::Amount},      {"tracking_lost_ever", Kind::Bool}, {"frames_coasted", Kind::Count},
+    {"end_reason", Kind::String},           {"keyframes", Kind::Count},         {"map_points", Kind::Count},
+    {"loop_closures", Kind::Count},         {"relocalisations", Kind::Count},   {"frames", Kind::Count},
+    {"frames_lost", Kind::Count},           {"frames_dropped", Kind::Count},    {"waypoints_reached", Kind::Count},
+    {"waypoints_skipped", Kind::Count},     {"distance_m", Kind::Amount},       {"sim_time_s", Kind::Amount},
+    {"wall_time_s", Kind::Amount},          {"tracking_lost_ever", Kind::Bool}, {"frames_coasted", Kind::Count},
     {"visual_poses_rejected", Kind::Count}, {"keyframes_bridged", Kind::Count},
 };
 // sim.json's (the simulator's run summary).
 constexpr FieldSpec kSimFields[] = {
-    {"world", Kind::String},     {"collisions", Kind::Count},  {"sim_time_s", Kind::Amount},
-    {"wall_time_s", Kind::Amount}, {"rtf", Kind::Amount},      {"end_reason", Kind::String},
+    {"world", Kind::String},      {"collisions", Kind::Count},
+    {"sim_time_s", Kind::Amount}, {"wall_time_s", Kind::Amount},
+    {"rtf", Kind::Amount},        {"end_reason", Kind::String},
     {"distance_m", Kind::Amount}, {"robot_lost_at_s", Kind::Amount},
 };
 // One row of timing.json's "tasks" (the robot's rate groups and work queues). Required: name,
 // overruns, skipped (what budget_misses is made of).
 constexpr FieldSpec kTaskFields[] = {
-    {"name", Kind::String},      {"worker", Kind::String},          {"runs", Kind::Count},
-    {"budget_ms", Kind::Amount}, {"mean_ms", Kind::Amount},         {"p50_ms", Kind::Amount},
-    {"p99_ms", Kind::Amount},    {"max_ms", Kind::Amount},          {"overruns", Kind::Count},
-    {"skipped", Kind::Count},    {"deadline_misses", Kind::Count},  {"jitter_p99_ms", Kind::Amount},
+    {"name", Kind::String},      {"worker", Kind::String},         {"runs", Kind::Count},
+    {"budget_ms", Kind::Amount}, {"mean_ms", Kind::Amount},        {"p50_ms", Kind::Amount},
+    {"p99_ms", Kind::Amount},    {"max_ms", Kind::Amount},         {"overruns", Kind::Count},
+    {"skipped", Kind::Count},    {"deadline_misses", Kind::Count}, {"jitter_p99_ms", Kind::Amount},
 };
 constexpr const char* kRequiredTaskFields[] = {"name", "overruns", "skipped"};
 
 const char* expected(Kind k) {
   switch (k) {
-    case Kind::String: return "a string";
-    case Kind::Count: return "a non-negative integer";
-    case Kind::Amount: return "a non-negative number";
-    case Kind::Bool: return "true or false";
+    case Kind::String:
+      return "a string";
+    case Kind::Count:
+      return "a non-negative integer";
+    case Kind::Amount:
+      return "a non-negative number";
+    case Kind::Bool:
+      return "true or false";
   }
   return "a value";
 }
@@ -61,10 +66,15 @@ const char* expected(Kind k) {
 bool fits(const json::Value& v, Kind k) {
   constexpr double kMaxExactInteger = 9007199254740992.0;  // 2^53
   switch (k) {
-    case Kind::String: return v.isString();
-    case Kind::Count: return v.isNumber() && v.asNumber() >= 0 && v.asNumber() <= kMaxExactInteger && std::floor(v.asNumber()) == v.asNumber();
-    case Kind::Amount: return v.isNumber() && v.asNumber() >= 0;
-    case Kind::Bool: return v.isBool();
+    case Kind::String:
+      return v.isString();
+    case Kind::Count:
+      return v.isNumber() && v.asNumber() >= 0 && v.asNumber() <= kMaxExactInteger &&
+             std::floor(v.asNumber()) == v.asNumber();
+    case Kind::Amount:
+      return v.isNumber() && v.asNumber() >= 0;
+    case Kind::Bool:
+      return v.isBool();
   }
   return false;
 }
@@ -143,12 +153,15 @@ std::string readTiming(const fs::path& file, std::vector<TaskTiming>& out) {
   const json::Value& root = std::get<json::Value>(read);
   const std::string path = file.string();
   const json::Value* tasks = root.find("tasks");
-  if (tasks == nullptr) return at(path, root, "no \"tasks\" (expected {\"tasks\": [{\"name\": ..., \"overruns\": N, \"skipped\": N, ...}]})");
+  if (tasks == nullptr)
+    return at(path, root,
+              "no \"tasks\" (expected {\"tasks\": [{\"name\": ..., \"overruns\": N, \"skipped\": N, ...}]})");
   if (!tasks->isArray()) return at(path, *tasks, "tasks: expected an array of task objects, got " + tasks->describe());
   for (std::size_t i = 0; i < tasks->items().size(); ++i) {
     const json::Value& t = tasks->items()[i];
     const std::string context = "tasks[" + std::to_string(i) + "].";
-    if (!t.isObject()) return at(path, t, context.substr(0, context.size() - 1) + ": expected a task object, got " + t.describe());
+    if (!t.isObject())
+      return at(path, t, context.substr(0, context.size() - 1) + ": expected a task object, got " + t.describe());
     TaskTiming task;
     if (std::string e = pick(t, kTaskFields, path, context, task.row); !e.empty()) return e;
     for (const char* key : kRequiredTaskFields) {
@@ -159,7 +172,8 @@ std::string readTiming(const fs::path& file, std::vector<TaskTiming>& out) {
     }
     task.name = task.row.find("name")->asString();
     for (const TaskTiming& other : out) {
-      if (other.name == task.name) return at(path, t, context + "name: task \"" + task.name + "\" appears twice (expected one row per task)");
+      if (other.name == task.name)
+        return at(path, t, context + "name: task \"" + task.name + "\" appears twice (expected one row per task)");
     }
     task.budgetMisses = static_cast<std::uint64_t>(task.row.find("overruns")->asNumber()) +
                         static_cast<std::uint64_t>(task.row.find("skipped")->asNumber());
@@ -182,9 +196,12 @@ std::string readGraph(const fs::path& file, std::optional<formats::PoseGraph>& o
 
 const char* toString(FileStatus s) {
   switch (s) {
-    case FileStatus::Ok: return "ok";
-    case FileStatus::Missing: return "missing";
-    case FileStatus::Malformed: return "malformed";
+    case FileStatus::Ok:
+      return "ok";
+    case FileStatus::Missing:
+      return "missing";
+    case FileStatus::Malformed:
+      return "malformed";
   }
   return "?";
 }
@@ -209,7 +226,8 @@ std::variant<RunFolder, std::string> readRunFolder(const std::string& dir) {
   run.dir = dir;
   const fs::path root(dir);
   std::error_code ec;
-  if (!fs::is_directory(root, ec)) return dir + ": not a folder (expected the run folder holding trajectory.tum and ground_truth.tum)";
+  if (!fs::is_directory(root, ec))
+    return dir + ": not a folder (expected the run folder holding trajectory.tum and ground_truth.tum)";
 
   // Each reader fills its part of `run` and returns an error text or empty.
   struct Input {
@@ -231,11 +249,14 @@ std::variant<RunFolder, std::string> readRunFolder(const std::string& dir) {
     };
   };
   const Input inputs[] = {
-      {"trajectory.tum", true, "the robot's trajectory estimate, TUM format \"t x y z qx qy qz qw\"", trajectory(run.estimate)},
-      {"ground_truth.tum", true, "the simulator's ground truth, TUM format \"t x y z qx qy qz qw\"", trajectory(run.groundTruth)},
+      {"trajectory.tum", true, "the robot's trajectory estimate, TUM format \"t x y z qx qy qz qw\"",
+       trajectory(run.estimate)},
+      {"ground_truth.tum", true, "the simulator's ground truth, TUM format \"t x y z qx qy qz qw\"",
+       trajectory(run.groundTruth)},
       {"pose_graph.g2o", false, "", [&](const fs::path& p) { return readGraph(p, run.poseGraph); }},
       {"robot.json", false, "", [&](const fs::path& p) { return readSummary(p, kRobotFields, run.robot); }},
-      {"timing.json", false, "", [&](const fs::path& p) {
+      {"timing.json", false, "",
+       [&](const fs::path& p) {
          std::vector<TaskTiming> tasks;
          std::string e = readTiming(p, tasks);
          if (e.empty()) run.timing = std::move(tasks);

@@ -47,11 +47,11 @@ struct RunFolder {
   std::string dir;
   std::vector<formats::tum::StampedPose> estimate;     // trajectory.tum; empty unless ok (or ok with comments only)
   std::vector<formats::tum::StampedPose> groundTruth;  // ground_truth.tum; likewise
-  std::optional<formats::PoseGraph> poseGraph;        // pose_graph.g2o when ok
-  json::Value robot;                                // object of the kRobotFields present; null unless ok
-  json::Value sim;                                  // object of the kSimFields present; null unless ok
-  std::optional<std::vector<TaskTiming>> timing;    // timing.json's tasks when ok
-  std::vector<InputFile> files;                     // every input above, in that order
+  std::optional<formats::PoseGraph> poseGraph;         // pose_graph.g2o when ok
+  json::Value robot;                                   // object of the kRobotFields present; null unless ok
+  json::Value sim;                                     // object of the kSimFields present; null unless ok
+  std::optional<std::vector<TaskTiming>> timing;       // timing.json's tasks when ok
+  std::vector<InputFile> files;                        // every input above, in that order
 
   [[nodiscard]] const InputFile& file(const std::string& name) const;
   // A malformed file, or a required one missing: the report is made, but incomplete (exit 1).

@@ -19,7 +19,8 @@ CommandResult sendCommand(const dds::Participant& p, dds::CommandKind kind, doub
   const auto now = std::chrono::system_clock::now().time_since_epoch();
   dds::Command c{};
   c.header.stamp.sec = static_cast<std::int32_t>(std::chrono::duration_cast<std::chrono::seconds>(now).count());
-  c.header.stamp.nanosec = static_cast<std::uint32_t>(std::chrono::duration_cast<std::chrono::nanoseconds>(now).count() % 1000000000);
+  c.header.stamp.nanosec =
+      static_cast<std::uint32_t>(std::chrono::duration_cast<std::chrono::nanoseconds>(now).count() % 1000000000);
   c.header.frame_id = const_cast<char*>("");
   c.command = static_cast<std::uint8_t>(kind);
   c.sequence_number = static_cast<std::uint32_t>(std::chrono::duration_cast<std::chrono::milliseconds>(now).count());

@@ -112,12 +112,14 @@ int main(int argc, char** argv) {
     static const char* names[] = {"start", "pause", "resume", "stop", "return"};
     for (int k = 0; k < 5; ++k) {
       if (positional[1] == names[k]) {
-        const gs::CommandResult r = gs::sendCommand(p, static_cast<dds::CommandKind>(k + 1), seconds > 0 ? seconds : 3.0);
+        const gs::CommandResult r =
+            gs::sendCommand(p, static_cast<dds::CommandKind>(k + 1), seconds > 0 ? seconds : 3.0);
         if (!r.error.empty()) {
           std::fprintf(stderr, "explorb-gs command: %s\n", r.error.c_str());
           return 1;
         }
-        std::printf("command %s %s\n", names[k], r.delivered ? "acknowledged by the robot" : "sent, but no robot acknowledged it");
+        std::printf("command %s %s\n", names[k],
+                    r.delivered ? "acknowledged by the robot" : "sent, but no robot acknowledged it");
         return r.delivered ? 0 : 1;
       }
     }

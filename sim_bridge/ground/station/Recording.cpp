@@ -18,7 +18,8 @@ namespace {
 
 std::uint64_t epochNowNs() {
   return static_cast<std::uint64_t>(
-      std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch()).count());
+      std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch())
+          .count());
 }
 
 }  // namespace
@@ -39,18 +40,22 @@ RecordResult record(const dds::Participant& p, const std::string& path, double s
     if (auto* s = std::get_if<dds::Status>(&r)) return RecordResult::failed(s->message());
     const std::string rosType = dds::rosTypeName(t.type);
     const std::uint16_t schema = out.addSchema(rosType, "ros2msg", ros2MsgSchema(rosType));
-    const std::uint16_t channel = out.addChannel(schema, "/" + std::string(t.name.substr(3)), "cdr",
-                                                 {{"dds_topic", std::string(t.name)}});
-    if (schema == 0 || channel == 0) return RecordResult::failed("cannot add schema or channel for " + std::string(t.name));
+    const std::uint16_t channel =
+        out.addChannel(schema, "/" + std::string(t.name.substr(3)), "cdr", {{"dds_topic", std::string(t.name)}});
+    if (schema == 0 || channel == 0)
+      return RecordResult::failed("cannot add schema or channel for " + std::string(t.name));
     channels.push_back(std::make_unique<Channel>(Channel{std::move(std::get<dds::RawReader>(r)), channel}));
   }
   const auto start = std::chrono::steady_clock::now();
-  while (!stop.load() && (seconds <= 0 || std::chrono::steady_clock::now() - start < std::chrono::duration<double>(seconds))) {
+  while (!stop.load() &&
+         (seconds <= 0 || std::chrono::steady_clock::now() - start < std::chrono::duration<double>(seconds))) {
     for (auto& c : channels) {
       std::string writeError;
       auto taken = c->reader.take([&](const std::vector<std::uint8_t>& bytes, const dds_sample_info_t& info) {
-        const auto publish = info.source_timestamp > 0 ? static_cast<std::uint64_t>(info.source_timestamp) : epochNowNs();
-        if (std::string e = out.write(c->id, c->sequence++, epochNowNs(), publish, bytes.data(), bytes.size()); !e.empty()) {
+        const auto publish =
+            info.source_timestamp > 0 ? static_cast<std::uint64_t>(info.source_timestamp) : epochNowNs();
+        if (std::string e = out.write(c->id, c->sequence++, epochNowNs(), publish, bytes.data(), bytes.size());
+            !e.empty()) {
           writeError = e;
         }
         c->any = true;
@@ -66,7 +71,8 @@ RecordResult record(const dds::Participant& p, const std::string& path, double s
   return result;
 }
 
-PlayResult play(const dds::Participant& p, const std::string& path, const PlayOptions& options, const std::atomic<bool>& stop) {
+PlayResult play(const dds::Participant& p, const std::string& path, const PlayOptions& options,
+                const std::atomic<bool>& stop) {
   PlayResult result;
   McapReader in;
   if (std::string e = in.open(path); !e.empty()) return PlayResult::failed(e);
@@ -95,12 +101,14 @@ PlayResult play(const dds::Participant& p, const std::string& path, const PlayOp
   while (!stop.load() && in.next(m)) {
     if (firstLog == 0) firstLog = m.logTimeNs;
     if (options.rate > 0) {
-      const auto offset = std::chrono::nanoseconds(static_cast<std::int64_t>(static_cast<double>(m.logTimeNs - firstLog) / options.rate));
+      const auto offset = std::chrono::nanoseconds(
+          static_cast<std::int64_t>(static_cast<double>(m.logTimeNs - firstLog) / options.rate));
       std::this_thread::sleep_until(start + offset);
     }
     const auto it = writers.find(m.channelId);
     if (it == writers.end()) continue;
-    if (dds::Status s = it->second->write(m.data.data(), m.data.size()); !s.ok()) return PlayResult::failed(s.message());
+    if (dds::Status s = it->second->write(m.data.data(), m.data.size()); !s.ok())
+      return PlayResult::failed(s.message());
     ++result.messages;
   }
   if (!in.error().empty()) result.error = in.error();

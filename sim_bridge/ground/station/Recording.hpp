@@ -11,7 +11,11 @@
 namespace explorb::gs {
 
 struct RecordResult {
-  static RecordResult failed(std::string e) { RecordResult r; r.error = std::move(e); return r; }
+  static RecordResult failed(std::string e) {
+    RecordResult r;
+    r.error = std::move(e);
+    return r;
+  }
   std::string error;  // empty on success
   std::uint64_t messages{0};
   std::uint32_t topicsWithData{0};
@@ -22,11 +26,15 @@ struct RecordResult {
 RecordResult record(const dds::Participant& p, const std::string& path, double seconds, const std::atomic<bool>& stop);
 
 struct PlayOptions {
-  double rate{1.0};             // 2 = twice as fast; 0 = as fast as possible
-  double waitForReaders{0.0};   // s to wait, before playing, for a reader on every recorded topic
+  double rate{1.0};            // 2 = twice as fast; 0 = as fast as possible
+  double waitForReaders{0.0};  // s to wait, before playing, for a reader on every recorded topic
 };
 struct PlayResult {
-  static PlayResult failed(std::string e) { PlayResult r; r.error = std::move(e); return r; }
+  static PlayResult failed(std::string e) {
+    PlayResult r;
+    r.error = std::move(e);
+    return r;
+  }
   std::string error;
   std::uint64_t messages{0};
   std::uint32_t skippedChannels{0};  // topics the table does not know

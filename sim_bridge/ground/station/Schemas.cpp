@@ -25,10 +25,12 @@ const std::map<std::string, Definition>& standard() {
       {"geometry_msgs/msg/Quaternion", {"float64 x 0\nfloat64 y 0\nfloat64 z 0\nfloat64 w 1\n", {}}},
       {"geometry_msgs/msg/Pose",
        {"Point position\nQuaternion orientation\n", {"geometry_msgs/msg/Point", "geometry_msgs/msg/Quaternion"}}},
-      {"geometry_msgs/msg/PoseStamped", {"std_msgs/Header header\nPose pose\n", {"std_msgs/msg/Header", "geometry_msgs/msg/Pose"}}},
+      {"geometry_msgs/msg/PoseStamped",
+       {"std_msgs/Header header\nPose pose\n", {"std_msgs/msg/Header", "geometry_msgs/msg/Pose"}}},
       {"geometry_msgs/msg/Twist", {"Vector3 linear\nVector3 angular\n", {"geometry_msgs/msg/Vector3"}}},
       {"sensor_msgs/msg/Image",
-       {"std_msgs/Header header\nuint32 height\nuint32 width\nstring encoding\nuint8 is_bigendian\nuint32 step\nuint8[] data\n",
+       {"std_msgs/Header header\nuint32 height\nuint32 width\nstring encoding\nuint8 is_bigendian\nuint32 "
+        "step\nuint8[] data\n",
         {"std_msgs/msg/Header"}}},
       {"sensor_msgs/msg/RegionOfInterest",
        {"uint32 x_offset\nuint32 y_offset\nuint32 height\nuint32 width\nbool do_rectify\n", {}}},
@@ -37,14 +39,17 @@ const std::map<std::string, Definition>& standard() {
         "float64[9] r\nfloat64[12] p\nuint32 binning_x\nuint32 binning_y\nRegionOfInterest roi\n",
         {"std_msgs/msg/Header", "sensor_msgs/msg/RegionOfInterest"}}},
       {"sensor_msgs/msg/LaserScan",
-       {"std_msgs/Header header\nfloat32 angle_min\nfloat32 angle_max\nfloat32 angle_increment\nfloat32 time_increment\n"
+       {"std_msgs/Header header\nfloat32 angle_min\nfloat32 angle_max\nfloat32 angle_increment\nfloat32 "
+        "time_increment\n"
         "float32 scan_time\nfloat32 range_min\nfloat32 range_max\nfloat32[] ranges\nfloat32[] intensities\n",
         {"std_msgs/msg/Header"}}},
       {"nav_msgs/msg/MapMetaData",
-       {"builtin_interfaces/Time map_load_time\nfloat32 resolution\nuint32 width\nuint32 height\ngeometry_msgs/Pose origin\n",
+       {"builtin_interfaces/Time map_load_time\nfloat32 resolution\nuint32 width\nuint32 height\ngeometry_msgs/Pose "
+        "origin\n",
         {"builtin_interfaces/msg/Time", "geometry_msgs/msg/Pose"}}},
       {"nav_msgs/msg/OccupancyGrid",
-       {"std_msgs/Header header\nMapMetaData info\nint8[] data\n", {"std_msgs/msg/Header", "nav_msgs/msg/MapMetaData"}}},
+       {"std_msgs/Header header\nMapMetaData info\nint8[] data\n",
+        {"std_msgs/msg/Header", "nav_msgs/msg/MapMetaData"}}},
       {"rosgraph_msgs/msg/Clock", {"builtin_interfaces/Time clock\n", {"builtin_interfaces/msg/Time"}}},
   };
   return defs;
@@ -103,7 +108,8 @@ std::string ros2MsgSchema(std::string_view rosType) {
     if (!lookup(dep, text, uses)) continue;
     done.push_back(dep);
     const std::string shortName = dep.substr(0, dep.find('/')) + "/" + dep.substr(dep.rfind('/') + 1);
-    out += "================================================================================\nMSG: " + shortName + "\n" + text;
+    out += "================================================================================\nMSG: " + shortName +
+           "\n" + text;
     pending.insert(pending.end(), uses.begin(), uses.end());
   }
   return out;

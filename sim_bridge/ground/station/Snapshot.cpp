@@ -55,7 +55,9 @@ void take(dds::Reader<dds::PoseGraph>& r, Scene& s, bool& got) {
       ids.push_back(m.vertices._buffer[i].id);
       s.vertices.emplace_back(m.vertices._buffer[i].pose.position.x, m.vertices._buffer[i].pose.position.y);
     }
-    auto index = [&](std::uint32_t id) { return static_cast<std::size_t>(std::find(ids.begin(), ids.end(), id) - ids.begin()); };
+    auto index = [&](std::uint32_t id) {
+      return static_cast<std::size_t>(std::find(ids.begin(), ids.end(), id) - ids.begin());
+    };
     for (std::uint32_t i = 0; i < m.edges._length; ++i) {
       const std::size_t a = index(m.edges._buffer[i].from_id), b = index(m.edges._buffer[i].to_id);
       if (a < ids.size() && b < ids.size()) {
@@ -102,8 +104,9 @@ cv::Mat draw(const Scene& s, const SnapshotResult& r) {
     cv::drawMarker(img, px(s.frontiers[i]), chosen ? cv::Scalar(0, 200, 255) : cv::Scalar(200, 0, 200),
                    chosen ? cv::MARKER_STAR : cv::MARKER_DIAMOND, chosen ? 18 : 10, 2);
   }
-  const std::string legend = std::string(r.map ? "map" : "no map yet") + ", " + (r.graph ? "pose graph" : "no pose graph yet") +
-                             ", " + (r.frontiers ? "frontiers" : "no frontiers yet");
+  const std::string legend = std::string(r.map ? "map" : "no map yet") + ", " +
+                             (r.graph ? "pose graph" : "no pose graph yet") + ", " +
+                             (r.frontiers ? "frontiers" : "no frontiers yet");
   cv::putText(img, legend, {8, 20}, cv::FONT_HERSHEY_SIMPLEX, 0.5, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
   return img;
 }
@@ -118,7 +121,8 @@ SnapshotResult snapshot(const dds::Participant& p, const std::string& dir, doubl
   auto map = dds::Reader<dds::OccupancyGrid>::create(p, "rt/map", qosOf("rt/map"));
   auto graph = dds::Reader<dds::PoseGraph>::create(p, "rt/explorb/pose_graph", qosOf("rt/explorb/pose_graph"));
   auto frontiers = dds::Reader<dds::Frontiers>::create(p, "rt/explorb/frontiers", qosOf("rt/explorb/frontiers"));
-  for (auto* s : {std::get_if<dds::Status>(&map), std::get_if<dds::Status>(&graph), std::get_if<dds::Status>(&frontiers)}) {
+  for (auto* s :
+       {std::get_if<dds::Status>(&map), std::get_if<dds::Status>(&graph), std::get_if<dds::Status>(&frontiers)}) {
     if (s != nullptr) return SnapshotResult::failed(s->message());
   }
   Scene scene;

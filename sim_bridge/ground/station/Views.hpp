@@ -14,7 +14,11 @@ namespace explorb::gs {
 std::string watch(const dds::Participant& p, double seconds, const std::atomic<bool>& stop);
 
 struct SnapshotResult {
-  static SnapshotResult failed(std::string e) { SnapshotResult r; r.error = std::move(e); return r; }
+  static SnapshotResult failed(std::string e) {
+    SnapshotResult r;
+    r.error = std::move(e);
+    return r;
+  }
   std::string error;
   std::string png;  // written file
   bool map{false}, graph{false}, frontiers{false};
@@ -24,7 +28,11 @@ struct SnapshotResult {
 SnapshotResult snapshot(const dds::Participant& p, const std::string& dir, double seconds);
 
 struct CommandResult {
-  static CommandResult failed(std::string e) { CommandResult r; r.error = std::move(e); return r; }
+  static CommandResult failed(std::string e) {
+    CommandResult r;
+    r.error = std::move(e);
+    return r;
+  }
   std::string error;
   bool delivered{false};  // a robot's reader acknowledged it
 };

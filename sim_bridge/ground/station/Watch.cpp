@@ -59,7 +59,8 @@ std::string formatTiming(const dds::Timing& m) {
     const bool over = t.budget_ns > 0 && t.p99_ns > t.budget_ns;
     std::snprintf(b, sizeof b, "%-18.18s %7llu %8.3f %7.3f %7.3f %8.3f %6llu %7llu %7llu%s\n", t.name,
                   static_cast<unsigned long long>(t.runs), ms(t.budget_ns), ms(t.mean_ns), ms(t.p99_ns), ms(t.max_ns),
-                  static_cast<unsigned long long>(t.budget_overruns), static_cast<unsigned long long>(t.deadline_misses),
+                  static_cast<unsigned long long>(t.budget_overruns),
+                  static_cast<unsigned long long>(t.deadline_misses),
                   static_cast<unsigned long long>(t.skipped_releases), over ? "  OVER BUDGET" : "");
     out += b;
   }
@@ -73,7 +74,8 @@ std::string formatHealth(const dds::Health& m) {
   for (std::uint32_t i = 0; i < m.drives._length; ++i) {
     const auto& d = m.drives._buffer[i];
     std::snprintf(b, sizeof b, "drive %u: %-8s heartbeat %s  emcy %u (last 0x%04x)\n", d.node_id,
-                  d.state < 5 ? drive[d.state] : "?", d.heartbeat_ok ? "ok" : "MISSING", d.emcy_count, d.last_emcy_code);
+                  d.state < 5 ? drive[d.state] : "?", d.heartbeat_ok ? "ok" : "MISSING", d.emcy_count,
+                  d.last_emcy_code);
     out += b;
   }
   for (std::uint32_t i = 0; i < m.sensors._length; ++i) {
@@ -83,7 +85,8 @@ std::string formatHealth(const dds::Health& m) {
                   static_cast<unsigned long long>(s.dropped));
     out += b;
   }
-  std::snprintf(b, sizeof b, "faults 0x%08x  CAN error frames %llu\n", m.faults, static_cast<unsigned long long>(m.can_error_frames));
+  std::snprintf(b, sizeof b, "faults 0x%08x  CAN error frames %llu\n", m.faults,
+                static_cast<unsigned long long>(m.can_error_frames));
   return out + b;
 }
 

@@ -2,7 +2,8 @@
 
 namespace explorb::sim {
 
-std::variant<std::unique_ptr<CanWheels>, std::string> CanWheels::open(const can::UdpConfig& link, const DriveLimits& base) {
+std::variant<std::unique_ptr<CanWheels>, std::string> CanWheels::open(const can::UdpConfig& link,
+                                                                      const DriveLimits& base) {
   auto t = can::UdpTransport::open(link);
   if (auto* e = std::get_if<std::string>(&t)) return *e;
   return std::unique_ptr<CanWheels>(new CanWheels(std::move(std::get<0>(t)), base));

@@ -24,7 +24,8 @@ class CanWheels {
  public:
   using WallClock = std::chrono::steady_clock;
 
-  static std::variant<std::unique_ptr<CanWheels>, std::string> open(const can::UdpConfig& link, const DriveLimits& base);
+  static std::variant<std::unique_ptr<CanWheels>, std::string> open(const can::UdpConfig& link,
+                                                                    const DriveLimits& base);
 
   // Takes the master's frames and runs the drives to `now` (sim time).
   void step(rt::Nanos now) noexcept;

@@ -17,8 +17,8 @@ enum class SimCommand { Render, Run, Drive, Route };
 struct SimOptions {
   SimCommand command{SimCommand::Render};
   WorldChoice world;
-  SimSettings sim;          // camera, lidar, rates, start pose (--pose for render), seed
-  std::string out;          // render, drive: output folder
+  SimSettings sim;  // camera, lidar, rates, start pose (--pose for render), seed
+  std::string out;  // render, drive: output folder
   // run
   std::uint32_t domain{0};
   double realTimeFactor{1.0};  // sim seconds per wall second; 0 = as fast as possible
@@ -31,7 +31,7 @@ struct SimOptions {
   // run --run-dir DIR: the simulator's part of a run folder (ground_truth.tum, sim.json); empty = none.
   std::string runDir;
   // drive
-  std::string path;            // waypoints file (route.yaml or "x y" lines); empty = figure-eight
+  std::string path;  // waypoints file (route.yaml or "x y" lines); empty = figure-eight
 };
 
 struct SimUsageError {

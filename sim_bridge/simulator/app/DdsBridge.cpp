@@ -26,16 +26,16 @@ std::variant<std::unique_ptr<DdsBridge>, dds::Status> DdsBridge::create(std::uin
   auto clock = endpoint<dds::Clock, dds::Writer>(part, "rt/clock");
   auto truth = endpoint<dds::PoseStamped, dds::Writer>(part, "rt/sim/ground_truth");
   auto cmd = endpoint<dds::Twist, dds::Reader>(part, "rt/cmd_vel");
-  for (const dds::Status* s : {std::get_if<dds::Status>(&color), std::get_if<dds::Status>(&depth),
-                               std::get_if<dds::Status>(&info), std::get_if<dds::Status>(&scan),
-                               std::get_if<dds::Status>(&clock), std::get_if<dds::Status>(&truth),
-                               std::get_if<dds::Status>(&cmd)}) {
+  for (const dds::Status* s :
+       {std::get_if<dds::Status>(&color), std::get_if<dds::Status>(&depth), std::get_if<dds::Status>(&info),
+        std::get_if<dds::Status>(&scan), std::get_if<dds::Status>(&clock), std::get_if<dds::Status>(&truth),
+        std::get_if<dds::Status>(&cmd)}) {
     if (s != nullptr) return *s;
   }
-  return std::unique_ptr<DdsBridge>(new DdsBridge(
-      std::move(std::get<dds::Participant>(p)), std::move(std::get<0>(color)), std::move(std::get<0>(depth)),
-      std::move(std::get<0>(info)), std::move(std::get<0>(scan)), std::move(std::get<0>(clock)),
-      std::move(std::get<0>(truth)), std::move(std::get<0>(cmd))));
+  return std::unique_ptr<DdsBridge>(
+      new DdsBridge(std::move(std::get<dds::Participant>(p)), std::move(std::get<0>(color)),
+                    std::move(std::get<0>(depth)), std::move(std::get<0>(info)), std::move(std::get<0>(scan)),
+                    std::move(std::get<0>(clock)), std::move(std::get<0>(truth)), std::move(std::get<0>(cmd))));
 }
 
 DdsBridge::DdsBridge(dds::Participant p, dds::Writer<dds::Image> color, dds::Writer<dds::Image> depth,

@@ -24,7 +24,8 @@ int routeCommand(const SimOptions& o, const LoadedWorld& world) {
   if (o.path.empty()) {
     waypoints = figureEight(o.sim.start, scriptPlanner(world.world, o.sim.limits.footprintRadius));
     if (waypoints.empty()) {
-      std::fprintf(stderr, "explorb-sim: no figure-eight fits around the start (%.2f, %.2f)\n", o.sim.start.x, o.sim.start.y);
+      std::fprintf(stderr, "explorb-sim: no figure-eight fits around the start (%.2f, %.2f)\n", o.sim.start.x,
+                   o.sim.start.y);
       return 1;
     }
   } else {
@@ -52,8 +53,8 @@ int routeCommand(const SimOptions& o, const LoadedWorld& world) {
 int driveCommand(const SimOptions& o, const LoadedWorld& world) {
   const auto wallStart = std::chrono::steady_clock::now();
   SimSettings settings = o.sim;
-  settings.scanHz = 0;       // the dataset is the camera's
-  settings.clockHz = 100;    // the path follower's rate
+  settings.scanHz = 0;     // the dataset is the camera's
+  settings.clockHz = 100;  // the path follower's rate
   const PathPlanner planner = scriptPlanner(world.world, settings.limits.footprintRadius);
   const BasePose& start = settings.start;
   auto planned = scriptedRoute(o.path, start, planner);
@@ -88,7 +89,8 @@ int driveCommand(const SimOptions& o, const LoadedWorld& world) {
         best = follower.remaining();
         bestAt = sim.now();
       } else if (rt::toSeconds(sim.now() - bestAt) > kStuckAfterS) {
-        std::fprintf(stderr, "explorb-sim: stuck at (%.2f, %.2f) for %.0f s with %.1f m to go (bumps %llu); nothing written\n",
+        std::fprintf(stderr,
+                     "explorb-sim: stuck at (%.2f, %.2f) for %.0f s with %.1f m to go (bumps %llu); nothing written\n",
                      pose.x, pose.y, kStuckAfterS, follower.remaining(), static_cast<unsigned long long>(sim.bumps()));
         return 1;
       }

@@ -27,10 +27,14 @@ int main(int argc, char** argv) {
   }
   const LoadedWorld& world = *std::get<std::unique_ptr<LoadedWorld>>(loaded);
   switch (options.command) {
-    case SimCommand::Render: return renderCommand(options, world);
-    case SimCommand::Run: return runCommand(options, world);
-    case SimCommand::Drive: return driveCommand(options, world);
-    case SimCommand::Route: return routeCommand(options, world);
+    case SimCommand::Render:
+      return renderCommand(options, world);
+    case SimCommand::Run:
+      return runCommand(options, world);
+    case SimCommand::Drive:
+      return driveCommand(options, world);
+    case SimCommand::Route:
+      return routeCommand(options, world);
   }
   return 1;
 }

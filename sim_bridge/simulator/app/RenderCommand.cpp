@@ -53,9 +53,10 @@ int renderCommand(const SimOptions& options, const LoadedWorld& world) {
     std::fprintf(stderr, "explorb-sim: cannot write the images into %s\n", options.out.c_str());
     return 1;
   }
-  std::printf("rendered at (%.2f, %.2f, %.2f rad): %s/{color,depth,scan}.png; load + BVH %.0f ms, RGB-D + scan %.1f ms\n",
-              pose.x, pose.y, pose.yaw, options.out.c_str(), world.loadMillis,
-              std::chrono::duration<double, std::milli>(t1 - t0).count());
+  std::printf(
+      "rendered at (%.2f, %.2f, %.2f rad): %s/{color,depth,scan}.png; load + BVH %.0f ms, RGB-D + scan %.1f ms\n",
+      pose.x, pose.y, pose.yaw, options.out.c_str(), world.loadMillis,
+      std::chrono::duration<double, std::milli>(t1 - t0).count());
   return 0;
 }
 

@@ -36,9 +36,7 @@ using WallClock = std::chrono::steady_clock;
 constexpr auto kRobotLostAfter = std::chrono::milliseconds(500);  // wall time without a CAN frame
 constexpr double kAfterLossS = 1.0;  // sim seconds the world runs on after the robot was lost
 
-double secondsSince(WallClock::time_point t0) {
-  return std::chrono::duration<double>(WallClock::now() - t0).count();
-}
+double secondsSince(WallClock::time_point t0) { return std::chrono::duration<double>(WallClock::now() - t0).count(); }
 
 // Robot loss over CAN (see the header): fed with the wheels' last frame and the clock ticks.
 class MasterWatch {
@@ -71,9 +69,16 @@ class MasterWatch {
 // One run: the event loop and what it keeps for the summary.
 class LiveRun {
  public:
-  LiveRun(const SimOptions& o, Simulation& sim, DdsBridge& bridge, CanWheels* wheels, PathFollower* script, SimRunFolder* folder)
-      : o_(o), sim_(sim), bridge_(bridge), wheels_(wheels), script_(script), folder_(folder),
-        cmdTimeout_(rt::fromSeconds(o.cmdTimeoutS)), lastCommandAt_(-cmdTimeout_) {}  // no command yet: stopped
+  LiveRun(const SimOptions& o, Simulation& sim, DdsBridge& bridge, CanWheels* wheels, PathFollower* script,
+          SimRunFolder* folder)
+      : o_(o),
+        sim_(sim),
+        bridge_(bridge),
+        wheels_(wheels),
+        script_(script),
+        folder_(folder),
+        cmdTimeout_(rt::fromSeconds(o.cmdTimeoutS)),
+        lastCommandAt_(-cmdTimeout_) {}  // no command yet: stopped
 
   EndReason run() {
     const rt::Nanos end = o_.durationS > 0 ? rt::fromSeconds(o_.durationS) : rt::kNever;
@@ -103,12 +108,13 @@ class LiveRun {
     const DriveState& d = sim_.drive();
     const BridgeCounters& c = bridge_.counters();
     const double simS = rt::toSeconds(sim_.now()), wallS = secondsSince(wallStart_);
-    std::printf("%s sim %.1f s, wall %.1f s (rtf %.2f), pose (%.2f, %.2f, %.2f rad), frames %llu, scans %llu, "
-                "cmd_vel %llu (rejected %llu), bumps %llu\n",
-                what, simS, wallS, wallS > 0 ? simS / wallS : 0.0, d.pose.x, d.pose.y, d.pose.yaw,
-                static_cast<unsigned long long>(c.frames), static_cast<unsigned long long>(c.scans),
-                static_cast<unsigned long long>(c.commands), static_cast<unsigned long long>(c.rejectedCommands),
-                static_cast<unsigned long long>(sim_.bumps()));
+    std::printf(
+        "%s sim %.1f s, wall %.1f s (rtf %.2f), pose (%.2f, %.2f, %.2f rad), frames %llu, scans %llu, "
+        "cmd_vel %llu (rejected %llu), bumps %llu\n",
+        what, simS, wallS, wallS > 0 ? simS / wallS : 0.0, d.pose.x, d.pose.y, d.pose.yaw,
+        static_cast<unsigned long long>(c.frames), static_cast<unsigned long long>(c.scans),
+        static_cast<unsigned long long>(c.commands), static_cast<unsigned long long>(c.rejectedCommands),
+        static_cast<unsigned long long>(sim_.bumps()));
     std::fflush(stdout);
   }
 
@@ -255,14 +261,22 @@ int runCommand(const SimOptions& o, const LoadedWorld& world) {
     const auto& c = wheels->counters();
     std::printf("wheels: %llu CAN frames in, %llu out (%llu dropped), %llu communication-loss stops\n",
                 static_cast<unsigned long long>(c.framesIn), static_cast<unsigned long long>(c.framesOut),
-                static_cast<unsigned long long>(c.sendDropped), static_cast<unsigned long long>(wheels->commLossStops()));
+                static_cast<unsigned long long>(c.sendDropped),
+                static_cast<unsigned long long>(wheels->commLossStops()));
   }
   int rc = end == EndReason::RobotLost ? 3 : 0;
   if (folder) {
     const BridgeCounters& c = bridge.counters();
-    const RunSummary summary{.world = world.world.name, .simS = rt::toSeconds(sim.now()), .wallS = wallS,
-                             .rtfRequested = o.realTimeFactor, .collisions = sim.bumps(), .frames = c.frames,
-                             .scans = c.scans, .distanceM = run.distanceM(), .end = end, .robotLostAtS = run.lostAtS()};
+    const RunSummary summary{.world = world.world.name,
+                             .simS = rt::toSeconds(sim.now()),
+                             .wallS = wallS,
+                             .rtfRequested = o.realTimeFactor,
+                             .collisions = sim.bumps(),
+                             .frames = c.frames,
+                             .scans = c.scans,
+                             .distanceM = run.distanceM(),
+                             .end = end,
+                             .robotLostAtS = run.lostAtS()};
     if (std::string e = folder->finish(summary); !e.empty()) {
       std::fprintf(stderr, "explorb-sim: run folder: %s\n", e.c_str());
       rc = 1;
@@ -272,7 +286,8 @@ int runCommand(const SimOptions& o, const LoadedWorld& world) {
   }
   std::fflush(stdout);
   if (bridge.counters().writeErrors > 0) {
-    std::fprintf(stderr, "explorb-sim: %llu DDS writes failed\n", static_cast<unsigned long long>(bridge.counters().writeErrors));
+    std::fprintf(stderr, "explorb-sim: %llu DDS writes failed\n",
+                 static_cast<unsigned long long>(bridge.counters().writeErrors));
     rc = 1;
   }
   return rc;

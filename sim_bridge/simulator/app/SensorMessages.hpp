@@ -24,7 +24,7 @@ inline constexpr const char* kMapFrame = "map";
 [[nodiscard]] dds::CameraInfo cameraInfoMessage(const CameraModel& cam, rt::Nanos stamp, std::array<double, 5>& d);
 // Beams counter-clockwise from -pi, as castScan() returns them.
 [[nodiscard]] dds::LaserScan scanMessage(const LidarModel& lidar, double scanHz, const std::vector<float>& ranges,
-                                            rt::Nanos stamp);
+                                         rt::Nanos stamp);
 [[nodiscard]] dds::Clock clockMessage(rt::Nanos t) noexcept;
 // base_link in the map frame (z = 0, yaw about z).
 [[nodiscard]] dds::PoseStamped groundTruthMessage(const BasePose& pose, rt::Nanos stamp) noexcept;

@@ -23,10 +23,14 @@ enum class EndReason { Signal, Duration, RouteDone, RobotLost };
 
 inline const char* nameOf(EndReason r) {
   switch (r) {
-    case EndReason::Signal: return "signal";
-    case EndReason::Duration: return "duration";
-    case EndReason::RouteDone: return "route_done";
-    case EndReason::RobotLost: return "robot_lost";
+    case EndReason::Signal:
+      return "signal";
+    case EndReason::Duration:
+      return "duration";
+    case EndReason::RouteDone:
+      return "route_done";
+    case EndReason::RobotLost:
+      return "robot_lost";
   }
   return "?";
 }
@@ -35,7 +39,8 @@ inline const char* nameOf(EndReason r) {
 inline double processCpuSeconds() {
   rusage u{};
   getrusage(RUSAGE_SELF, &u);
-  return static_cast<double>(u.ru_utime.tv_sec + u.ru_stime.tv_sec) + 1e-6 * static_cast<double>(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
+  return static_cast<double>(u.ru_utime.tv_sec + u.ru_stime.tv_sec) +
+         1e-6 * static_cast<double>(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
 }
 
 // What sim.json records about a finished run.
@@ -43,9 +48,9 @@ struct RunSummary {
   std::string world;
   double simS{0}, wallS{0}, rtfRequested{0};  // rtf 0: as fast as possible
   std::uint64_t collisions{0}, frames{0}, scans{0};
-  double distanceM{0};                        // length of the true path of base_link
+  double distanceM{0};  // length of the true path of base_link
   EndReason end{EndReason::Duration};
-  std::optional<double> robotLostAtS;         // sim seconds
+  std::optional<double> robotLostAtS;  // sim seconds
 };
 
 inline std::string jsonString(const std::string& s) {
@@ -127,6 +132,5 @@ class SimRunFolder {
   fs::path dir_;
   File truth_;
 };
-
 
 }  // namespace explorb::sim

@@ -38,7 +38,8 @@ std::variant<std::unique_ptr<TumRecorder>, std::string> TumRecorder::open(const 
   std::filesystem::path partial = dir;
   partial += ".partial";
   std::filesystem::remove_all(partial, ec);  // what an interrupted earlier drive left
-  if (!std::filesystem::create_directories(partial / "rgb", ec) || !std::filesystem::create_directories(partial / "depth", ec)) {
+  if (!std::filesystem::create_directories(partial / "rgb", ec) ||
+      !std::filesystem::create_directories(partial / "depth", ec)) {
     return "cannot create " + partial.string() + ": " + ec.message();
   }
   std::unique_ptr<TumRecorder> r(new TumRecorder(dir, partial, camera));
@@ -50,14 +51,20 @@ TumRecorder::TumRecorder(std::filesystem::path dir, std::filesystem::path partia
     : dir_(std::move(dir)), partial_(std::move(partial)), camera_(camera) {
   auto create = [&](const char* name, const char* header) {
     File f(std::fopen((partial_ / name).c_str(), "w"));
-    if (f == nullptr) error_ = "cannot create " + (partial_ / name).string();
-    else std::fputs(header, f.get());
+    if (f == nullptr)
+      error_ = "cannot create " + (partial_ / name).string();
+    else
+      std::fputs(header, f.get());
     return f;
   };
   rgb_ = create("rgb.txt", "# color images\n# rendered by explorb-sim drive\n# timestamp filename\n");
-  depth_ = create("depth.txt", "# depth maps (16-bit PNG, value / 5000 = m, 0 = invalid)\n# rendered by explorb-sim drive\n# timestamp filename\n");
+  depth_ = create("depth.txt",
+                  "# depth maps (16-bit PNG, value / 5000 = m, 0 = invalid)\n# rendered by explorb-sim drive\n# "
+                  "timestamp filename\n");
   associations_ = create("associations.txt", "");
-  groundTruth_ = create("groundtruth.txt", "# ground truth trajectory (camera optical frame to world, exact)\n# rendered by explorb-sim drive\n# timestamp tx ty tz qx qy qz qw\n");
+  groundTruth_ = create("groundtruth.txt",
+                        "# ground truth trajectory (camera optical frame to world, exact)\n# rendered by explorb-sim "
+                        "drive\n# timestamp tx ty tz qx qy qz qw\n");
   if (File k = create("camera-intrinsics.txt", "")) {
     std::fprintf(k.get(), "%.8e\t%.8e\t%.8e\n%.8e\t%.8e\t%.8e\n%.8e\t%.8e\t%.8e\n", camera.fx, 0.0, camera.cx, 0.0,
                  camera.fy, camera.cy, 0.0, 0.0, 1.0);
@@ -92,8 +99,8 @@ bool TumRecorder::add(rt::Nanos stamp, const RgbdImage& image, const BasePose& b
   std::fprintf(rgb_.get(), "%s %s\n", t.c_str(), rgbName.c_str());
   std::fprintf(depth_.get(), "%s %s\n", t.c_str(), depthName.c_str());
   std::fprintf(associations_.get(), "%s %s %s %s\n", t.c_str(), rgbName.c_str(), t.c_str(), depthName.c_str());
-  std::fprintf(groundTruth_.get(), "%s %.6f %.6f %.6f %.7f %.7f %.7f %.7f\n", t.c_str(), p.x(), p.y(), p.z(), q.x(), q.y(),
-               q.z(), q.w());
+  std::fprintf(groundTruth_.get(), "%s %.6f %.6f %.6f %.7f %.7f %.7f %.7f\n", t.c_str(), p.x(), p.y(), p.z(), q.x(),
+               q.y(), q.z(), q.w());
   ++frames_;
   return true;
 }
@@ -101,7 +108,8 @@ bool TumRecorder::add(rt::Nanos stamp, const RgbdImage& image, const BasePose& b
 std::string TumRecorder::finish() {
   if (!error_.empty()) return error_;
   for (File* f : {&rgb_, &depth_, &associations_, &groundTruth_}) {
-    if (std::fflush(f->get()) != 0 || std::fclose(f->release()) != 0) error_ = "cannot write the lists in " + partial_.string();
+    if (std::fflush(f->get()) != 0 || std::fclose(f->release()) != 0)
+      error_ = "cannot write the lists in " + partial_.string();
   }
   if (!error_.empty()) return error_;
   std::error_code ec;

@@ -17,7 +17,8 @@ std::variant<std::vector<Point2>, std::string> loadWaypoints(const std::string& 
 }
 
 PathPlanner scriptPlanner(const World& world, double footprintRadius) {
-  return PathPlanner(rasteriseCollision(world, {0.05F, 0.15F, 0.25F, 0.35F, 0.45F}, 0.05F), PlannerOptions{footprintRadius});
+  return PathPlanner(rasteriseCollision(world, {0.05F, 0.15F, 0.25F, 0.35F, 0.45F}, 0.05F),
+                     PlannerOptions{footprintRadius});
 }
 
 std::vector<Point2> figureEight(const BasePose& start, const PathPlanner& planner) {
@@ -57,14 +58,15 @@ std::variant<std::vector<Point2>, std::string> scriptedRoute(const std::string& 
   for (std::size_t i = 0; i < waypoints.size(); ++i) {
     auto leg = planner.plan(route.back(), waypoints[i]);
     if (!leg) {
-      std::printf("  waypoint %zu (%.2f, %.2f) is not safely reachable: skipped\n", i + 1, waypoints[i].x, waypoints[i].y);
+      std::printf("  waypoint %zu (%.2f, %.2f) is not safely reachable: skipped\n", i + 1, waypoints[i].x,
+                  waypoints[i].y);
       continue;
     }
     route.insert(route.end(), leg->begin() + 1, leg->end());
   }
   if (route.size() < 2) {
-    return "none of the " + std::to_string(waypoints.size()) + " waypoints is reachable from (" + std::to_string(start.x) +
-           ", " + std::to_string(start.y) + ")";
+    return "none of the " + std::to_string(waypoints.size()) + " waypoints is reachable from (" +
+           std::to_string(start.x) + ", " + std::to_string(start.y) + ")";
   }
   std::printf("route: %zu waypoints, %zu path points, %.1f m\n", waypoints.size(), route.size(), routeLength(route));
   return route;

@@ -13,8 +13,8 @@ namespace explorb::sim::drives {
 
 namespace canopen = can::canopen;
 namespace cia402 = can::cia402;
-using cia402::State;
 using canopen::NmtState;
+using cia402::State;
 
 namespace {
 
@@ -107,13 +107,19 @@ rt::Nanos EmulatedDrive::poll(rt::Nanos now, FrameBuffer& out) noexcept {
 
 void EmulatedDrive::inject(Fault fault) noexcept {
   switch (fault) {
-    case Fault::StopHeartbeat: heartbeatStopped_ = true; break;
-    case Fault::Emergency: emergencyPending_ = true; break;
+    case Fault::StopHeartbeat:
+      heartbeatStopped_ = true;
+      break;
+    case Fault::Emergency:
+      emergencyPending_ = true;
+      break;
     case Fault::Silent:
       silent_ = true;
       power_.connectionLost();
       break;
-    case Fault::Garbage: garbagePending_ = true; break;
+    case Fault::Garbage:
+      garbagePending_ = true;
+      break;
     case Fault::Recover:
       heartbeatStopped_ = false;
       silent_ = false;
@@ -166,7 +172,9 @@ void EmulatedDrive::onNmt(const can::CanFrame& f, rt::Nanos now, FrameBuffer& ou
     return;
   }
   switch (static_cast<canopen::NmtCommand>(f.data[0])) {
-    case canopen::NmtCommand::Start: nmt_ = NmtState::Operational; break;
+    case canopen::NmtCommand::Start:
+      nmt_ = NmtState::Operational;
+      break;
     case canopen::NmtCommand::Stop:
       leaveOperational();
       nmt_ = NmtState::Stopped;
@@ -185,7 +193,9 @@ void EmulatedDrive::onNmt(const can::CanFrame& f, rt::Nanos now, FrameBuffer& ou
       heartbeatMs_ = params_.heartbeatMs;
       boot(now, out);
       break;
-    default: ++counters_.malformed; return;
+    default:
+      ++counters_.malformed;
+      return;
   }
   ++counters_.nmtCommands;
 }
@@ -315,7 +325,8 @@ void EmulatedDrive::sendGarbage(FrameBuffer& out) noexcept {
   emit(canopen::kSdoTx + node, 4, 0x4F);      // an upload response cut short
   emit(canopen::kEmcy + node, 3, 0x10);       // EMCY cut short
   for (int i = 0; i < 3; ++i) {
-    emit(0x101 + nextRandom() % 0x7F, static_cast<std::uint8_t>(nextRandom() % 9), static_cast<std::uint8_t>(nextRandom()));
+    emit(0x101 + nextRandom() % 0x7F, static_cast<std::uint8_t>(nextRandom() % 9),
+         static_cast<std::uint8_t>(nextRandom()));
   }
   emit(can::kEffFlag | (canopen::kTpdo1 + node), 6, 0x37);
   emit(can::kRtrFlag | (canopen::kTpdo1 + node), 0, 0x00);

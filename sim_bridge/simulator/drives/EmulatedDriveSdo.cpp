@@ -106,17 +106,36 @@ SdoResponse EmulatedDrive::upload(SdoAddress a) const noexcept {
   if (o == nullptr) return abort;
   std::uint32_t value = 0;
   switch (o->index) {
-    case cia402::kDeviceType: value = cia402::kDeviceTypeServo; break;
-    case cia402::kProducerHeartbeat: value = heartbeatMs_; break;
-    case cia402::kControlword: value = power_.controlword(); break;
-    case cia402::kStatusword: value = statusword(); break;
+    case cia402::kDeviceType:
+      value = cia402::kDeviceTypeServo;
+      break;
+    case cia402::kProducerHeartbeat:
+      value = heartbeatMs_;
+      break;
+    case cia402::kControlword:
+      value = power_.controlword();
+      break;
+    case cia402::kStatusword:
+      value = statusword();
+      break;
     case cia402::kModesOfOperation:
-    case cia402::kModesDisplay: value = bitsOf(modeOfOperation_); break;
-    case cia402::kPositionActual: value = bitsOf(positionCounts()); break;
-    case cia402::kVelocityActual: value = bitsOf(velocityCounts()); break;
-    case cia402::kProfileAcceleration: value = profileAcceleration_; break;
-    case cia402::kTargetVelocity: value = bitsOf(targetVelocity_); break;
-    default: return aborted(a, SdoAbort::General);
+    case cia402::kModesDisplay:
+      value = bitsOf(modeOfOperation_);
+      break;
+    case cia402::kPositionActual:
+      value = bitsOf(positionCounts());
+      break;
+    case cia402::kVelocityActual:
+      value = bitsOf(velocityCounts());
+      break;
+    case cia402::kProfileAcceleration:
+      value = profileAcceleration_;
+      break;
+    case cia402::kTargetVelocity:
+      value = bitsOf(targetVelocity_);
+      break;
+    default:
+      return aborted(a, SdoAbort::General);
   }
   return SdoResponse{SdoResponse::Kind::Uploaded, a, value, o->size};
 }
@@ -132,7 +151,9 @@ SdoResponse EmulatedDrive::download(const SdoRequest& r, rt::Nanos now, FrameBuf
       heartbeatMs_ = static_cast<std::uint16_t>(r.value);
       restartHeartbeat(now);  // the new period counts from the write
       break;
-    case cia402::kControlword: applyControlword(static_cast<std::uint16_t>(r.value), out); break;
+    case cia402::kControlword:
+      applyControlword(static_cast<std::uint16_t>(r.value), out);
+      break;
     case cia402::kModesOfOperation: {
       const auto mode = static_cast<std::int8_t>(static_cast<std::uint8_t>(r.value));
       if (mode != cia402::kProfileVelocityMode) return aborted(r.address, SdoAbort::ValueRange);
@@ -143,8 +164,11 @@ SdoResponse EmulatedDrive::download(const SdoRequest& r, rt::Nanos now, FrameBuf
       if (r.value == 0) return aborted(r.address, SdoAbort::ValueRange);
       profileAcceleration_ = r.value;
       break;
-    case cia402::kTargetVelocity: targetVelocity_ = static_cast<std::int32_t>(r.value); break;
-    default: return aborted(r.address, SdoAbort::General);
+    case cia402::kTargetVelocity:
+      targetVelocity_ = static_cast<std::int32_t>(r.value);
+      break;
+    default:
+      return aborted(r.address, SdoAbort::General);
   }
   return SdoResponse{SdoResponse::Kind::Downloaded, r.address, 0, 0};
 }

@@ -18,7 +18,7 @@ class MotorModel {
   // Advances dt seconds decelerating towards 0 at `deceleration` (counts/s^2); stays at 0.
   void stop(double dt, double deceleration) noexcept;
 
-  [[nodiscard]] double velocity() const noexcept { return velocity_; }  // counts/s
+  [[nodiscard]] double velocity() const noexcept { return velocity_; }     // counts/s
   [[nodiscard]] std::int64_t position() const noexcept { return whole_; }  // whole counts, unwrapped
   [[nodiscard]] double exactPosition() const noexcept { return static_cast<double>(whole_) + fraction_; }
   // 0x6064: the low 32 bits, two's complement.

@@ -11,10 +11,10 @@ constexpr std::uint16_t kFaultResetBit = 0x0080;
 enum class Command : std::uint8_t { None, Shutdown, SwitchOn, EnableOperation, DisableVoltage, QuickStop };
 
 Command commandOf(std::uint16_t cw) noexcept {
-  if ((cw & 0x0002) == 0) return Command::DisableVoltage;       // x x x x x x 0 x
-  if ((cw & 0x0006) == 0x0002) return Command::QuickStop;       // x x x x x 0 1 x
-  if ((cw & 0x0007) == 0x0006) return Command::Shutdown;        // x x x x x 1 1 0
-  if ((cw & 0x000F) == 0x0007) return Command::SwitchOn;        // x x x x 0 1 1 1 (also: disable operation)
+  if ((cw & 0x0002) == 0) return Command::DisableVoltage;        // x x x x x x 0 x
+  if ((cw & 0x0006) == 0x0002) return Command::QuickStop;        // x x x x x 0 1 x
+  if ((cw & 0x0007) == 0x0006) return Command::Shutdown;         // x x x x x 1 1 0
+  if ((cw & 0x000F) == 0x0007) return Command::SwitchOn;         // x x x x 0 1 1 1 (also: disable operation)
   if ((cw & 0x000F) == 0x000F) return Command::EnableOperation;  // x x x x 1 1 1 1
   return Command::None;
 }
@@ -25,37 +25,54 @@ State next(State s, Command c) noexcept {
       return c == Command::Shutdown ? State::ReadyToSwitchOn : s;
     case State::ReadyToSwitchOn:
       switch (c) {
-        case Command::SwitchOn: return State::SwitchedOn;
-        case Command::EnableOperation: return State::OperationEnabled;
+        case Command::SwitchOn:
+          return State::SwitchedOn;
+        case Command::EnableOperation:
+          return State::OperationEnabled;
         case Command::DisableVoltage:
-        case Command::QuickStop: return State::SwitchOnDisabled;
-        default: return s;
+        case Command::QuickStop:
+          return State::SwitchOnDisabled;
+        default:
+          return s;
       }
     case State::SwitchedOn:
       switch (c) {
-        case Command::EnableOperation: return State::OperationEnabled;
-        case Command::Shutdown: return State::ReadyToSwitchOn;
+        case Command::EnableOperation:
+          return State::OperationEnabled;
+        case Command::Shutdown:
+          return State::ReadyToSwitchOn;
         case Command::DisableVoltage:
-        case Command::QuickStop: return State::SwitchOnDisabled;
-        default: return s;
+        case Command::QuickStop:
+          return State::SwitchOnDisabled;
+        default:
+          return s;
       }
     case State::OperationEnabled:
       switch (c) {
-        case Command::SwitchOn: return State::SwitchedOn;  // disable operation
-        case Command::Shutdown: return State::ReadyToSwitchOn;
-        case Command::DisableVoltage: return State::SwitchOnDisabled;
-        case Command::QuickStop: return State::QuickStopActive;
-        default: return s;
+        case Command::SwitchOn:
+          return State::SwitchedOn;  // disable operation
+        case Command::Shutdown:
+          return State::ReadyToSwitchOn;
+        case Command::DisableVoltage:
+          return State::SwitchOnDisabled;
+        case Command::QuickStop:
+          return State::QuickStopActive;
+        default:
+          return s;
       }
     case State::QuickStopActive:
       switch (c) {
-        case Command::EnableOperation: return State::OperationEnabled;
-        case Command::DisableVoltage: return State::SwitchOnDisabled;
-        default: return s;
+        case Command::EnableOperation:
+          return State::OperationEnabled;
+        case Command::DisableVoltage:
+          return State::SwitchOnDisabled;
+        default:
+          return s;
       }
     case State::NotReadyToSwitchOn:
     case State::FaultReactionActive:
-    case State::Fault: return s;
+    case State::Fault:
+      return s;
   }
   return s;
 }

@@ -18,7 +18,8 @@ double pointSegment(double px, double py, double ax, double ay, double bx, doubl
 
 }  // namespace
 
-Collider::Collider(const World& world, const std::vector<float>& heights, float bucket) : bucket_(static_cast<double>(bucket)) {
+Collider::Collider(const World& world, const std::vector<float>& heights, float bucket)
+    : bucket_(static_cast<double>(bucket)) {
   const double margin = 2.0;
   originX_ = static_cast<double>(world.minX) - margin;
   originY_ = static_cast<double>(world.minY) - margin;

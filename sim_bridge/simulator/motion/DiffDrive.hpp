@@ -9,10 +9,10 @@
 namespace explorb::sim {
 
 struct DriveLimits {
-  double maxLinear{0.2};    // m/s
-  double maxAngular{0.5};   // rad/s
-  double linearAccel{0.7};  // m/s^2
-  double angularAccel{0.7}; // rad/s^2
+  double maxLinear{0.2};     // m/s
+  double maxAngular{0.5};    // rad/s
+  double linearAccel{0.7};   // m/s^2
+  double angularAccel{0.7};  // rad/s^2
   double footprintRadius{0.15};
   double wheelSeparation{0.230};
   double wheelDiameter{0.070};
@@ -20,8 +20,8 @@ struct DriveLimits {
 
 struct DriveState {
   BasePose pose;
-  double v{0}, w{0};  // current velocities, m/s and rad/s
-  bool bumped{false}; // the last step was blocked
+  double v{0}, w{0};   // current velocities, m/s and rad/s
+  bool bumped{false};  // the last step was blocked
 };
 
 class DiffDrive {

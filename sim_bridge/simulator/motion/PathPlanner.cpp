@@ -16,13 +16,15 @@ PathPlanner::PathPlanner(FreeSpaceGrid grid, const PlannerOptions& options)
       resolution_(static_cast<double>(grid_.resolution)) {
   // Clearance of each cell: the Euclidean distance transform of the free cells.
   cv::Mat free(grid_.rows, grid_.cols, CV_8UC1);
-  for (int i = 0; i < grid_.rows * grid_.cols; ++i) free.data[i] = grid_.occupied[static_cast<std::size_t>(i)] ? 0 : 255;
+  for (int i = 0; i < grid_.rows * grid_.cols; ++i)
+    free.data[i] = grid_.occupied[static_cast<std::size_t>(i)] ? 0 : 255;
   cv::Mat dist;
   cv::distanceTransform(free, dist, cv::DIST_L2, cv::DIST_MASK_PRECISE, CV_32F);
   clearance_.resize(static_cast<std::size_t>(grid_.rows * grid_.cols));
   for (int i = 0; i < grid_.rows * grid_.cols; ++i) {
     // distanceTransform measures to the nearest occupied cell's centre; the wall may be half a cell nearer.
-    clearance_[static_cast<std::size_t>(i)] = std::max(0.0, (static_cast<double>(dist.ptr<float>()[i]) - 0.5) * resolution_);
+    clearance_[static_cast<std::size_t>(i)] =
+        std::max(0.0, (static_cast<double>(dist.ptr<float>()[i]) - 0.5) * resolution_);
   }
 }
 

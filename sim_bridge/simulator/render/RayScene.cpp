@@ -42,8 +42,10 @@ Mesh ceilingOf(const World& w) {
   m.source = "ceiling plane (substitute for the worlds' commented-out ceilings)";
   const float margin = 1.0F;
   const float z = w.ceilingHeight;
-  m.vertices = {{w.minX - margin, w.minY - margin, z}, {w.maxX + margin, w.minY - margin, z},
-                {w.maxX + margin, w.maxY + margin, z}, {w.minX - margin, w.maxY + margin, z}};
+  m.vertices = {{w.minX - margin, w.minY - margin, z},
+                {w.maxX + margin, w.minY - margin, z},
+                {w.maxX + margin, w.maxY + margin, z},
+                {w.minX - margin, w.maxY + margin, z}};
   m.triangles = {{0, 1, 2}, {0, 2, 3}};
   m.material = -1;  // shaded plain light grey
   return m;
@@ -91,7 +93,8 @@ std::variant<RayScene, std::string> RayScene::build(const World& world) {
   // One thread: the simulator's budget is one core (the other is the robot's), builds stay
   // deterministic, and no TBB worker threads run behind the sanitizers' backs.
   s.device_ = rtcNewDevice("threads=1");
-  if (s.device_ == nullptr) return std::string("Embree: cannot create a device (error ") + std::to_string(rtcGetDeviceError(nullptr)) + ")";
+  if (s.device_ == nullptr)
+    return std::string("Embree: cannot create a device (error ") + std::to_string(rtcGetDeviceError(nullptr)) + ")";
   s.scene_ = rtcNewScene(s.device_);
   rtcSetSceneBuildQuality(s.scene_, RTC_BUILD_QUALITY_HIGH);
   s.ceiling_ = ceilingOf(world);
@@ -114,9 +117,13 @@ std::variant<RayScene, std::string> RayScene::build(const World& world) {
 }
 
 RayScene::RayScene(RayScene&& o) noexcept
-    : device_(std::exchange(o.device_, nullptr)), scene_(std::exchange(o.scene_, nullptr)),
-      ceiling_(std::move(o.ceiling_)), meshes_(std::move(o.meshes_)), cornerUvs_(std::move(o.cornerUvs_)),
-      uvPerMetre_(std::move(o.uvPerMetre_)), mips_(std::move(o.mips_)) {
+    : device_(std::exchange(o.device_, nullptr)),
+      scene_(std::exchange(o.scene_, nullptr)),
+      ceiling_(std::move(o.ceiling_)),
+      meshes_(std::move(o.meshes_)),
+      cornerUvs_(std::move(o.cornerUvs_)),
+      uvPerMetre_(std::move(o.uvPerMetre_)),
+      mips_(std::move(o.mips_)) {
   if (!meshes_.empty()) meshes_.back() = &ceiling_;  // the ceiling moved with us
 }
 
@@ -158,6 +165,5 @@ void RayScene::intersect16(const int* valid, RTCRayHit16& rays, bool coherent) c
   if (coherent) ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
   rtcIntersect16(valid, scene_, &ctx, &rays);
 }
-
 
 }  // namespace explorb::sim

@@ -16,11 +16,11 @@ namespace explorb::sim {
 
 struct Hit {
   bool valid{false};
-  float t{0};                  // distance along the (unit) ray, m
-  std::uint32_t mesh{0};       // index into the scene's meshes (World::visual, then the ceiling)
+  float t{0};             // distance along the (unit) ray, m
+  std::uint32_t mesh{0};  // index into the scene's meshes (World::visual, then the ceiling)
   std::uint32_t triangle{0};
-  float u{0}, v{0};            // barycentrics of vertices 1 and 2
-  Vec3f normal;                // geometric normal, not normalised, not oriented
+  float u{0}, v{0};  // barycentrics of vertices 1 and 2
+  Vec3f normal;      // geometric normal, not normalised, not oriented
 };
 
 // Holds pointers into the World's meshes: the World must outlive the scene.
@@ -46,7 +46,9 @@ class RayScene {
   [[nodiscard]] const Mesh& ceiling() const noexcept { return ceiling_; }
   // Per triangle of meshes()[mesh], the UVs of its three corners (empty when the mesh has none):
   // a textured hit reads one record instead of the triangle's indices and then three vertices.
-  [[nodiscard]] const std::vector<std::array<Vec2f, 3>>& cornerUvs(std::uint32_t mesh) const { return cornerUvs_[mesh]; }
+  [[nodiscard]] const std::vector<std::array<Vec2f, 3>>& cornerUvs(std::uint32_t mesh) const {
+    return cornerUvs_[mesh];
+  }
   // Per triangle of a mesh (parallel to cornerUvs): texture-coordinate units per metre, the square
   // root of its UV area over its area; what the camera needs to pick a mip level.
   [[nodiscard]] const std::vector<float>& uvPerMetre(std::uint32_t mesh) const { return uvPerMetre_[mesh]; }
@@ -62,8 +64,8 @@ class RayScene {
   Mesh ceiling_;
   std::vector<const Mesh*> meshes_;
   std::vector<std::vector<std::array<Vec2f, 3>>> cornerUvs_;  // parallel to meshes_
-  std::vector<std::vector<float>> uvPerMetre_;                 // parallel to meshes_
-  std::vector<std::vector<cv::Mat>> mips_;                     // parallel to World::textures
+  std::vector<std::vector<float>> uvPerMetre_;                // parallel to meshes_
+  std::vector<std::vector<cv::Mat>> mips_;                    // parallel to World::textures
 };
 
 }  // namespace explorb::sim

@@ -26,7 +26,7 @@ struct Surface {
   float texelsPerUv{0};                          // sqrt(cols * rows) of level 0
   const std::array<Vec2f, 3>* corners{nullptr};  // RayScene::cornerUvs(), per triangle
   const float* uvPerMetre{nullptr};              // RayScene::uvPerMetre(), per triangle
-  Rgb diffuse{0.8F, 0.8F, 0.8F};  // the plain colour (also the ceiling's and a bad material's)
+  Rgb diffuse{0.8F, 0.8F, 0.8F};                 // the plain colour (also the ceiling's and a bad material's)
   [[nodiscard]] bool textured() const noexcept { return levelCount > 0; }
 };
 
@@ -42,7 +42,8 @@ std::vector<Surface> surfacesOf(const RayScene& scene, const World& world) {
     if (m.texture < 0 || static_cast<std::size_t>(m.texture) >= world.textures.size() || corners.empty()) continue;
     const std::vector<cv::Mat>& levels = scene.textureLevels(static_cast<std::size_t>(m.texture));
     if (levels.empty() || levels[0].type() != CV_8UC3) continue;
-    for (const cv::Mat& l : levels) s.levels[static_cast<std::size_t>(s.levelCount++)] = {l.data, l.step[0], l.cols, l.rows};
+    for (const cv::Mat& l : levels)
+      s.levels[static_cast<std::size_t>(s.levelCount++)] = {l.data, l.step[0], l.cols, l.rows};
     s.texelsPerUv = std::sqrt(static_cast<float>(levels[0].cols) * static_cast<float>(levels[0].rows));
     s.corners = corners.data();
     s.uvPerMetre = scene.uvPerMetre(static_cast<std::uint32_t>(i)).data();
@@ -100,8 +101,8 @@ void tapsAt(const Surface& surface, int level, std::uint32_t triangle, float bu,
   const auto& [a, b, c] = surface.corners[triangle];
   const float w = 1.0F - bu - bv;
   const float u = w * a.u + bu * b.u + bv * c.u, v = w * a.v + bu * b.v + bv * c.v;
-  const float x = wrapUnit(u) * static_cast<float>(s.cols) - 0.5F;           // in [-0.5, cols - 0.5]
-  const float y = (1.0F - wrapUnit(v)) * static_cast<float>(s.rows) - 0.5F;  // in [-0.5, rows - 0.5]
+  const float x = wrapUnit(u) * static_cast<float>(s.cols) - 0.5F;                     // in [-0.5, cols - 0.5]
+  const float y = (1.0F - wrapUnit(v)) * static_cast<float>(s.rows) - 0.5F;            // in [-0.5, rows - 0.5]
   const int x0 = static_cast<int>(x + 1.0F) - 1, y0 = static_cast<int>(y + 1.0F) - 1;  // floor, as x, y > -1
   t.fx[k] = x - static_cast<float>(x0);
   t.fy[k] = y - static_cast<float>(y0);
@@ -114,7 +115,8 @@ void tapsAt(const Surface& surface, int level, std::uint32_t triangle, float bu,
 Rgb bilinear(const Taps& t, std::size_t k) {
   constexpr float kByte = 1.0F / 255.0F;
   const float fx = t.fx[k], fy = t.fy[k];
-  const float wa = (1 - fx) * (1 - fy) * kByte, wb = fx * (1 - fy) * kByte, wc = (1 - fx) * fy * kByte, wd = fx * fy * kByte;
+  const float wa = (1 - fx) * (1 - fy) * kByte, wb = fx * (1 - fy) * kByte, wc = (1 - fx) * fy * kByte,
+              wd = fx * fy * kByte;
   const std::uint8_t *r0 = t.r0[k], *r1 = t.r1[k];
   const std::uint32_t xa = t.xa[k], xb = t.xb[k];
   auto mix = [&](std::uint32_t ch) {
@@ -130,8 +132,8 @@ std::uint8_t toByte255(float v) { return static_cast<std::uint8_t>(std::min(std:
 // only rotates with the base's yaw, so the per-pixel work is two table reads and a vectorised sqrt.
 struct Rays {
   Vec3f origin;
-  float c{1}, s{0};               // heading; fwd = (c, s, 0), right = (s, -c, 0), down = (0, 0, -1)
-  std::vector<float> a, b;        // (x - cx) / fx per column, (y - cy) / fy per row
+  float c{1}, s{0};         // heading; fwd = (c, s, 0), right = (s, -c, 0), down = (0, 0, -1)
+  std::vector<float> a, b;  // (x - cx) / fx per column, (y - cy) / fy per row
 };
 
 Rays raysOf(const CameraModel& cam, const BasePose& pose) {
@@ -203,7 +205,8 @@ void tracePacket(const RayScene& scene, const Rays& r, const CameraModel& cam, i
 // A kTile x kTile tile as 4x4 packets.
 void traceTile(const RayScene& scene, const Rays& r, const CameraModel& cam, int tx, int ty, TileHits& h) {
   constexpr int kPerRow = kTile / 4;
-  for (int q = 0; q < kPerRow * kPerRow; ++q) tracePacket(scene, r, cam, tx + 4 * (q % kPerRow), ty + 4 * (q / kPerRow), tx, ty, h);
+  for (int q = 0; q < kPerRow * kPerRow; ++q)
+    tracePacket(scene, r, cam, tx + 4 * (q % kPerRow), ty + 4 * (q / kPerRow), tx, ty, h);
 }
 
 // The texture lookups are a chain of dependent cache misses (the triangle's UVs -> texels, in

@@ -23,7 +23,7 @@ struct FreeSpaceGrid {
 
 // Every collision triangle cut by the planes z = heights[i], the cut segments rasterised at
 // `resolution` over the world's footprint grown by `margin`.
-FreeSpaceGrid rasteriseCollision(const World& world, const std::vector<float>& heights,
-                                 float resolution = 0.1F, float margin = 1.0F);
+FreeSpaceGrid rasteriseCollision(const World& world, const std::vector<float>& heights, float resolution = 0.1F,
+                                 float margin = 1.0F);
 
 }  // namespace explorb::sim

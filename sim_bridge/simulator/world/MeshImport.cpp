@@ -49,8 +49,8 @@ std::optional<LocalFile> importMeshFile(const std::filesystem::path& file, std::
   Assimp::Importer importer;
   importer.SetPropertyBool(AI_CONFIG_IMPORT_COLLADA_IGNORE_UP_DIRECTION, true);
   importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE, aiPrimitiveType_POINT | aiPrimitiveType_LINE);
-  const aiScene* scene = importer.ReadFile(
-      file.string(), aiProcess_Triangulate | aiProcess_JoinIdenticalVertices | aiProcess_SortByPType);
+  const aiScene* scene =
+      importer.ReadFile(file.string(), aiProcess_Triangulate | aiProcess_JoinIdenticalVertices | aiProcess_SortByPType);
   if (scene == nullptr || scene->mRootNode == nullptr) {
     error = importer.GetErrorString();
     return std::nullopt;
@@ -76,8 +76,7 @@ std::optional<LocalFile> importMeshFile(const std::filesystem::path& file, std::
 
 LocalMesh makeBox(double sx, double sy, double sz) {
   LocalMesh m;
-  const auto hx = static_cast<float>(sx / 2), hy = static_cast<float>(sy / 2),
-             hz = static_cast<float>(sz / 2);
+  const auto hx = static_cast<float>(sx / 2), hy = static_cast<float>(sy / 2), hz = static_cast<float>(sz / 2);
   for (int i = 0; i < 8; ++i) {
     m.vertices.push_back(Vec3f{(i & 1) != 0 ? hx : -hx, (i & 2) != 0 ? hy : -hy, (i & 4) != 0 ? hz : -hz});
   }

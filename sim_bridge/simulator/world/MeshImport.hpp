@@ -15,8 +15,8 @@ namespace explorb::sim::detail {
 struct LocalMesh {
   std::vector<Vec3f> vertices;  // file frame, m (node transforms and the unit scale applied)
   std::vector<std::array<std::uint32_t, 3>> triangles;
-  std::vector<Vec2f> uvs;       // one per vertex, or empty
-  int material{0};              // index into LocalFile::materials (or -1: none)
+  std::vector<Vec2f> uvs;  // one per vertex, or empty
+  int material{0};         // index into LocalFile::materials (or -1: none)
 };
 
 struct LocalMaterial {

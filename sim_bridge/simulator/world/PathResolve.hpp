@@ -20,8 +20,7 @@ std::optional<std::filesystem::path> findCaseInsensitive(const std::filesystem::
 // "file://rel" -> packageRoot/rel (the bookstore's "file://models/..."), anything else is a path
 // relative to baseDir (percent escapes decoded).
 std::filesystem::path uriToPath(std::string_view uri, const std::filesystem::path& packageRoot,
-                                const std::filesystem::path& modelsDir,
-                                const std::filesystem::path& baseDir);
+                                const std::filesystem::path& modelsDir, const std::filesystem::path& baseDir);
 
 // `path` relative to `base` when it lies inside it, else `path` itself (for messages).
 std::string displayPath(const std::filesystem::path& path, const std::filesystem::path& base);

@@ -18,9 +18,15 @@ struct Pose {
     const double cp = std::cos(pitch), sp = std::sin(pitch);
     const double cy = std::cos(yaw), sy = std::sin(yaw);
     Pose p;
-    p.r = {cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr,
-           sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr,
-           -sp,     cp * sr,                cp * cr};
+    p.r = {cy * cp,
+           cy * sp * sr - sy * cr,
+           cy * sp * cr + sy * sr,
+           sy * cp,
+           sy * sp * sr + cy * cr,
+           sy * sp * cr - cy * sr,
+           -sp,
+           cp * sr,
+           cp * cr};
     p.t = {x, y, z};
     return p;
   }

@@ -15,9 +15,9 @@ namespace {
 
 using detail::Rng;
 
-constexpr float kT = 0.1F;       // wall thickness
-constexpr float kDoor = 0.9F;    // door gap width
-constexpr float kLintel = 2.05F; // underside of the lintels
+constexpr float kT = 0.1F;                             // wall thickness
+constexpr float kDoor = 0.9F;                          // door gap width
+constexpr float kLintel = 2.05F;                       // underside of the lintels
 constexpr float kX0 = -6, kX1 = 6, kY0 = -4, kY1 = 4;  // outer wall centre lines
 constexpr float kMinX = kX0 - kT / 2, kMaxX = kX1 + kT / 2, kMinY = kY0 - kT / 2, kMaxY = kY1 + kT / 2;
 
@@ -52,9 +52,8 @@ Plan makePlan(std::uint32_t seed) {
   const float yb = snap(1.5 + rng.uniform(-0.3, 0.3));
   const float xc = snap(2.0 + rng.uniform(-0.5, 0.5));
   const float h = kT / 2;
-  p.walls = {{false, kY0, kMinX, kMaxX, {}}, {false, kY1, kMinX, kMaxX, {}},
-             {true, kX0, kY0 + h, kY1 - h, {}},  {true, kX1, kY0 + h, kY1 - h, {}},
-             {true, xa, kY0 + h, kY1 - h, {}},   {false, yb, xa + h, kX1 - h, {}},
+  p.walls = {{false, kY0, kMinX, kMaxX, {}},    {false, kY1, kMinX, kMaxX, {}},   {true, kX0, kY0 + h, kY1 - h, {}},
+             {true, kX1, kY0 + h, kY1 - h, {}}, {true, xa, kY0 + h, kY1 - h, {}}, {false, yb, xa + h, kX1 - h, {}},
              {true, xc, yb + h, kY1 - h, {}}};
   const auto door = [&](std::size_t wall, float lo, float hi) {
     Wall& w = p.walls[wall];
@@ -63,14 +62,16 @@ Plan makePlan(std::uint32_t seed) {
     L.doors.push_back(w.vertical ? ProceduralRect{w.c - h, w.c + h, g, g + kDoor}
                                  : ProceduralRect{g, g + kDoor, w.c - h, w.c + h});
   };
-  door(4, kY0, yb);  // A-B
-  door(5, xa, xc);   // B-C
-  door(5, xc, kX1);  // B-D
+  door(4, kY0, yb);                           // A-B
+  door(5, xa, xc);                            // B-C
+  door(5, xc, kX1);                           // B-D
   if (rng.uniform() < 0.5) door(6, yb, kY1);  // C-D
   if (rng.uniform() < 0.5) door(4, yb, kY1);  // A-C
   for (Wall& w : p.walls) std::sort(w.gaps.begin(), w.gaps.end());
-  L.rooms = {{kX0 + h, xa - h, kY0 + h, kY1 - h}, {xa + h, kX1 - h, kY0 + h, yb - h},
-             {xa + h, xc - h, yb + h, kY1 - h},   {xc + h, kX1 - h, yb + h, kY1 - h}};
+  L.rooms = {{kX0 + h, xa - h, kY0 + h, kY1 - h},
+             {xa + h, kX1 - h, kY0 + h, yb - h},
+             {xa + h, xc - h, yb + h, kY1 - h},
+             {xc + h, kX1 - h, yb + h, kY1 - h}};
 
   // Furniture: boxes against the walls, then a table in A; clear of doors (1 m in front of
   // them), of each other (0.4 m) and of the start (1 m).
@@ -263,8 +264,7 @@ World proceduralWorld(std::uint32_t seed) {
     }
     piece(s, w.b, 0.0F, H);
   }
-  visual.quad(kFloor, {{{kMinX, kMinY, 0}, {kMaxX, kMinY, 0}, {kMaxX, kMaxY, 0}, {kMinX, kMaxY, 0}}}, 2, 1,
-              "floor");
+  visual.quad(kFloor, {{{kMinX, kMinY, 0}, {kMaxX, kMinY, 0}, {kMaxX, kMaxY, 0}, {kMinX, kMaxY, 0}}}, 2, 1, "floor");
   for (std::size_t i = 0; i < plan.furniture.size(); ++i) {
     visual.box(plan.furniture[i], false, kFurniture + static_cast<int>(i % 2), "furniture");
     world.collision.push_back(collisionBox(plan.furniture[i], "procedural/furniture_" + std::to_string(i)));

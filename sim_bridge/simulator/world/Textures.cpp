@@ -27,8 +27,9 @@ std::vector<std::uint8_t> withoutIccp(std::vector<std::uint8_t> bytes) {
                                (std::size_t{bytes[at + 2]} << 8) | std::size_t{bytes[at + 3]};
     if (length > bytes.size() - at - 12) return bytes;  // truncated: let the decoder complain
     const std::string_view type(reinterpret_cast<const char*>(&bytes[at + 4]), 4);
-    if (type != "iCCP") out.insert(out.end(), bytes.begin() + static_cast<std::ptrdiff_t>(at),
-                                   bytes.begin() + static_cast<std::ptrdiff_t>(at + 12 + length));
+    if (type != "iCCP")
+      out.insert(out.end(), bytes.begin() + static_cast<std::ptrdiff_t>(at),
+                 bytes.begin() + static_cast<std::ptrdiff_t>(at + 12 + length));
     at += 12 + length;
     if (type == "IEND") return out;
   }
@@ -54,8 +55,7 @@ cv::Mat loadTextureRgb(const std::filesystem::path& path) {
 namespace {
 
 cv::Vec3b randomColour(Rng& rng, int lo, int hi) {
-  return {static_cast<std::uint8_t>(rng.uniformInt(lo, hi)),
-          static_cast<std::uint8_t>(rng.uniformInt(lo, hi)),
+  return {static_cast<std::uint8_t>(rng.uniformInt(lo, hi)), static_cast<std::uint8_t>(rng.uniformInt(lo, hi)),
           static_cast<std::uint8_t>(rng.uniformInt(lo, hi))};
 }
 
@@ -106,19 +106,17 @@ cv::Mat featureTexture(Rng& rng, int cols, int rows, const cv::Vec3b& base, int 
     const int s = rng.uniformInt(minSide / 40 + 2, minSide / 6 + 3);
     switch (rng.uniformInt(0, 3)) {
       case 0:
-        cv::rectangle(img, c, c + cv::Point(s, rng.uniformInt(s / 3 + 1, s)), colour, cv::FILLED,
-                      cv::LINE_8);
+        cv::rectangle(img, c, c + cv::Point(s, rng.uniformInt(s / 3 + 1, s)), colour, cv::FILLED, cv::LINE_8);
         break;
       case 1:
         cv::circle(img, c, s / 2 + 1, colour, cv::FILLED, cv::LINE_8);
         break;
       case 2:
-        cv::line(img, c, c + cv::Point(rng.uniformInt(-2 * s, 2 * s), rng.uniformInt(-2 * s, 2 * s)),
-                 colour, rng.uniformInt(2, 6), cv::LINE_8);
+        cv::line(img, c, c + cv::Point(rng.uniformInt(-2 * s, 2 * s), rng.uniformInt(-2 * s, 2 * s)), colour,
+                 rng.uniformInt(2, 6), cv::LINE_8);
         break;
       default: {  // a small triangle
-        const cv::Point pts[3] = {c, c + cv::Point(s, rng.uniformInt(0, s)),
-                                  c + cv::Point(rng.uniformInt(0, s), s)};
+        const cv::Point pts[3] = {c, c + cv::Point(s, rng.uniformInt(0, s)), c + cv::Point(rng.uniformInt(0, s), s)};
         cv::fillConvexPoly(img, pts, 3, colour, cv::LINE_8);
         break;
       }
@@ -138,19 +136,18 @@ cv::Mat floorTexture(Rng& rng, int cols, int rows) {
       const cv::Vec3b wood(static_cast<std::uint8_t>(rng.uniformInt(120, 200)),
                            static_cast<std::uint8_t>(rng.uniformInt(80, 130)),
                            static_cast<std::uint8_t>(rng.uniformInt(40, 80)));
-      cv::rectangle(img, cv::Point(x0, y0), cv::Point(x0 + len - 1, y0 + plankH - 2), scalarOf(wood),
-                    cv::FILLED, cv::LINE_8);
+      cv::rectangle(img, cv::Point(x0, y0), cv::Point(x0 + len - 1, y0 + plankH - 2), scalarOf(wood), cv::FILLED,
+                    cv::LINE_8);
       cv::line(img, cv::Point(x0, y0), cv::Point(x0, y0 + plankH - 1), cv::Scalar(30, 20, 10), 1);
       x0 += len;
     }
-    cv::line(img, cv::Point(0, y0 + plankH - 1), cv::Point(cols - 1, y0 + plankH - 1),
-             cv::Scalar(35, 25, 15), 1);
+    cv::line(img, cv::Point(0, y0 + plankH - 1), cv::Point(cols - 1, y0 + plankH - 1), cv::Scalar(35, 25, 15), 1);
   }
   for (int i = 0; i < (cols * rows) / 20000; ++i) {  // knots and stains
     const cv::Point c(rng.uniformInt(0, cols - 1), rng.uniformInt(0, rows - 1));
     const cv::Vec3b colour = rng.uniform() < 0.5 ? cv::Vec3b(50, 30, 15) : cv::Vec3b(230, 210, 170);
-    cv::ellipse(img, c, cv::Size(rng.uniformInt(2, 10), rng.uniformInt(2, 5)), 0, 0, 360,
-                scalarOf(colour), cv::FILLED, cv::LINE_8);
+    cv::ellipse(img, c, cv::Size(rng.uniformInt(2, 10), rng.uniformInt(2, 5)), 0, 0, 360, scalarOf(colour), cv::FILLED,
+                cv::LINE_8);
   }
   addNoise(img, rng, 8);
   return img;

@@ -18,10 +18,9 @@ std::size_t World::visualTriangles() const { return triangles(visual); }
 std::size_t World::collisionTriangles() const { return triangles(collision); }
 
 std::string World::summary() const {
-  return name + ": " + std::to_string(models) + " models, " + std::to_string(visualTriangles()) +
-         " visual / " + std::to_string(collisionTriangles()) + " collision triangles, " +
-         std::to_string(textures.size()) + " textures, " + std::to_string(substitutions.size()) +
-         " substitutions";
+  return name + ": " + std::to_string(models) + " models, " + std::to_string(visualTriangles()) + " visual / " +
+         std::to_string(collisionTriangles()) + " collision triangles, " + std::to_string(textures.size()) +
+         " textures, " + std::to_string(substitutions.size()) + " substitutions";
 }
 
 }  // namespace explorb::sim

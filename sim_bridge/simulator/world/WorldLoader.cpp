@@ -101,8 +101,8 @@ class Loader {
   World world;
 
  private:
-  void model(const XMLElement& m, const Pose& parent, const Pose* override, const Context& ctx,
-             Instance& inst, int depth) {
+  void model(const XMLElement& m, const Pose& parent, const Pose* override, const Context& ctx, Instance& inst,
+             int depth) {
     if (depth > kMaxDepth) return;
     const Pose pose = parent * (override != nullptr ? *override : poseOf(m));
     const char* name = m.Attribute("name");
@@ -147,8 +147,8 @@ class Loader {
     if (doc.LoadFile(sdfPath.c_str()) == tinyxml2::XML_SUCCESS) sdf = doc.FirstChildElement("sdf");
     const XMLElement* m = sdf != nullptr ? sdf->FirstChildElement("model") : nullptr;
     if (m == nullptr) {
-      substitute(sdfPath.string(), detail::displayPath(sdfPath, root_) +
-                                       " missing or not an SDF <model> -> nothing placed");
+      substitute(sdfPath.string(),
+                 detail::displayPath(sdfPath, root_) + " missing or not an SDF <model> -> nothing placed");
       return;
     }
     const std::string modelName = dir->filename().string();
@@ -162,8 +162,8 @@ class Loader {
   }
 
   // A <visual>/<collision> element of `link`.
-  void geometry(const XMLElement& item, const XMLElement& link, const Pose& linkPose, bool visual,
-                const Context& ctx, Instance& inst) {
+  void geometry(const XMLElement& item, const XMLElement& link, const Pose& linkPose, bool visual, const Context& ctx,
+                Instance& inst) {
     const XMLElement* g = item.FirstChildElement("geometry");
     if (g == nullptr) return;
     std::vector<Mesh>& out = visual ? inst.visual : inst.collision;
@@ -200,8 +200,8 @@ class Loader {
     emit(local, pose, {1, 1, 1}, material, inst.name + "/" + kind, out);
   }
 
-  void emitMeshFile(const XMLElement& mesh, const XMLElement& item, const XMLElement& link,
-                    const Pose& linkPose, bool visual, const Context& ctx, Instance& inst) {
+  void emitMeshFile(const XMLElement& mesh, const XMLElement& item, const XMLElement& link, const Pose& linkPose,
+                    bool visual, const Context& ctx, Instance& inst) {
     const char* uri = childText(mesh, "uri");
     if (uri == nullptr) return;
     const fs::path expected = detail::uriToPath(uri, root_, models_, ctx.modelDir);
@@ -227,13 +227,12 @@ class Loader {
         standIn = std::string(other) + " mesh " + found->filename().string() + " stands in";
       }
       const auto error = meshErrors_.find(key);
-      const std::string problem =
-          error != meshErrors_.end() ? " unreadable (" + error->second + ")" : " missing";
+      const std::string problem = error != meshErrors_.end() ? " unreadable (" + error->second + ")" : " missing";
       substitute(key, detail::displayPath(expected, root_) + problem + " -> " + standIn);
       if (file == nullptr) return;
     }
-    const std::array<double, 3> s = scale.size() == 3 ? std::array<double, 3>{scale[0], scale[1], scale[2]}
-                                                       : std::array<double, 3>{1, 1, 1};
+    const std::array<double, 3> s =
+        scale.size() == 3 ? std::array<double, 3>{scale[0], scale[1], scale[2]} : std::array<double, 3>{1, 1, 1};
     const fs::path meshDir = found->parent_path();
     for (const detail::LocalMesh& local : file->meshes) {
       int material = 0;
@@ -255,8 +254,8 @@ class Loader {
     return it->second ? &*it->second : nullptr;
   }
 
-  static void emit(const detail::LocalMesh& local, const Pose& pose, const std::array<double, 3>& scale,
-                   int material, std::string source, std::vector<Mesh>& out) {
+  static void emit(const detail::LocalMesh& local, const Pose& pose, const std::array<double, 3>& scale, int material,
+                   std::string source, std::vector<Mesh>& out) {
     Mesh m;
     m.source = std::move(source);
     m.vertices.reserve(local.vertices.size());
@@ -374,8 +373,7 @@ std::variant<World, std::string> loadWorld(const std::string& nameOrPath, const 
   std::error_code ec;
   if (!fs::is_regular_file(file, ec)) {
     return "world file '" + file.string() + "' not found (expected an SDF .world file" +
-           (file.string() != nameOrPath ? " for '" + nameOrPath + "' under the data folder '" +
-                                              options.dataDir + "'"
+           (file.string() != nameOrPath ? " for '" + nameOrPath + "' under the data folder '" + options.dataDir + "'"
                                         : std::string()) +
            ")";
   }
@@ -396,8 +394,10 @@ std::variant<World, std::string> loadWorld(const std::string& nameOrPath, const 
     if (tag == "model" || tag == "include") loader.placeTop(*e, tag == "include");
   }
   if (loader.world.models == 0) {
-    return "world file '" + file.string() + "' placed no geometry (expected <model>/<include> elements "
-           "whose models are under '" + (root / "models").string() + "')";
+    return "world file '" + file.string() +
+           "' placed no geometry (expected <model>/<include> elements "
+           "whose models are under '" +
+           (root / "models").string() + "')";
   }
   loader.finish();
   loader.world.name = file.stem().string();

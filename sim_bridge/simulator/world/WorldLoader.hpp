@@ -25,8 +25,8 @@
 namespace explorb::sim {
 
 struct WorldLoadOptions {
-  std::string dataDir;        // folder holding small-house/ and bookstore/ (for the names below)
-  bool loadTextures = true;   // false: no decoding (materials keep their colours, texture = -1)
+  std::string dataDir;       // folder holding small-house/ and bookstore/ (for the names below)
+  bool loadTextures = true;  // false: no decoding (materials keep their colours, texture = -1)
   // Culling box, world frame, m: generous around any building, far below BookE_01_009's z = 343 km.
   std::array<float, 3> cullMin{-100.0F, -100.0F, -10.0F};
   std::array<float, 3> cullMax{100.0F, 100.0F, 50.0F};

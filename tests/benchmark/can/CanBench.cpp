@@ -85,10 +85,14 @@ int main(int argc, char** argv) {
   std::string transport = "udp", interface = "vcan0";
   double seconds = 10;
   for (int i = 1; i + 1 < argc; i += 2) {
-    if (std::strcmp(argv[i], "--transport") == 0) transport = argv[i + 1];
-    else if (std::strcmp(argv[i], "--interface") == 0) interface = argv[i + 1];
-    else if (std::strcmp(argv[i], "--seconds") == 0) seconds = std::atof(argv[i + 1]);
-    else die(std::string("unknown option ") + argv[i]);
+    if (std::strcmp(argv[i], "--transport") == 0)
+      transport = argv[i + 1];
+    else if (std::strcmp(argv[i], "--interface") == 0)
+      interface = argv[i + 1];
+    else if (std::strcmp(argv[i], "--seconds") == 0)
+      seconds = std::atof(argv[i + 1]);
+    else
+      die(std::string("unknown option ") + argv[i]);
   }
   std::unique_ptr<can::Transport> master, drivesEnd;
   auto take = [](auto&& r) -> std::unique_ptr<can::Transport> {
@@ -120,7 +124,8 @@ int main(int argc, char** argv) {
       const rt::Nanos now = rt::monotonicNow();
       out.clear();
       while (drivesEnd->receive(f, 0)) {
-        if (const auto p = can::canopen::decodeRpdo1(f, 1); p && p->targetVelocity == awaited.load() && awaited.load() != 0) {
+        if (const auto p = can::canopen::decodeRpdo1(f, 1);
+            p && p->targetVelocity == awaited.load() && awaited.load() != 0) {
           latency.push_back(rt::toMillis(rt::monotonicNow() - commandedAt.load()));
           awaited.store(0);
         }
@@ -165,17 +170,23 @@ int main(int argc, char** argv) {
   drives.join();
   const Stats tj = stats(taskJitter), pj = stats(peerJitter), lat = stats(latency);
   const bool emulated = transport == "socketcan";
-  std::printf("transport %s%s, %.0f s\n", transport.c_str(), emulated ? " (in the hil VM: emulated time, TCG)" : "", seconds);
-  std::printf("jitter (start - release, ms)  motor_control p50 %.3f p99 %.3f max %.3f | bare loop p50 %.3f p99 %.3f max %.3f | p99 ratio %.2f\n",
-              tj.p50, tj.p99, tj.max, pj.p50, pj.p99, pj.max, pj.p99 > 0 ? tj.p99 / pj.p99 : 0.0);
-  std::printf("command-to-wire latency (ms, %zu commands; includes the wait for the next 10 ms cycle): p50 %.2f p99 %.2f max %.2f\n",
-              latency.size(), lat.p50, lat.p99, lat.max);
+  std::printf("transport %s%s, %.0f s\n", transport.c_str(), emulated ? " (in the hil VM: emulated time, TCG)" : "",
+              seconds);
+  std::printf(
+      "jitter (start - release, ms)  motor_control p50 %.3f p99 %.3f max %.3f | bare loop p50 %.3f p99 %.3f max %.3f | "
+      "p99 ratio %.2f\n",
+      tj.p50, tj.p99, tj.max, pj.p50, pj.p99, pj.max, pj.p99 > 0 ? tj.p99 / pj.p99 : 0.0);
+  std::printf(
+      "command-to-wire latency (ms, %zu commands; includes the wait for the next 10 ms cycle): p50 %.2f p99 %.2f max "
+      "%.2f\n",
+      latency.size(), lat.p50, lat.p99, lat.max);
   if (latency.empty()) {
     app::MotorStatus st;
     (void)task.status(st);
     std::printf("no command reached the wire: base %s, drives %s / %s, %llu heartbeat losses, %llu frames received\n",
                 can::toString(st.mode), can::cia402::toString(left.state()), can::cia402::toString(right.state()),
-                static_cast<unsigned long long>(st.counters.heartbeatLosses), static_cast<unsigned long long>(st.bus.received));
+                static_cast<unsigned long long>(st.counters.heartbeatLosses),
+                static_cast<unsigned long long>(st.bus.received));
     return 1;
   }
   return 0;

@@ -11,8 +11,8 @@
 // Phase 2, reference: the real `ddsperf` (cyclonedds-tools 0.10.2), one publisher/subscriber pair
 // per image size, both pairs at the same time (same aggregate load as ours; pairs on domains
 // --domain+1 and +2 so they do not cross-match), CYCLONEDDS_URI = our configuration:
-//   ddsperf -i D -u -k 1 -l -D S+15 sub waitset                                      (stopped 1.5 s after its pub exits)
-//   ddsperf -i D -u -k 1 -Qminmatch:1 -Qinitwait:20 -D S pub 30Hz size {921600|614400}
+//   ddsperf -i D -u -k 1 -l -D S+15 sub waitset                                      (stopped 1.5 s after its pub
+//   exits) ddsperf -i D -u -k 1 -Qminmatch:1 -Qinitwait:20 -D S pub 30Hz size {921600|614400}
 // -u -k 1 is best-effort keep-last-1 (our QoS); `sub waitset` takes on an application thread after a
 // wait set wake-up, like our receiver. -l (in getopt, not in the help text of 0.10.2) makes the sub
 // report ONE-WAY latency (its clock at take - the writer's source timestamp, same machine), the same
@@ -62,7 +62,8 @@ struct Summary {
 Summary summarise(std::vector<double> v) {
   std::sort(v.begin(), v.end());
   const std::size_t n = v.size();
-  return {v.front(), v[n - (n + 1) / 2], v[n - (n + 9) / 10], v[n - (n + 99) / 100], v.back(), static_cast<unsigned>(n)};
+  return {v.front(), v[n - (n + 1) / 2],      v[n - (n + 9) / 10], v[n - (n + 99) / 100],
+          v.back(),  static_cast<unsigned>(n)};
 }
 
 // The q-quantile of the count-weighted mixture of per-second distributions, each linear between
@@ -81,7 +82,8 @@ double mixtureQuantile(const std::vector<Summary>& s, double q) {
       const double k[5][2] = {{x.mn, 0}, {x.p50, .5}, {x.p90, .9}, {x.p99, .99}, {x.mx, 1}};
       double f = v >= x.mx ? 1 : 0;
       for (int i = 0; i < 4 && v < x.mx; ++i) {
-        if (v >= k[i][0] && v < k[i + 1][0]) f = k[i][1] + (k[i + 1][1] - k[i][1]) * (v - k[i][0]) / (k[i + 1][0] - k[i][0]);
+        if (v >= k[i][0] && v < k[i + 1][0])
+          f = k[i][1] + (k[i + 1][1] - k[i][1]) * (v - k[i][0]) / (k[i + 1][0] - k[i][0]);
       }
       sum += x.cnt * f;
     }
@@ -137,12 +139,18 @@ int main(int argc, char** argv) {
     if (k == "-h" || k == "--help") return usage(argv[0], 0);
     if (i + 1 >= argc) return usage(argv[0], 2);
     const char* v = argv[++i];
-    if (k == "--seconds") a.seconds = std::atof(v);
-    else if (k == "--domain") a.domain = static_cast<std::uint32_t>(std::strtoul(v, nullptr, 10));
-    else if (k == "--role") role = v;
-    else if (k == "--ddsperf") ddsperf = v;
-    else if (k == "--only") a.only = std::strcmp(v, "color") == 0 ? 0 : std::strcmp(v, "depth") == 0 ? 1 : -2;
-    else return usage(argv[0], 2);
+    if (k == "--seconds")
+      a.seconds = std::atof(v);
+    else if (k == "--domain")
+      a.domain = static_cast<std::uint32_t>(std::strtoul(v, nullptr, 10));
+    else if (k == "--role")
+      role = v;
+    else if (k == "--ddsperf")
+      ddsperf = v;
+    else if (k == "--only")
+      a.only = std::strcmp(v, "color") == 0 ? 0 : std::strcmp(v, "depth") == 0 ? 1 : -2;
+    else
+      return usage(argv[0], 2);
   }
   if (role == "sender") return runSender(a);
   if (role == "receiver") return runReceiver(a);
@@ -166,8 +174,8 @@ int main(int argc, char** argv) {
 
   const std::string dA = std::to_string(a.domain + 1), dB = std::to_string(a.domain + 2);
   const std::string subDur = std::to_string(a.seconds + 15);
-  std::printf("phase 2: ddsperf, %zu pub/sub pair(s) at once (921600 B on domain %s, 614400 B on domain %s) ...\n",
-              n, dA.c_str(), dB.c_str());
+  std::printf("phase 2: ddsperf, %zu pub/sub pair(s) at once (921600 B on domain %s, 614400 B on domain %s) ...\n", n,
+              dA.c_str(), dB.c_str());
   // ref[i]: the sub of streams[i]; ref[n + i]: its pub.
   std::vector<Child> ref(2 * n);
   const std::string sizes[2] = {std::to_string(kColorBytes), std::to_string(kDepthBytes)};
@@ -180,8 +188,8 @@ int main(int argc, char** argv) {
     sub.argv = {ddsperf, "-i", doms[s], "-u", "-k", "1", "-l", "-D", subDur, "sub", "waitset"};
     sub.stopAfter = static_cast<int>(n + i);
     pub.name = "ddsperf pub " + sizes[s];
-    pub.argv = {ddsperf, "-i", doms[s], "-u", "-k", "1", "-Qminmatch:1", "-Qinitwait:20", "-D", secs,
-                "pub", "30Hz", "size", sizes[s]};
+    pub.argv = {ddsperf,         "-i", doms[s], "-u",  "-k",   "1",    "-Qminmatch:1",
+                "-Qinitwait:20", "-D", secs,    "pub", "30Hz", "size", sizes[s]};
     sub.ddsperfEnv = pub.ddsperfEnv = true;
   }
   failed = !runAll(ref, a.seconds + 60, uri) || failed;
@@ -251,7 +259,8 @@ int main(int argc, char** argv) {
       if (l.find(" sublat ") != std::string::npos && (p = std::strstr(l.c_str(), " mean ")) != nullptr) {
         double mean = 0;
         if (std::sscanf(p, " mean %lfus min %lfus 50%% %lfus 90%% %lfus 99%% %lfus max %lfus cnt %u", &mean, &x.mn,
-                        &x.p50, &x.p90, &x.p99, &x.mx, &x.cnt) == 7 && x.cnt > 0) {
+                        &x.p50, &x.p90, &x.p99, &x.mx, &x.cnt) == 7 &&
+            x.cnt > 0) {
           for (double* d : {&x.mn, &x.p50, &x.p90, &x.p99, &x.mx}) *d *= 1e-3;
           sums.push_back(x);
         }
@@ -272,7 +281,8 @@ int main(int argc, char** argv) {
   }
   for (const Child& c : ref) {
     if (c.killed || !c.done || !WIFEXITED(c.status) || WEXITSTATUS(c.status) == 127) {
-      std::fprintf(stderr, "explorb-bench-dds: %s did not run to completion (%s)\n", c.name.c_str(), howEnded(c).c_str());
+      std::fprintf(stderr, "explorb-bench-dds: %s did not run to completion (%s)\n", c.name.c_str(),
+                   howEnded(c).c_str());
       failed = true;
     } else if (WEXITSTATUS(c.status) != 0) {
       std::printf("note: %s exited %d (ddsperf: 1 = matching issue or sample loss)\n", c.name.c_str(),
@@ -313,11 +323,13 @@ int main(int argc, char** argv) {
   std::printf("  ours over the streaming window only (getrusage): sender %.1f, receiver %.1f\n",
               sWin > 0 ? 100 * sCpu / sWin : kNaN, rWin > 0 ? 100 * rCpu / rWin : kNaN);
   std::printf("  (ddsperf pub paces its rate by waking every 1 ms, which costs it CPU a timed sender does not pay)\n");
-  std::printf("  our receiver: %llu samples rejected by validation, %llu reported lost by Cyclone\n", rejected, ddsLost);
+  std::printf("  our receiver: %llu samples rejected by validation, %llu reported lost by Cyclone\n", rejected,
+              ddsLost);
   if (n == 2) {
-    std::printf("note: ours writes colour and depth back to back from one process (a camera's pattern), so the two\n"
-                "      samples contend for the 2 cores; the two ddsperf pairs run unsynchronised and rarely overlap.\n"
-                "      `--only color|depth` runs one stream on both sides to separate that from the layer's cost.\n");
+    std::printf(
+        "note: ours writes colour and depth back to back from one process (a camera's pattern), so the two\n"
+        "      samples contend for the 2 cores; the two ddsperf pairs run unsynchronised and rarely overlap.\n"
+        "      `--only color|depth` runs one stream on both sides to separate that from the layer's cost.\n");
   }
 
   bool latOk = true, p99Ok = true, lossOk = true;

@@ -145,7 +145,8 @@ int runReceiver(const RoleArgs& a) {
   const dds::Entity ws(dds_create_waitset(p.get()));
   const dds_entity_t rc0 = dds_create_readcondition(color.get(), DDS_ANY_STATE);
   const dds_entity_t rc1 = dds_create_readcondition(depth.get(), DDS_ANY_STATE);
-  if (!ws || rc0 < 0 || rc1 < 0 || dds_waitset_attach(ws.get(), rc0, 0) < 0 || dds_waitset_attach(ws.get(), rc1, 1) < 0) {
+  if (!ws || rc0 < 0 || rc1 < 0 || dds_waitset_attach(ws.get(), rc0, 0) < 0 ||
+      dds_waitset_attach(ws.get(), rc1, 1) < 0) {
     std::fprintf(stderr, "explorb-bench-dds receiver: cannot create the wait set\n");
     return 2;
   }
@@ -189,7 +190,8 @@ int runReceiver(const RoleArgs& a) {
     if (got.size() != before) cpuLast = cpuSeconds();
   }
   for (const Sample& s : got) {
-    std::printf("L %d %llu %lld\n", s.stream, static_cast<unsigned long long>(s.frame), static_cast<long long>(s.latency));
+    std::printf("L %d %llu %lld\n", s.stream, static_cast<unsigned long long>(s.frame),
+                static_cast<long long>(s.latency));
   }
   std::printf("rejected %llu\ndds_lost %llu\nwindow_s %.4f\ncpu_s %.4f\n",
               static_cast<unsigned long long>(color.counters().rejected + depth.counters().rejected),

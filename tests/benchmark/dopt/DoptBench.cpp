@@ -40,17 +40,18 @@ namespace {
 using decision::WeightedEdge;
 using Clock = std::chrono::steady_clock;
 
-constexpr int kBranch = 8;                      // new vertices per candidate
-constexpr double kRowSeconds = 0.5;             // each timed row: repeated for this long...
-constexpr int kMinRuns = 5;                     // ...and at least this often
-constexpr double kSliceMs = 20;                 // sparse runs per round between two dense ones
-constexpr int kDenseOnceFrom = 10000;           // dense rows from this size: one run
-constexpr int kDenseCandidates = 10;            // candidates scored densely too (n <= 1000)
+constexpr int kBranch = 8;             // new vertices per candidate
+constexpr double kRowSeconds = 0.5;    // each timed row: repeated for this long...
+constexpr int kMinRuns = 5;            // ...and at least this often
+constexpr double kSliceMs = 20;        // sparse runs per round between two dense ones
+constexpr int kDenseOnceFrom = 10000;  // dense rows from this size: one run
+constexpr int kDenseCandidates = 10;   // candidates scored densely too (n <= 1000)
 constexpr double kSpeedupGoal = 100, kCandidateGoalMs = 1;
 constexpr double kDenseTol = 1e-8, kIncrementalTol = 1e-9;
 
 const char* kUsage =
-    "usage: explorb-bench-dopt [--max-vertices N] [--candidates N] [--no-dense-10000] [--keyframes N] [--only-extraction]\n"
+    "usage: explorb-bench-dopt [--max-vertices N] [--candidates N] [--no-dense-10000] [--keyframes N] "
+    "[--only-extraction]\n"
     "  --max-vertices: the sizes 100, 1000, 10000 up to N (default 10000); --candidates: branches per\n"
     "  size (default 100); --no-dense-10000: skip the dense baseline at 10,000 (minutes on one core);\n"
     "  --keyframes: the extraction map's keyframes, 100 points made at each (default 600);\n"
@@ -82,7 +83,6 @@ long involuntarySwitches() {
   rusage u{};
   return getrusage(RUSAGE_THREAD, &u) == 0 ? u.ru_nivcsw : -1;
 }
-
 
 double odometryWeight(int v) { return 1.0 + v % 7; }
 
@@ -130,7 +130,8 @@ enum class Dense { Llt, Lu };
 
 // The reference: build A (buildMs), factorise it in place and take the log-det (return: factor + log-det ms).
 // LLT: 2 sum log L_ii; LU: log |det| from U's diagonal, like slogdet (NaN if its sign is not +1).
-double denseLogDet(Dense kind, int n, std::span<const WeightedEdge> edges, Eigen::MatrixXd& A, double& logDet, double& buildMs) {
+double denseLogDet(Dense kind, int n, std::span<const WeightedEdge> edges, Eigen::MatrixXd& A, double& logDet,
+                   double& buildMs) {
   const auto t0 = Clock::now();
   anchoredLaplacian(n, edges, A);
   const auto t1 = Clock::now();
@@ -153,22 +154,26 @@ double denseLogDet(Dense kind, int n, std::span<const WeightedEdge> edges, Eigen
   return ms(t1, t2);
 }
 
-
 enum class Fmt { Fixed3, Fixed4, Ratio, Sci };
 
 // v as text ("-" when NaN: not measured).
 std::string num(double v, Fmt f = Fmt::Fixed3) {
   if (std::isnan(v)) return "-";
   char b[32];
-  if (f == Fmt::Ratio) std::snprintf(b, sizeof b, "%.0fx", v);
-  else if (f == Fmt::Sci) std::snprintf(b, sizeof b, "%.1e", v);
-  else std::snprintf(b, sizeof b, "%.*f", f == Fmt::Fixed3 ? 3 : 4, v);
+  if (f == Fmt::Ratio)
+    std::snprintf(b, sizeof b, "%.0fx", v);
+  else if (f == Fmt::Sci)
+    std::snprintf(b, sizeof b, "%.1e", v);
+  else
+    std::snprintf(b, sizeof b, "%.*f", f == Fmt::Fixed3 ? 3 : 4, v);
   return b;
 }
 
 // 1.: one evaluation per size, sparse and dense. False on a disagreement.
 bool evaluationRows(const std::vector<int>& sizes, bool dense10000) {
-  std::printf("\n== one D-opt evaluation: log t(G) of the anchored Laplacian, ms (median of the runs, their count in brackets)\n");
+  std::printf(
+      "\n== one D-opt evaluation: log t(G) of the anchored Laplacian, ms (median of the runs, their count in "
+      "brackets)\n");
   std::printf("  %6s %6s %13s | %9s %15s %15s | %9s %9s | %9s %9s | %-16s %s\n", "n", "edges", "log t(G)", "sparse",
               "dense LLT", "dense LU", "LLT/sp", "LU/sp", "rd LLT", "rd LU", "goal", "");
   bool agree = true;
@@ -204,30 +209,41 @@ bool evaluationRows(const std::vector<int>& sizes, bool dense10000) {
     const double speedup = lltS.p50 / sparse.p50;
     const bool goalRow = n == 1000;
     std::printf("  %6d %6zu %13.6f | %9s %9s (%3zu) %9s (%3zu) | %9s %9s | %9s %9s | %-16s %s\n", n, edges.size(), logT,
-                num(sparse.p50).c_str(), num(lltS.p50).c_str(), lltS.runs, num(luS.p50).c_str(),
-                luS.runs, num(speedup, Fmt::Ratio).c_str(), num(luS.p50 / sparse.p50, Fmt::Ratio).c_str(),
+                num(sparse.p50).c_str(), num(lltS.p50).c_str(), lltS.runs, num(luS.p50).c_str(), luS.runs,
+                num(speedup, Fmt::Ratio).c_str(), num(luS.p50 / sparse.p50, Fmt::Ratio).c_str(),
                 num(rdLlt, Fmt::Sci).c_str(), num(rdLu, Fmt::Sci).c_str(), goalRow ? "LLT/sp >= 100x" : "",
                 goalRow ? verdict(speedup >= kSpeedupGoal) : "");
-    std::printf("  %6s %6s %13s   sparse runs %zu, p99 %s; dense matrix build (not in the dense columns) %s ms; log D-opt %.6f%s\n", "",
-                "", "", sparse.runs, num(sparse.p99).c_str(), num(buildMs).c_str(), decision::logDOptimality(n, logT),
-                ok ? "" : "   DISAGREE (tolerance 1e-8) or failed");
-    if (n >= kDenseOnceFrom && !dense10000) std::printf("  %6s   dense skipped (--no-dense-10000)\n", "");
-    else if (n >= kDenseOnceFrom) std::printf("  %6s   dense at %d: one run each (~%.0e flops for LLT, twice that for LU)\n", "", n, std::pow(n, 3) / 3);
+    std::printf(
+        "  %6s %6s %13s   sparse runs %zu, p99 %s; dense matrix build (not in the dense columns) %s ms; log D-opt "
+        "%.6f%s\n",
+        "", "", "", sparse.runs, num(sparse.p99).c_str(), num(buildMs).c_str(), decision::logDOptimality(n, logT),
+        ok ? "" : "   DISAGREE (tolerance 1e-8) or failed");
+    if (n >= kDenseOnceFrom && !dense10000)
+      std::printf("  %6s   dense skipped (--no-dense-10000)\n", "");
+    else if (n >= kDenseOnceFrom)
+      std::printf("  %6s   dense at %d: one run each (~%.0e flops for LLT, twice that for LU)\n", "", n,
+                  std::pow(n, 3) / 3);
   }
-  std::printf("    sparse = logSpanningTrees(n, edges): Laplacian assembly + CHOLMOD analysis + factorisation, all timed.\n");
-  std::printf("    dense = factorisation + log-det of the (n-1)x(n-1) anchored Laplacian, in place, without the matrix build;\n");
-  std::printf("    rd = |dense - sparse| / |sparse| (must be <= 1e-8); LU's log |det| as slogdet, its sign checked +1.\n");
-  std::printf("    The two interleaved (rounds of a 20 ms slice of sparse runs, then one LLT and one LU), so a changing\n");
+  std::printf(
+      "    sparse = logSpanningTrees(n, edges): Laplacian assembly + CHOLMOD analysis + factorisation, all timed.\n");
+  std::printf(
+      "    dense = factorisation + log-det of the (n-1)x(n-1) anchored Laplacian, in place, without the matrix "
+      "build;\n");
+  std::printf(
+      "    rd = |dense - sparse| / |sparse| (must be <= 1e-8); LU's log |det| as slogdet, its sign checked +1.\n");
+  std::printf(
+      "    The two interleaved (rounds of a 20 ms slice of sparse runs, then one LLT and one LU), so a changing\n");
   std::printf("    background load weighs on both alike.\n");
   return agree;
 }
 
 // 2.: candidate branches per size. False on a disagreement.
 bool candidateRows(const std::vector<int>& sizes, int count) {
-  std::printf("\n== candidate branches (k = %d new vertices on the last one, 0-3 loop closures each, %d per size), ms\n", kBranch,
-              count);
-  std::printf("  %6s %9s | %9s %9s %9s (%3s) | %9s %9s | %9s | %9s | %-10s %s\n", "n", "factorize", "incr p50", "p99", "max",
-              "rds", "full sp", "dense", "full/incr", "max rd", "goal", "");
+  std::printf(
+      "\n== candidate branches (k = %d new vertices on the last one, 0-3 loop closures each, %d per size), ms\n",
+      kBranch, count);
+  std::printf("  %6s %9s | %9s %9s %9s (%3s) | %9s %9s | %9s | %9s | %-10s %s\n", "n", "factorize", "incr p50", "p99",
+              "max", "rds", "full sp", "dense", "full/incr", "max rd", "goal", "");
   bool agree = true;
   for (const int n : sizes) {
     std::mt19937 rng(8);
@@ -274,33 +290,47 @@ bool candidateRows(const std::vector<int>& sizes, int count) {
       const auto t0 = Clock::now();
       const double f = decision::logSpanningTrees(n + kBranch, all);
       full.push_back(ms(t0, Clock::now()));
-      maxRd = std::isfinite(f) && std::isfinite(incr[c]) ? std::max(maxRd, relDiff(incr[c], f)) : std::numeric_limits<double>::infinity();
+      maxRd = std::isfinite(f) && std::isfinite(incr[c]) ? std::max(maxRd, relDiff(incr[c], f))
+                                                         : std::numeric_limits<double>::infinity();
       if (n <= 1000 && static_cast<int>(c) < kDenseCandidates) {
         double d = 0, buildMs = 0;
         dense.push_back(denseLogDet(Dense::Llt, n + kBranch, all, A, d, buildMs));
-        maxRdDense = std::isfinite(d) ? std::max(maxRdDense, relDiff(incr[c], d)) : std::numeric_limits<double>::infinity();
+        maxRdDense =
+            std::isfinite(d) ? std::max(maxRdDense, relDiff(incr[c], d)) : std::numeric_limits<double>::infinity();
       }
     }
     const bool ok = factorized && maxRd <= kIncrementalTol && (dense.empty() || maxRdDense <= kDenseTol);
     agree = agree && ok;
-    const Stats s = stats(perCandidate), calls = stats(perCall), calmCalls = stats(calm), fs = stats(full), ds = stats(dense);
+    const Stats s = stats(perCandidate), calls = stats(perCall), calmCalls = stats(calm), fs = stats(full),
+                ds = stats(dense);
     const bool goalRow = n == 10000;
-    std::printf("  %6d %9s | %9.4f %9.4f %9.4f (%3zu) | %9s %9s | %9s | %9.1e | %-10s %s\n", n, num(factorize.p50).c_str(), s.p50, s.p99,
-                s.max, calls.runs / s.runs, num(fs.p50, Fmt::Fixed4).c_str(), num(ds.p50).c_str(), num(fs.p50 / s.p50, Fmt::Ratio).c_str(), maxRd,
-                goalRow ? "p99 <= 1" : "", goalRow ? verdict(s.p99 <= kCandidateGoalMs) : "");
-    std::printf("  %6s   every call: p99 %.4f, max %.4f ms; %zu of the %zu preempted; the others: p99 %.4f, max %.4f ms\n", "", calls.p99,
-                calls.max, perCall.size() - calm.size(), perCall.size(), calmCalls.p99, calmCalls.max);
-    std::printf("  %6s   one decision over the %d: factorize + incremental %.1f ms, full sparse %.1f ms; dense of %zu: max rd %s%s\n",
-                "", count, factorize.p50 + s.p50 * count, fs.p50 * count, dense.size(), dense.empty() ? "-" : num(maxRdDense, Fmt::Sci).c_str(),
-                ok ? "" : "   DISAGREE (incremental vs full > 1e-9) or failed");
+    std::printf("  %6d %9s | %9.4f %9.4f %9.4f (%3zu) | %9s %9s | %9s | %9.1e | %-10s %s\n", n,
+                num(factorize.p50).c_str(), s.p50, s.p99, s.max, calls.runs / s.runs, num(fs.p50, Fmt::Fixed4).c_str(),
+                num(ds.p50).c_str(), num(fs.p50 / s.p50, Fmt::Ratio).c_str(), maxRd, goalRow ? "p99 <= 1" : "",
+                goalRow ? verdict(s.p99 <= kCandidateGoalMs) : "");
+    std::printf(
+        "  %6s   every call: p99 %.4f, max %.4f ms; %zu of the %zu preempted; the others: p99 %.4f, max %.4f ms\n", "",
+        calls.p99, calls.max, perCall.size() - calm.size(), perCall.size(), calmCalls.p99, calmCalls.max);
+    std::printf(
+        "  %6s   one decision over the %d: factorize + incremental %.1f ms, full sparse %.1f ms; dense of %zu: max rd "
+        "%s%s\n",
+        "", count, factorize.p50 + s.p50 * count, fs.p50 * count, dense.size(),
+        dense.empty() ? "-" : num(maxRdDense, Fmt::Sci).c_str(),
+        ok ? "" : "   DISAGREE (incremental vs full > 1e-9) or failed");
   }
-  std::printf("    factorize = a new BaseGraph's factorize, CHOLMOD analysis included (median of runs): once per decision;\n");
-  std::printf("    incr = logTreesWith per candidate, the median of its calls in rds rounds over all candidates; p50/p99/max\n");
-  std::printf("    over the candidates (p99 of 100 or fewer is the largest). Every call: all calls' times, preemptions\n");
+  std::printf(
+      "    factorize = a new BaseGraph's factorize, CHOLMOD analysis included (median of runs): once per decision;\n");
+  std::printf(
+      "    incr = logTreesWith per candidate, the median of its calls in rds rounds over all candidates; "
+      "p50/p99/max\n");
+  std::printf(
+      "    over the candidates (p99 of 100 or fewer is the largest). Every call: all calls' times, preemptions\n");
   std::printf("    included (counted by getrusage: involuntary context switches of this thread during the call);\n");
   std::printf("    full sp = logSpanningTrees of base + branch, each candidate once;\n");
-  std::printf("    dense = LLT factorisation + log-det of the first %d, n <= 1000 only; max rd = max |incr - full| / |full| (<= 1e-9).\n",
-              kDenseCandidates);
+  std::printf(
+      "    dense = LLT factorisation + log-det of the first %d, n <= 1000 only; max rd = max |incr - full| / |full| "
+      "(<= 1e-9).\n",
+      kDenseCandidates);
   return agree;
 }
 
@@ -331,13 +361,16 @@ int main(int argc, char** argv) {
       std::printf("%s", kUsage);
       return 0;
     }
-    if (a[i] == "--no-dense-10000") dense10000 = false;
-    else if (a[i] == "--only-extraction") onlyExtraction = true;
+    if (a[i] == "--no-dense-10000")
+      dense10000 = false;
+    else if (a[i] == "--only-extraction")
+      onlyExtraction = true;
     else if (a[i] == "--keyframes" && hasValue) {
-      if (!positive(a[++i], keyframes) || keyframes < 30) return usage("--keyframes expects 30..1000000, got '" + a[i] + "'");
-    }
-    else if (a[i] == "--max-vertices" && hasValue) {
-      if (!positive(a[++i], maxVertices) || maxVertices < 100) return usage("--max-vertices expects 100..1000000, got '" + a[i] + "'");
+      if (!positive(a[++i], keyframes) || keyframes < 30)
+        return usage("--keyframes expects 30..1000000, got '" + a[i] + "'");
+    } else if (a[i] == "--max-vertices" && hasValue) {
+      if (!positive(a[++i], maxVertices) || maxVertices < 100)
+        return usage("--max-vertices expects 100..1000000, got '" + a[i] + "'");
     } else if (a[i] == "--candidates" && hasValue) {
       if (!positive(a[++i], candidates)) return usage("--candidates expects 1..1000000, got '" + a[i] + "'");
     } else {
@@ -350,14 +383,16 @@ int main(int argc, char** argv) {
   }
   const int cpu = explorb::test::pinToOneCore();
   std::printf("explorb-bench-dopt: %s; Eigen %d.%d.%d (%s)\n",
-              cpu >= 0 ? ("pinned to CPU " + std::to_string(cpu)).c_str() : "NOT pinned (sched_setaffinity failed)", EIGEN_WORLD_VERSION,
-              EIGEN_MAJOR_VERSION, EIGEN_MINOR_VERSION, Eigen::SimdInstructionSetsInUse());
+              cpu >= 0 ? ("pinned to CPU " + std::to_string(cpu)).c_str() : "NOT pinned (sched_setaffinity failed)",
+              EIGEN_WORLD_VERSION, EIGEN_MAJOR_VERSION, EIGEN_MINOR_VERSION, Eigen::SimdInstructionSetsInUse());
   if (std::FILE* f = std::fopen("/proc/loadavg", "r")) {
     double load = 0;
     if (std::fscanf(f, "%lf", &load) == 1) std::printf("  load average (1 min) at the start: %.2f\n", load);
     std::fclose(f);
   }
-  std::printf("  graphs: chain 0..n-1 (odometry weight 1 + v %% 7) + n/20 loop closures (weight U(0.2, 2), >= 20 apart), seed 8\n");
+  std::printf(
+      "  graphs: chain 0..n-1 (odometry weight 1 + v %% 7) + n/20 loop closures (weight U(0.2, 2), >= 20 apart), seed "
+      "8\n");
   const bool ok1 = onlyExtraction || evaluationRows(sizes, dense10000);
   const bool ok2 = onlyExtraction || candidateRows(sizes, candidates);
   const bool ok3 = extractionRows(keyframes, 100);

@@ -19,7 +19,7 @@ using slam::Vec3;
 using Clock = std::chrono::steady_clock;
 using SnapshotPtr = std::shared_ptr<const slam::MapSnapshot>;
 
-constexpr int kWindow = 20;            // local BA: the newest keyframes, moved with their points
+constexpr int kWindow = 20;  // local BA: the newest keyframes, moved with their points
 constexpr int kFullRuns = 9, kIncrementalRuns = 40;
 constexpr double kTol = 1e-9;
 const std::vector<float> kInvSigma2 = {1.0F, 0.694F, 0.482F, 0.335F, 0.233F, 0.162F, 0.112F, 0.078F};
@@ -65,7 +65,8 @@ slam::MapSnapshot corridor(int keyframes, int perKeyframe) {
       const Vec3 uvr = cam.project(Xc);
       observations[static_cast<std::size_t>(p)].emplace_back(kf.id, static_cast<int>(f->keypoints.size()));
       kf.points[f->keypoints.size()] = p;
-      f->keypoints.emplace_back(static_cast<float>(uvr.x()), static_cast<float>(uvr.y()), 31.0F, -1.0F, 0.0F, octave(rng));
+      f->keypoints.emplace_back(static_cast<float>(uvr.x()), static_cast<float>(uvr.y()), 31.0F, -1.0F, 0.0F,
+                                octave(rng));
       f->depth.push_back(u(rng) > -0.6 ? static_cast<float>(Xc.z()) : 0.0F);
     }
     kf.features = f;
@@ -116,8 +117,9 @@ bool extractionRows(int keyframes, int pointsPerKeyframe) {
   // Two local-BA states (the window moved one way, then the other) and a global BA.
   const SnapshotPtr localA = moved(base, window, 1), localB = moved(base, window, -1), global = moved(base, 0, 1);
   const std::size_t observations = base.observations.size();
-  std::printf("\n== graph_extraction (budget 100 ms): %zu keyframes, %zu points, %zu observations; local BA = the last %d\n",
-              base.keyframes.size(), base.points.size(), observations, kWindow);
+  std::printf(
+      "\n== graph_extraction (budget 100 ms): %zu keyframes, %zu points, %zu observations; local BA = the last %d\n",
+      base.keyframes.size(), base.points.size(), observations, kWindow);
   std::printf("   keyframes and every point they see moved; global BA = everything moved. ms per extraction\n");
 
   std::vector<double> full;
@@ -132,7 +134,8 @@ bool extractionRows(int keyframes, int pointsPerKeyframe) {
   // Incremental, local BA after local BA: without the periodic rebuild (the incremental path
   // alone), then as graph_extraction runs it (a full rebuild every 20th run).
   double worst = 0;
-  auto incrementalRuns = [&](int every, const SnapshotPtr& a, const SnapshotPtr& b, int& points, int& fulls, int slice = 0) {
+  auto incrementalRuns = [&](int every, const SnapshotPtr& a, const SnapshotPtr& b, int& points, int& fulls,
+                             int slice = 0) {
     graph::IncrementalOptions o;
     o.fullRebuildEvery = every;
     o.rebuildSlicePoints = slice;
@@ -148,7 +151,8 @@ bool extractionRows(int keyframes, int pointsPerKeyframe) {
       t.push_back(ms(t0, Clock::now()));
       points += x.pointsRecomputed();
       fulls += x.lastWasFullRebuild() ? 1 : 0;
-      if (r >= kIncrementalRuns - 2 && x.lastWasFresh()) worst = std::max(worst, maxRelDiff(g, graph::extractPoseGraph(*s, cam, kInvSigma2)));
+      if (r >= kIncrementalRuns - 2 && x.lastWasFresh())
+        worst = std::max(worst, maxRelDiff(g, graph::extractPoseGraph(*s, cam, kInvSigma2)));
     }
     return t;
   };
@@ -167,24 +171,29 @@ bool extractionRows(int keyframes, int pointsPerKeyframe) {
   constexpr int kSlice = 20'000;
   int slicedFulls = 0, slicedGlobalFulls = 0;
   const test::Percentiles es = test::percentiles(incrementalRuns(20, localA, localB, points, slicedFulls, kSlice));
-  const test::Percentiles gs = test::percentiles(incrementalRuns(1'000'000, localA, global, points, slicedGlobalFulls, kSlice));
+  const test::Percentiles gs =
+      test::percentiles(incrementalRuns(1'000'000, localA, global, points, slicedGlobalFulls, kSlice));
 
   std::printf("  %-40s %8s %8s %8s (%3s) | %9s\n", "", "p50", "p99", "max", "n", "full/this");
   std::printf("  %-40s %8.2f %8.2f %8.2f (%3zu) |\n", "full rebuild (extractPoseGraph)", f.p50, f.p99, f.max, f.runs);
-  std::printf("  %-40s %8.2f %8.2f %8.2f (%3zu) | %8.1fx   %d of %zu points recomputed a run\n", "incremental, local BA", i.p50, i.p99,
-              i.max, i.runs, f.p50 / i.p50, pointsPerRun, base.points.size());
-  std::printf("  %-40s %8.2f %8.2f %8.2f (%3zu) | %8.1fx   mean %.2f ms (%d full rebuilds)\n", "incremental, local BA, rebuild every 20",
-              e.p50, e.p99, e.max, e.runs, f.p50 / mean20, mean20, fulls);
-  std::printf("  %-40s %8.2f %8.2f %8.2f (%3zu) | %8.1fx   %d of %zu runs full rebuilds\n", "incremental, local/global BA alternating",
-              gb.p50, gb.p99, gb.max, gb.runs, f.p50 / gb.p50, globalFulls, gb.runs);
+  std::printf("  %-40s %8.2f %8.2f %8.2f (%3zu) | %8.1fx   %d of %zu points recomputed a run\n",
+              "incremental, local BA", i.p50, i.p99, i.max, i.runs, f.p50 / i.p50, pointsPerRun, base.points.size());
+  std::printf("  %-40s %8.2f %8.2f %8.2f (%3zu) | %8.1fx   mean %.2f ms (%d full rebuilds)\n",
+              "incremental, local BA, rebuild every 20", e.p50, e.p99, e.max, e.runs, f.p50 / mean20, mean20, fulls);
+  std::printf("  %-40s %8.2f %8.2f %8.2f (%3zu) | %8.1fx   %d of %zu runs full rebuilds\n",
+              "incremental, local/global BA alternating", gb.p50, gb.p99, gb.max, gb.runs, f.p50 / gb.p50, globalFulls,
+              gb.runs);
   std::printf("  %-40s %8.2f %8.2f %8.2f (%3zu) |            %d rebuilds completed, 20,000 points a run\n",
               "local BA, rebuild every 20, sliced", es.p50, es.p99, es.max, es.runs, slicedFulls);
   std::printf("  %-40s %8.2f %8.2f %8.2f (%3zu) |            %d rebuilds completed (no graph while one is under way)\n",
               "local/global BA alternating, sliced", gs.p50, gs.p99, gs.max, gs.runs, slicedGlobalFulls);
   const bool ok = worst <= kTol;
-  const auto singular = std::count_if(reference.edges.begin(), reference.edges.end(), [](const formats::Edge& ed) { return ed.weight == 0; });
-  std::printf("    graph: %zu edges (%td singular: weight 0); incremental vs full: max relative difference %.1e (information, weights)%s\n",
-              reference.edges.size(), singular, worst, ok ? "" : "   DISAGREE (tolerance 1e-9)");
+  const auto singular = std::count_if(reference.edges.begin(), reference.edges.end(),
+                                      [](const formats::Edge& ed) { return ed.weight == 0; });
+  std::printf(
+      "    graph: %zu edges (%td singular: weight 0); incremental vs full: max relative difference %.1e (information, "
+      "weights)%s\n",
+      reference.edges.size(), singular, worst, ok ? "" : "   DISAGREE (tolerance 1e-9)");
   std::printf("    full/this of the every-20 row: full p50 over the mean (the rebuilds included).\n");
   return ok;
 }

@@ -43,9 +43,9 @@ namespace {
 using namespace explorb::sim;
 using Clock = std::chrono::steady_clock;
 
-constexpr int kPositions = 8;           // positions spread over the reachable free space
-constexpr int kYaws = 4;                // headings at each position
-constexpr int kClearanceCells = 4;      // 0.4 m at 0.1 m cells: the camera (0.2 m ahead) stays out of walls
+constexpr int kPositions = 8;       // positions spread over the reachable free space
+constexpr int kYaws = 4;            // headings at each position
+constexpr int kClearanceCells = 4;  // 0.4 m at 0.1 m cells: the camera (0.2 m ahead) stays out of walls
 constexpr double kRgbdGoalMs = 15.0;
 constexpr double kScanGoalMs = 2.0;
 constexpr std::uint32_t kProceduralSeed = 1;
@@ -109,7 +109,8 @@ const Bench* benchFor(const std::string& name, benchmark::State& state) {
   } else {
     const std::string dir = worldsDir(), file = worldFilePath(name, dir);
     if (!std::filesystem::exists(file)) {
-      state.SkipWithError(("AWS worlds missing: no " + file + " (set EXPLORB_DATA_DIR to the folder holding worlds/)").c_str());
+      state.SkipWithError(
+          ("AWS worlds missing: no " + file + " (set EXPLORB_DATA_DIR to the folder holding worlds/)").c_str());
       return nullptr;
     }
     WorldLoadOptions options;
@@ -166,7 +167,8 @@ void timePoses(benchmark::State& state, const Bench& b, double raysPerCall, doub
   state.counters["goal_ms"] = goalMs;
   state.counters["pass"] = ms <= goalMs ? 1 : 0;
   char label[64];
-  std::snprintf(label, sizeof label, "%s (goal %.0f ms, %zu poses)", ms <= goalMs ? "PASS" : "MISS", goalMs, b.poses.size());
+  std::snprintf(label, sizeof label, "%s (goal %.0f ms, %zu poses)", ms <= goalMs ? "PASS" : "MISS", goalMs,
+                b.poses.size());
   state.SetLabel(label);
 }
 
@@ -198,7 +200,8 @@ void BM_Scan(benchmark::State& state, const char* world) {
 void BM_WorldLoad(benchmark::State& state, const char* world) {
   const std::string dir = worldsDir(), file = worldFilePath(world, dir);
   if (!std::filesystem::exists(file)) {
-    state.SkipWithError(("AWS worlds missing: no " + file + " (set EXPLORB_DATA_DIR to the folder holding worlds/)").c_str());
+    state.SkipWithError(
+        ("AWS worlds missing: no " + file + " (set EXPLORB_DATA_DIR to the folder holding worlds/)").c_str());
     return;
   }
   WorldLoadOptions options;
@@ -219,7 +222,7 @@ BENCHMARK_CAPTURE(BM_WorldLoad, Bookstore, "bookstore")->Unit(benchmark::kSecond
 // count would stop part-way through the list): 2 sweeps of frames, 100 of scans.
 constexpr int kPoses = kPositions * kYaws;
 #define EXPLORB_SIM_BENCH(fn, name, world, sweeps) \
-  BENCHMARK_CAPTURE(fn, name, world)->UseManualTime()->Unit(benchmark::kMillisecond)->Iterations((sweeps) * kPoses)
+  BENCHMARK_CAPTURE(fn, name, world)->UseManualTime()->Unit(benchmark::kMillisecond)->Iterations((sweeps)*kPoses)
 EXPLORB_SIM_BENCH(BM_Rgbd, House, "house", 2);
 EXPLORB_SIM_BENCH(BM_Rgbd, Bookstore, "bookstore", 2);
 EXPLORB_SIM_BENCH(BM_Rgbd, Procedural, "procedural", 2);

@@ -83,7 +83,8 @@ std::string loadSequence(const std::string& dir, int maxFrames, Sequence& s) {
     cv::Mat gray = cv::imread(fr.rgbPath, cv::IMREAD_GRAYSCALE), depth = cv::imread(fr.depthPath, cv::IMREAD_UNCHANGED);
     if (gray.empty() || depth.empty() || depth.type() != CV_16UC1 || depth.size() != gray.size() ||
         (!s.gray.empty() && gray.size() != s.gray.front().size())) {
-      return fr.rgbPath + " / " + fr.depthPath + ": cannot read (expected 8-bit colour and 16-bit depth, all of one size)";
+      return fr.rgbPath + " / " + fr.depthPath +
+             ": cannot read (expected 8-bit colour and 16-bit depth, all of one size)";
     }
     s.gray.push_back(std::move(gray));
     s.depth.push_back(std::move(depth));
@@ -156,8 +157,10 @@ void trackingRows(const std::vector<Sample>& samples, int runs, int lost, const 
     track.push_back(s.trackMs);
     total.push_back(s.buildMs + s.trackMs);
   }
-  std::printf("\n== tracking per frame, ms (%zu frames = %d run(s) of the sequence; per run: %d not tracked, %d keyframes, %d map points)\n",
-              samples.size(), runs, lost, shape.keyframes, shape.points);
+  std::printf(
+      "\n== tracking per frame, ms (%zu frames = %d run(s) of the sequence; per run: %d not tracked, %d keyframes, %d "
+      "map points)\n",
+      samples.size(), runs, lost, shape.keyframes, shape.points);
   std::printf("  %-40s %9s %9s %9s   %-14s %s\n", "", "median", "p99", "max", "goal", "");
   row("ORB + Frame (buildFrame)", stats(build), "", "");
   row("tracking task (track + mapping hand-off)", stats(track), "", "");
@@ -165,15 +168,17 @@ void trackingRows(const std::vector<Sample>& samples, int runs, int lost, const 
   row("total per frame: median", t, "median <= 15", verdict(t.p50 <= kMedianGoalMs));
   row("total per frame: p99", t, "p99 <= 33", verdict(t.p99 <= kP99GoalMs));
   note("the local-mapping task's work (runMapping) is timed on its own below; the tracking task's share of it");
-  note("(prepareMapping, applyMapping) is in its row. Every frame counts, each run's first (map initialisation) included.");
+  note(
+      "(prepareMapping, applyMapping) is in its row. Every frame counts, each run's first (map initialisation) "
+      "included.");
   if (samples.size() < 100) note("p99 of fewer than 100 frames is the largest frame time");
   std::vector<double> snapshot;
   for (const Sample& s : samples) {
     if (s.snapshotMs >= 0) snapshot.push_back(s.snapshotMs);
   }
   if (!snapshot.empty()) {
-    std::printf("  map snapshot (takeSnapshot) of the final map, %d keyframes, %d points: median %.2f ms of %zu\n", shape.keyframes,
-                shape.points, stats(snapshot).p50, snapshot.size());
+    std::printf("  map snapshot (takeSnapshot) of the final map, %d keyframes, %d points: median %.2f ms of %zu\n",
+                shape.keyframes, shape.points, stats(snapshot).p50, snapshot.size());
     note("taken by the tracking task only when a reader asks (SnapshotChannel); it allocates, O(map)");
   }
 }
@@ -202,13 +207,18 @@ void allocationRows(const std::vector<Sample>& samples) {
     const std::string kind = keyframe ? ", keyframe" : ", no keyframe";
     std::printf("  %-40s %9.0f %9.0f %9.0f   %-14s %s  %s\n", ("ORB + Frame" + kind).c_str(), b.p50, b.p99, b.max, "0",
                 verdict(b.max == 0), n.c_str());
-    std::printf("  %-40s %9.0f %9.0f %9.0f   %-14s %s  %s\n", ("tracking task" + kind).c_str(), t.p50, t.p99, t.max, "0",
-                verdict(t.max == 0), n.c_str());
+    std::printf("  %-40s %9.0f %9.0f %9.0f   %-14s %s  %s\n", ("tracking task" + kind).c_str(), t.p50, t.p99, t.max,
+                "0", verdict(t.max == 0), n.c_str());
   }
-  note("ORB + Frame: the extractor reuses its own buffers; what remains is inside OpenCV (cv::GaussianBlur's filter engine,");
-  note("cv::resize, cv::FAST per level: tests/unit/SlamOrbTest.cpp), plus the Frame's depth and grid vectors growing when");
+  note(
+      "ORB + Frame: the extractor reuses its own buffers; what remains is inside OpenCV (cv::GaussianBlur's filter "
+      "engine,");
+  note(
+      "cv::resize, cv::FAST per level: tests/unit/SlamOrbTest.cpp), plus the Frame's depth and grid vectors growing "
+      "when");
   note("a frame needs more room than any before.");
-  note("tracking task, other frames: buffers grow only when a frame needs more room than any before. At keyframes: the");
+  note(
+      "tracking task, other frames: buffers grow only when a frame needs more room than any before. At keyframes: the");
   note("map grows (Map::addKeyFrame's shared copy of the Frame, new MapPoints with descriptor Mats and observation");
   note("vectors, covisibility map nodes), and the mapping work's buffers grow with the window.");
   note("Not counted: cv::Mat data and cv::AutoBuffer (cv::fastMalloc calls malloc directly), so any descriptor clone");
@@ -231,8 +241,10 @@ void localMappingRows(const std::vector<Sample>& samples) {
     removed += r.removed;
     created += r.created;
   }
-  std::printf("\n== local mapping per keyframe (runMapping: triangulation + local BA), ms (%zu keyframes after each run's first)\n",
-              times.size());
+  std::printf(
+      "\n== local mapping per keyframe (runMapping: triangulation + local BA), ms (%zu keyframes after each run's "
+      "first)\n",
+      times.size());
   if (times.empty()) {
     note("not measured: the tracker inserted no keyframe after the first");
     return;
@@ -240,8 +252,10 @@ void localMappingRows(const std::vector<Sample>& samples) {
   const Stats s = stats(times);
   row("runMapping (mapping/)", s, "each <= 300", verdict(s.max <= kBaGoalMs));
   const double n = static_cast<double>(times.size());
-  std::printf("    mean problem: %.1f free + %.1f fixed keyframes, %.0f points (%.0f new), %.0f observations, %.1f LM iterations, %.0f removed\n",
-              freeKfs / n, fixedKfs / n, points / n, created / n, observations / n, iterations / n, removed / n);
+  std::printf(
+      "    mean problem: %.1f free + %.1f fixed keyframes, %.0f points (%.0f new), %.0f observations, %.1f LM "
+      "iterations, %.0f removed\n",
+      freeKfs / n, fixedKfs / n, points / n, created / n, observations / n, iterations / n, removed / n);
 }
 
 // 3.: ORB extraction alone next to cv::ORB with the same parameters, frame by frame in the same loop.
@@ -249,15 +263,16 @@ void localMappingRows(const std::vector<Sample>& samples) {
 double spread(const std::vector<cv::KeyPoint>& kps, int width, int height) {
   const int cols = (width + 29) / 30, rows = (height + 29) / 30;
   std::vector<char> hit(static_cast<std::size_t>(cols * rows), 0);
-  for (const cv::KeyPoint& k : kps) hit[static_cast<std::size_t>(static_cast<int>(k.pt.y) / 30 * cols + static_cast<int>(k.pt.x) / 30)] = 1;
+  for (const cv::KeyPoint& k : kps)
+    hit[static_cast<std::size_t>(static_cast<int>(k.pt.y) / 30 * cols + static_cast<int>(k.pt.x) / 30)] = 1;
   return static_cast<double>(std::count(hit.begin(), hit.end(), 1)) / static_cast<double>(hit.size());
 }
 
 void peerRows(const Sequence& seq, int runs) {
   OrbExtractor orb(OrbOptions{}, seq.gray.front().cols, seq.gray.front().rows);
   const OrbOptions& o = orb.options();
-  const cv::Ptr<cv::ORB> peer =
-      cv::ORB::create(o.features, o.scaleFactor, o.levels, o.edgeThreshold, 0, 2, cv::ORB::HARRIS_SCORE, o.patchSize, o.fastThreshold);
+  const cv::Ptr<cv::ORB> peer = cv::ORB::create(o.features, o.scaleFactor, o.levels, o.edgeThreshold, 0, 2,
+                                                cv::ORB::HARRIS_SCORE, o.patchSize, o.fastThreshold);
   std::vector<cv::KeyPoint> kps;
   cv::Mat desc;
   orb.extract(seq.gray.front(), kps, desc);  // warm-up, not timed
@@ -281,17 +296,18 @@ void peerRows(const Sequence& seq, int runs) {
     }
   }
   const double n = static_cast<double>(ours.size());
-  std::printf("\n== peer: ORB extraction alone vs OpenCV %s cv::ORB, ms (%zu frames = %d run(s), the two alternating)\n", CV_VERSION,
-              ours.size(), runs);
+  std::printf(
+      "\n== peer: ORB extraction alone vs OpenCV %s cv::ORB, ms (%zu frames = %d run(s), the two alternating)\n",
+      CV_VERSION, ours.size(), runs);
   std::printf("  %-40s %9s %9s %9s   %s\n", "", "median", "p99", "max", "keypoints, 30 px cells covered (means)");
   const Stats a = stats(ours), b = stats(theirs);
-  std::printf("  %-40s %9.2f %9.2f %9.2f   %.0f, %.1f %%\n", "explorb OrbExtractor::extract", a.p50, a.p99, a.max, oursKps / n,
-              100 * oursSpread / n);
-  std::printf("  %-40s %9.2f %9.2f %9.2f   %.0f, %.1f %%\n", "cv::ORB::detectAndCompute", b.p50, b.p99, b.max, theirKps / n,
-              100 * theirSpread / n);
+  std::printf("  %-40s %9.2f %9.2f %9.2f   %.0f, %.1f %%\n", "explorb OrbExtractor::extract", a.p50, a.p99, a.max,
+              oursKps / n, 100 * oursSpread / n);
+  std::printf("  %-40s %9.2f %9.2f %9.2f   %.0f, %.1f %%\n", "cv::ORB::detectAndCompute", b.p50, b.p99, b.max,
+              theirKps / n, 100 * theirSpread / n);
   std::printf("  ratio of medians (explorb / cv::ORB): %.2f\n", b.p50 > 0 ? a.p50 / b.p50 : 0.0);
-  std::printf("    cv::ORB::create(%d, %.1f, %d levels, edge %d, Harris score (its default), patch %d, FAST %d)\n", o.features,
-              static_cast<double>(o.scaleFactor), o.levels, o.edgeThreshold, o.patchSize, o.fastThreshold);
+  std::printf("    cv::ORB::create(%d, %.1f, %d levels, edge %d, Harris score (its default), patch %d, FAST %d)\n",
+              o.features, static_cast<double>(o.scaleFactor), o.levels, o.edgeThreshold, o.patchSize, o.fastThreshold);
   note("tracking as a whole: no peer on this machine (no ORB-SLAM2/3 or other RGB-D SLAM library installed): no ratio");
 }
 
@@ -322,11 +338,13 @@ int main(int argc, char** argv) {
       std::printf("%s", kUsage);
       return 0;
     }
-    if (a[i] == "--tum" && hasValue) dir = a[++i];
+    if (a[i] == "--tum" && hasValue)
+      dir = a[++i];
     else if (a[i] == "--frames" && hasValue) {
       if (!positive(a[++i], frames)) return usage("--frames expects a whole number in 1..1000000, got '" + a[i] + "'");
     } else if (a[i] == "--keyframes" && hasValue) {
-      if (!positive(a[++i], keyframes)) return usage("--keyframes expects a whole number in 1..1000000, got '" + a[i] + "'");
+      if (!positive(a[++i], keyframes))
+        return usage("--keyframes expects a whole number in 1..1000000, got '" + a[i] + "'");
     } else {
       return usage("bad or incomplete argument '" + a[i] + "'");
     }
@@ -347,7 +365,8 @@ int main(int argc, char** argv) {
     return 1;
   }
   std::printf("  %zu frames %dx%d, fx %.1f; %s; OpenCV threads: 1\n", seq.gray.size(), seq.gray.front().cols,
-              seq.gray.front().rows, seq.cam.fx, cpu >= 0 ? ("pinned to CPU " + std::to_string(cpu)).c_str() : "NOT pinned (sched_setaffinity failed)");
+              seq.gray.front().rows, seq.cam.fx,
+              cpu >= 0 ? ("pinned to CPU " + std::to_string(cpu)).c_str() : "NOT pinned (sched_setaffinity failed)");
   if (seq.gray.front().cols != 640 || seq.gray.front().rows != 480) note("the goals are for 640x480 frames");
 
   const int runs = static_cast<int>((kMinSamples + seq.gray.size() - 1) / seq.gray.size());

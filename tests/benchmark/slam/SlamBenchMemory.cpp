@@ -30,7 +30,7 @@ namespace {
 using namespace explorb::slam;
 
 constexpr std::size_t kDistinctFrames = 100;  // frames built once and cycled through
-constexpr double kCloseDepth = 3.0;          // TrackerOptions::closeDepth
+constexpr double kCloseDepth = 3.0;           // TrackerOptions::closeDepth
 
 // Bytes the allocator has handed out and not got back: small chunks (uordblks) plus mmap'd
 // blocks (hblkhd: every allocation >= 128 KiB, e.g. the Map's keyframe vector).
@@ -69,14 +69,18 @@ void globalBaRows(const Map& map, const RgbdCamera& cam, const std::vector<float
 void loopCopyRows(const Map& map);
 
 void memoryRows(const Sequence& seq, const MapShape& tracked, int keyframes) {
-  std::printf("\n== memory after %d keyframes (a Map grown from the sequence's frames; no goal set in issue 6)\n", keyframes);
+  std::printf("\n== memory after %d keyframes (a Map grown from the sequence's frames; no goal set in issue 6)\n",
+              keyframes);
   OrbExtractor orb(OrbOptions{}, seq.gray.front().cols, seq.gray.front().rows);
   std::vector<Frame> frames(std::min(seq.gray.size(), kDistinctFrames));
-  for (std::size_t i = 0; i < frames.size(); ++i) buildFrame(orb, seq.gray[i], seq.depth[i], seq.depthFactor, seq.stamps[i], frames[i]);
+  for (std::size_t i = 0; i < frames.size(); ++i)
+    buildFrame(orb, seq.gray[i], seq.depth[i], seq.depthFactor, seq.stamps[i], frames[i]);
   const std::size_t trackLength =
-      tracked.observationsPerPoint > 0 ? static_cast<std::size_t>(std::clamp(std::lround(tracked.observationsPerPoint), 2L, 8L)) : 3;
-  const std::size_t window =
-      static_cast<std::size_t>(std::clamp(std::lround(tracked.covisiblePerKeyframe / 2), 1L, 10L));  // half: each edge has two ends
+      tracked.observationsPerPoint > 0
+          ? static_cast<std::size_t>(std::clamp(std::lround(tracked.observationsPerPoint), 2L, 8L))
+          : 3;
+  const std::size_t window = static_cast<std::size_t>(
+      std::clamp(std::lround(tracked.covisiblePerKeyframe / 2), 1L, 10L));  // half: each edge has two ends
   std::vector<int> matched;
   std::vector<std::pair<float, int>> fresh;
   matched.reserve(2000);
@@ -109,21 +113,22 @@ void memoryRows(const Sequence& seq, const MapShape& tracked, int keyframes) {
   const MapShape grown = shapeOf(map);
 
   std::printf("  %-34s %10s %10s %12s\n", "", "before", "after", "per keyframe");
-  std::printf("  %-34s %8.1f MiB %6.1f MiB %8.1f KiB   (total %.1f MiB)\n", "heap in use (mallinfo2)", heap0 / kMiB, heap1 / kMiB,
-              (heap1 - heap0) / keyframes / 1024.0, (heap1 - heap0) / kMiB);
-  std::printf("  %-34s %8.1f MiB %6.1f MiB %8.1f KiB   (total %.1f MiB)\n", "resident set (/proc/self/statm)", rss0 / kMiB,
-              rss1 / kMiB, (rss1 - rss0) / keyframes / 1024.0, (rss1 - rss0) / kMiB);
+  std::printf("  %-34s %8.1f MiB %6.1f MiB %8.1f KiB   (total %.1f MiB)\n", "heap in use (mallinfo2)", heap0 / kMiB,
+              heap1 / kMiB, (heap1 - heap0) / keyframes / 1024.0, (heap1 - heap0) / kMiB);
+  std::printf("  %-34s %8.1f MiB %6.1f MiB %8.1f KiB   (total %.1f MiB)\n", "resident set (/proc/self/statm)",
+              rss0 / kMiB, rss1 / kMiB, (rss1 - rss0) / keyframes / 1024.0, (rss1 - rss0) / kMiB);
   std::printf("  %-34s %10s %10s %12s %12s\n", "map shape", "keyframes", "points", "points/kf", "obs/point");
-  std::printf("  %-34s %10d %10d %12.1f %12.2f   covisible kfs/kf %.1f\n", "  grown here", grown.keyframes, grown.points,
-              grown.pointsPerKeyframe, grown.observationsPerPoint, grown.covisiblePerKeyframe);
+  std::printf("  %-34s %10d %10d %12.1f %12.2f   covisible kfs/kf %.1f\n", "  grown here", grown.keyframes,
+              grown.points, grown.pointsPerKeyframe, grown.observationsPerPoint, grown.covisiblePerKeyframe);
   std::printf("  %-34s %10d %10d %12.1f %12.2f   covisible kfs/kf %.1f\n", "  tracked map", tracked.keyframes,
               tracked.points, tracked.pointsPerKeyframe, tracked.observationsPerPoint, tracked.covisiblePerKeyframe);
-  note("heap = uordblks + hblkhd (cv::Mat data included: OpenCV allocates through malloc); " + std::to_string(frames.size()) +
-       " distinct frames cycled; a keyframe observes points of the " + std::to_string(window) +
-       " previous keyframes, each point followed for up to " + std::to_string(trackLength) + " keyframes");
-  note("sizeof(KeyFrame) " + std::to_string(sizeof(KeyFrame)) + " B + its shared Frame of " + std::to_string(sizeof(Frame)) +
-       " B (the FeatureGrid's CSR arrays on the heap); sizeof(MapPoint) " + std::to_string(sizeof(MapPoint)) +
-       " B; the keyframe vector's spare capacity (it doubles) is counted too");
+  note("heap = uordblks + hblkhd (cv::Mat data included: OpenCV allocates through malloc); " +
+       std::to_string(frames.size()) + " distinct frames cycled; a keyframe observes points of the " +
+       std::to_string(window) + " previous keyframes, each point followed for up to " + std::to_string(trackLength) +
+       " keyframes");
+  note("sizeof(KeyFrame) " + std::to_string(sizeof(KeyFrame)) + " B + its shared Frame of " +
+       std::to_string(sizeof(Frame)) + " B (the FeatureGrid's CSR arrays on the heap); sizeof(MapPoint) " +
+       std::to_string(sizeof(MapPoint)) + " B; the keyframe vector's spare capacity (it doubles) is counted too");
 
   // map_snapshot's work on a map of this size (SPEC budget 50 ms): the copy graph_extraction reads.
   std::vector<double> ms;
@@ -151,7 +156,8 @@ void memoryRows(const Sequence& seq, const MapShape& tracked, int keyframes) {
   }
   const Stats pooled = stats(ms);
   std::printf("  %-34s median %.2f ms, max %.2f ms of %zu; %zu heap allocations each (%.2fx the fresh copy's median)\n",
-              "  into a reused slot (SnapshotPool)", pooled.p50, pooled.max, ms.size(), allocations, pooled.p50 / t.p50);
+              "  into a reused slot (SnapshotPool)", pooled.p50, pooled.max, ms.size(), allocations,
+              pooled.p50 / t.p50);
   loopCopyRows(map);
   globalBaRows(map, seq.cam, orb.invSigma2());
 }
@@ -173,7 +179,8 @@ void loopCopyRows(const Map& map) {
   }
   const Stats a = stats(first), b = stats(whole);
   std::printf("  %-34s median %.2f ms, max %.2f ms of %zu (peer, the whole copy: median %.2f ms, %.1fx)\n",
-              "loop candidate's copy (verification)", a.p50, a.max, first.size(), b.p50, a.p50 > 0 ? b.p50 / a.p50 : 0.0);
+              "loop candidate's copy (verification)", a.p50, a.max, first.size(), b.p50,
+              a.p50 > 0 ? b.p50 / a.p50 : 0.0);
 }
 
 // loop_closing's work on a map of this size (SPEC budget 2 s): the global BA in the task's slices
@@ -204,13 +211,14 @@ void globalBaRows(const Map& map, const RgbdCamera& cam, const std::vector<float
     const Stats st = stats(slices);
     if (slice > 0) {
       slicedTotal = total;
-      std::printf("  %-34s %d iterations in %zu slices of at most %.0f ms: slice median %.0f ms, max %.0f ms, total %.0f ms;"
-                  " copy: snapshot %.0f ms, then prepareGlobalBa %.0f ms; %d cams, %zu points, %zu observations\n",
-                  "global BA of the grown map", w.report.iterations, slices.size(), slice, st.p50, st.max, total, snapshotMs, prepareMs,
-                  static_cast<int>(w.cams.size()), w.pts.size(), w.obs.size());
+      std::printf(
+          "  %-34s %d iterations in %zu slices of at most %.0f ms: slice median %.0f ms, max %.0f ms, total %.0f ms;"
+          " copy: snapshot %.0f ms, then prepareGlobalBa %.0f ms; %d cams, %zu points, %zu observations\n",
+          "global BA of the grown map", w.report.iterations, slices.size(), slice, st.p50, st.max, total, snapshotMs,
+          prepareMs, static_cast<int>(w.cams.size()), w.pts.size(), w.obs.size());
     } else {
-      std::printf("  %-34s %d iterations in one run: %.0f ms (sliced / one run: %.2f)\n", "  peer: the same BA unsliced",
-                  w.report.iterations, total, total > 0 ? slicedTotal / total : 0.0);
+      std::printf("  %-34s %d iterations in one run: %.0f ms (sliced / one run: %.2f)\n",
+                  "  peer: the same BA unsliced", w.report.iterations, total, total > 0 ? slicedTotal / total : 0.0);
     }
   }
 }

@@ -110,7 +110,8 @@ class Master {
       clock_gettime(CLOCK_MONOTONIC, &next);
       while (!stop_.load()) {
         const rt::Nanos start = rt::monotonicNow();
-        if (lastStart_ > 0 && intervals_.size() < intervals_.capacity()) intervals_.push_back(rt::toMillis(start - lastStart_));
+        if (lastStart_ > 0 && intervals_.size() < intervals_.capacity())
+          intervals_.push_back(rt::toMillis(start - lastStart_));
         lastStart_ = start;
         task_.run(rt::TaskContext{start, start});
         app::MotorStatus s;
@@ -183,10 +184,12 @@ void soak(Master& master, double seconds) {
   drive(master, 0.1, static_cast<int>(seconds * 1000));
   const app::MotorStatus after = master.status();
   const double cycles = static_cast<double>(after.counters.cycles - before.counters.cycles);
-  check(cycles >= 0.9 * 100 * seconds, fmt("soak: %.0f control cycles in %.0f s under random traffic (100 Hz)", cycles, seconds));
+  check(cycles >= 0.9 * 100 * seconds,
+        fmt("soak: %.0f control cycles in %.0f s under random traffic (100 Hz)", cycles, seconds));
   check(after.counters.malformed > before.counters.malformed,
-        fmt("soak: %.0f malformed frames counted, mode %s, %.0f frames received by the master", static_cast<double>(after.counters.malformed - before.counters.malformed),
-            can::toString(after.mode), static_cast<double>(after.bus.received - before.bus.received)));
+        fmt("soak: %.0f malformed frames counted, mode %s, %.0f frames received by the master",
+            static_cast<double>(after.counters.malformed - before.counters.malformed), can::toString(after.mode),
+            static_cast<double>(after.bus.received - before.bus.received)));
 }
 
 struct Settings {
@@ -208,7 +211,9 @@ void scenarios(can::Transport& masterBus, can::Transport& drivesBus, const Setti
   const can::canopen::NodeId nodes[] = {1, 2};
   const std::string setup = can::configureDrives(masterBus, nodes);
   check(setup.empty(), "start-up: SDO configuration and NMT start" + (setup.empty() ? std::string() : ": " + setup));
-  auto operational = [](auto& d) { return d.modeOfOperation() == 3 && d.nmtState() == can::canopen::NmtState::Operational; };
+  auto operational = [](auto& d) {
+    return d.modeOfOperation() == 3 && d.nmtState() == can::canopen::NmtState::Operational;
+  };
   check(waitFor([&] { return drives.with(1, operational) && drives.with(2, operational); }, 500) >= 0,
         "both drives operational in profile velocity mode");
 
@@ -216,15 +221,19 @@ void scenarios(can::Transport& masterBus, can::Transport& drivesBus, const Setti
   const double enableMs = waitFor([&] { return master.status().mode == can::BaseMode::Running; }, 2000);
   if (!check(enableMs >= 0, fmt("enable sequence: both drives operation enabled after %.0f ms", enableMs))) {
     const app::MotorStatus st = master.status();
-    std::printf("     master: base %s, left %s%s, right %s%s, %llu heartbeat losses, %llu quick stops, %llu frames in\n",
-                can::toString(st.mode), can::cia402::toString(st.left.state), st.left.alive ? "" : " (no heartbeat)",
-                can::cia402::toString(st.right.state), st.right.alive ? "" : " (no heartbeat)",
-                static_cast<unsigned long long>(st.counters.heartbeatLosses), static_cast<unsigned long long>(st.counters.quickStops),
-                static_cast<unsigned long long>(st.bus.received));
-    std::printf("     EMCYs: left %u (last 0x%04X)%s, right %u (last 0x%04X)%s\n", st.left.emergencies, st.left.lastErrorCode,
-                st.left.faulted ? " faulted" : "", st.right.emergencies, st.right.lastErrorCode, st.right.faulted ? " faulted" : "");
-    std::printf("     drives: left %s cw 0x%04X, right %s cw 0x%04X\n", can::cia402::toString(drives.with(1, [](auto& d) { return d.state(); })),
-                drives.with(1, [](auto& d) { return d.controlword(); }), can::cia402::toString(drives.with(2, [](auto& d) { return d.state(); })),
+    std::printf(
+        "     master: base %s, left %s%s, right %s%s, %llu heartbeat losses, %llu quick stops, %llu frames in\n",
+        can::toString(st.mode), can::cia402::toString(st.left.state), st.left.alive ? "" : " (no heartbeat)",
+        can::cia402::toString(st.right.state), st.right.alive ? "" : " (no heartbeat)",
+        static_cast<unsigned long long>(st.counters.heartbeatLosses),
+        static_cast<unsigned long long>(st.counters.quickStops), static_cast<unsigned long long>(st.bus.received));
+    std::printf("     EMCYs: left %u (last 0x%04X)%s, right %u (last 0x%04X)%s\n", st.left.emergencies,
+                st.left.lastErrorCode, st.left.faulted ? " faulted" : "", st.right.emergencies, st.right.lastErrorCode,
+                st.right.faulted ? " faulted" : "");
+    std::printf("     drives: left %s cw 0x%04X, right %s cw 0x%04X\n",
+                can::cia402::toString(drives.with(1, [](auto& d) { return d.state(); })),
+                drives.with(1, [](auto& d) { return d.controlword(); }),
+                can::cia402::toString(drives.with(2, [](auto& d) { return d.state(); })),
                 drives.with(2, [](auto& d) { return d.controlword(); }));
   }
   if (settings.soakSeconds > 0) {
@@ -235,7 +244,8 @@ void scenarios(can::Transport& masterBus, can::Transport& drivesBus, const Setti
   // SYNC at 100 Hz, one RPDO per drive per SYNC, over 2 s of motion.
   const auto syncs0 = drives.with(1, [](auto& d) { return d.counters(); });
   const auto rpdo2a = drives.with(2, [](auto& d) { return d.counters().rpdos; });
-  const double angle0 = drives.with(1, [](auto& d) { return d.wheelAngle(); }) + drives.with(2, [](auto& d) { return d.wheelAngle(); });
+  const double angle0 =
+      drives.with(1, [](auto& d) { return d.wheelAngle(); }) + drives.with(2, [](auto& d) { return d.wheelAngle(); });
   const double x0 = master.status().odometry.x;
   const rt::Nanos t0 = rt::monotonicNow();
   drive(master, 0.1, 2000);
@@ -249,11 +259,15 @@ void scenarios(can::Transport& masterBus, can::Transport& drivesBus, const Setti
         fmt("SYNC: %.0f in %.1f s (%.1f Hz; 100 Hz less what host stalls skip, at most %.0f %%)", syncs, seconds,
             syncs / seconds, 100 * settings.syncTolerance));
   (void)cycles;
-  const double perSync1 = static_cast<double>(syncs1.rpdos - syncs0.rpdos) / static_cast<double>(syncs1.syncs - syncs0.syncs);
+  const double perSync1 =
+      static_cast<double>(syncs1.rpdos - syncs0.rpdos) / static_cast<double>(syncs1.syncs - syncs0.syncs);
   const double perSync2 = static_cast<double>(rpdo2b - rpdo2a) / static_cast<double>(syncs1.syncs - syncs0.syncs);
-  check(std::fabs(perSync1 - 1) < 0.02 && std::fabs(perSync2 - 1) < 0.02, fmt("RPDO1 per SYNC: %.3f (left), %.3f (right)", perSync1, perSync2));
+  check(std::fabs(perSync1 - 1) < 0.02 && std::fabs(perSync2 - 1) < 0.02,
+        fmt("RPDO1 per SYNC: %.3f (left), %.3f (right)", perSync1, perSync2));
   sleepMs(100);  // the last TPDO2s arrive
-  const double wheelX = (drives.with(1, [](auto& d) { return d.wheelAngle(); }) + drives.with(2, [](auto& d) { return d.wheelAngle(); }) - angle0) / 2 * 0.035;
+  const double wheelX = (drives.with(1, [](auto& d) { return d.wheelAngle(); }) +
+                         drives.with(2, [](auto& d) { return d.wheelAngle(); }) - angle0) /
+                        2 * 0.035;
   const double odomX = master.status().odometry.x - x0;
   check(odomX > 0.15 && std::fabs(odomX - wheelX) < 0.005 + 0.02 * wheelX,
         fmt("odometry %.3f m, the drives' wheels turned %.3f m (0.1 m/s for %.1f s)", odomX, wheelX, seconds));
@@ -270,17 +284,30 @@ void scenarios(can::Transport& masterBus, can::Transport& drivesBus, const Setti
 
   // Heartbeat loss: drive 2 goes quiet; the other quick-stops; both come back when it does.
   (void)waitFor([&] { return master.status().mode == can::BaseMode::Running; }, 1000, 0.1, &master);
-  drives.with(2, [](auto& d) { d.inject(sim::drives::Fault::StopHeartbeat); return 0; });
-  const double lossMs = waitFor([&] { return drives.with(1, [](auto& d) { return d.state() == State::QuickStopActive; }); }, 1000, 0.1, &master);
-  check(lossMs >= 0 && lossMs <= 270 + settings.slackMs, fmt("heartbeat loss: the base quick-stopped %.0f ms after drive 2 went quiet (timeout 250 ms)", lossMs));
-  drives.with(2, [](auto& d) { d.inject(sim::drives::Fault::Recover); return 0; });
+  drives.with(2, [](auto& d) {
+    d.inject(sim::drives::Fault::StopHeartbeat);
+    return 0;
+  });
+  const double lossMs = waitFor(
+      [&] { return drives.with(1, [](auto& d) { return d.state() == State::QuickStopActive; }); }, 1000, 0.1, &master);
+  check(lossMs >= 0 && lossMs <= 270 + settings.slackMs,
+        fmt("heartbeat loss: the base quick-stopped %.0f ms after drive 2 went quiet (timeout 250 ms)", lossMs));
+  drives.with(2, [](auto& d) {
+    d.inject(sim::drives::Fault::Recover);
+    return 0;
+  });
   const double backMs = waitFor([&] { return master.status().mode == can::BaseMode::Running; }, 2000, 0.1, &master);
   check(backMs >= 0, fmt("heartbeat back: running again after %.0f ms", backMs));
 
   // EMCY: drive 1 faults (over-current); the base stops, drive 1 is reset and both re-enabled.
-  drives.with(1, [](auto& d) { d.inject(sim::drives::Fault::Emergency); return 0; });
-  const double stopMs = waitFor([&] { return drives.with(2, [](auto& d) { return d.state() == State::QuickStopActive; }); }, 1000, 0.1, &master);
-  check(stopMs >= 0 && stopMs <= 200 + settings.slackMs, fmt("EMCY: the other drive quick-stopped after %.0f ms", stopMs));
+  drives.with(1, [](auto& d) {
+    d.inject(sim::drives::Fault::Emergency);
+    return 0;
+  });
+  const double stopMs = waitFor(
+      [&] { return drives.with(2, [](auto& d) { return d.state() == State::QuickStopActive; }); }, 1000, 0.1, &master);
+  check(stopMs >= 0 && stopMs <= 200 + settings.slackMs,
+        fmt("EMCY: the other drive quick-stopped after %.0f ms", stopMs));
   const double resetMs = waitFor([&] { return master.status().mode == can::BaseMode::Running; }, 3000, 0.1, &master);
   check(resetMs >= 0 && master.status().left.emergencies >= 2,
         fmt("EMCY: fault reset and running again after %.0f ms (%.0f EMCYs: the fault and its reset)", resetMs,
@@ -288,21 +315,29 @@ void scenarios(can::Transport& masterBus, can::Transport& drivesBus, const Setti
 
   // Garbage from drive 2: counted as malformed, nothing else happens.
   const auto malformed0 = master.status().counters.malformed;
-  drives.with(2, [](auto& d) { d.inject(sim::drives::Fault::Garbage); return 0; });
+  drives.with(2, [](auto& d) {
+    d.inject(sim::drives::Fault::Garbage);
+    return 0;
+  });
   drive(master, 0.1, 300);
   const app::MotorStatus g = master.status();
   check(g.counters.malformed > malformed0 && g.mode == can::BaseMode::Running,
-        fmt("garbage: %.0f malformed frames counted, still running", static_cast<double>(g.counters.malformed - malformed0)));
+        fmt("garbage: %.0f malformed frames counted, still running",
+            static_cast<double>(g.counters.malformed - malformed0)));
 
   // Clean stop: the task stops, the drives get zero and shutdown.
   const auto [median, late] = master.period();
-  check(std::fabs(median - 10) <= 0.2, fmt("control period: median %.2f ms (10 ms within 2 %%), %.0f cycles late by half a period or more",
-                                         median, static_cast<double>(late)));
+  check(std::fabs(median - 10) <= 0.2,
+        fmt("control period: median %.2f ms (10 ms within 2 %%), %.0f cycles late by half a period or more", median,
+            static_cast<double>(late)));
   master.stopDrives();
-  const double offMs = waitFor([&] {
-    return drives.with(1, [](auto& d) { return d.targetVelocity() == 0 && d.state() != State::OperationEnabled; }) &&
-           drives.with(2, [](auto& d) { return d.targetVelocity() == 0 && d.state() != State::OperationEnabled; });
-  }, 500);
+  const double offMs = waitFor(
+      [&] {
+        return drives.with(1, [](auto& d) {
+          return d.targetVelocity() == 0 && d.state() != State::OperationEnabled;
+        }) && drives.with(2, [](auto& d) { return d.targetVelocity() == 0 && d.state() != State::OperationEnabled; });
+      },
+      500);
   check(offMs >= 0, "stop: both drives at zero and out of operation enabled");
 }
 
@@ -313,14 +348,22 @@ int main(int argc, char** argv) {
   int port = 24000;
   Settings settings;
   for (int i = 1; i + 1 < argc; i += 2) {
-    if (std::strcmp(argv[i], "--transport") == 0) transport = argv[i + 1];
-    else if (std::strcmp(argv[i], "--interface") == 0) interface = argv[i + 1];
-    else if (std::strcmp(argv[i], "--port") == 0) port = std::atoi(argv[i + 1]);
-    else if (std::strcmp(argv[i], "--sync-tolerance") == 0) settings.syncTolerance = std::atof(argv[i + 1]);
-    else if (std::strcmp(argv[i], "--soak") == 0) settings.soakSeconds = std::atof(argv[i + 1]);
-    else if (std::strcmp(argv[i], "--budget-ms") == 0) settings.budget = rt::fromMillis(std::atof(argv[i + 1]));
-    else if (std::strcmp(argv[i], "--slack-ms") == 0) settings.slackMs = std::atof(argv[i + 1]);
-    else die(std::string("unknown option ") + argv[i]);
+    if (std::strcmp(argv[i], "--transport") == 0)
+      transport = argv[i + 1];
+    else if (std::strcmp(argv[i], "--interface") == 0)
+      interface = argv[i + 1];
+    else if (std::strcmp(argv[i], "--port") == 0)
+      port = std::atoi(argv[i + 1]);
+    else if (std::strcmp(argv[i], "--sync-tolerance") == 0)
+      settings.syncTolerance = std::atof(argv[i + 1]);
+    else if (std::strcmp(argv[i], "--soak") == 0)
+      settings.soakSeconds = std::atof(argv[i + 1]);
+    else if (std::strcmp(argv[i], "--budget-ms") == 0)
+      settings.budget = rt::fromMillis(std::atof(argv[i + 1]));
+    else if (std::strcmp(argv[i], "--slack-ms") == 0)
+      settings.slackMs = std::atof(argv[i + 1]);
+    else
+      die(std::string("unknown option ") + argv[i]);
   }
   std::printf("== CAN scenarios on the %s transport\n", transport.c_str());
   if (transport == "virtual") {

@@ -80,7 +80,8 @@ int main(int argc, char** argv) {
   rt::Scheduler scheduler(workers, tasks);
   CameraTask camera(input);
   TrackingStub tracking(input);
-  if (!scheduler.bind("camera_input", camera) || !scheduler.bind("tracking_stub", tracking) || !scheduler.start().empty()) {
+  if (!scheduler.bind("camera_input", camera) || !scheduler.bind("tracking_stub", tracking) ||
+      !scheduler.start().empty()) {
     std::fprintf(stderr, "scheduler start failed\n");
     return 2;
   }
@@ -97,13 +98,14 @@ int main(int argc, char** argv) {
   const std::uint64_t stillThere = input.latest(left) ? 1 : 0;
   // Every published frame was taken by tracking, overwritten (latest wins), or is still there.
   const bool accounted = c.published == tracking.taken_.load() + c.overwritten + stillThere;
-  std::printf("tracking took %llu frames in %.1f s (%llu bad); camera input: published %llu, overwritten %llu, "
-              "pool empty %llu, unpaired %llu, wrong format %llu, rejected %llu; real-time worker allocations %llu\n",
-              static_cast<unsigned long long>(taken), seconds - 1, static_cast<unsigned long long>(tracking.bad_.load()),
-              static_cast<unsigned long long>(c.published), static_cast<unsigned long long>(c.overwritten),
-              static_cast<unsigned long long>(c.poolEmpty), static_cast<unsigned long long>(c.unpaired),
-              static_cast<unsigned long long>(c.wrongFormat), static_cast<unsigned long long>(c.rejected),
-              static_cast<unsigned long long>(allocAfter - allocBefore));
+  std::printf(
+      "tracking took %llu frames in %.1f s (%llu bad); camera input: published %llu, overwritten %llu, "
+      "pool empty %llu, unpaired %llu, wrong format %llu, rejected %llu; real-time worker allocations %llu\n",
+      static_cast<unsigned long long>(taken), seconds - 1, static_cast<unsigned long long>(tracking.bad_.load()),
+      static_cast<unsigned long long>(c.published), static_cast<unsigned long long>(c.overwritten),
+      static_cast<unsigned long long>(c.poolEmpty), static_cast<unsigned long long>(c.unpaired),
+      static_cast<unsigned long long>(c.wrongFormat), static_cast<unsigned long long>(c.rejected),
+      static_cast<unsigned long long>(allocAfter - allocBefore));
   if (!accounted) std::printf("published frames are not all accounted for\n");
   const bool ok = accounted && tracking.bad_.load() == 0 && static_cast<double>(taken) >= 0.6 * 30 * (seconds - 1) &&
                   allocAfter == allocBefore && c.poolEmpty == 0 && c.wrongFormat == 0 && c.rejected == 0;

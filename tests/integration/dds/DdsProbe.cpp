@@ -94,12 +94,18 @@ Expectation expectation(const Participant& p, std::string_view topic) {
 }
 
 std::vector<Expectation> allExpectations(const Participant& p) {
-  return {expectation<Image>(p, "rt/camera/color/image_raw"), expectation<CameraInfo>(p, "rt/camera/camera_info"),
-          expectation<LaserScan>(p, "rt/scan"), expectation<Clock>(p, "rt/clock"),
-          expectation<PoseStamped>(p, "rt/sim/ground_truth"), expectation<Twist>(p, "rt/cmd_vel"),
-          expectation<State>(p, "rt/explorb/state"), expectation<OccupancyGrid>(p, "rt/map"),
-          expectation<PoseGraph>(p, "rt/explorb/pose_graph"), expectation<Frontiers>(p, "rt/explorb/frontiers"),
-          expectation<Timing>(p, "rt/explorb/timing"), expectation<Health>(p, "rt/explorb/health"),
+  return {expectation<Image>(p, "rt/camera/color/image_raw"),
+          expectation<CameraInfo>(p, "rt/camera/camera_info"),
+          expectation<LaserScan>(p, "rt/scan"),
+          expectation<Clock>(p, "rt/clock"),
+          expectation<PoseStamped>(p, "rt/sim/ground_truth"),
+          expectation<Twist>(p, "rt/cmd_vel"),
+          expectation<State>(p, "rt/explorb/state"),
+          expectation<OccupancyGrid>(p, "rt/map"),
+          expectation<PoseGraph>(p, "rt/explorb/pose_graph"),
+          expectation<Frontiers>(p, "rt/explorb/frontiers"),
+          expectation<Timing>(p, "rt/explorb/timing"),
+          expectation<Health>(p, "rt/explorb/health"),
           expectation<Command>(p, "rt/explorb/command")};
 }
 
@@ -156,12 +162,18 @@ int main(int argc, char** argv) {
       if (i + 1 >= argc) die(k + " needs a value");
       return std::atof(argv[++i]);
     };
-    if (k == "--domain") a.domain = static_cast<std::uint32_t>(next());
-    else if (k == "--seconds" || k == "--timeout") a.seconds = next();
-    else if (k == "--rate") a.rate = next();
-    else if (k == "--min-fraction") a.minFraction = next();
-    else if (k == "--latched-only") a.latchedOnly = true;
-    else die("unknown argument " + k);
+    if (k == "--domain")
+      a.domain = static_cast<std::uint32_t>(next());
+    else if (k == "--seconds" || k == "--timeout")
+      a.seconds = next();
+    else if (k == "--rate")
+      a.rate = next();
+    else if (k == "--min-fraction")
+      a.minFraction = next();
+    else if (k == "--latched-only")
+      a.latchedOnly = true;
+    else
+      die("unknown argument " + k);
   }
   const Participant p = value(Participant::create({a.domain, {}}));
   if (a.mode == "send") return send(p, a);

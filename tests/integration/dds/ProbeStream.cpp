@@ -41,12 +41,20 @@ int sendMalformed(const Participant& p, const Args& a) {
     PoseStamped pose = s.groundTruth(k);
     if (k % 2 == 0) {
       switch ((k / 2) % 4) {
-        case 0: img.step = img.width * 3 - 1; break;                   // step too small for the width
-        case 1: img.width = 100000; break;                             // huge width
-        case 2: img.data._length = img.data._length - 100; break;      // truncated data
-        default: img.encoding = const_cast<char*>("yuv422"); break;    // unknown encoding
+        case 0:
+          img.step = img.width * 3 - 1;
+          break;  // step too small for the width
+        case 1:
+          img.width = 100000;
+          break;  // huge width
+        case 2:
+          img.data._length = img.data._length - 100;
+          break;  // truncated data
+        default:
+          img.encoding = const_cast<char*>("yuv422");
+          break;  // unknown encoding
       }
-      scan.ranges._length = 100;                                       // fewer ranges than the angles say
+      scan.ranges._length = 100;                                        // fewer ranges than the angles say
       pose.pose.position.y = std::numeric_limits<double>::quiet_NaN();  // NaN pose
     }
     if (!images.write(img).ok() || !scans.write(scan).ok() || !poses.write(pose).ok()) die("write failed");
@@ -82,14 +90,15 @@ int expectMalformed(const Participant& p, const Args& a) {
       break;
     }
   }
-  std::printf("images: %llu accepted, %llu rejected (%zu kinds); scans: %llu accepted, %llu rejected (last: %s); "
-              "poses: %llu accepted, %llu rejected (last: %s)\n",
-              static_cast<unsigned long long>(images.counters().received),
-              static_cast<unsigned long long>(images.counters().rejected), imageReasons.size(),
-              static_cast<unsigned long long>(scans.counters().received),
-              static_cast<unsigned long long>(scans.counters().rejected), scans.lastRejection(),
-              static_cast<unsigned long long>(poses.counters().received),
-              static_cast<unsigned long long>(poses.counters().rejected), poses.lastRejection());
+  std::printf(
+      "images: %llu accepted, %llu rejected (%zu kinds); scans: %llu accepted, %llu rejected (last: %s); "
+      "poses: %llu accepted, %llu rejected (last: %s)\n",
+      static_cast<unsigned long long>(images.counters().received),
+      static_cast<unsigned long long>(images.counters().rejected), imageReasons.size(),
+      static_cast<unsigned long long>(scans.counters().received),
+      static_cast<unsigned long long>(scans.counters().rejected), scans.lastRejection(),
+      static_cast<unsigned long long>(poses.counters().received),
+      static_cast<unsigned long long>(poses.counters().rejected), poses.lastRejection());
   for (const auto& r : imageReasons) std::printf("  image rejection: %s\n", r.c_str());
   const bool ok = allGood && imageReasons.size() >= 4 && scans.counters().rejected > 0 &&
                   scans.counters().received > 0 && poses.counters().rejected > 0 && poses.counters().received > 0;

@@ -45,7 +45,9 @@ struct Samples {
   std::vector<explorb_msgs_msg_dds__DriveHealth_> drives;
   std::vector<explorb_msgs_msg_dds__SensorHealth_> sensors;
 
-  static std::uint8_t colorByte(std::size_t i, std::int32_t k) { return static_cast<std::uint8_t>(i * 7 + static_cast<std::size_t>(k)); }
+  static std::uint8_t colorByte(std::size_t i, std::int32_t k) {
+    return static_cast<std::uint8_t>(i * 7 + static_cast<std::size_t>(k));
+  }
 
   Image color(std::int32_t k) {
     rgb.resize(kW * kH * 3);
@@ -89,7 +91,8 @@ struct Samples {
   }
   LaserScan scan(std::int32_t k) {
     ranges.resize(720);
-    for (std::size_t i = 0; i < ranges.size(); ++i) ranges[i] = 1.0F + 0.01F * static_cast<float>(i) + static_cast<float>(k);
+    for (std::size_t i = 0; i < ranges.size(); ++i)
+      ranges[i] = 1.0F + 0.01F * static_cast<float>(i) + static_cast<float>(k);
     LaserScan m{};
     m.header = header(k, "laser");
     m.angle_min = -3.14159265F;
@@ -156,7 +159,8 @@ struct Samples {
     return m;
   }
   static bool matches(const OccupancyGrid& m, std::int32_t k) {
-    if (!stampIs(m.header, k, "map") || m.info.width != 20 || m.data._length != 200 || m.info.resolution != 0.05F) return false;
+    if (!stampIs(m.header, k, "map") || m.info.width != 20 || m.data._length != 200 || m.info.resolution != 0.05F)
+      return false;
     for (std::size_t i = 0; i < 200; ++i) {
       if (m.data._buffer[i] != static_cast<std::int8_t>(static_cast<int>(i % 102) - 1)) return false;
     }
@@ -216,7 +220,8 @@ struct Samples {
     return m;
   }
   static bool matches(const Timing& m, std::int32_t k) {
-    return stampIs(m.header, k, "") && m.tasks._length == 2 && std::strcmp(m.tasks._buffer[1].name, "demo_producer") == 0 &&
+    return stampIs(m.header, k, "") && m.tasks._length == 2 &&
+           std::strcmp(m.tasks._buffer[1].name, "demo_producer") == 0 &&
            m.tasks._buffer[0].runs == static_cast<std::uint64_t>(k) && m.tasks._buffer[1].p99_ns == 1000;
   }
   Health health(std::int32_t k) {

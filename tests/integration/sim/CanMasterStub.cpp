@@ -18,9 +18,12 @@ int main(int argc, char** argv) {
   can::UdpConfig link{"127.0.0.1", 0, "127.0.0.1", 0};
   double seconds = 2;
   for (int i = 1; i + 1 < argc; i += 2) {
-    if (std::strcmp(argv[i], "--local") == 0) link.localPort = static_cast<std::uint16_t>(std::atoi(argv[i + 1]));
-    else if (std::strcmp(argv[i], "--remote") == 0) link.remotePort = static_cast<std::uint16_t>(std::atoi(argv[i + 1]));
-    else if (std::strcmp(argv[i], "--seconds") == 0) seconds = std::atof(argv[i + 1]);
+    if (std::strcmp(argv[i], "--local") == 0)
+      link.localPort = static_cast<std::uint16_t>(std::atoi(argv[i + 1]));
+    else if (std::strcmp(argv[i], "--remote") == 0)
+      link.remotePort = static_cast<std::uint16_t>(std::atoi(argv[i + 1]));
+    else if (std::strcmp(argv[i], "--seconds") == 0)
+      seconds = std::atof(argv[i + 1]);
     else {
       std::fprintf(stderr, "can_master_stub: unknown option %s\n", argv[i]);
       return 2;
@@ -42,7 +45,8 @@ int main(int argc, char** argv) {
     std::this_thread::sleep_until(next);
     sent += bus.send(can::canopen::syncFrame()) ? 1 : 0;
     while (bus.receive(answer, 0)) {
-      if (!answered) end = Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(seconds));
+      if (!answered)
+        end = Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(seconds));
       answered = true;
     }
   }

@@ -56,10 +56,14 @@ int main(int argc, char** argv) {
   double turnS = 2, timeoutS = 60;
   const double turnRate = 0.4;
   for (int i = 1; i + 1 < argc; i += 2) {
-    if (std::strcmp(argv[i], "--domain") == 0) domain = static_cast<std::uint32_t>(std::atoi(argv[i + 1]));
-    else if (std::strcmp(argv[i], "--turn") == 0) turnS = std::atof(argv[i + 1]);
-    else if (std::strcmp(argv[i], "--timeout") == 0) timeoutS = std::atof(argv[i + 1]);
-    else die(std::string("unknown option ") + argv[i]);
+    if (std::strcmp(argv[i], "--domain") == 0)
+      domain = static_cast<std::uint32_t>(std::atoi(argv[i + 1]));
+    else if (std::strcmp(argv[i], "--turn") == 0)
+      turnS = std::atof(argv[i + 1]);
+    else if (std::strcmp(argv[i], "--timeout") == 0)
+      timeoutS = std::atof(argv[i + 1]);
+    else
+      die(std::string("unknown option ") + argv[i]);
   }
   const Participant p = value(Participant::create({domain, {}}));
   auto input = value(sensors::CameraInput::create(p, {}));
@@ -72,7 +76,8 @@ int main(int argc, char** argv) {
   // Wait for the simulator (world loading takes a second or two).
   const rt::Nanos waitStart = rt::monotonicNow();
   while (clock.take([](const Clock&, const dds_sample_info_t&) {}).index() == 0 && clock.counters().received == 0) {
-    if (rt::toSeconds(rt::monotonicNow() - waitStart) > 30) die("no rt/clock within 30 s: is explorb-sim run on domain " + std::to_string(domain) + "?");
+    if (rt::toSeconds(rt::monotonicNow() - waitStart) > 30)
+      die("no rt/clock within 30 s: is explorb-sim run on domain " + std::to_string(domain) + "?");
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
 
@@ -84,7 +89,8 @@ int main(int argc, char** argv) {
   for (;;) {
     const double simS = firstClock < 0 ? 0 : rt::toSeconds(lastClock - firstClock);
     if (simS > 2 * turnS + 1) break;
-    if (rt::toSeconds(rt::monotonicNow() - start) > timeoutS) die("the simulation did not advance 2 TURN + 1 sim seconds in time");
+    if (rt::toSeconds(rt::monotonicNow() - start) > timeoutS)
+      die("the simulation did not advance 2 TURN + 1 sim seconds in time");
     const bool turning = simS < turnS;
     if (turning && rt::monotonicNow() >= nextCmd) {
       Twist cmd{};
@@ -109,7 +115,9 @@ int main(int argc, char** argv) {
         valid += f->depth[i] >= 500 && f->depth[i] <= 4500;
       }
       const double pixels = static_cast<double>(f->width) * f->height;
-      if (f->width != 640 || f->height != 480 || static_cast<double>(sum) / pixels < 5 || static_cast<double>(valid) / pixels < 0.2) ++badFrames;
+      if (f->width != 640 || f->height != 480 || static_cast<double>(sum) / pixels < 5 ||
+          static_cast<double>(valid) / pixels < 0.2)
+        ++badFrames;
     }
     (void)scan.take([&](const LaserScan& s, const dds_sample_info_t&) {
       ++scans;
@@ -141,9 +149,12 @@ int main(int argc, char** argv) {
   rate("colour + depth pairs (CameraInput)", static_cast<double>(c.published), 30);
   rate("rt/scan", static_cast<double>(scans), 10);
   rate("rt/sim/ground_truth", static_cast<double>(truths.size()), 30);
-  check(infos >= 1 && badInfos == 0, "rt/camera/camera_info: " + std::to_string(infos) + " received, the Kinect intrinsics");
-  check(badFrames == 0 && frames > 0, "frames with 640x480 content and valid depth: " + std::to_string(frames - badFrames) + " of " + std::to_string(frames));
-  check(badScans == 0, "scans with 720 beams in frame 'laser', half of them hits: " + std::to_string(scans - badScans) + " of " + std::to_string(scans));
+  check(infos >= 1 && badInfos == 0,
+        "rt/camera/camera_info: " + std::to_string(infos) + " received, the Kinect intrinsics");
+  check(badFrames == 0 && frames > 0, "frames with 640x480 content and valid depth: " +
+                                          std::to_string(frames - badFrames) + " of " + std::to_string(frames));
+  check(badScans == 0, "scans with 720 beams in frame 'laser', half of them hits: " + std::to_string(scans - badScans) +
+                           " of " + std::to_string(scans));
   check(c.unpaired == 0 && c.wrongFormat == 0 && c.rejected == 0, "no unpaired, wrong-format or rejected images");
 
   // Turning, then stopping: integrate the yaw changes of the ground truth in the two phases.
@@ -152,14 +163,16 @@ int main(int argc, char** argv) {
     const double d = std::remainder(truths[i].yaw - truths[i - 1].yaw, 2 * M_PI);
     if (truths[i].stamp <= turnEnd) turned += d;
     // After the timeout (0.5 s) and the deceleration (0.4 / 0.7 s) the base must stand still.
-    else if (truths[i - 1].stamp > turnEnd + rt::fromSeconds(1.5)) afterStop += std::fabs(d);
+    else if (truths[i - 1].stamp > turnEnd + rt::fromSeconds(1.5))
+      afterStop += std::fabs(d);
   }
   const double turnedS = rt::toSeconds(turnEnd - firstClock);
   char line[200];
-  std::snprintf(line, sizeof line, "turned %.2f rad while commanded %.1f rad/s for %.1f sim s (expected >= %.2f)", turned,
-                turnRate, turnedS, 0.5 * turnRate * turnedS);
+  std::snprintf(line, sizeof line, "turned %.2f rad while commanded %.1f rad/s for %.1f sim s (expected >= %.2f)",
+                turned, turnRate, turnedS, 0.5 * turnRate * turnedS);
   check(turnEnd > 0 && turned >= 0.5 * turnRate * turnedS, line);
-  std::snprintf(line, sizeof line, "after rt/cmd_vel stopped: turned %.4f rad once the command timeout passed (expected 0)", afterStop);
+  std::snprintf(line, sizeof line,
+                "after rt/cmd_vel stopped: turned %.4f rad once the command timeout passed (expected 0)", afterStop);
   check(rt::toSeconds(lastClock - turnEnd) > turnS && afterStop < 1e-6, line);
   return failures == 0 ? 0 : 1;
 }
