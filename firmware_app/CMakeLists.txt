@@ -13,7 +13,7 @@ target_include_directories(explorb_config PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(explorb_config PUBLIC explorb_slam_features PRIVATE yaml-cpp explorb_warnings)
 
 # Tasks: thin glue scheduled by realtime/.
-add_library(explorb_tasks STATIC tasks/DemoPipeline.cpp tasks/MotorControlTask.cpp tasks/TrackingTask.cpp tasks/LocalMappingTask.cpp tasks/LoopClosingTask.cpp tasks/GraphTask.cpp
+add_library(explorb_tasks STATIC tasks/MotorControlTask.cpp tasks/TrackingTask.cpp tasks/LocalMappingTask.cpp tasks/LoopClosingTask.cpp tasks/GraphTask.cpp
             tasks/NavigationTask.cpp tasks/MapFrame.cpp tasks/HealthTask.cpp tasks/TelemetryTask.cpp)
 target_link_libraries(explorb_tasks PUBLIC explorb_rt_queues explorb_rt_sched explorb_can_device explorb_sensors
                       explorb_slam_tracking explorb_graph explorb_decision explorb_mission explorb_dds PRIVATE explorb_warnings)

@@ -110,18 +110,6 @@ std::vector<Check> selfChecks(const Deployment& d, double durationS) {
     out.push_back(
         {"SLAM: " + std::to_string(c.frames.load()) + " camera frames tracked or reported lost", c.frames.load() > 0});
   }
-  const auto produced = d.producer().produced();
-  const auto dropped = d.producer().dropped();
-  const auto consumed = d.consumer().consumed();
-  out.push_back({"demo pipeline: produced " + std::to_string(produced) + " = consumed " + std::to_string(consumed) +
-                     " + dropped " + std::to_string(dropped),
-                 produced == consumed + dropped && consumed > 0});
-  out.push_back({"demo pipeline: " + std::to_string(d.consumer().corrupt()) + " corrupt, " +
-                     std::to_string(d.consumer().outOfOrder()) + " out of order",
-                 d.consumer().corrupt() == 0 && d.consumer().outOfOrder() == 0});
-  out.push_back({"payload pool: " + std::to_string(d.payloadPool().available()) + " of " +
-                     std::to_string(d.payloadPool().size()) + " returned",
-                 d.payloadPool().available() == d.payloadPool().size()});
   return out;
 }
 

@@ -99,8 +99,6 @@ const std::vector<Entry>& schema() {
        [](Options& o, double v) { o.mission.maxAngular = v; }},
       {"mission", "lost_timeout_s", Kind::Number, 0, 3600, "s",
        [](Options& o, double v) { o.mission.lostTimeoutS = v; }},
-      {"demo", "payload_kib", Kind::Integer, 1, 16384, "KiB",
-       [](Options& o, double v) { o.demo.payloadKiB = static_cast<std::uint32_t>(v); }},
   };
   return entries;
 }

@@ -26,8 +26,7 @@ void Options::print(std::ostream& os) const {
      << "mission:\n  mode: " << mission.mode << "\n  route: \"" << mission.route << "\"\n  start_x: " << mission.startX
      << "\n  start_y: " << mission.startY << "\n  start_yaw: " << mission.startYaw
      << "\n  max_linear: " << mission.maxLinear << "\n  max_angular: " << mission.maxAngular
-     << "\n  lost_timeout_s: " << mission.lostTimeoutS << "\n"
-     << "demo:\n  payload_kib: " << demo.payloadKiB << "\n";
+     << "\n  lost_timeout_s: " << mission.lostTimeoutS << "\n";
 }
 
 }  // namespace explorb::app

@@ -73,10 +73,6 @@ struct SlamOptions {
                              // tracking (slam/tracking/OdometryPrior.hpp) when the drives run
 };
 
-struct DemoOptions {
-  std::uint32_t payloadKiB{64};  // demo.payload_kib: size of each demo pipeline payload
-};
-
 struct Options {
   RunOptions run;
   RealtimeOptions realtime;
@@ -86,7 +82,6 @@ struct Options {
   SlamOptions slam;
   ClockOptions clock;
   MissionOptions mission;
-  DemoOptions demo;
 
   void print(std::ostream& os) const;
 };

@@ -61,5 +61,3 @@ mission:
   max_linear: 0.2          # m/s (0.01..2): the paper's limit
   max_angular: 0.5         # rad/s (0.01..5)
   lost_timeout_s: 10       # tracking LOST this long (s) ends the mission with a stop (SPEC section 8)
-demo:
-  payload_kib: 64          # size of each payload of the demo pipeline, KiB (1..16384)

@@ -2,7 +2,9 @@
 
 #include <cstdlib>
 #include <ctime>
+#include <string_view>
 #include <type_traits>
+#include <utility>
 
 #include "drivers/can/device/DriveSetup.hpp"
 #include "drivers/can/transport/SocketCanTransport.hpp"
@@ -20,11 +22,6 @@ Deployment::Deployment(const Options& options) : options_(options) {
     if (!options.realtime.cpuAffinity) workers_[w].cpu = -1;
   }
   scheduler_ = std::make_unique<rt::Scheduler>(workers_, table::kTasks);
-  pool_ = std::make_unique<DemoPool>(static_cast<std::uint32_t>(table::kDemoPayloadPool.capacity),
-                                     std::size_t{options.demo.payloadKiB} * 1024);
-  samples_ = std::make_unique<DemoQueue>(table::kDemoSamples.capacity);
-  producer_ = std::make_unique<DemoProducerTask>(*pool_, *samples_, scheduler_->notifier("demo_consumer"));
-  consumer_ = std::make_unique<DemoConsumerTask>(*samples_);
 }
 
 std::string Deployment::start() {
@@ -38,14 +35,24 @@ std::string Deployment::start() {
   if (options_.mission.mode != "none" && !mission.ok && navigation_ == nullptr) return mission.message;
   processSteps_.push_back(mission);
   startTelemetry();
-  if (!scheduler_->bind("motor_control", *motor_) || !scheduler_->bind("heartbeat", heartbeat_) ||
-      !scheduler_->bind("sensor_input", *sensorInput_) || !scheduler_->bind("navigation", *navigation_) ||
-      !scheduler_->bind("health", *health_) || !scheduler_->bind("telemetry", *telemetry_) ||
-      !scheduler_->bind("camera_input", *cameraTask_) || !scheduler_->bind("tracking", *tracking_) ||
-      !scheduler_->bind("map_snapshot", *snapshotTask_) || !scheduler_->bind("local_mapping", *localMapping_) ||
-      !scheduler_->bind("graph_extraction", *graph_) || !scheduler_->bind("loop_closing", *loopClosing_) ||
-      !scheduler_->bind("demo_producer", *producer_) || !scheduler_->bind("demo_consumer", *consumer_)) {
-    return "the task table lacks a task the deployment binds";
+  // Each task of the table and the component that runs it (the table's names are its keys).
+  const std::pair<std::string_view, rt::Runnable*> bindings[] = {
+      {"motor_control", motor_.get()},
+      {"tracking", tracking_.get()},
+      {"map_snapshot", snapshotTask_.get()},
+      {"camera_input", cameraTask_.get()},
+      {"sensor_input", sensorInput_.get()},
+      {"navigation", navigation_.get()},
+      {"local_mapping", localMapping_.get()},
+      {"graph_extraction", graph_.get()},
+      {"loop_closing", loopClosing_.get()},
+      {"health", health_.get()},
+      {"heartbeat", &heartbeat_},
+      {"telemetry", telemetry_.get()},
+  };
+  for (const auto& [name, task] : bindings) {
+    if (!scheduler_->bind(name, *task))
+      return "the task table lacks the task " + std::string(name) + " the deployment binds";
   }
   scheduler_->setOverrunHook({&Deployment::onOverrun, this});
   if (!scheduler_->enableStallWitness(table::kStallWitness)) return "the stall witness could not be set up";
@@ -292,9 +299,6 @@ void Deployment::stop() noexcept {
     motor_->stopDrives();
     drivesStopped_ = true;
   }
-  // End of stream: the workers are joined, so the consumer drains what is still queued here, and
-  // every payload is back in its pool before anything is destroyed.
-  consumer_->run(rt::TaskContext{rt::monotonicNow(), rt::monotonicNow()});
 }
 
 void Deployment::onOverrun(void* self, const rt::TaskSpec& task, rt::Nanos exec, rt::Nanos cpu) noexcept {

@@ -10,7 +10,6 @@
 #include <vector>
 
 #include "firmware_app/config/Options.hpp"
-#include "firmware_app/tasks/DemoPipeline.hpp"
 #include "firmware_app/tasks/GraphTask.hpp"
 #include "firmware_app/tasks/HealthTask.hpp"
 #include "firmware_app/tasks/HeartbeatTask.hpp"
@@ -56,9 +55,6 @@ class Deployment {
   [[nodiscard]] const rt::Scheduler& scheduler() const noexcept { return *scheduler_; }
   [[nodiscard]] const std::vector<rt::StepResult>& processSteps() const noexcept { return processSteps_; }
   [[nodiscard]] const HeartbeatTask& heartbeat() const noexcept { return heartbeat_; }
-  [[nodiscard]] const DemoProducerTask& producer() const noexcept { return *producer_; }
-  [[nodiscard]] const DemoConsumerTask& consumer() const noexcept { return *consumer_; }
-  [[nodiscard]] const DemoPool& payloadPool() const noexcept { return *pool_; }
   [[nodiscard]] MotorControlTask& motorControl() noexcept { return *motor_; }
   [[nodiscard]] const TrackingTask& tracking() const noexcept { return *tracking_; }
   [[nodiscard]] const LocalMappingTask& localMapping() const noexcept { return *localMapping_; }
@@ -116,11 +112,7 @@ class Deployment {
   std::unique_ptr<HealthTask> health_;
   std::unique_ptr<TelemetryTask> telemetry_;
   std::unique_ptr<rt::Scheduler> scheduler_;
-  std::unique_ptr<DemoPool> pool_;
-  std::unique_ptr<DemoQueue> samples_;
   HeartbeatTask heartbeat_;
-  std::unique_ptr<DemoProducerTask> producer_;
-  std::unique_ptr<DemoConsumerTask> consumer_;
   rt::MpmcQueue<OverrunEvent> overruns_{64};
   std::atomic<std::uint64_t> overrunsLost_{0};
   bool drivesStopped_{false};

@@ -49,8 +49,6 @@ inline constexpr rt::TaskSpec kTasks[] = {
     {"health",           "wq:lp_default",  Trigger::Periodic, 100 * kNanosPerMilli, 1 * kNanosPerMilli,  30},
     {"heartbeat",        "wq:lp_default",  Trigger::Periodic, 100 * kNanosPerMilli, 1 * kNanosPerMilli,  20},
     {"telemetry",        "wq:lp_default",  Trigger::Periodic, 200 * kNanosPerMilli, 10 * kNanosPerMilli, 15},
-    {"demo_producer",    "wq:rate_ctrl",   Trigger::Periodic, 10 * kNanosPerMilli,  1 * kNanosPerMilli,  10},
-    {"demo_consumer",    "wq:lp_default",  Trigger::Data,     0,                    5 * kNanosPerMilli,  10},
 };
 
 // clang-format on
@@ -67,8 +65,6 @@ struct QueueSpec {
   std::size_t capacity;
   const char* dropPolicy;
 };
-inline constexpr QueueSpec kDemoSamples{"demo_samples", 16, "reject newest when full, counted"};
-inline constexpr QueueSpec kDemoPayloadPool{"demo_payload_pool", 24, "drop sample when empty, counted"};
 // Camera frames: CameraInput's pool and latest-wins mailbox (sensors/CameraInput.hpp).
 inline constexpr QueueSpec kCameraFrames{"camera_frames", 5, "latest wins, every overwritten frame counted"};
 // One keyframe's mapping work out at a time (the tracker waits for it), two in the pool.

@@ -22,6 +22,8 @@ explorb_unit_test(unit_rt_budget SOURCES BudgetTest.cpp LIBS explorb_rt_budget)
 explorb_unit_test(unit_rt_work_queue SOURCES WorkQueueTest.cpp LIBS explorb_rt_sched)
 explorb_unit_test(unit_rt_wake_event SOURCES WakeEventTest.cpp LIBS explorb_rt_sched)
 explorb_unit_test(unit_rt_scheduler SOURCES SchedulerTest.cpp LIBS explorb_rt_sched explorb_rt_queues)
+explorb_unit_test(unit_rt_pipeline SOURCES RtPipelineTest.cpp ${PROJECT_SOURCE_DIR}/tests/support/DemoPipeline.cpp
+                  LIBS explorb_rt_sched explorb_rt_queues)
 
 # drivers/formats: the floor shared with the off-board tools
 explorb_unit_test(unit_formats SOURCES FormatsAtomicFileTest.cpp FormatsRouteFileTest.cpp FormatsTumAteTest.cpp FormatsG2oTest.cpp

@@ -25,7 +25,7 @@ TEST(Config, EmptyFileGivesDefaults) {
   const Options o = optionsOf("");
   EXPECT_DOUBLE_EQ(o.run.durationS, 3.0);
   EXPECT_TRUE(o.realtime.lockMemory);
-  EXPECT_EQ(o.demo.payloadKiB, 64u);
+  EXPECT_EQ(o.slam.orb.features, 1000);
 }
 
 TEST(Config, ReadsEveryEntry) {
@@ -34,7 +34,7 @@ TEST(Config, ReadsEveryEntry) {
       "realtime: {lock_memory: false, prefault_heap_mib: 0, sched_fifo: false, cpu_affinity: false,"
       " cpu_latency_qos: false}\n"
       "dds: {domain_id: 42, deployment_xml: '<CycloneDDS/>'}\n"
-      "demo: {payload_kib: 4}\n");
+      "camera: {width: 320}\n");
   EXPECT_EQ(o.dds.domainId, 42u);
   EXPECT_EQ(o.dds.deploymentXml, "<CycloneDDS/>");
   EXPECT_DOUBLE_EQ(o.run.durationS, 1.5);
@@ -43,7 +43,7 @@ TEST(Config, ReadsEveryEntry) {
   EXPECT_FALSE(o.realtime.schedFifo);
   EXPECT_FALSE(o.realtime.cpuAffinity);
   EXPECT_FALSE(o.realtime.cpuLatencyQos);
-  EXPECT_EQ(o.demo.payloadKiB, 4u);
+  EXPECT_EQ(o.camera.width, 320);
 }
 
 TEST(Config, ShippedFileIsValidAndHoldsTheDefaults) {
@@ -53,7 +53,6 @@ TEST(Config, ShippedFileIsValidAndHoldsTheDefaults) {
   const Options d;
   EXPECT_DOUBLE_EQ(o.run.durationS, d.run.durationS);
   EXPECT_EQ(o.realtime.prefaultHeapMiB, d.realtime.prefaultHeapMiB);
-  EXPECT_EQ(o.demo.payloadKiB, d.demo.payloadKiB);
   EXPECT_EQ(o.camera.width, d.camera.width);
   EXPECT_DOUBLE_EQ(o.camera.baseline, d.camera.baseline);
   EXPECT_EQ(o.slam.orb.features, d.slam.orb.features);
@@ -72,9 +71,8 @@ TEST(Config, ShippedSimulationFileIsValid) {
 }
 
 TEST(Config, UnknownSectionAndKeyAreNamedWithTheAlternatives) {
-  EXPECT_EQ(
-      errorOf("rum: {duration_s: 1}\n"),
-      "test.yaml: unknown section 'rum'; expected one of: run, realtime, dds, can, slam, camera, clock, mission, demo");
+  EXPECT_EQ(errorOf("rum: {duration_s: 1}\n"),
+            "test.yaml: unknown section 'rum'; expected one of: run, realtime, dds, can, slam, camera, clock, mission");
   EXPECT_EQ(errorOf("realtime: {lock_memroy: true}\n"),
             "test.yaml: unknown key 'realtime.lock_memroy'; realtime accepts: lock_memory, "
             "prefault_heap_mib, sched_fifo, cpu_affinity, cpu_latency_qos");
@@ -87,20 +85,19 @@ TEST(Config, WrongTypesAreNamed) {
             "test.yaml: realtime.lock_memory: expected true or false, got \"1\"");
   EXPECT_EQ(errorOf("run: {duration_s: true}\n"),
             "test.yaml: run.duration_s: expected a number in 0..86400 (s), got \"true\"");
-  EXPECT_EQ(errorOf("demo: {payload_kib: [1, 2]}\n"),
-            "test.yaml: demo.payload_kib: expected an integer in 1..16384 (KiB), got a list");
+  EXPECT_EQ(errorOf("can: {left_node: [1, 2]}\n"),
+            "test.yaml: can.left_node: expected an integer in 1..127, got a list");
   EXPECT_EQ(errorOf("run: 5\n"),
             "test.yaml: run: expected a mapping of keys (duration_s, output_dir, finish_timeout_s), got \"5\"");
   EXPECT_EQ(errorOf("- a\n- b\n"),
-            "test.yaml: expected a mapping of sections (run, realtime, dds, can, slam, camera, clock, mission, demo), "
+            "test.yaml: expected a mapping of sections (run, realtime, dds, can, slam, camera, clock, mission), "
             "got a list");
 }
 
 TEST(Config, OutOfRangeAndNonIntegerAreNamed) {
   EXPECT_EQ(errorOf("realtime: {prefault_heap_mib: 5000}\n"),
             "test.yaml: realtime.prefault_heap_mib: expected an integer in 0..4096 (MiB), got \"5000\"");
-  EXPECT_EQ(errorOf("demo: {payload_kib: 2.5}\n"),
-            "test.yaml: demo.payload_kib: expected an integer in 1..16384 (KiB), got \"2.5\"");
+  EXPECT_EQ(errorOf("can: {left_node: 2.5}\n"), "test.yaml: can.left_node: expected an integer in 1..127, got \"2.5\"");
   EXPECT_EQ(errorOf("run: {duration_s: -1}\n"),
             "test.yaml: run.duration_s: expected a number in 0..86400 (s), got \"-1\"");
   EXPECT_EQ(errorOf("run: {duration_s: .nan}\n"),

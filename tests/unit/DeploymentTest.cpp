@@ -1,4 +1,4 @@
-// The onboard deployment (task table + demo pipeline) runs intact, and its real-time tasks
+// The onboard deployment (its task table) runs intact, and its real-time tasks
 // allocate nothing on the worker threads after start-up.
 #include "firmware_app/topology/Deployment.hpp"
 
@@ -33,7 +33,6 @@ Options quietOptions() {
   o.realtime.lockMemory = false;  // keep the test process light
   o.realtime.prefaultHeapMiB = 0;
   o.realtime.cpuLatencyQos = false;
-  o.demo.payloadKiB = 16;
   return o;
 }
 
@@ -57,7 +56,7 @@ TEST(Deployment, PipelineIsIntactAndWorkersDoNotAllocate) {
   }
   EXPECT_EQ(threadCount(), threadsRunning) << "no thread is created after start-up";
   d.stop();
-  EXPECT_GT(d.consumer().consumed(), 20u);
+  EXPECT_GE(d.heartbeat().beats(), 4u) << "the 10 Hz heartbeat ran through the 0.5 s";
   for (const Check& c : selfChecks(d, 0.5)) {
     if (c.what.find("released") != std::string::npos) continue;  // release counts: see the timing tests
     EXPECT_TRUE(c.ok) << c.what;
@@ -123,14 +122,6 @@ TEST(Deployment, BasePoseFollowsTheCameraMount) {
   EXPECT_TRUE(Tmc.translation().isApprox(Eigen::Vector3d(1.0, 3.2, 0.21), 1e-9)) << Tmc.translation().transpose();
   EXPECT_TRUE((Tmc.linear() * Eigen::Vector3d::UnitZ()).isApprox(-Eigen::Vector3d::UnitX(), 1e-9))
       << "the optical axis";
-}
-
-TEST(Deployment, PayloadsAreVerified) {
-  DemoPayload p(1024);
-  fillPayload(p, 42);
-  EXPECT_TRUE(payloadIntact(p));
-  p.data[17] ^= 1;
-  EXPECT_FALSE(payloadIntact(p)) << "a flipped bit must be caught";
 }
 
 }  // namespace

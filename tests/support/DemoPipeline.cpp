@@ -1,6 +1,6 @@
-#include "firmware_app/tasks/DemoPipeline.hpp"
+#include "tests/support/DemoPipeline.hpp"
 
-namespace explorb::app {
+namespace explorb::test {
 namespace {
 
 // FNV-1a over the bytes: cheap, and any corruption of a byte changes it.
@@ -48,4 +48,4 @@ void DemoConsumerTask::run(const rt::TaskContext&) noexcept {
   }
 }
 
-}  // namespace explorb::app
+}  // namespace explorb::test

@@ -1,5 +1,6 @@
 #pragma once
-// A two-task pipeline that exercises the real-time core the way sensor pipelines will: a periodic
+// A two-task pipeline that exercises the real-time core the way sensor pipelines do (a test of
+// realtime/, tests/unit/RtPipelineTest.cpp; it was in the robot's task table before issue 21): a periodic
 // producer fills large payloads taken from a preallocated pool and hands them over an SPSC queue to
 // a data-triggered consumer, which verifies and returns them. Nothing is allocated per sample.
 //
@@ -14,7 +15,7 @@
 #include "realtime/sched/Scheduler.hpp"
 #include "realtime/sched/Task.hpp"
 
-namespace explorb::app {
+namespace explorb::test {
 
 struct DemoPayload {
   explicit DemoPayload(std::size_t bytes) : data(bytes) {}
@@ -66,4 +67,4 @@ class DemoConsumerTask final : public rt::Runnable {
   std::atomic<std::uint64_t> outOfOrder_{0};
 };
 
-}  // namespace explorb::app
+}  // namespace explorb::test
