@@ -5,6 +5,7 @@ add_subdirectory(decision)
 add_subdirectory(mapping)
 add_subdirectory(navigation)
 add_subdirectory(mission)
+add_subdirectory(telemetry)
 find_package(yaml-cpp REQUIRED)
 
 # Configuration: options and their YAML loader with validation.
@@ -16,7 +17,7 @@ target_link_libraries(explorb_config PUBLIC explorb_slam_features PRIVATE yaml-c
 add_library(explorb_tasks STATIC tasks/MotorControlTask.cpp tasks/TrackingTask.cpp tasks/LocalMappingTask.cpp tasks/LoopClosingTask.cpp tasks/GraphTask.cpp
             tasks/NavigationTask.cpp tasks/MapFrame.cpp tasks/HealthTask.cpp tasks/TelemetryTask.cpp)
 target_link_libraries(explorb_tasks PUBLIC explorb_rt_queues explorb_rt_sched explorb_can_device explorb_sensors
-                      explorb_slam_tracking explorb_graph explorb_decision explorb_mission explorb_dds PRIVATE explorb_warnings)
+                      explorb_slam_tracking explorb_graph explorb_decision explorb_mission explorb_telemetry explorb_dds PRIVATE explorb_warnings)
 
 # Topology: the task table and the wiring.
 add_library(explorb_topology STATIC topology/Deployment.cpp)

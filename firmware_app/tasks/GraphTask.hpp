@@ -2,22 +2,21 @@
 // graph_extraction (SPEC section 3: 2 Hz, budget 100 ms, wq:mapping): asks the tracking task for a
 // map snapshot, turns the one that arrived since the last run into the weighted pose graph
 // (graph/Extraction.hpp, kept up to date from the previous snapshot by graph/IncrementalExtraction.hpp:
-// usually only the local-BA window changed), scores it (log t(G), D-opt) and publishes
-// rt/explorb/pose_graph, its vertices in the map (MapFrame.hpp: the SLAM's origin comes from the
-// navigation task once tracking started); the latest graph is kept for the decision task (latest()). Thin glue: the
-// algorithms are graph/.
+// usually only the local-BA window changed), scores it (log t(G), D-opt) and publishes it through
+// telemetry/PoseGraphWriter (rt/explorb/pose_graph), its vertices in the map (MapFrame.hpp: the SLAM's origin comes
+// from the navigation task once tracking started); the latest graph is kept for the decision task (latest()). Thin
+// glue: the algorithms are graph/.
 #include <atomic>
 #include <cstdint>
 #include <memory>
 #include <optional>
 #include <vector>
 
-#include "drivers/dds/Endpoint.hpp"
-#include "drivers/dds/Types.hpp"
 #include "firmware_app/graph/IncrementalExtraction.hpp"
 #include "drivers/formats/PoseGraph.hpp"
 #include "firmware_app/slam/map/MapSnapshot.hpp"
 #include "firmware_app/tasks/MapFrame.hpp"
+#include "firmware_app/telemetry/PoseGraphWriter.hpp"
 #include "realtime/queues/Mailbox.hpp"
 #include "realtime/sched/Task.hpp"
 
@@ -39,8 +38,7 @@ class GraphTask final : public rt::Runnable {
   // `origins`: the base's pose in the map where the SLAM started, when it is known (until then,
   // and without one, `start`).
   GraphTask(slam::SnapshotChannel& snapshots, const slam::RgbdCamera& cam, std::vector<float> invSigma2,
-            std::optional<dds::Writer<dds::PoseGraph>> writer, const mapping::Pose2& start,
-            rt::Mailbox<mapping::Pose2>* origins)
+            telemetry::PoseGraphWriter writer, const mapping::Pose2& start, rt::Mailbox<mapping::Pose2>* origins)
       : snapshots_(snapshots),
         extractor_(cam, std::move(invSigma2), extractorOptions()),
         writer_(std::move(writer)),
@@ -63,15 +61,13 @@ class GraphTask final : public rt::Runnable {
   }
 
   slam::SnapshotChannel& snapshots_;
-  graph::IncrementalExtractor extractor_;              // holds the previous snapshot between runs
-  std::optional<dds::Writer<dds::PoseGraph>> writer_;  // none without DDS
+  graph::IncrementalExtractor extractor_;  // holds the previous snapshot between runs
+  telemetry::PoseGraphWriter writer_;      // inactive without DDS
   mapping::Pose2 origin_;
   rt::Mailbox<mapping::Pose2>* origins_;
   rt::Mailbox<std::shared_ptr<const ScoredGraph>> latest_;
   std::uint64_t lastVersion_{~std::uint64_t{0}};
   GraphCounters counters_;
-  std::vector<explorb_msgs_msg_dds__PoseGraphVertex_> vertices_;
-  std::vector<explorb_msgs_msg_dds__PoseGraphEdge_> edges_;
 };
 
 }  // namespace explorb::app

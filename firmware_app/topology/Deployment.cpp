@@ -9,7 +9,6 @@
 #include "drivers/can/device/DriveSetup.hpp"
 #include "drivers/can/transport/SocketCanTransport.hpp"
 #include "drivers/can/transport/UdpTransport.hpp"
-#include "drivers/dds/Topics.hpp"
 #include "drivers/formats/RouteFile.hpp"
 
 namespace explorb::app {
@@ -142,19 +141,8 @@ rt::StepResult Deployment::startMission() {
 
 // Telemetry: state, timing and health over DDS when there is a participant (else the task idles).
 void Deployment::startTelemetry() {
-  TelemetryWriters w;
-  if (participant_) {
-    auto make = [&](auto& slot, std::string_view topic) {
-      using W = typename std::remove_reference_t<decltype(slot)>::value_type;
-      auto created = W::create(*participant_, topic, dds::qosOf(topic));
-      if (auto* ok = std::get_if<W>(&created)) slot.emplace(std::move(*ok));
-    };
-    make(w.state, "rt/explorb/state");
-    make(w.timing, "rt/explorb/timing");
-    make(w.health, "rt/explorb/health");
-  }
-  telemetry_ = std::make_unique<TelemetryTask>(std::move(w), *scheduler_, *navigation_, *health_, *tracking_,
-                                               camera_.get(), scans_.get());
+  telemetry_ = std::make_unique<TelemetryTask>(participant_ ? &*participant_ : nullptr, *scheduler_, *navigation_,
+                                               *health_, *tracking_, camera_.get(), scans_.get());
 }
 
 // The SLAM: the camera from DDS when slam.enabled, and its three tasks (idle without a camera).
@@ -222,14 +210,9 @@ rt::StepResult Deployment::startSlam() {
       vocabulary_.get(), trackerOptions, odometry ? motor_.get() : nullptr);
   cameraTask_ = std::make_unique<CameraInputTask>(camera_.get(), scheduler_->notifier("tracking"));
   snapshotTask_ = std::make_unique<MapSnapshotTask>(*tracking_);
-  std::optional<dds::Writer<dds::PoseGraph>> graphWriter;
-  if (camera_ && participant_) {
-    auto w = dds::Writer<dds::PoseGraph>::create(*participant_, "rt/explorb/pose_graph", dds::QosProfile::Latched);
-    if (auto* ok = std::get_if<dds::Writer<dds::PoseGraph>>(&w))
-      graphWriter.emplace(std::move(*ok));
-    else
-      r.message += "; rt/explorb/pose_graph refused: " + std::get<dds::Status>(w).message();
-  }
+  std::string refused;
+  telemetry::PoseGraphWriter graphWriter(camera_ && participant_ ? &*participant_ : nullptr, &refused);
+  if (!refused.empty()) r.message += "; " + refused;
   const MissionOptions& m = options_.mission;
   graph_ = std::make_unique<GraphTask>(tracking_->snapshots(), cam, pyramid.invSigma2, std::move(graphWriter),
                                        mapping::Pose2{m.startX, m.startY, m.startYaw}, &origins_);

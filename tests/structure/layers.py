@@ -6,6 +6,8 @@ from the file's folder to the included file's folder, and these arrows must not 
                                                       robot over DDS and CAN only)
   firmware_app/{slam, graph, decision, mapping, navigation, mission}
                               -> drivers/dds, drivers/can   (algorithms are plain libraries)
+  firmware_app/tasks/         -> drivers/dds   (the robot's DDS writers are telemetry/'s, its readers
+                                                drivers/sensors'; tasks are glue between them)
   realtime/                   -> anything else of the project
   drivers/                    -> firmware_app/, sim_bridge/
   drivers/formats/            -> any other part of the project (the floor stands on nothing)
@@ -31,6 +33,8 @@ RULES = [
     ('firmware_app algorithms -> drivers/dds|can',
      lambda s: s.split('/')[:2] in (['firmware_app', a] for a in ALGORITHMS),
      lambda d: d.startswith(('drivers/dds/', 'drivers/can/'))),
+    ('firmware_app/tasks -> drivers/dds',
+     lambda s: s.startswith('firmware_app/tasks/'), lambda d: d.startswith('drivers/dds/')),
     ('realtime -> the rest of the project',
      lambda s: s.startswith('realtime/'), lambda d: d.split('/')[0] in TOP and not d.startswith('realtime/')),
     ('drivers -> firmware_app|sim_bridge',
@@ -71,12 +75,14 @@ def self_test():
         'sim_bridge/simulator/world/A.cpp': 'firmware_app/slam/map/Map.hpp',
         'firmware_app/navigation/B.cpp': 'drivers/can/CanFrame.hpp',
         'firmware_app/decision/C.hpp': 'drivers/dds/Endpoint.hpp',
+        'firmware_app/tasks/K.cpp': 'drivers/dds/Endpoint.hpp',
         'realtime/sched/D.cpp': 'drivers/formats/Tum.hpp',
         'drivers/sensors/E.cpp': 'firmware_app/mapping/Types.hpp',
         'drivers/formats/F.cpp': 'realtime/time/Time.hpp',
     }
     fine = {
         'firmware_app/tasks/G.cpp': 'drivers/can/CanFrame.hpp',
+        'firmware_app/telemetry/L.cpp': 'drivers/dds/Endpoint.hpp',
         'sim_bridge/ground/report/H.cpp': 'drivers/formats/Tum.hpp',
         'firmware_app/slam/I.cpp': 'drivers/formats/Tum.hpp',
         'tests/unit/J.cpp': 'firmware_app/slam/map/Map.hpp',

@@ -55,6 +55,7 @@ explorb_unit_test(unit_can_protocol SOURCES CanProtocolTest.cpp LIBS explorb_can
 explorb_unit_test(unit_can_device SOURCES CanDeviceTest.cpp LIBS explorb_can_device)
 explorb_unit_test(unit_sim_drives SOURCES SimDrivesTest.cpp LIBS explorb_sim_drives explorb_can_transport)
 explorb_unit_test(unit_app_motor_control SOURCES MotorControlTest.cpp LIBS explorb_tasks explorb_sim_drives)
+explorb_unit_test(unit_telemetry SOURCES TelemetryTest.cpp LIBS explorb_telemetry)
 explorb_unit_test(unit_slam_orb SOURCES SlamOrbTest.cpp LIBS explorb_slam_features opencv_imgcodecs)
 explorb_unit_test(unit_slam_optim SOURCES SlamOptimTest.cpp LIBS explorb_slam_optim)
 explorb_unit_test(unit_slam_ba SOURCES SlamBaTest.cpp LIBS explorb_slam_ba)
