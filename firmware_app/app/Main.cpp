@@ -132,7 +132,7 @@ int main(int argc, char** argv) {
                                            : "duration";
   summary.wallTimeS = explorb::rt::toSeconds(explorb::rt::monotonicNow() - runStart);
   summary.simTimeS = explorb::rt::toSeconds(deployment.missionClock().now());
-  if (options.clock.source == "monotonic") summary.simTimeS = summary.wallTimeS;
+  if (options.clock.source == ClockSource::Monotonic) summary.simTimeS = summary.wallTimeS;
   std::cout << "run ended: " << summary.endReason << " after " << summary.wallTimeS << " s (mission clock "
             << summary.simTimeS << " s)\n";
   deployment.stop();

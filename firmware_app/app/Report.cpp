@@ -48,7 +48,7 @@ void printTiming(std::ostream& os, const rt::Scheduler& s) {
 
 void printProgress(std::ostream& os, const Deployment& d, double wallS) {
   const SlamCounters& c = d.tracking().counters();
-  const double simS = d.options().clock.source == "rt_clock" ? rt::toSeconds(d.missionClock().now()) : wallS;
+  const double simS = d.options().clock.source == ClockSource::RtClock ? rt::toSeconds(d.missionClock().now()) : wallS;
   std::string over;
   const rt::Scheduler& s = d.scheduler();
   for (std::size_t i = 0; i < s.taskCount(); ++i) {

@@ -7,6 +7,7 @@
 #include <fstream>
 #include <functional>
 #include <optional>
+#include <span>
 #include <sstream>
 #include <string_view>
 #include <vector>
@@ -14,7 +15,7 @@
 namespace explorb::app {
 namespace {
 
-enum class Kind { Bool, Integer, Number, Text, Choice };  // Choice: Text from the '|' list in `unit`
+enum class Kind { Bool, Integer, Number, Text, Choice };  // Choice: one of `choices`, set() gets its index
 
 // One configuration entry: where it lives, what it accepts, and where it goes.
 struct Entry {
@@ -26,6 +27,7 @@ struct Entry {
   std::string_view unit;
   std::function<void(Options&, double)> set;                    // bools arrive as 0/1
   std::function<void(Options&, const std::string&)> setText{};  // Kind::Text; max = longest length
+  std::span<const std::string_view> choices{};                  // Kind::Choice: the enum's names by value
 };
 
 const std::vector<Entry>& schema() {
@@ -46,8 +48,8 @@ const std::vector<Entry>& schema() {
        [](Options& o, double v) { o.dds.domainId = static_cast<std::uint32_t>(v); }},
       {"dds", "deployment_xml", Kind::Text, 0, 65536, "characters", nullptr,
        [](Options& o, const std::string& v) { o.dds.deploymentXml = v; }},
-      {"can", "transport", Kind::Choice, 0, 16, "none|udp|socketcan", nullptr,
-       [](Options& o, const std::string& v) { o.can.transport = v; }},
+      {"can", "transport", Kind::Choice, 0, 0, "",
+       [](Options& o, double v) { o.can.transport = static_cast<CanTransport>(v); }, nullptr, kCanTransportNames},
       {"can", "interface", Kind::Text, 0, 15, "characters", nullptr,
        [](Options& o, const std::string& v) { o.can.interface = v; }},
       {"can", "udp_local_port", Kind::Integer, 1, 65535, "",
@@ -84,11 +86,11 @@ const std::vector<Entry>& schema() {
       {"slam", "vocabulary", Kind::Text, 0, 4096, "characters (a file path, or none)", nullptr,
        [](Options& o, const std::string& v) { o.slam.vocabulary = v; }},
       {"slam", "wheel_odometry", Kind::Bool, 0, 1, "", [](Options& o, double v) { o.slam.wheelOdometry = v != 0.0; }},
-      {"clock", "source", Kind::Choice, 0, 16, "monotonic|rt_clock", nullptr,
-       [](Options& o, const std::string& v) { o.clock.source = v; }},
+      {"clock", "source", Kind::Choice, 0, 0, "",
+       [](Options& o, double v) { o.clock.source = static_cast<ClockSource>(v); }, nullptr, kClockSourceNames},
       {"clock", "lost_after_s", Kind::Number, 0.1, 60, "s", [](Options& o, double v) { o.clock.lostAfterS = v; }},
-      {"mission", "mode", Kind::Choice, 0, 16, "none|route", nullptr,
-       [](Options& o, const std::string& v) { o.mission.mode = v; }},
+      {"mission", "mode", Kind::Choice, 0, 0, "",
+       [](Options& o, double v) { o.mission.mode = static_cast<MissionMode>(v); }, nullptr, kMissionModeNames},
       {"mission", "route", Kind::Text, 0, 4096, "characters (a route file)", nullptr,
        [](Options& o, const std::string& v) { o.mission.route = v; }},
       {"mission", "start_x", Kind::Number, -1e4, 1e4, "m", [](Options& o, double v) { o.mission.startX = v; }},
@@ -112,8 +114,8 @@ std::string expected(const Entry& e) {
       os << "a string of at most " << e.max << " characters";
       return os.str();
     case Kind::Choice: {
-      std::string list(e.unit);
-      for (std::size_t at = list.find('|'); at != std::string::npos; at = list.find('|', at)) list.replace(at, 1, ", ");
+      std::string list;
+      for (const std::string_view c : e.choices) list += (list.empty() ? "" : ", ") + std::string(c);
       return "one of " + list;
     }
     case Kind::Integer:
@@ -156,14 +158,10 @@ std::string describe(const YAML::Node& n) {
   return "nothing";
 }
 
-bool isChoice(const Entry& e, const std::string& v) {
-  std::string_view rest = e.unit;
-  for (;;) {
-    const auto bar = rest.find('|');
-    if (rest.substr(0, bar) == v) return true;
-    if (bar == std::string_view::npos) return false;
-    rest.remove_prefix(bar + 1);
-  }
+// The index of `v` among the entry's choices, -1 when it is none of them.
+int choiceOf(const Entry& e, const std::string& v) {
+  const auto at = std::find(e.choices.begin(), e.choices.end(), v);
+  return at == e.choices.end() ? -1 : static_cast<int>(at - e.choices.begin());
 }
 
 // Converts one scalar per the entry's kind; an error text when it does not fit.
@@ -206,13 +204,19 @@ std::optional<ConfigError> applySection(Options& options, const std::string& nam
       return ConfigError{origin + ": unknown key '" + sub + "'; " + name + " accepts: " + known(name)};
     }
     if (entry->kind == Kind::Text || entry->kind == Kind::Choice) {
+      const int choice =
+          item.second.IsScalar() && entry->kind == Kind::Choice ? choiceOf(*entry, item.second.Scalar()) : -1;
       const bool fits = item.second.IsScalar() &&
                         (entry->kind == Kind::Text ? item.second.Scalar().size() <= static_cast<std::size_t>(entry->max)
-                                                   : isChoice(*entry, item.second.Scalar()));
+                                                   : choice >= 0);
       if (!fits) {
         return ConfigError{origin + ": " + sub + ": expected " + expected(*entry) + ", got " + describe(item.second)};
       }
-      entry->setText(options, item.second.Scalar());
+      if (entry->kind == Kind::Choice) {
+        entry->set(options, choice);
+      } else {
+        entry->setText(options, item.second.Scalar());
+      }
       continue;
     }
     const auto value = convert(*entry, item.second);

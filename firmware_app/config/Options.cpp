@@ -10,7 +10,7 @@ void Options::print(std::ostream& os) const {
      << "\n  sched_fifo: " << b(realtime.schedFifo) << "\n  cpu_affinity: " << b(realtime.cpuAffinity)
      << "\n  cpu_latency_qos: " << b(realtime.cpuLatencyQos) << "\n"
      << "dds:\n  domain_id: " << dds.domainId << "\n  deployment_xml: \"" << dds.deploymentXml << "\"\n"
-     << "can:\n  transport: " << can.transport
+     << "can:\n  transport: " << nameOf(can.transport)
      << "\n  interface: " << can.interface << "\n  udp_local_port: " << can.udpLocalPort
      << "\n  udp_remote_host: " << can.udpRemoteHost << "\n  udp_remote_port: " << can.udpRemotePort
      << "\n  left_node: " << can.leftNode << "\n  right_node: " << can.rightNode
@@ -22,11 +22,11 @@ void Options::print(std::ostream& os) const {
      << "\n    scale_factor: " << slam.orb.scaleFactor << "\n    levels: " << slam.orb.levels
      << "\n    fast_threshold: " << slam.orb.fastThreshold << "\n    fast_min_threshold: " << slam.orb.fastMinThreshold
      << "\n  vocabulary: \"" << slam.vocabulary << "\"\n  wheel_odometry: " << b(slam.wheelOdometry) << "\n"
-     << "clock:\n  source: " << clock.source << "\n  lost_after_s: " << clock.lostAfterS << "\n"
-     << "mission:\n  mode: " << mission.mode << "\n  route: \"" << mission.route << "\"\n  start_x: " << mission.startX
-     << "\n  start_y: " << mission.startY << "\n  start_yaw: " << mission.startYaw
-     << "\n  max_linear: " << mission.maxLinear << "\n  max_angular: " << mission.maxAngular
-     << "\n  lost_timeout_s: " << mission.lostTimeoutS << "\n";
+     << "clock:\n  source: " << nameOf(clock.source) << "\n  lost_after_s: " << clock.lostAfterS << "\n"
+     << "mission:\n  mode: " << nameOf(mission.mode) << "\n  route: \"" << mission.route
+     << "\"\n  start_x: " << mission.startX << "\n  start_y: " << mission.startY
+     << "\n  start_yaw: " << mission.startYaw << "\n  max_linear: " << mission.maxLinear
+     << "\n  max_angular: " << mission.maxAngular << "\n  lost_timeout_s: " << mission.lostTimeoutS << "\n";
 }
 
 }  // namespace explorb::app

@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <ostream>
 #include <string>
+#include <string_view>
 
 #include "firmware_app/slam/features/OrbExtractor.hpp"
 
@@ -16,15 +17,26 @@ struct RunOptions {
   double finishTimeoutS{120};  // run.finish_timeout_s: after the route, how long a loop's global BA may take to finish
 };
 
+// The choices of the configuration, each with its spelling in the file (kNames, indexed by value).
+enum class ClockSource : std::uint8_t { Monotonic, RtClock };
+enum class MissionMode : std::uint8_t { None, Route };
+enum class CanTransport : std::uint8_t { None, Udp, SocketCan };
+inline constexpr std::string_view kClockSourceNames[] = {"monotonic", "rt_clock"};
+inline constexpr std::string_view kMissionModeNames[] = {"none", "route"};
+inline constexpr std::string_view kCanTransportNames[] = {"none", "udp", "socketcan"};
+[[nodiscard]] constexpr std::string_view nameOf(ClockSource v) { return kClockSourceNames[static_cast<int>(v)]; }
+[[nodiscard]] constexpr std::string_view nameOf(MissionMode v) { return kMissionModeNames[static_cast<int>(v)]; }
+[[nodiscard]] constexpr std::string_view nameOf(CanTransport v) { return kCanTransportNames[static_cast<int>(v)]; }
+
 struct ClockOptions {
-  std::string source{"monotonic"};  // clock.source: monotonic (the robot) | rt_clock (follow the simulator's
-                                    // rt/clock: mission, drives' protocol and stamps in simulation time)
-  double lostAfterS{0.5};           // clock.lost_after_s: rt_clock silent this long (wall s) = the simulator is gone
+  ClockSource source{ClockSource::Monotonic};  // clock.source: monotonic (the robot) | rt_clock (follow the simulator's
+                                               // rt/clock: mission, drives' protocol and stamps in simulation time)
+  double lostAfterS{0.5};  // clock.lost_after_s: rt_clock silent this long (wall s) = the simulator is gone
 };
 
 struct MissionOptions {
-  std::string mode{"none"};  // mission.mode: none (hold still) | route (drive mission.route's waypoints)
-  std::string route;         // mission.route: a routes/route.yaml (aws route_manager) or "x y" lines, map frame
+  MissionMode mode{MissionMode::None};  // mission.mode: none (hold still) | route (drive mission.route's waypoints)
+  std::string route;  // mission.route: a routes/route.yaml (aws route_manager) or "x y" lines, map frame
   double startX{0}, startY{0}, startYaw{0};  // mission.start_x, _y, _yaw: the base's start pose in the map (m, rad)
   double maxLinear{0.2}, maxAngular{0.5};    // mission.max_linear (m/s), max_angular (rad/s): the paper's limits
   double lostTimeoutS{10};                   // mission.lost_timeout_s: tracking LOST this long (sim s) ends the mission
@@ -45,14 +57,14 @@ struct DdsOptions {
 };
 
 struct CanOptions {
-  std::string transport{"none"};           // can.transport: none | udp (cannelloni) | socketcan
-  std::string interface { "can0" };        // can.interface: SocketCAN interface
-  std::uint32_t udpLocalPort{20000};       // can.udp_local_port: where this end listens
-  std::string udpRemoteHost{"127.0.0.1"};  // can.udp_remote_host: the peer (simulator, cannelloni)
-  std::uint32_t udpRemotePort{20001};      // can.udp_remote_port
-  std::uint32_t leftNode{1};               // can.left_node: CANopen node id of the left drive
-  std::uint32_t rightNode{2};              // can.right_node
-  double countsPerRev{4096};               // can.counts_per_rev: encoder counts per wheel revolution
+  CanTransport transport{CanTransport::None};  // can.transport: none | udp (cannelloni) | socketcan
+  std::string interface { "can0" };            // can.interface: SocketCAN interface
+  std::uint32_t udpLocalPort{20000};           // can.udp_local_port: where this end listens
+  std::string udpRemoteHost{"127.0.0.1"};      // can.udp_remote_host: the peer (simulator, cannelloni)
+  std::uint32_t udpRemotePort{20001};          // can.udp_remote_port
+  std::uint32_t leftNode{1};                   // can.left_node: CANopen node id of the left drive
+  std::uint32_t rightNode{2};                  // can.right_node
+  double countsPerRev{4096};                   // can.counts_per_rev: encoder counts per wheel revolution
 };
 
 // The RGB-D camera (SPEC section 6: the Kinect v1 of the paper's runs).

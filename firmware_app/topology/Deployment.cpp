@@ -31,7 +31,7 @@ std::string Deployment::start() {
   processSteps_.push_back(startCan());
   processSteps_.push_back(startSlam());
   const rt::StepResult mission = startMission();
-  if (options_.mission.mode != "none" && !mission.ok && navigation_ == nullptr) return mission.message;
+  if (options_.mission.mode != MissionMode::None && !mission.ok && navigation_ == nullptr) return mission.message;
   processSteps_.push_back(mission);
   startTelemetry();
   // Each task of the table and the component that runs it (the table's names are its keys).
@@ -72,7 +72,7 @@ rt::StepResult Deployment::startDds() {
   r.message = options_.dds.deploymentXml.empty() ? "embedded localhost-only configuration"
                                                  : "embedded configuration + dds.deployment_xml";
   if (std::getenv("CYCLONEDDS_URI") != nullptr) r.message += " + CYCLONEDDS_URI";
-  if (options_.clock.source == "rt_clock") {
+  if (options_.clock.source == ClockSource::RtClock) {
     auto clock = sensors::ClockInput::create(*participant_, simClock_);
     if (auto* s = std::get_if<dds::Status>(&clock)) {
       r.ok = false;
@@ -86,7 +86,7 @@ rt::StepResult Deployment::startDds() {
 }
 
 const rt::Clock& Deployment::missionClock() const noexcept {
-  if (options_.clock.source == "rt_clock") return simClock_;
+  if (options_.clock.source == ClockSource::RtClock) return simClock_;
   return rt::MonotonicClock::instance();
 }
 
@@ -94,9 +94,9 @@ const rt::Clock& Deployment::missionClock() const noexcept {
 // health tasks. A route that cannot be read stops the start-up (a configuration error).
 rt::StepResult Deployment::startMission() {
   const MissionOptions& m = options_.mission;
-  rt::StepResult r{"mission (" + m.mode + ")", true, {}};
+  rt::StepResult r{"mission (" + std::string(nameOf(m.mode)) + ")", true, {}};
   std::unique_ptr<mission::RouteFollower> follower;
-  if (m.mode == "route") {
+  if (m.mode == MissionMode::Route) {
     auto route = formats::loadRoute(m.route);
     if (auto* e = std::get_if<std::string>(&route)) {
       r.ok = false;
@@ -227,17 +227,17 @@ rt::StepResult Deployment::startCan() {
   o.leftNode = static_cast<can::canopen::NodeId>(c.leftNode);
   o.rightNode = static_cast<can::canopen::NodeId>(c.rightNode);
   o.geometry.countsPerRev = c.countsPerRev;
-  rt::StepResult r{"CAN wheel drives (" + c.transport + ")", true, {}};
+  rt::StepResult r{"CAN wheel drives (" + std::string(nameOf(c.transport)) + ")", true, {}};
   std::unique_ptr<can::Transport> bus;
   std::string error;
-  if (c.transport == "udp") {
+  if (c.transport == CanTransport::Udp) {
     auto t = can::UdpTransport::open({"0.0.0.0", static_cast<std::uint16_t>(c.udpLocalPort), c.udpRemoteHost,
                                       static_cast<std::uint16_t>(c.udpRemotePort)});
     if (auto* e = std::get_if<std::string>(&t))
       error = *e;
     else
       bus = std::move(std::get<0>(t));
-  } else if (c.transport == "socketcan") {
+  } else if (c.transport == CanTransport::SocketCan) {
     auto t = can::SocketCanTransport::open({c.interface, {}, false});
     if (auto* e = std::get_if<std::string>(&t))
       error = *e;
@@ -249,7 +249,7 @@ rt::StepResult Deployment::startCan() {
     error = can::configureDrives(*bus, nodes);
     if (error.empty()) canBus_ = std::move(bus);
   }
-  if (c.transport == "none") {
+  if (c.transport == CanTransport::None) {
     r.message = "not configured (can.transport none): motor_control idles";
   } else if (!canBus_) {
     r.ok = false;

@@ -64,10 +64,10 @@ TEST(Config, ShippedSimulationFileIsValid) {
   const auto r = loadConfigFile(std::string(EXPLORB_SOURCE_DIR) + "/firmware_app/config/explorb-sim.yaml");
   ASSERT_TRUE(std::holds_alternative<Options>(r)) << std::get<ConfigError>(r).message;
   const Options& o = std::get<Options>(r);
-  EXPECT_EQ(o.can.transport, "udp");
+  EXPECT_EQ(o.can.transport, CanTransport::Udp);
   EXPECT_TRUE(o.slam.enabled);
-  EXPECT_EQ(o.clock.source, "rt_clock");
-  EXPECT_EQ(o.mission.mode, "route");
+  EXPECT_EQ(o.clock.source, ClockSource::RtClock);
+  EXPECT_EQ(o.mission.mode, MissionMode::Route);
 }
 
 TEST(Config, UnknownSectionAndKeyAreNamedWithTheAlternatives) {
@@ -118,7 +118,7 @@ TEST(Config, CanEntriesAreChecked) {
             "test.yaml: can.udp_local_port: expected an integer in 1..65535, got \"0\"");
   const auto ok = parseConfig("can: {transport: udp, udp_remote_port: 21001}\n", "test.yaml");
   ASSERT_TRUE(std::holds_alternative<Options>(ok));
-  EXPECT_EQ(std::get<Options>(ok).can.transport, "udp");
+  EXPECT_EQ(std::get<Options>(ok).can.transport, CanTransport::Udp);
   EXPECT_EQ(std::get<Options>(ok).can.udpRemotePort, 21001u);
 }
 
@@ -136,8 +136,8 @@ TEST(Config, MissionAndClockEntriesAreChecked) {
   ASSERT_TRUE(std::holds_alternative<Options>(ok));
   const Options& o = std::get<Options>(ok);
   EXPECT_EQ(o.run.outputDir, "/tmp/r");
-  EXPECT_EQ(o.clock.source, "rt_clock");
-  EXPECT_EQ(o.mission.mode, "route");
+  EXPECT_EQ(o.clock.source, ClockSource::RtClock);
+  EXPECT_EQ(o.mission.mode, MissionMode::Route);
   EXPECT_EQ(o.mission.route, "r.yaml");
   EXPECT_DOUBLE_EQ(o.mission.startYaw, 3.14159);
 }

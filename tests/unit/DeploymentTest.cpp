@@ -92,7 +92,7 @@ TEST(Deployment, OrbSettingsReachEveryUserFromOneConfigEntry) {
 
 TEST(Deployment, AMissionRouteThatCannotBeReadStopsTheStartUp) {
   Options o = quietOptions();
-  o.mission.mode = "route";
+  o.mission.mode = MissionMode::Route;
   o.mission.route = "/nonexistent/route.yaml";
   Deployment d(o);
   const std::string err = d.start();
