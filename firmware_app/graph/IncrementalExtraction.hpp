@@ -52,6 +52,7 @@ class IncrementalExtractor {
   IncrementalExtractor(const slam::RgbdCamera& cam, std::vector<float> invSigma2, IncrementalOptions o = {})
       : cam_(cam), invSigma2_(std::move(invSigma2)), o_(o) {}
   [[nodiscard]] const std::vector<float>& invSigma2() const noexcept { return invSigma2_; }
+  [[nodiscard]] const IncrementalOptions& options() const noexcept { return o_; }
 
   // The pose graph of `map`; keeps `map` as the reference for the next call. Empty, and
   // lastWasFresh() false, while a rebuild after a loop or a global BA is not yet whole.

@@ -36,27 +36,32 @@ struct GraphCounters {
 class GraphTask final : public rt::Runnable {
  public:
   // `origins`: the base's pose in the map where the SLAM started, when it is known (until then,
-  // and without one, `start`).
+  // and without one, `start`). `budget`: the task table's, which sizes a rebuild's slice.
   GraphTask(slam::SnapshotChannel& snapshots, const slam::RgbdCamera& cam, std::vector<float> invSigma2,
-            telemetry::PoseGraphWriter writer, const mapping::Pose2& start, rt::Mailbox<mapping::Pose2>* origins)
+            telemetry::PoseGraphWriter writer, const mapping::Pose2& start, rt::Nanos budget,
+            rt::Mailbox<mapping::Pose2>* origins)
       : snapshots_(snapshots),
-        extractor_(cam, std::move(invSigma2), extractorOptions()),
+        extractor_(cam, std::move(invSigma2), extractorOptions(budget)),
         writer_(std::move(writer)),
         origin_(start),
         origins_(origins) {}
   void run(const rt::TaskContext& ctx) noexcept override;
   [[nodiscard]] const GraphCounters& counters() const noexcept { return counters_; }
   [[nodiscard]] const std::vector<float>& invSigma2() const noexcept { return extractor_.invSigma2(); }
+  [[nodiscard]] int rebuildSlicePoints() const noexcept { return extractor_.options().rebuildSlicePoints; }
   // For the decision task (one reader): the newest graph since its last call.
   [[nodiscard]] bool latest(std::shared_ptr<const ScoredGraph>& out) noexcept { return latest_.take(out); }
 
  private:
   void publish(const ScoredGraph& g, rt::Nanos now);
-  // A rebuild adds 20,000 points a run (about 40 ms; the bookstore's 1,500-keyframe map has 184k,
-  // whose rebuild in one run took 380 ms of the 100 ms budget).
-  static graph::IncrementalOptions extractorOptions() {
+  // A rebuild's slice gets 40 % of the budget (the rest is the run's incremental update, which a
+  // slice sits beside), at the rate measured for it: 20,000 points of the bookstore's 1,500-keyframe
+  // map (184k points, whose rebuild in one run took 380 ms of the 100 ms budget) in about 40 ms.
+  static constexpr double kRebuildPointsPerMilli = 500;
+  static constexpr double kRebuildShareOfBudget = 0.4;
+  static graph::IncrementalOptions extractorOptions(rt::Nanos budget) {
     graph::IncrementalOptions o;
-    o.rebuildSlicePoints = 20'000;
+    o.rebuildSlicePoints = static_cast<int>(kRebuildPointsPerMilli * kRebuildShareOfBudget * rt::toMillis(budget));
     return o;
   }
 

@@ -15,7 +15,7 @@ void LoopClosingTask::run(const rt::TaskContext&) noexcept {
       return;
     }
     if (job->globalBa) {
-      if (!slam::runGlobalBa(job->ba, cam_, adjuster_, slam::kGlobalBaSliceMillis, &interrupt_)) {
+      if (!slam::runGlobalBa(job->ba, cam_, adjuster_, sliceMillis_, &interrupt_)) {
         pending_ = std::move(job);
         self_.notify();
         return;

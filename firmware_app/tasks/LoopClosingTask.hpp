@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "firmware_app/slam/geometry/RgbdCamera.hpp"
+#include "firmware_app/slam/loop/GlobalBa.hpp"
 #include "firmware_app/slam/optim/BundleAdjuster.hpp"
 #include "firmware_app/tasks/SlamLinks.hpp"
 #include "realtime/sched/Task.hpp"
@@ -16,18 +17,27 @@ namespace explorb::app {
 
 class LoopClosingTask final : public rt::Runnable {
  public:
-  // `self`: this task's own notifier (a global BA's next slice).
+  // `self`: this task's own notifier (a global BA's next slice). `budget`: the task table's; a
+  // global BA runs in slices of slam::globalBaSliceMillis(budget).
   LoopClosingTask(const slam::RgbdCamera& cam, std::vector<float> invSigma2, LoopQueue& in, LoopQueue& out,
-                  rt::TaskNotifier tracking, rt::TaskNotifier self)
-      : cam_(cam), invSigma2_(std::move(invSigma2)), in_(in), out_(out), tracking_(tracking), self_(self) {}
+                  rt::TaskNotifier tracking, rt::TaskNotifier self, rt::Nanos budget)
+      : cam_(cam),
+        invSigma2_(std::move(invSigma2)),
+        sliceMillis_(slam::globalBaSliceMillis(rt::toMillis(budget))),
+        in_(in),
+        out_(out),
+        tracking_(tracking),
+        self_(self) {}
   void run(const rt::TaskContext& ctx) noexcept override;
   // Set at shutdown: a global BA stops after its current iteration.
   [[nodiscard]] std::atomic<bool>& interrupt() noexcept { return interrupt_; }
   [[nodiscard]] const std::vector<float>& invSigma2() const noexcept { return invSigma2_; }
+  [[nodiscard]] double sliceMillis() const noexcept { return sliceMillis_; }
 
  private:
   slam::RgbdCamera cam_;
   std::vector<float> invSigma2_;
+  double sliceMillis_;
   slam::BundleAdjuster adjuster_;
   LoopQueue& in_;
   LoopQueue& out_;

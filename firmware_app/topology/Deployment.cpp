@@ -195,9 +195,9 @@ rt::StepResult Deployment::startSlam() {
   const slam::ScalePyramid pyramid = slam::scalePyramid(o.orb);
   localMapping_ =
       std::make_unique<LocalMappingTask>(cam, pyramid, *mappingJobs_, *mappingDone_, scheduler_->notifier("tracking"));
-  loopClosing_ =
-      std::make_unique<LoopClosingTask>(cam, pyramid.invSigma2, *loopJobs_, *loopDone_,
-                                        scheduler_->notifier("tracking"), scheduler_->notifier("loop_closing"));
+  loopClosing_ = std::make_unique<LoopClosingTask>(
+      cam, pyramid.invSigma2, *loopJobs_, *loopDone_, scheduler_->notifier("tracking"),
+      scheduler_->notifier("loop_closing"), table::budgetOf("loop_closing"));
   slam::TrackerOptions trackerOptions;
   trackerOptions.odometry.Tbc = cameraInBase(CameraMount{});
   const bool odometry = o.wheelOdometry && motor_->active();
@@ -215,7 +215,8 @@ rt::StepResult Deployment::startSlam() {
   if (!refused.empty()) r.message += "; " + refused;
   const MissionOptions& m = options_.mission;
   graph_ = std::make_unique<GraphTask>(tracking_->snapshots(), cam, pyramid.invSigma2, std::move(graphWriter),
-                                       mapping::Pose2{m.startX, m.startY, m.startYaw}, &origins_);
+                                       mapping::Pose2{m.startX, m.startY, m.startYaw},
+                                       table::budgetOf("graph_extraction"), &origins_);
   return r;
 }
 

@@ -5,6 +5,7 @@
 //
 // Later issues add their tasks here (SPEC section 3 lists them with their budgets).
 #include <cstddef>
+#include <string_view>
 
 #include "realtime/budget/StallWitness.hpp"
 #include "realtime/sched/Task.hpp"
@@ -52,6 +53,15 @@ inline constexpr rt::TaskSpec kTasks[] = {
 };
 
 // clang-format on
+
+// A task's budget, for what is sized by it (slices, timeouts); 0 for a name the table lacks.
+[[nodiscard]] constexpr rt::Nanos budgetOf(std::string_view task) noexcept {
+  for (const rt::TaskSpec& t : kTasks) {
+    if (t.name == task) return t.budget;
+  }
+  return 0;
+}
+static_assert(budgetOf("loop_closing") > 0 && budgetOf("graph_extraction") > 0);
 
 // The stall witness's threads (realtime/budget/StallWitness.hpp), one pinned to each CPU, above
 // every worker: each wakes every 2 ms; a wake-up over 1 ms late that its own run delay does not

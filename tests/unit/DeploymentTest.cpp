@@ -90,6 +90,17 @@ TEST(Deployment, OrbSettingsReachEveryUserFromOneConfigEntry) {
   EXPECT_FLOAT_EQ(d.localMapping().pyramid().scales[3], 1.5F * 1.5F * 1.5F);
 }
 
+// The long jobs' slices come from the budgets of the tasks that run them (the task table).
+TEST(Deployment, SlicesFollowTheTaskTablesBudgets) {
+  Deployment d(quietOptions());
+  ASSERT_EQ(d.start(), "");
+  d.stop();
+  EXPECT_DOUBLE_EQ(d.loopClosing().sliceMillis(), 0.75 * rt::toMillis(table::budgetOf("loop_closing")));
+  EXPECT_DOUBLE_EQ(d.loopClosing().sliceMillis(), 1500) << "loop_closing's 2 s";
+  EXPECT_EQ(d.graph().rebuildSlicePoints(), 20'000) << "graph_extraction's 100 ms";
+  EXPECT_EQ(table::budgetOf("no_such_task"), 0);
+}
+
 TEST(Deployment, AMissionRouteThatCannotBeReadStopsTheStartUp) {
   Options o = quietOptions();
   o.mission.mode = MissionMode::Route;

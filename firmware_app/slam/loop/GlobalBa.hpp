@@ -55,7 +55,10 @@ ObservationFit observationFit(const Map& map, const RgbdCamera& cam, const std::
   o.maxMillis = sliceMillis;
   return o;
 }
-inline constexpr double kGlobalBaSliceMillis = 1500;  // within loop_closing's 2 s budget
+// The slice for a task of `budgetMillis`: three quarters of it. A slice ends only between two
+// iterations, when the next one would end after it; the quarter left is the margin for an iteration
+// that took longer than the last (1.5 s of loop_closing's 2 s).
+[[nodiscard]] constexpr double globalBaSliceMillis(double budgetMillis) { return 0.75 * budgetMillis; }
 
 // The copy of every keyframe and point seen twice: from a snapshot (loop_closing makes it, off
 // tracking's thread: 0.6 s on a grown map of 1,286 keyframes and 594k points), or from the map itself.
@@ -65,8 +68,8 @@ void prepareGlobalBa(const Map& map, const RgbdCamera& cam, const std::vector<fl
                      int iterations = kGlobalBaIterations);
 // One slice: robust iterations until w.iterations are done, the cost stops falling, `stop` is
 // set or the next one would end after sliceMillis (0: no limit). True when the work is finished.
-bool runGlobalBa(GlobalBaWork& w, const RgbdCamera& cam, BundleAdjuster& adjuster,
-                 double sliceMillis = kGlobalBaSliceMillis, const std::atomic<bool>* stop = nullptr);
+bool runGlobalBa(GlobalBaWork& w, const RgbdCamera& cam, BundleAdjuster& adjuster, double sliceMillis,
+                 const std::atomic<bool>* stop = nullptr);
 // Merges the result; returns the keyframes' poses before the merge, empty if it was stale.
 std::vector<SE3> applyGlobalBa(Map& map, const GlobalBaWork& w);
 

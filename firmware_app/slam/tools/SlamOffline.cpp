@@ -21,6 +21,7 @@
 #include "drivers/formats/Ate.hpp"
 #include "firmware_app/slam/place/Vocabulary.hpp"
 #include "firmware_app/slam/tracking/Tracker.hpp"
+#include "firmware_app/topology/TaskTable.hpp"
 
 namespace {
 
@@ -149,7 +150,9 @@ bool closeLoops(Tracker& tracker, const RgbdCamera& cam, const std::vector<float
   const auto t1 = std::chrono::steady_clock::now();
   GlobalBaWork ba;
   tracker.prepareGlobalBa(ba);
-  while (!runGlobalBa(ba, cam, adjuster)) {  // in the loop task's slices, as on the robot
+  // In the loop task's slices, as on the robot (its budget in the task table).
+  const double slice = globalBaSliceMillis(explorb::rt::toMillis(explorb::app::table::budgetOf("loop_closing")));
+  while (!runGlobalBa(ba, cam, adjuster, slice)) {
   }
   tracker.applyGlobalBa(ba);
   globalBaMs.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t1).count());

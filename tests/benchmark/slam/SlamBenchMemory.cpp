@@ -21,6 +21,7 @@
 #include "firmware_app/slam/loop/GlobalBa.hpp"
 #include "firmware_app/slam/loop/LoopClosing.hpp"
 #include "firmware_app/slam/map/MapSnapshot.hpp"
+#include "firmware_app/topology/TaskTable.hpp"
 #include "tests/support/AllocCounter.hpp"
 #include "tests/benchmark/slam/SlamBench.hpp"
 
@@ -184,14 +185,15 @@ void loopCopyRows(const Map& map) {
 }
 
 // loop_closing's work on a map of this size (SPEC budget 2 s): the global BA in the task's slices
-// of kGlobalBaSliceMillis, and its peer, the same BA in one run. The grown map's observations do
+// of globalBaSliceMillis(loop_closing's budget), and its peer, the same BA in one run. The grown map's observations do
 // not agree with its poses (every keyframe at the origin), so the cost is not the tracked map's;
 // the problem's size and sparsity are, and they set the time per iteration.
 void globalBaRows(const Map& map, const RgbdCamera& cam, const std::vector<float>& invSigma2) {
   constexpr int kIterations = 10;  // ORB-SLAM2's
   BundleAdjuster adjuster;
   double slicedTotal = 0;
-  for (const double slice : {kGlobalBaSliceMillis, 0.0}) {
+  for (const double slice :
+       {globalBaSliceMillis(explorb::rt::toMillis(explorb::app::table::budgetOf("loop_closing"))), 0.0}) {
     GlobalBaWork w;
     auto t0 = std::chrono::steady_clock::now();
     const std::shared_ptr<const MapSnapshot> snapshot = takeSnapshot(map);  // map_snapshot's part
