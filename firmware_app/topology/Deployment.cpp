@@ -27,13 +27,22 @@ std::string Deployment::start() {
   if (!scheduler_->tableErrors().empty()) return "task table: " + scheduler_->tableErrors().front();
   processSteps_ = rt::setupProcess({options_.realtime.lockMemory, std::size_t{options_.realtime.prefaultHeapMiB} << 20,
                                     options_.realtime.cpuLatencyQos});
-  processSteps_.push_back(startDds());
-  processSteps_.push_back(startCan());
-  processSteps_.push_back(startSlam());
-  const rt::StepResult mission = startMission();
-  if (options_.mission.mode != MissionMode::None && !mission.ok && navigation_ == nullptr) return mission.message;
-  processSteps_.push_back(mission);
-  startTelemetry();
+  static constexpr StartupStep kSteps[] = {
+      {"dds", [](Deployment& d) { return d.startDds(); }, {}},                // the participant
+      {"can", [](Deployment& d) { return d.startCan(); }, {}},                // the drives
+      {"slam", [](Deployment& d) { return d.startSlam(); }, {"dds", "can"}},  // camera readers, wheel odometry
+      {"mission", [](Deployment& d) { return d.startMission(); }, {"dds", "can", "slam"}},  // lidar, motor, the pose
+      {"telemetry", [](Deployment& d) { return d.startTelemetry(); }, {"dds", "slam", "mission"}},  // what it reports
+  };
+  static_assert(inOrder(kSteps), "a start-up step comes before a step it uses");
+  for (const StartupStep& step : kSteps) {
+    const rt::StepResult r = step.run(*this);
+    // A mission that cannot start (its route unreadable) stops the start-up: a configuration error.
+    if (step.name == "mission" && options_.mission.mode != MissionMode::None && !r.ok && navigation_ == nullptr) {
+      return r.message;
+    }
+    if (!r.step.empty()) processSteps_.push_back(r);
+  }
   // Each task of the table and the component that runs it (the table's names are its keys).
   const std::pair<std::string_view, rt::Runnable*> bindings[] = {
       {"motor_control", motor_.get()},
@@ -140,9 +149,10 @@ rt::StepResult Deployment::startMission() {
 }
 
 // Telemetry: state, timing and health over DDS when there is a participant (else the task idles).
-void Deployment::startTelemetry() {
+rt::StepResult Deployment::startTelemetry() {
   telemetry_ = std::make_unique<TelemetryTask>(participant_ ? &*participant_ : nullptr, *scheduler_, *navigation_,
                                                *health_, *tracking_, camera_.get(), scans_.get());
+  return {};  // not a line of the start-up report: its writers are in the DDS step's
 }
 
 // The SLAM: the camera from DDS when slam.enabled, and its three tasks (idle without a camera).

@@ -7,6 +7,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "firmware_app/config/Options.hpp"
@@ -81,7 +82,27 @@ class Deployment {
   rt::StepResult startCan();
   rt::StepResult startSlam();
   rt::StepResult startMission();
-  void startTelemetry();
+  rt::StepResult startTelemetry();
+
+  // The start-up after the process steps (memory, scheduling), in order: each step after the
+  // steps it uses (`after`), checked when compiled (Deployment::start). A step whose result has an
+  // empty `step` is not a line of the start-up report.
+  struct StartupStep {
+    std::string_view name;
+    rt::StepResult (*run)(Deployment&);
+    std::array<std::string_view, 3> after;
+  };
+  template <std::size_t N>
+  static constexpr bool inOrder(const StartupStep (&steps)[N]) {
+    for (std::size_t i = 0; i < N; ++i) {
+      for (std::size_t k = 0; k < steps[i].after.size(); ++k) {
+        bool earlier = steps[i].after[k].empty();
+        for (std::size_t j = 0; j < i; ++j) earlier = earlier || steps[j].name == steps[i].after[k];
+        if (!earlier) return false;
+      }
+    }
+    return true;
+  }
   static void onOverrun(void* self, const rt::TaskSpec& task, rt::Nanos exec, rt::Nanos cpu) noexcept;
 
   Options options_;
