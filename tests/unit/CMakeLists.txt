@@ -66,3 +66,6 @@ set_tests_properties(unit_slam_odometry PROPERTIES TIMEOUT 400)
 explorb_unit_test(unit_slam_place SOURCES SlamPlaceTest.cpp LIBS explorb_slam_place opencv_imgcodecs)
 explorb_unit_test(unit_decision_dopt SOURCES DecisionDOptimalityTest.cpp LIBS explorb_decision explorb_formats)
 explorb_unit_test(unit_graph_extraction SOURCES GraphExtractionTest.cpp LIBS explorb_graph)
+
+# The tasks of firmware_app/tasks, one test file each.
+add_subdirectory(tasks)

@@ -1,0 +1,6 @@
+# Thread-free unit tests of the tasks (issue 21): one file per task of firmware_app/tasks/, each
+# driving its task through its inputs run by run and checking its outputs, as MotorControlTest
+# does (F Prime's component tests). Grouped into two executables to keep link time down.
+explorb_unit_test(unit_tasks_nav
+                  SOURCES HeartbeatTaskTest.cpp SensorInputTaskTest.cpp
+                  LIBS explorb_tasks explorb_sim_drives explorb_can_transport)

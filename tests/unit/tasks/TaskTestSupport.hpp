@@ -1,0 +1,70 @@
+#pragma once
+// Shared by the thread-free task tests (tests/unit/tasks): the test owns the task and calls run()
+// itself, one step at a time, as MotorControlTest does; no Scheduler thread is ever started.
+//   NotifyProbe: a TaskNotifier whose notify() calls are counted, from a Scheduler that is built
+//     but never started (see CountingClock);
+//   loopback DDS: a participant on a domain of the test's own, and a bounded poll for samples
+//     written in this process to arrive (no timing is asserted, only that they arrive at all).
+#include <time.h>
+
+#include <atomic>
+#include <cstdint>
+#include <variant>
+
+#include "drivers/dds/Participant.hpp"
+#include "realtime/sched/Scheduler.hpp"
+#include "realtime/time/Clock.hpp"
+
+namespace explorb::app::tasktest {
+
+// A trigger clock that counts its reads. WorkQueue::notify() reads its queue's trigger clock once
+// per call (the stamp of the first notification not yet served), and nothing else reads it while
+// the scheduler is not started, so the reads are the notifications.
+class CountingClock final : public rt::Clock {
+ public:
+  [[nodiscard]] rt::Nanos now() const noexcept override {
+    reads_.fetch_add(1, std::memory_order_relaxed);
+    return 0;
+  }
+  [[nodiscard]] bool isMonotonic() const noexcept override { return false; }
+  [[nodiscard]] bool addWakeHook(WakeHook, void*) noexcept override { return true; }
+  [[nodiscard]] std::uint64_t reads() const noexcept { return reads_.load(std::memory_order_relaxed); }
+
+ private:
+  mutable std::atomic<std::uint64_t> reads_{0};
+};
+
+// One data-triggered task on one worker, never started: notifier() is what a task under test is
+// given in place of its consumer's, count() how many times it was notified.
+class NotifyProbe {
+ public:
+  NotifyProbe() : scheduler_(kWorkers, kTasks, clock_) {}
+  [[nodiscard]] rt::TaskNotifier notifier() noexcept { return scheduler_.notifier("probe"); }
+  [[nodiscard]] std::uint64_t count() const noexcept { return clock_.reads(); }
+
+ private:
+  static constexpr rt::WorkerSpec kWorkers[] = {{"wq:probe", 0, -1, 64 * 1024}};
+  static constexpr rt::TaskSpec kTasks[] = {{"probe", "wq:probe", rt::Trigger::Data, 0, 0, 0}};
+  CountingClock clock_;
+  rt::Scheduler scheduler_;
+};
+
+// A localhost-only participant (the embedded configuration). Each test file uses a domain of its
+// own, so test executables running side by side never see each other's samples.
+[[nodiscard]] inline std::variant<dds::Participant, dds::Status> loopback(std::uint32_t domain) {
+  return dds::Participant::create({domain, {}});
+}
+
+// Calls `step` (which returns true when done) every millisecond for up to `seconds`; true if done.
+template <typename Step>
+bool pollUntil(Step&& step, double seconds = 10) {
+  const rt::Nanos until = rt::monotonicNow() + rt::fromSeconds(seconds);
+  while (rt::monotonicNow() < until) {
+    if (step()) return true;
+    const timespec ms{0, 1000 * 1000};
+    nanosleep(&ms, nullptr);
+  }
+  return step();
+}
+
+}  // namespace explorb::app::tasktest
