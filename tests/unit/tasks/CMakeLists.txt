@@ -2,5 +2,5 @@
 # driving its task through its inputs run by run and checking its outputs, as MotorControlTest
 # does (F Prime's component tests). Grouped into two executables to keep link time down.
 explorb_unit_test(unit_tasks_nav
-                  SOURCES HeartbeatTaskTest.cpp SensorInputTaskTest.cpp
+                  SOURCES HeartbeatTaskTest.cpp SensorInputTaskTest.cpp HealthTaskTest.cpp NavigationTaskTest.cpp
                   LIBS explorb_tasks explorb_sim_drives explorb_can_transport)

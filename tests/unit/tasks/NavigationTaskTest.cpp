@@ -1,0 +1,126 @@
+// navigation: the mission's velocity to motor_control. Without a route it holds the base still;
+// with one but before the SLAM has a map it looks around (a pause, a step of a turn on the wheel
+// odometry, a pause, ...) and gives up after two turns; a stop request ends the mission. The
+// drives are emulated (DriveRig), so the command it sends turns the wheels it then reads back.
+// Once warmed up a run allocates nothing (wq:nav is a real-time worker).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <memory>
+
+#include "firmware_app/tasks/NavigationTask.hpp"
+#include "tests/support/AllocCounter.hpp"
+#include "tests/unit/tasks/TaskRigs.hpp"
+
+namespace explorb::app {
+namespace {
+
+using tasktest::ms;
+
+struct Rig {
+  tasktest::IdleSlam slam;
+  tasktest::DriveRig drives;
+  NavigationTask nav;
+  std::uint64_t navAllocations{0};
+  explicit Rig(std::unique_ptr<mission::RouteFollower> follower)
+      : nav(slam.tracking, nullptr, drives.clock, drives.motor, std::move(follower), {1.0, 2.0, 0.0}, 5.0) {}
+  // `cycles` of motor_control (10 ms each), navigation every fifth (20 Hz); its newest status.
+  MissionStatus run(int cycles) {
+    MissionStatus s{};
+    for (int i = 0; i < cycles; ++i) {
+      if (i % 5 == 0) {
+        const test::AllocationScope scope;
+        nav.run(rt::TaskContext{drives.now(), drives.now()});
+        navAllocations += scope.count();
+        EXPECT_TRUE(nav.status(s)) << "every run publishes its status";
+      }
+      drives.cycle();
+    }
+    return s;
+  }
+  double yaw() {
+    MotorStatus m;
+    while (drives.motor.status(m)) yaw_ = m.odometry.yaw;
+    return yaw_;
+  }
+  double yaw_{0};
+};
+
+std::unique_ptr<mission::RouteFollower> route() {
+  return std::make_unique<mission::RouteFollower>(std::vector<mapping::Point>{{3, 2}, {3, 4}});
+}
+
+TEST(NavigationTask, WithoutARouteTheBaseIsHeldStillUntilStopped) {
+  Rig rig(nullptr);
+  MissionStatus s = rig.run(100);
+  rig.navAllocations = 0;
+  s = rig.run(200);
+  EXPECT_EQ(rig.navAllocations, 0u) << "navigation allocated after warm-up";
+  EXPECT_EQ(s.state, MissionState::Idle);
+  EXPECT_EQ(s.v, 0);
+  EXPECT_EQ(s.w, 0);
+  EXPECT_EQ(s.waypoints, 0);
+  EXPECT_EQ(s.stamp, rig.drives.now() - ms(50)) << "stamped with the mission clock at the last run";
+  EXPECT_EQ(rig.nav.ended(), MissionEnd::None);
+  rig.nav.requestStop(MissionEnd::Stopped);
+  s = rig.run(5);
+  EXPECT_EQ(rig.nav.ended(), MissionEnd::Stopped);
+  EXPECT_EQ(s.state, MissionState::Stopped);
+  EXPECT_DOUBLE_EQ(rig.nav.origin().x, 1.0) << "tracking never started: the start pose";
+}
+
+TEST(NavigationTask, BeforeTheMapExistsItLooksAroundInStepsOnTheWheels) {
+  Rig rig(route());
+  // The enable sequence and the first pause (kLookPause) at the start: still.
+  MissionStatus s = rig.run(100);
+  EXPECT_EQ(s.state, MissionState::Exploring);
+  EXPECT_EQ(s.waypoints, 2);
+  EXPECT_EQ(s.w, 0);
+  s = rig.run(60);  // 1.6 s: the pause is over, the first step of the turn began
+  EXPECT_EQ(s.v, 0);
+  EXPECT_DOUBLE_EQ(s.w, NavigationTask::kLookSpeed);
+  // It turns until the odometry says a step is done, then pauses again.
+  const double yaw0 = rig.yaw();
+  bool paused = false;
+  for (int i = 0; i < 100 && !paused; ++i) paused = rig.run(5).w == 0;
+  ASSERT_TRUE(paused) << "the step never ended";
+  const double turned = std::remainder(rig.yaw() - yaw0, 2 * M_PI);
+  EXPECT_GT(turned, 0.8 * NavigationTask::kLookStep) << "counter-clockwise, about one step";
+  EXPECT_LT(turned, 1.5 * NavigationTask::kLookStep);
+  s = rig.run(100);  // 1 s: still in that pause
+  EXPECT_EQ(s.w, 0);
+  EXPECT_EQ(rig.nav.ended(), MissionEnd::None);
+  // Looking around allocates nothing either.
+  rig.navAllocations = 0;
+  (void)rig.run(400);
+  EXPECT_EQ(rig.navAllocations, 0u) << "navigation allocated after warm-up";
+}
+
+TEST(NavigationTask, TwoTurnsWithoutAMapEndTheMission) {
+  Rig rig(route());
+  MissionStatus s{};
+  for (int i = 0; i < 300 && rig.nav.ended() == MissionEnd::None; ++i) s = rig.run(100);  // at most 300 s
+  EXPECT_EQ(rig.nav.ended(), MissionEnd::TrackingLost);
+  s = rig.run(5);
+  EXPECT_EQ(s.state, MissionState::Fault);
+  EXPECT_EQ(s.w, 0);
+  EXPECT_EQ(s.reached, 0);
+}
+
+TEST(NavigationTask, AStopRequestEndsARouteAndZeroesTheCommand) {
+  Rig rig(route());
+  MissionStatus s = rig.run(180);
+  ASSERT_DOUBLE_EQ(s.w, NavigationTask::kLookSpeed) << "turning when the stop comes";
+  rig.nav.requestStop(MissionEnd::Stopped);
+  s = rig.run(5);
+  EXPECT_EQ(rig.nav.ended(), MissionEnd::Stopped);
+  EXPECT_EQ(s.state, MissionState::Stopped);
+  EXPECT_EQ(s.v, 0);
+  EXPECT_EQ(s.w, 0);
+  rig.nav.requestStop(MissionEnd::TrackingLost);
+  (void)rig.run(5);
+  EXPECT_EQ(rig.nav.ended(), MissionEnd::Stopped) << "the first end stays";
+}
+
+}  // namespace
+}  // namespace explorb::app
