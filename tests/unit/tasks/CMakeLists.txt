@@ -4,3 +4,6 @@
 explorb_unit_test(unit_tasks_nav
                   SOURCES HeartbeatTaskTest.cpp SensorInputTaskTest.cpp HealthTaskTest.cpp NavigationTaskTest.cpp
                   LIBS explorb_tasks explorb_sim_drives explorb_can_transport)
+explorb_unit_test(unit_tasks_slam
+                  SOURCES CameraInputTaskTest.cpp MapSnapshotTaskTest.cpp
+                  LIBS explorb_tasks explorb_sim_drives explorb_can_transport)

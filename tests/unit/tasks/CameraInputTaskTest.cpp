@@ -1,0 +1,95 @@
+// camera_input: each run pairs what DDS has of colour and depth into a pooled frame (latest wins)
+// and wakes tracking only when a new frame is there; without a camera it idles.
+#include <gtest/gtest.h>
+
+#include <vector>
+
+#include "firmware_app/tasks/CameraInputTask.hpp"
+#include "tests/unit/tasks/CameraFeed.hpp"
+#include "tests/unit/tasks/TaskTestSupport.hpp"
+
+namespace explorb::app {
+namespace {
+
+constexpr std::uint32_t kDomain = 212;
+constexpr std::uint32_t kW = 64, kH = 48;
+
+TEST(CameraInputTask, WithoutACameraItNeverWakesTracking) {
+  tasktest::NotifyProbe tracking;
+  ASSERT_TRUE(tracking.notifier().valid());
+  CameraInputTask task(nullptr, tracking.notifier());
+  for (int i = 0; i < 5; ++i) task.run(rt::TaskContext{i, i});
+  EXPECT_EQ(tracking.count(), 0u);
+}
+
+TEST(CameraInputTask, PairsColourAndDepthAndWakesTrackingOncePerFrame) {
+  auto participant = tasktest::loopback(kDomain);
+  ASSERT_TRUE(std::holds_alternative<dds::Participant>(participant)) << std::get<dds::Status>(participant).message();
+  const dds::Participant& p = std::get<dds::Participant>(participant);
+  auto created = sensors::CameraInput::create(p, {kW, kH, 5});
+  ASSERT_TRUE(std::holds_alternative<std::unique_ptr<sensors::CameraInput>>(created));
+  sensors::CameraInput& camera = *std::get<0>(created);
+  tasktest::CameraFeed feed(p);
+  ASSERT_TRUE(feed.ok());
+  tasktest::NotifyProbe tracking;
+  CameraInputTask task(&camera, tracking.notifier());
+  rt::Nanos t = 0;
+  auto run = [&] { task.run(rt::TaskContext{t, t}); };
+
+  run();
+  EXPECT_EQ(tracking.count(), 0u) << "no frame, no wake-up";
+
+  std::vector<std::uint8_t> rgb(kW * kH * 3);
+  std::vector<std::uint16_t> depth(kW * kH);
+  for (std::size_t i = 0; i < rgb.size(); ++i) rgb[i] = static_cast<std::uint8_t>(i % 251);
+  for (std::size_t i = 0; i < depth.size(); ++i) depth[i] = static_cast<std::uint16_t>(1000 + i);
+  const rt::Nanos stamp = rt::fromSeconds(3.25);
+  // Colour alone is not a frame.
+  ASSERT_TRUE(feed.writeColor(rgb.data(), kW, kH, stamp));
+  for (int i = 0; i < 20; ++i) {
+    run();
+    (void)tasktest::pollUntil([] { return false; }, 0.001);
+  }
+  EXPECT_EQ(camera.counters().published, 0u);
+  EXPECT_EQ(tracking.count(), 0u);
+  // Then its depth: the pair is published and tracking woken, once.
+  ASSERT_TRUE(feed.writeDepth(depth.data(), kW, kH, stamp));
+  ASSERT_TRUE(tasktest::pollUntil([&] {
+    run();
+    return camera.counters().published >= 1;
+  }));
+  EXPECT_EQ(tracking.count(), 1u);
+  for (int i = 0; i < 3; ++i) run();
+  EXPECT_EQ(tracking.count(), 1u) << "no new frame, no new wake-up";
+  sensors::CameraInput::FramePtr f;
+  ASSERT_TRUE(camera.latest(f));
+  EXPECT_EQ(f->stamp, stamp);
+  EXPECT_EQ(f->width, kW);
+  EXPECT_EQ(f->height, kH);
+  EXPECT_EQ(f->color[0], rgb[0]);
+  EXPECT_EQ(f->color[rgb.size() - 1], rgb.back());
+  EXPECT_EQ(f->depth[depth.size() - 1], depth.back());
+  f.reset();
+
+  // Two frames before tracking takes one: both woke it, the newest wins, the other is counted.
+  for (int k = 1; k <= 2; ++k) {
+    const rt::Nanos s = stamp + k * 33 * rt::kNanosPerMilli;
+    depth[0] = static_cast<std::uint16_t>(k);
+    ASSERT_TRUE(feed.writeColor(rgb.data(), kW, kH, s));
+    ASSERT_TRUE(feed.writeDepth(depth.data(), kW, kH, s));
+    ASSERT_TRUE(tasktest::pollUntil([&] {
+      run();
+      return camera.counters().published >= static_cast<std::uint64_t>(1 + k);
+    }));
+  }
+  EXPECT_EQ(tracking.count(), 3u);
+  ASSERT_TRUE(camera.latest(f));
+  EXPECT_EQ(f->stamp, stamp + 66 * rt::kNanosPerMilli);
+  EXPECT_EQ(f->depth[0], 2);
+  const sensors::CameraInputCounters c = camera.counters();
+  EXPECT_EQ(c.overwritten, 1u);
+  EXPECT_EQ(c.unpaired + c.poolEmpty + c.wrongFormat + c.rejected, 0u);
+}
+
+}  // namespace
+}  // namespace explorb::app
