@@ -5,5 +5,5 @@ explorb_unit_test(unit_tasks_nav
                   SOURCES HeartbeatTaskTest.cpp SensorInputTaskTest.cpp HealthTaskTest.cpp NavigationTaskTest.cpp
                   LIBS explorb_tasks explorb_sim_drives explorb_can_transport)
 explorb_unit_test(unit_tasks_slam
-                  SOURCES CameraInputTaskTest.cpp MapSnapshotTaskTest.cpp
+                  SOURCES CameraInputTaskTest.cpp MapSnapshotTaskTest.cpp LocalMappingTaskTest.cpp LoopClosingTaskTest.cpp
                   LIBS explorb_tasks explorb_sim_drives explorb_can_transport)
