@@ -1,0 +1,205 @@
+// tracking: each run takes the newest camera frame (camera_input over loopback DDS, domain 214),
+// tracks it and publishes the pose with the frame's depth obstacles; keyframes go to local mapping
+// (the real LocalMappingTask, run by the test) and come back merged; map_snapshot is woken when a
+// reader asked. The frames are rendered by hand: a textured wall 2 m ahead, the camera sliding
+// along it 1 cm a frame, so the true pose of every frame is known. A blank view is LOST.
+#include <gtest/gtest.h>
+
+#include <opencv2/imgproc.hpp>
+
+#include <cmath>
+#include <cstdio>
+#include <vector>
+
+#include "firmware_app/tasks/CameraInputTask.hpp"
+#include "firmware_app/tasks/LocalMappingTask.hpp"
+#include "firmware_app/tasks/MapSnapshotTask.hpp"
+#include "firmware_app/tasks/TrackingTask.hpp"
+#include "tests/support/AllocCounter.hpp"
+#include "tests/unit/tasks/CameraFeed.hpp"
+#include "tests/unit/tasks/TaskTestSupport.hpp"
+
+namespace explorb::app {
+namespace {
+
+constexpr std::uint32_t kDomain = 214;
+constexpr int kW = 640, kH = 480;
+constexpr double kWallZ = 2.0;     // m ahead of the first camera
+constexpr double kTexel = 0.0025;  // m per texel of the wall's texture
+constexpr int kTexture = 2000;     // texels a side: a 5 m x 5 m wall centred on the first camera's axis
+constexpr double kStep = 0.01;     // m the camera moves along +x each frame
+
+// Blobs and boxes of random grey on a mid-grey wall, slightly blurred: corners at every scale.
+cv::Mat wallTexture() {
+  cv::Mat t(kTexture, kTexture, CV_8UC1, cv::Scalar(128));
+  cv::RNG rng(21);
+  for (int i = 0; i < 6000; ++i) {
+    const cv::Point c(rng.uniform(0, kTexture), rng.uniform(0, kTexture));
+    const int r = rng.uniform(4, 30);
+    const cv::Scalar grey(rng.uniform(0, 256));
+    if (i % 2 == 0) {
+      cv::circle(t, c, r, grey, cv::FILLED);
+    } else {
+      cv::rectangle(t, c, c + cv::Point(r, rng.uniform(4, 30)), grey, cv::FILLED);
+    }
+  }
+  cv::GaussianBlur(t, t, cv::Size(3, 3), 0);
+  return t;
+}
+
+// The wall seen by the camera at x = `tx` (optical frame, looking along +z), as rgb8 and depth (mm).
+struct View {
+  cv::Mat rgb{kH, kW, CV_8UC3};
+  std::vector<std::uint16_t> depth = std::vector<std::uint16_t>(kW * kH, static_cast<std::uint16_t>(kWallZ * 1000));
+};
+void render(const cv::Mat& texture, const slam::RgbdCamera& cam, double tx, View& out) {
+  cv::Mat mapX(kH, kW, CV_32FC1), mapY(kH, kW, CV_32FC1), gray;
+  for (int v = 0; v < kH; ++v) {
+    for (int u = 0; u < kW; ++u) {
+      const double X = (u - cam.cx) / cam.fx * kWallZ + tx, Y = (v - cam.cy) / cam.fy * kWallZ;
+      mapX.at<float>(v, u) = static_cast<float>(X / kTexel + kTexture / 2.0);
+      mapY.at<float>(v, u) = static_cast<float>(Y / kTexel + kTexture / 2.0);
+    }
+  }
+  cv::remap(texture, gray, mapX, mapY, cv::INTER_LINEAR);
+  cv::cvtColor(gray, out.rgb, cv::COLOR_GRAY2RGB);
+}
+
+struct Rig {
+  slam::RgbdCamera cam;
+  slam::ScalePyramid pyramid = slam::scalePyramid(slam::OrbOptions{});
+  MappingPool mappingPool{2};
+  MappingQueue toMapping{2}, fromMapping{2};
+  LoopPool loopPool{2};
+  LoopQueue toLoop{2}, fromLoop{2};
+  tasktest::NotifyProbe wakeTracking, wakeMapping, wakeLoop, wakeSnapshot;
+  LocalMappingTask mapping{cam, pyramid, toMapping, fromMapping, wakeTracking.notifier()};
+  std::unique_ptr<sensors::CameraInput> camera;
+  std::unique_ptr<CameraInputTask> cameraTask;
+  std::unique_ptr<TrackingTask> tracking;
+
+  explicit Rig(const dds::Participant& p) {
+    auto created = sensors::CameraInput::create(p, {kW, kH, 5});
+    if (auto* c = std::get_if<std::unique_ptr<sensors::CameraInput>>(&created)) camera = std::move(*c);
+    cameraTask = std::make_unique<CameraInputTask>(camera.get(), wakeTracking.notifier());
+    tracking = std::make_unique<TrackingTask>(
+        camera.get(), cam, slam::OrbOptions{}, kW, kH,
+        TrackingLinks{mappingPool, toMapping, fromMapping, wakeMapping.notifier(), mapping.interrupt(), loopPool,
+                      toLoop, fromLoop, wakeLoop.notifier(), wakeSnapshot.notifier()},
+        nullptr);
+  }
+  // camera_input until the frame is there, then one tracking run; local mapping when woken.
+  void frame(tasktest::CameraFeed& feed, const View& view, rt::Nanos stamp) {
+    const std::uint64_t published = camera->counters().published;
+    ASSERT_TRUE(feed.writeColor(view.rgb.data, kW, kH, stamp));
+    ASSERT_TRUE(feed.writeDepth(view.depth.data(), kW, kH, stamp));
+    ASSERT_TRUE(tasktest::pollUntil([&] {
+      cameraTask->run(rt::TaskContext{stamp, stamp});
+      return camera->counters().published > published;
+    }));
+    {
+      const test::AllocationScope scope;
+      tracking->run(rt::TaskContext{stamp, stamp});
+      trackingAllocations += scope.count();
+    }
+    if (wakeMapping.count() > mappingRuns) {
+      mapping.run(rt::TaskContext{stamp, stamp});
+      ++mappingRuns;
+    }
+  }
+  std::uint64_t mappingRuns{0};
+  std::uint64_t trackingAllocations{0};  // in tracking's runs only
+};
+
+TEST(TrackingTask, TracksASlidingViewOfAWallAndMapsItsKeyframes) {
+  auto participant = tasktest::loopback(kDomain);
+  ASSERT_TRUE(std::holds_alternative<dds::Participant>(participant)) << std::get<dds::Status>(participant).message();
+  tasktest::CameraFeed feed(std::get<dds::Participant>(participant));
+  ASSERT_TRUE(feed.ok());
+  Rig rig(std::get<dds::Participant>(participant));
+  ASSERT_TRUE(rig.camera);
+  const SlamCounters& c = rig.tracking->counters();
+  const cv::Mat texture = wallTexture();
+
+  // No frame yet: a run does nothing, and allocates nothing.
+  {
+    const test::AllocationScope scope;
+    rig.tracking->run(rt::TaskContext{0, 0});
+    EXPECT_EQ(scope.count(), 0u) << "a run without a frame allocated";
+  }
+  EXPECT_EQ(c.frames.load(), 0u);
+  PoseEstimate pose;
+  EXPECT_FALSE(rig.tracking->latestPose(pose));
+
+  constexpr int kFrames = 40;
+  View view;
+  int ok = 0;
+  for (int k = 0; k < kFrames; ++k) {
+    const rt::Nanos stamp = rt::fromSeconds(10) + k * 33 * rt::kNanosPerMilli;
+    render(texture, rig.cam, kStep * k, view);
+    rig.frame(feed, view, stamp);
+    ASSERT_TRUE(rig.tracking->latestPose(pose)) << "frame " << k;
+    EXPECT_EQ(pose.stamp, stamp);
+    if (pose.state != static_cast<int>(slam::TrackingState::Ok)) continue;
+    ++ok;
+    // The SLAM's world is the first camera's frame: the camera is at (k * step, 0, 0), not turned.
+    const slam::Vec3 t = pose.Twc.translation();
+    EXPECT_NEAR(t.x(), kStep * k, 0.02) << "frame " << k;
+    EXPECT_NEAR(t.y(), 0, 0.02) << "frame " << k;
+    EXPECT_NEAR(t.z(), 0, 0.02) << "frame " << k;
+    EXPECT_LT(Eigen::AngleAxisd(pose.Twc.rotation()).angle(), 0.02) << "frame " << k;
+  }
+  EXPECT_GE(ok, kFrames - 1) << "every frame tracked (the first may only initialise)";
+  EXPECT_EQ(c.frames.load(), static_cast<std::uint64_t>(kFrames));
+  EXPECT_EQ(c.tracked.load() + c.lost.load() + c.waiting.load(), c.frames.load());
+  EXPECT_EQ(c.lost.load(), 0u);
+  EXPECT_EQ(c.state.load(), static_cast<int>(slam::TrackingState::Ok));
+  EXPECT_GT(c.mapPoints.load(), 100u);
+  // The wall as the obstacles of the frame's depth: 2 m ahead of the camera, 2.2 m from the base centre.
+  const float ahead = pose.obstacles.ranges[mapping::DepthScan::kBeams / 2];
+  EXPECT_NEAR(ahead, kWallZ + 0.2, 0.05);
+  // 40 cm along the wall: keyframes were made, each went to local mapping and came back merged.
+  EXPECT_GE(c.keyframes.load(), 2u);
+  EXPECT_EQ(rig.wakeMapping.count(), rig.mappingRuns);
+  EXPECT_GE(rig.mappingRuns, 1u);
+  EXPECT_GE(c.mapped.load() + 1, rig.mappingRuns) << "merged at the next frame (the last one may still be out)";
+  EXPECT_EQ(rig.wakeLoop.count(), 0u) << "no vocabulary: no loops";
+
+  // A reader asks for the map: the next frame wakes map_snapshot, which copies it.
+  rig.tracking->snapshots().request();
+  EXPECT_EQ(rig.wakeSnapshot.count(), 0u);
+  render(texture, rig.cam, kStep * kFrames, view);
+  rig.frame(feed, view, rt::fromSeconds(10) + kFrames * 33 * rt::kNanosPerMilli);
+  EXPECT_EQ(rig.wakeSnapshot.count(), 1u);
+  MapSnapshotTask snapshot(*rig.tracking);
+  snapshot.run(rt::TaskContext{0, 0});
+  slam::SnapshotChannel::Ptr s;
+  ASSERT_TRUE(rig.tracking->snapshots().take(s));
+  EXPECT_EQ(static_cast<int>(s->keyframes.size()), rig.tracking->tracker().map().keyframes());
+  EXPECT_GE(s->keyframes.size(), 2u);
+
+  // Tracking's allocations per frame once running: they are OpenCV's (cv::resize, cv::GaussianBlur,
+  // cv::FAST inside the ORB extractor; see OrbExtractor.hpp), so they are reported, not bounded.
+  rig.trackingAllocations = 0;
+  for (int k = kFrames + 1; k < kFrames + 6; ++k) {
+    render(texture, rig.cam, kStep * k, view);
+    rig.frame(feed, view, rt::fromSeconds(10) + k * 33 * rt::kNanosPerMilli);
+  }
+  std::printf("tracking: %.0f allocations per frame after warm-up (keyframes %llu, mapped %llu, map points %llu)\n",
+              static_cast<double>(rig.trackingAllocations) / 5.0, static_cast<unsigned long long>(c.keyframes.load()),
+              static_cast<unsigned long long>(c.mapped.load()), static_cast<unsigned long long>(c.mapPoints.load()));
+  RecordProperty("tracking_allocations_per_frame", static_cast<int>(rig.trackingAllocations / 5));
+
+  // A blank view (a wall without texture): nothing to track, LOST.
+  view.rgb.setTo(cv::Scalar(128, 128, 128));
+  for (int k = kFrames + 6; k < kFrames + 16 && c.lost.load() == 0; ++k) {
+    rig.frame(feed, view, rt::fromSeconds(10) + k * 33 * rt::kNanosPerMilli);
+  }
+  EXPECT_GT(c.lost.load(), 0u);
+  ASSERT_TRUE(rig.tracking->latestPose(pose));
+  EXPECT_EQ(pose.state, static_cast<int>(slam::TrackingState::Lost));
+  EXPECT_EQ(c.state.load(), static_cast<int>(slam::TrackingState::Lost));
+}
+
+}  // namespace
+}  // namespace explorb::app
