@@ -6,9 +6,11 @@
 //   loopback DDS: a participant on a domain of the test's own, and a bounded poll for samples
 //     written in this process to arrive (no timing is asserted, only that they arrive at all).
 #include <time.h>
+#include <unistd.h>
 
 #include <atomic>
 #include <cstdint>
+#include <string>
 #include <variant>
 
 #include "drivers/dds/Participant.hpp"
@@ -49,10 +51,12 @@ class NotifyProbe {
   rt::Scheduler scheduler_;
 };
 
-// A localhost-only participant (the embedded configuration). Each test file uses a domain of its
-// own, so test executables running side by side never see each other's samples.
+// A localhost-only participant (the embedded configuration) that discovers no other process: each
+// test file uses a domain of its own, and the discovery tag is this process's, so the same test
+// running in another process (another build, another worktree, a sanitizer run) is never seen.
 [[nodiscard]] inline std::variant<dds::Participant, dds::Status> loopback(std::uint32_t domain) {
-  return dds::Participant::create({domain, {}});
+  return dds::Participant::create({domain, "<CycloneDDS><Domain id=\"any\"><Discovery><Tag>explorb-unit-" +
+                                               std::to_string(getpid()) + "</Tag></Discovery></Domain></CycloneDDS>"});
 }
 
 // Calls `step` (which returns true when done) every millisecond for up to `seconds`; true if done.
