@@ -11,6 +11,7 @@
 #include <cstdio>
 #include <vector>
 
+#include "firmware_app/slam/frame/Frame.hpp"
 #include "firmware_app/tasks/CameraInputTask.hpp"
 #include "firmware_app/tasks/LocalMappingTask.hpp"
 #include "firmware_app/tasks/MapSnapshotTask.hpp"
@@ -178,21 +179,52 @@ TEST(TrackingTask, TracksASlidingViewOfAWallAndMapsItsKeyframes) {
   EXPECT_EQ(static_cast<int>(s->keyframes.size()), rig.tracking->tracker().map().keyframes());
   EXPECT_GE(s->keyframes.size(), 2u);
 
-  // Tracking's allocations per frame once running: they are OpenCV's (cv::resize, cv::GaussianBlur,
-  // cv::FAST inside the ORB extractor; see OrbExtractor.hpp), so they are reported, not bounded.
-  rig.trackingAllocations = 0;
-  for (int k = kFrames + 1; k < kFrames + 6; ++k) {
+  // Allocations once running. The ORB extractor's are OpenCV's (cv::resize, cv::GaussianBlur,
+  // cv::FAST; see OrbExtractor.hpp), so a frame is measured against the same frame built by an
+  // extractor of the test's own: on a frame that makes no keyframe and merges nothing, tracking's
+  // run allocates nothing beyond them (the Tracker, the depth obstacles, the pose mailbox: none).
+  // Keyframe frames grow the map (reported, not bounded).
+  // OpenCV on the calling thread only for this part: with its worker threads, how many of its
+  // allocations land on this thread varies from frame to frame (by a few, either way).
+  const int cvThreads = cv::getNumThreads();
+  cv::setNumThreads(0);
+  slam::OrbExtractor orb(slam::OrbOptions{}, kW, kH);
+  slam::Frame reference;
+  cv::Mat gray(kH, kW, CV_8UC1);
+  int ordinary = 0;
+  std::uint64_t keyframeAllocations = 0, keyframeFrames = 0, lastOpencv = 0;
+  for (int k = kFrames + 1; k < kFrames + 16; ++k) {
     render(texture, rig.cam, kStep * k, view);
-    rig.frame(feed, view, rt::fromSeconds(10) + k * 33 * rt::kNanosPerMilli);
+    const rt::Nanos stamp = rt::fromSeconds(10) + k * 33 * rt::kNanosPerMilli;
+    const cv::Mat depth(kH, kW, CV_16UC1, view.depth.data());
+    const std::uint64_t before = test::allocationsOfThisThread();
+    cv::cvtColor(view.rgb, gray, cv::COLOR_RGB2GRAY);
+    slam::buildFrame(orb, gray, depth, 1000.0, rt::toSeconds(stamp), reference);
+    const std::uint64_t opencv = test::allocationsOfThisThread() - before;
+    lastOpencv = opencv;
+    const std::uint64_t keyframes = c.keyframes.load(), mapped = c.mapped.load(), runs = rig.trackingAllocations;
+    rig.frame(feed, view, stamp);
+    const std::uint64_t run = rig.trackingAllocations - runs;
+    if (k <= kFrames + 2) continue;  // the extractor of the test's own warms up
+    if (c.keyframes.load() != keyframes || c.mapped.load() != mapped) {
+      keyframeAllocations += run;
+      ++keyframeFrames;
+      continue;
+    }
+    ++ordinary;
+    EXPECT_EQ(run, opencv) << "frame " << k << ": tracking allocated beyond the extractor's OpenCV calls";
   }
-  std::printf("tracking: %.0f allocations per frame after warm-up (keyframes %llu, mapped %llu, map points %llu)\n",
-              static_cast<double>(rig.trackingAllocations) / 5.0, static_cast<unsigned long long>(c.keyframes.load()),
-              static_cast<unsigned long long>(c.mapped.load()), static_cast<unsigned long long>(c.mapPoints.load()));
-  RecordProperty("tracking_allocations_per_frame", static_cast<int>(rig.trackingAllocations / 5));
-
+  cv::setNumThreads(cvThreads);
+  EXPECT_GE(ordinary, 5);
+  std::printf(
+      "tracking: %llu allocations per ordinary frame (OpenCV's, in the extractor); %.0f per frame that "
+      "made or merged a keyframe (%llu such)\n",
+      static_cast<unsigned long long>(lastOpencv),
+      keyframeFrames > 0 ? static_cast<double>(keyframeAllocations) / static_cast<double>(keyframeFrames) : 0.0,
+      static_cast<unsigned long long>(keyframeFrames));
   // A blank view (a wall without texture): nothing to track, LOST.
   view.rgb.setTo(cv::Scalar(128, 128, 128));
-  for (int k = kFrames + 6; k < kFrames + 16 && c.lost.load() == 0; ++k) {
+  for (int k = kFrames + 16; k < kFrames + 26 && c.lost.load() == 0; ++k) {
     rig.frame(feed, view, rt::fromSeconds(10) + k * 33 * rt::kNanosPerMilli);
   }
   EXPECT_GT(c.lost.load(), 0u);
