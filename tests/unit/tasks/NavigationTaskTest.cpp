@@ -2,20 +2,30 @@
 // with one but before the SLAM has a map it looks around (a pause, a step of a turn on the wheel
 // odometry, a pause, ...) and gives up after two turns; a stop request ends the mission. The
 // drives are emulated (DriveRig), so the command it sends turns the wheels it then reads back.
-// Once warmed up a run allocates nothing (wq:nav is a real-time worker).
+// With sight (the SLAM tracking a rendered wall, fed by camera_input over loopback DDS, and lidar
+// scans through sensor_input) it follows the route, and a LOST view starts the recovery. Once
+// warmed up a run allocates nothing, on any of these paths (wq:nav is a real-time worker).
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <memory>
 
+#include "firmware_app/tasks/CameraInputTask.hpp"
 #include "firmware_app/tasks/NavigationTask.hpp"
+#include "firmware_app/tasks/SensorInputTask.hpp"
 #include "tests/support/AllocCounter.hpp"
+#include "tests/unit/tasks/CameraFeed.hpp"
 #include "tests/unit/tasks/TaskRigs.hpp"
+#include "tests/unit/tasks/TaskTestSupport.hpp"
+#include "tests/unit/tasks/WallScene.hpp"
 
 namespace explorb::app {
 namespace {
 
+using tasktest::kH;
+using tasktest::kW;
 using tasktest::ms;
+using tasktest::View;
 
 struct Rig {
   tasktest::IdleSlam slam;
@@ -120,6 +130,127 @@ TEST(NavigationTask, AStopRequestEndsARouteAndZeroesTheCommand) {
   rig.nav.requestStop(MissionEnd::TrackingLost);
   (void)rig.run(5);
   EXPECT_EQ(rig.nav.ended(), MissionEnd::Stopped) << "the first end stays";
+}
+
+// navigation with everything it reads live: tracking on camera_input (a still view of the wall
+// 2 m ahead, or a blank one), sensor_input's scans (open space, 5 m every way), the drives.
+struct SightRig {
+  tasktest::DriveRig drives;
+  dds::Participant participant;
+  tasktest::CameraFeed feed{participant};
+  std::unique_ptr<sensors::CameraInput> camera = take(sensors::CameraInput::create(participant, {kW, kH, 5}));
+  std::unique_ptr<sensors::ScanInput> scans = take(sensors::ScanInput::create(participant));
+  std::variant<dds::Writer<dds::LaserScan>, dds::Status> scanWriter =
+      dds::Writer<dds::LaserScan>::create(participant, "rt/scan", dds::qosOf("rt/scan"));
+  tasktest::IdleSlam links;  // the pools and queues (nothing consumes them: no keyframe is due on a still view)
+  TrackingTask tracking{camera.get(),
+                        links.cam,
+                        slam::OrbOptions{},
+                        kW,
+                        kH,
+                        TrackingLinks{links.mappingPool,
+                                      links.toMapping,
+                                      links.fromMapping,
+                                      {},
+                                      links.interruptMapping,
+                                      links.loopPool,
+                                      links.toLoop,
+                                      links.fromLoop,
+                                      {},
+                                      {}},
+                        nullptr};
+  CameraInputTask cameraTask{camera.get(), {}};
+  SensorInputTask sensorTask{scans.get(), nullptr};
+  NavigationTask nav;
+  View wall, blank;
+  std::vector<float> ranges = std::vector<float>(360, 5.0F);
+  std::uint64_t navAllocations{0};
+
+  SightRig(dds::Participant p, std::vector<mapping::Point> route)
+      : participant(std::move(p)),
+        nav(tracking, scans.get(), drives.clock, drives.motor, std::make_unique<mission::RouteFollower>(route),
+            {1.0, 2.0, 0.0}, 5.0) {
+    tasktest::render(tasktest::wallTexture(), links.cam, 0, wall);
+    blank.rgb.setTo(cv::Scalar(128, 128, 128));
+  }
+  template <typename T>
+  static std::unique_ptr<T> take(std::variant<std::unique_ptr<T>, dds::Status> v) {
+    if (auto* s = std::get_if<dds::Status>(&v)) ADD_FAILURE() << s->message();
+    return std::get_if<std::unique_ptr<T>>(&v) != nullptr ? std::move(std::get<std::unique_ptr<T>>(v)) : nullptr;
+  }
+  // One navigation period (50 ms): a frame through camera_input and tracking, a scan through
+  // sensor_input, all stamped now; navigation's run; five motor_control cycles. Its status.
+  MissionStatus step(bool seeing) {
+    const rt::Nanos t = drives.now();
+    const View& v = seeing ? wall : blank;
+    const std::uint64_t frames = camera->counters().published, scansIn = scans->received();
+    EXPECT_TRUE(feed.writeColor(v.rgb.data, kW, kH, t) && feed.writeDepth(v.depth.data(), kW, kH, t));
+    dds::LaserScan m{};
+    m.header.stamp.sec = static_cast<std::int32_t>(t / rt::kNanosPerSecond);
+    m.header.stamp.nanosec = static_cast<std::uint32_t>(t % rt::kNanosPerSecond);
+    m.header.frame_id = const_cast<char*>("laser");
+    m.angle_min = static_cast<float>(-M_PI);
+    m.angle_increment = static_cast<float>(2 * M_PI / 360);
+    m.angle_max = m.angle_min + 359 * m.angle_increment;
+    m.range_min = 0.1F;
+    m.range_max = 12.0F;
+    dds::borrow(m.ranges, ranges.data(), 360);
+    EXPECT_TRUE(std::get<0>(scanWriter).write(m).ok());
+    EXPECT_TRUE(tasktest::pollUntil([&] {
+      cameraTask.run(rt::TaskContext{t, t});
+      sensorTask.run(rt::TaskContext{t, t});
+      return camera->counters().published > frames && scans->received() > scansIn;
+    }));
+    tracking.run(rt::TaskContext{t, t});
+    MissionStatus s{};
+    {
+      const test::AllocationScope scope;
+      nav.run(rt::TaskContext{t, t});
+      navAllocations += scope.count();
+    }
+    EXPECT_TRUE(nav.status(s));
+    for (int i = 0; i < 5; ++i) drives.cycle();
+    return s;
+  }
+};
+
+TEST(NavigationTask, WithSightItFollowsTheRouteAndALostViewStartsTheRecovery) {
+  auto participant = tasktest::loopback(215);
+  ASSERT_TRUE(std::holds_alternative<dds::Participant>(participant)) << std::get<dds::Status>(participant).message();
+  SightRig rig(std::move(std::get<dds::Participant>(participant)), {{2.0, 2.0}});  // 1 m ahead of the start
+  ASSERT_TRUE(rig.camera && rig.scans && rig.feed.ok());
+  ASSERT_TRUE(std::holds_alternative<dds::Writer<dds::LaserScan>>(rig.scanWriter));
+  for (int i = 0; i < 20; ++i) (void)rig.step(true);  // drives enabled, tracking initialised on the wall
+  ASSERT_EQ(rig.tracking.counters().state.load(), static_cast<int>(slam::TrackingState::Ok));
+  EXPECT_DOUBLE_EQ(rig.nav.origin().x, 1.0) << "the base stood at the start when tracking started";
+  // Tracking OK, pose and scan fresh: the route follower drives towards the waypoint straight ahead.
+  rig.navAllocations = 0;
+  MissionStatus s{};
+  for (int i = 0; i < 20; ++i) s = rig.step(true);
+  EXPECT_EQ(s.state, MissionState::Exploring);
+  EXPECT_GT(s.v, 0.05) << "forwards";
+  EXPECT_LT(std::abs(s.w), 0.2) << "about straight";
+  EXPECT_NEAR(s.base.x, 1.0, 0.05) << "the base in the map, from the SLAM's pose (the view never moves)";
+  EXPECT_NEAR(s.base.y, 2.0, 0.05);
+  EXPECT_EQ(s.waypoint, 0);
+  EXPECT_EQ(rig.navAllocations, 0u) << "navigation allocated while following the route";
+  // The view goes blank: LOST, the recovery turns the base in place (frames still arrive).
+  for (int i = 0; i < 20 && s.state != MissionState::Recovering; ++i) s = rig.step(false);
+  ASSERT_EQ(s.state, MissionState::Recovering);
+  for (int i = 0; i < 10; ++i) s = rig.step(false);
+  EXPECT_EQ(s.state, MissionState::Recovering);
+  EXPECT_EQ(s.v, 0) << "in place";
+  EXPECT_GT(std::abs(s.w), 0.1) << "turning";
+  EXPECT_EQ(rig.nav.ended(), MissionEnd::None);
+  EXPECT_EQ(rig.navAllocations, 0u) << "navigation allocated in the recovery";
+  // The frames stop: the pose goes stale and the base is stopped, still recovering.
+  for (int i = 0; i < 10; ++i) {
+    rig.nav.run(rt::TaskContext{rig.drives.now(), rig.drives.now()});
+    for (int k = 0; k < 5; ++k) rig.drives.cycle();
+  }
+  ASSERT_TRUE(rig.nav.status(s));
+  EXPECT_EQ(s.v, 0);
+  EXPECT_EQ(s.w, 0) << "a stale pose: no command";
 }
 
 }  // namespace
