@@ -10,6 +10,7 @@
 #include "drivers/dds/Topics.hpp"
 #include "firmware_app/tasks/HealthTask.hpp"
 #include "tests/support/AllocCounter.hpp"
+#include "tests/unit/tasks/SightRig.hpp"
 #include "tests/unit/tasks/TaskRigs.hpp"
 #include "tests/unit/tasks/TaskTestSupport.hpp"
 
@@ -158,6 +159,31 @@ TEST(HealthTask, ASilentSimulatorClockAndAStaleScanAreSensorFaults) {
   EXPECT_EQ(st.state, MissionState::Fault);
   EXPECT_EQ(st.v, 0);
   EXPECT_EQ(st.w, 0);
+}
+
+TEST(HealthTask, TrackingLostIsATrackingFault) {
+  auto participant = tasktest::loopback(216);
+  ASSERT_TRUE(std::holds_alternative<dds::Participant>(participant)) << std::get<dds::Status>(participant).message();
+  tasktest::SightRig rig(std::move(std::get<dds::Participant>(participant)), {{2.0, 2.0}});
+  ASSERT_TRUE(rig.camera && rig.scans && rig.feed.ok());
+  HealthTask health(rig.drives.motor, rig.nav, nullptr, rig.scans.get(), rig.tracking, rig.drives.clock,
+                    kClockLostAfterS);
+  auto report = [&] {
+    health.run(rt::TaskContext{rig.drives.now(), rig.drives.now()});
+    HealthReport r;
+    EXPECT_TRUE(health.report(r));
+    return r;
+  };
+  for (int i = 0; i < 20; ++i) (void)rig.step(true);  // drives enabled, tracking on the wall
+  ASSERT_EQ(rig.tracking.counters().state.load(), static_cast<int>(slam::TrackingState::Ok));
+  EXPECT_EQ(report().faults, 0u) << "drives running, scan fresh, tracking OK";
+  for (int i = 0; i < 20 && rig.tracking.counters().state.load() != static_cast<int>(slam::TrackingState::Lost); ++i)
+    (void)rig.step(false);
+  ASSERT_EQ(rig.tracking.counters().state.load(), static_cast<int>(slam::TrackingState::Lost));
+  const HealthReport r = report();
+  EXPECT_EQ(r.faults, kFaultTracking);
+  EXPECT_EQ(health.faults(), kFaultTracking);
+  EXPECT_FALSE(health.simulatorLost()) << "a tracking fault does not end the mission here (navigation recovers)";
 }
 
 }  // namespace
