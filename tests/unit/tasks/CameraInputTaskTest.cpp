@@ -44,11 +44,12 @@ TEST(CameraInputTask, PairsColourAndDepthAndWakesTrackingOncePerFrame) {
   for (std::size_t i = 0; i < rgb.size(); ++i) rgb[i] = static_cast<std::uint8_t>(i % 251);
   for (std::size_t i = 0; i < depth.size(); ++i) depth[i] = static_cast<std::uint16_t>(1000 + i);
   const rt::Nanos stamp = rt::fromSeconds(3.25);
-  // Colour alone is not a frame.
+  // Colour alone is not a frame: runs for about 20 ms, time for it to arrive (arrived or not,
+  // nothing may be published).
   ASSERT_TRUE(feed.writeColor(rgb.data(), kW, kH, stamp));
   for (int i = 0; i < 20; ++i) {
     run();
-    (void)tasktest::pollUntil([] { return false; }, 0.001);
+    (void)tasktest::pollUntil([] { return false; }, 0.001);  // 1 ms
   }
   EXPECT_EQ(camera.counters().published, 0u);
   EXPECT_EQ(tracking.count(), 0u);
