@@ -6,6 +6,7 @@
 #include "firmware_app/slam/features/ScalePyramid.hpp"
 #include "firmware_app/slam/mapping/LocalMapping.hpp"
 #include "firmware_app/tasks/LoopClosingTask.hpp"
+#include "firmware_app/topology/TaskTable.hpp"
 #include "tests/unit/tasks/TaskTestSupport.hpp"
 #include "tests/unit/tasks/TwoViewScene.hpp"
 
@@ -18,7 +19,8 @@ struct Rig {
   LoopQueue in{2}, out{2};
   tasktest::NotifyProbe tracking, self;
   tasktest::TwoViewScene scene = tasktest::twoViewScene();
-  LoopClosingTask task{scene.cam, pyramid.invSigma2, in, out, tracking.notifier(), self.notifier()};
+  LoopClosingTask task{
+      scene.cam, pyramid.invSigma2, in, out, tracking.notifier(), self.notifier(), table::budgetOf("loop_closing")};
   Rig() {  // the map as local mapping leaves it: the far points triangulated and adjusted
     slam::BundleAdjuster adjuster;
     (void)slam::localMapping(scene.map, 1, scene.cam, pyramid.scales, pyramid.invSigma2, adjuster);
