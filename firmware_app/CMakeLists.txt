@@ -26,7 +26,8 @@ target_link_libraries(explorb_topology PUBLIC explorb_tasks explorb_config explo
 
 # App: command line and reports of the binary (a library so tests reach them).
 add_library(explorb_app STATIC app/CommandLine.cpp app/Report.cpp app/RunFolder.cpp)
-target_link_libraries(explorb_app PUBLIC explorb_topology PRIVATE explorb_formats explorb_warnings)
+find_package(nlohmann_json 3 REQUIRED)
+target_link_libraries(explorb_app PUBLIC explorb_topology PRIVATE explorb_formats nlohmann_json::nlohmann_json explorb_warnings)
 
 configure_file(app/Version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/firmware_app/app/Version.hpp @ONLY)
 add_executable(explorb app/Main.cpp)

@@ -9,7 +9,7 @@ packages=(
   build-essential cmake ninja-build pkg-config git clang-format
   # libraries of the onboard binary and the simulator
   libeigen3-dev libopencv-dev liboctomap-dev libsuitesparse-dev
-  cyclonedds-dev cyclonedds-tools libembree-dev libassimp-dev libtinyxml2-dev libyaml-cpp-dev
+  cyclonedds-dev cyclonedds-tools libembree-dev libassimp-dev libtinyxml2-dev libyaml-cpp-dev nlohmann-json3-dev
   # tests and benchmarks (moodycamel queues are the benchmark's peer)
   libgtest-dev libgmock-dev libbenchmark-dev libreaderwriterqueue-dev libconcurrentqueue-dev
   # vcan hardware-in-the-loop VM and CAN witnesses

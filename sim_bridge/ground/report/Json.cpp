@@ -7,33 +7,6 @@
 
 namespace explorb::report::json {
 
-Value Value::boolean(bool b) {
-  Value v;
-  v.type_ = Type::Bool;
-  v.bool_ = b;
-  return v;
-}
-
-Value Value::number(double x) {
-  Value v;
-  v.type_ = Type::Number;
-  v.number_ = x;
-  return v;
-}
-
-Value Value::string(std::string s) {
-  Value v;
-  v.type_ = Type::String;
-  v.string_ = std::move(s);
-  return v;
-}
-
-Value Value::array() {
-  Value v;
-  v.type_ = Type::Array;
-  return v;
-}
-
 Value Value::object() {
   Value v;
   v.type_ = Type::Object;
@@ -48,8 +21,6 @@ const Value* Value::find(std::string_view key) const {
 }
 
 void Value::set(std::string key, Value v) { members_.emplace_back(std::move(key), std::move(v)); }
-
-void Value::push(Value v) { items_.push_back(std::move(v)); }
 
 std::string Value::describe() const {
   switch (type_) {
@@ -369,107 +340,33 @@ std::variant<Value, std::string> parse(std::string_view text, const std::string&
   return Parser(text, source).run();
 }
 
-namespace {
-
-void putString(std::string& out, const std::string& s) {
-  out += '"';
-  for (const char c : s) {
-    switch (c) {
-      case '"':
-        out += "\\\"";
-        break;
-      case '\\':
-        out += "\\\\";
-        break;
-      case '\n':
-        out += "\\n";
-        break;
-      case '\r':
-        out += "\\r";
-        break;
-      case '\t':
-        out += "\\t";
-        break;
-      default:
-        if (static_cast<unsigned char>(c) < 0x20) {
-          std::array<char, 8> buf{};
-          const auto [end, ec] = std::to_chars(buf.data(), buf.data() + buf.size(), static_cast<unsigned>(c), 16);
-          out += "\\u";
-          out.append(4 - static_cast<std::size_t>(end - buf.data()), '0');
-          out.append(buf.data(), end);
-        } else {
-          out += c;
-        }
-    }
-  }
-  out += '"';
-}
-
-void putNumber(std::string& out, double v) {
-  if (!std::isfinite(v)) {
-    out += "null";
-    return;
-  }
-  std::array<char, 32> buf{};
-  const auto [end, ec] = std::to_chars(buf.data(), buf.data() + buf.size(), v);
-  out.append(buf.data(), ec == std::errc() ? end : buf.data());
-}
-
-void put(std::string& out, const Value& v, int indent) {
-  const std::string pad(static_cast<std::size_t>(indent + 2), ' ');
+nlohmann::ordered_json toJson(const Value& v) {
   switch (v.type()) {
     case Value::Type::Null:
-      out += "null";
-      return;
+      return nullptr;
     case Value::Type::Bool:
-      out += v.asBool() ? "true" : "false";
-      return;
-    case Value::Type::Number:
-      putNumber(out, v.asNumber());
-      return;
+      return v.asBool();
+    case Value::Type::Number: {
+      const double x = v.asNumber();
+      if (!std::isfinite(x)) return nullptr;
+      // Integers without a fraction, as they were read (exact below 2^53).
+      if (x == std::floor(x) && std::fabs(x) < 9007199254740992.0) return static_cast<std::int64_t>(x);
+      return x;
+    }
     case Value::Type::String:
-      putString(out, v.asString());
-      return;
-    case Value::Type::Array:
-      if (v.items().empty()) {
-        out += "[]";
-        return;
-      }
-      out += "[\n";
-      for (std::size_t i = 0; i < v.items().size(); ++i) {
-        out += pad;
-        put(out, v.items()[i], indent + 2);
-        out += i + 1 < v.items().size() ? ",\n" : "\n";
-      }
-      out.append(static_cast<std::size_t>(indent), ' ');
-      out += ']';
-      return;
-    case Value::Type::Object:
-      if (v.members().empty()) {
-        out += "{}";
-        return;
-      }
-      out += "{\n";
-      for (std::size_t i = 0; i < v.members().size(); ++i) {
-        out += pad;
-        putString(out, v.members()[i].first);
-        out += ": ";
-        put(out, v.members()[i].second, indent + 2);
-        out += i + 1 < v.members().size() ? ",\n" : "\n";
-      }
-      out.append(static_cast<std::size_t>(indent), ' ');
-      out += '}';
-      return;
+      return v.asString();
+    case Value::Type::Array: {
+      nlohmann::ordered_json a = nlohmann::ordered_json::array();
+      for (const Value& item : v.items()) a.push_back(toJson(item));
+      return a;
+    }
+    case Value::Type::Object: {
+      nlohmann::ordered_json o = nlohmann::ordered_json::object();
+      for (const auto& [key, item] : v.members()) o[key] = toJson(item);
+      return o;
+    }
   }
-}
-
-}  // namespace
-
-std::string dump(const Value& v) {
-  std::string out;
-  put(out, v, 0);
-  out += '\n';
-  return out;
+  return nullptr;
 }
 
 }  // namespace explorb::report::json

@@ -1,10 +1,14 @@
 #pragma once
-// The little JSON explorb-report needs: a reader for the run's summaries (robot.json, timing.json,
-// sim.json: objects of numbers, strings, booleans and arrays of such objects) that keeps the line of
-// every value, so that a wrong field is reported as FILE:LINE, and a writer for metrics.json.
+// The reader explorb-report needs for the run's summaries (robot.json, timing.json, sim.json:
+// objects of numbers, strings, booleans and arrays of such objects). It keeps the line of every
+// value, so that a wrong field is reported as FILE:LINE, and refuses duplicate keys: nlohmann::json,
+// which writes every JSON file of the project (metrics.json through toJson), keeps neither (its DOM
+// has no positions, and a duplicate key silently takes the last value).
 // RFC 8259 without extensions: no comments, no NaN or Infinity, no trailing commas; duplicate keys
 // are an error (a summary that says two things about one field is not trusted). Not a hot path:
 // values own their children (std::vector), exceptions are not used.
+#include <nlohmann/json.hpp>
+
 #include <string>
 #include <string_view>
 #include <utility>
@@ -19,10 +23,6 @@ class Value {
   using Member = std::pair<std::string, Value>;
 
   Value() = default;
-  static Value boolean(bool b);
-  static Value number(double v);
-  static Value string(std::string s);
-  static Value array();
   static Value object();
 
   [[nodiscard]] Type type() const { return type_; }
@@ -41,10 +41,9 @@ class Value {
 
   // Object member by key, or nullptr (also when this is not an object).
   [[nodiscard]] const Value* find(std::string_view key) const;
-  // Object: appends (the caller keeps keys unique). Array: appends. Nothing is returned: a
-  // reference into the storage would dangle after the next append.
+  // Object: appends (the caller keeps keys unique). Nothing is returned: a reference into the
+  // storage would dangle after the next append.
   void set(std::string key, Value v);
-  void push(Value v);
 
   // The value's kind in a message's words: "a string", "an array", ...
   [[nodiscard]] std::string describe() const;
@@ -64,8 +63,8 @@ class Value {
 // was expected there.
 [[nodiscard]] std::variant<Value, std::string> parse(std::string_view text, const std::string& source);
 
-// Two-space indented, keys in insertion order, numbers in the shortest form that reads back to the
-// same double (integers without a fraction); a non-finite number is written as null.
-[[nodiscard]] std::string dump(const Value& v);
+// The value as nlohmann::json (which writes every JSON of the project): keys in file order, integral
+// numbers as integers, a non-finite number as null.
+[[nodiscard]] nlohmann::ordered_json toJson(const Value& v);
 
 }  // namespace explorb::report::json

@@ -83,8 +83,7 @@ int main(int argc, char** argv) {
   const report::Background& background = std::get<report::Background>(chosen);
 
   const report::TrajectoryErrors errors = report::trajectoryErrors(run);
-  const std::string metrics =
-      report::json::dump(report::metricsJson(run, errors, {world.name, background.description}));
+  const std::string metrics = report::metricsJson(run, errors, {world.name, background.description}).dump(2) + "\n";
   std::vector<std::uint8_t> png;
   if (!cv::imencode(".png", report::drawMap(background, run, errors), png)) return fail("cannot encode map.png");
 

@@ -7,12 +7,6 @@
 #include <vector>
 
 namespace explorb::report {
-namespace {
-
-json::Value count(std::size_t n) { return json::Value::number(static_cast<double>(n)); }
-
-}  // namespace
-
 TrajectoryErrors trajectoryErrors(const RunFolder& run) {
   TrajectoryErrors out;
   for (const char* name : {"trajectory.tum", "ground_truth.tum"}) {
@@ -38,46 +32,34 @@ TrajectoryErrors trajectoryErrors(const RunFolder& run) {
   return out;
 }
 
-json::Value metricsJson(const RunFolder& run, const TrajectoryErrors& errors, const ReportContext& context) {
-  using json::Value;
-  Value m = Value::object();
-  m.set("run_dir", Value::string(run.dir));
-  m.set("world", Value::string(context.world));
-  m.set("map_background", Value::string(context.background));
+nlohmann::ordered_json metricsJson(const RunFolder& run, const TrajectoryErrors& errors, const ReportContext& context) {
+  using Json = nlohmann::ordered_json;
+  Json m = {{"run_dir", run.dir}, {"world", context.world}, {"map_background", context.background}};
 
-  Value files = Value::object(), problems = Value::object();
+  Json files = Json::object(), problems = Json::object();
   for (const InputFile& f : run.files) {
-    files.set(f.name, Value::string(toString(f.status)));
-    if (!f.error.empty()) problems.set(f.name, Value::string(f.error));
+    files[f.name] = toString(f.status);
+    if (!f.error.empty()) problems[f.name] = f.error;
   }
-  m.set("files", std::move(files));
-  m.set("file_errors", std::move(problems));
+  m["files"] = std::move(files);
+  m["file_errors"] = std::move(problems);
 
   if (errors.ate) {
-    Value ate = Value::object();
-    ate.set("rmse_m", Value::number(errors.ate->rmse));
-    ate.set("mean_m", Value::number(errors.ate->mean));
-    ate.set("median_m", Value::number(errors.ate->median));
-    ate.set("max_m", Value::number(errors.ate->max));
-    ate.set("pairs", count(errors.ate->pairs));
-    ate.set("aligned", Value::string("se3"));
-    ate.set("max_stamp_difference_s", Value::number(kMaxStampDifference));
-    m.set("ate", std::move(ate));
+    m["ate"] = {{"rmse_m", errors.ate->rmse},
+                {"mean_m", errors.ate->mean},
+                {"median_m", errors.ate->median},
+                {"max_m", errors.ate->max},
+                {"pairs", errors.ate->pairs},
+                {"aligned", "se3"},
+                {"max_stamp_difference_s", kMaxStampDifference}};
   } else {
-    m.set("ate", Value());
-    m.set("ate_error", Value::string(errors.ateError));
+    m["ate"] = nullptr;
+    m["ate_error"] = errors.ateError;
   }
-  m.set("ate_unaligned_rmse_m", errors.unalignedRmse ? Value::number(*errors.unalignedRmse) : Value());
-
-  Value poses = Value::object();
-  poses.set("estimate", count(run.estimate.size()));
-  poses.set("ground_truth", count(run.groundTruth.size()));
-  m.set("poses", std::move(poses));
+  m["ate_unaligned_rmse_m"] = errors.unalignedRmse ? Json(*errors.unalignedRmse) : Json();
+  m["poses"] = {{"estimate", run.estimate.size()}, {"ground_truth", run.groundTruth.size()}};
 
   if (run.poseGraph) {
-    Value g = Value::object();
-    g.set("vertices", count(run.poseGraph->vertices.size()));
-    g.set("edges", count(run.poseGraph->edges.size()));
     double lo = std::numeric_limits<double>::infinity(), hi = 0;
     std::size_t uninformative = 0;
     for (const formats::Edge& e : run.poseGraph->edges) {
@@ -88,30 +70,31 @@ json::Value metricsJson(const RunFolder& run, const TrajectoryErrors& errors, co
         ++uninformative;
       }
     }
-    g.set("uninformative_edges", count(uninformative));
-    g.set("min_weight", hi > 0 ? Value::number(lo) : Value());
-    g.set("max_weight", hi > 0 ? Value::number(hi) : Value());
-    m.set("pose_graph", std::move(g));
+    m["pose_graph"] = {{"vertices", run.poseGraph->vertices.size()},
+                       {"edges", run.poseGraph->edges.size()},
+                       {"uninformative_edges", uninformative},
+                       {"min_weight", hi > 0 ? Json(lo) : Json()},
+                       {"max_weight", hi > 0 ? Json(hi) : Json()}};
   } else {
-    m.set("pose_graph", Value());
+    m["pose_graph"] = nullptr;
   }
 
-  m.set("robot", run.robot);
-  m.set("sim", run.sim);
-  const Value* collisions = run.sim.isObject() ? run.sim.find("collisions") : nullptr;
-  m.set("collisions", collisions != nullptr ? *collisions : Value());
+  m["robot"] = json::toJson(run.robot);
+  m["sim"] = json::toJson(run.sim);
+  const json::Value* collisions = run.sim.isObject() ? run.sim.find("collisions") : nullptr;
+  m["collisions"] = collisions != nullptr ? json::toJson(*collisions) : Json();
 
   if (run.timing) {
-    Value misses = Value::object(), table = Value::array();
+    Json misses = Json::object(), table = Json::array();
     for (const TaskTiming& t : *run.timing) {
-      misses.set(t.name, Value::number(static_cast<double>(t.budgetMisses)));
-      table.push(t.row);
+      misses[t.name] = t.budgetMisses;
+      table.push_back(json::toJson(t.row));
     }
-    m.set("budget_misses", std::move(misses));
-    m.set("timing", std::move(table));
+    m["budget_misses"] = std::move(misses);
+    m["timing"] = std::move(table);
   } else {
-    m.set("budget_misses", Value());
-    m.set("timing", Value());
+    m["budget_misses"] = nullptr;
+    m["timing"] = nullptr;
   }
   return m;
 }

@@ -28,7 +28,7 @@ struct ReportContext {
 };
 
 // The document written as metrics.json (keys in a fixed order; absent things are null).
-[[nodiscard]] json::Value metricsJson(const RunFolder& run, const TrajectoryErrors& errors,
-                                      const ReportContext& context);
+[[nodiscard]] nlohmann::ordered_json metricsJson(const RunFolder& run, const TrajectoryErrors& errors,
+                                                 const ReportContext& context);
 
 }  // namespace explorb::report

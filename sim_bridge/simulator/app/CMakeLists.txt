@@ -22,4 +22,6 @@ target_link_libraries(explorb_sim_can PUBLIC explorb_sim_drives explorb_sim_moti
 
 add_executable(explorb-sim Main.cpp RenderCommand.cpp RunCommand.cpp DriveCommand.cpp)
 target_compile_definitions(explorb-sim PRIVATE EXPLORB_DEFAULT_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")
-target_link_libraries(explorb-sim PRIVATE explorb_sim_dds explorb_sim_can opencv_imgproc explorb_warnings)
+find_package(nlohmann_json 3 REQUIRED)
+target_link_libraries(explorb-sim PRIVATE explorb_sim_dds explorb_sim_can opencv_imgproc nlohmann_json::nlohmann_json
+                      explorb_warnings)

@@ -3,6 +3,7 @@
 // sim.json at the end, whatever ended it; the robot writes its own files beside them.
 #include <sys/resource.h>
 
+#include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <filesystem>
@@ -10,6 +11,8 @@
 #include <optional>
 #include <string>
 #include <variant>
+
+#include <nlohmann/json.hpp>
 
 #include "drivers/formats/AtomicFile.hpp"
 #include "realtime/time/Time.hpp"
@@ -53,23 +56,6 @@ struct RunSummary {
   std::optional<double> robotLostAtS;  // sim seconds
 };
 
-inline std::string jsonString(const std::string& s) {
-  std::string r = "\"";
-  for (const char c : s) {
-    if (c == '"' || c == '\\') {
-      r += '\\';
-      r += c;
-    } else if (static_cast<unsigned char>(c) < 0x20) {
-      char buf[8];
-      std::snprintf(buf, sizeof buf, "\\u%04x", static_cast<unsigned>(c));
-      r += buf;
-    } else {
-      r += c;
-    }
-  }
-  return r + "\"";
-}
-
 // The simulator's files in a run folder (the robot writes its own beside them). Each file is
 // written as NAME.part and renamed to NAME once complete, so a reader never sees half a file.
 class SimRunFolder {
@@ -92,28 +78,29 @@ class SimRunFolder {
                  std::sin(p.yaw / 2), std::cos(p.yaw / 2));
   }
 
-  // Closes ground_truth.tum, writes sim.json and renames both into place. Empty on success, else the error.
+  // Closes ground_truth.tum and moves it into place, then writes sim.json (atomically). Empty on success, else the
+  // error.
   std::string finish(const RunSummary& s) {
     std::FILE* truth = truth_.release();
     const bool truthOk = std::ferror(truth) == 0;
     if (std::fclose(truth) != 0 || !truthOk) return "writing " + partOf(truthPath()).string() + " failed";
     if (std::string e = moveIntoPlace(truthPath()); !e.empty()) return e;
 
-    const fs::path json = dir_ / "sim.json";
-    File f(std::fopen(partOf(json).c_str(), "w"));
-    if (!f) return "cannot write " + partOf(json).string();
-    char lostAt[32] = "null";
-    if (s.robotLostAtS) std::snprintf(lostAt, sizeof lostAt, "%.3f", *s.robotLostAtS);
-    std::fprintf(f.get(),
-                 "{\n  \"world\": %s,\n  \"sim_time_s\": %.3f,\n  \"wall_time_s\": %.3f,\n  \"rtf\": %.3f,\n"
-                 "  \"rtf_requested\": %.3f,\n  \"collisions\": %llu,\n  \"distance_m\": %.3f,\n  \"frames\": %llu,\n"
-                 "  \"scans\": %llu,\n  \"end_reason\": \"%s\",\n  \"robot_lost_at_s\": %s,\n  \"cpu_s\": %.1f\n}\n",
-                 jsonString(s.world).c_str(), s.simS, s.wallS, s.wallS > 0 ? s.simS / s.wallS : 0.0, s.rtfRequested,
-                 static_cast<unsigned long long>(s.collisions), s.distanceM, static_cast<unsigned long long>(s.frames),
-                 static_cast<unsigned long long>(s.scans), nameOf(s.end), lostAt, processCpuSeconds());
-    const bool jsonOk = std::ferror(f.get()) == 0;
-    if (std::fclose(f.release()) != 0 || !jsonOk) return "writing " + partOf(json).string() + " failed";
-    return moveIntoPlace(json);
+    const auto fixed = [](double v, double unit) { return std::round(v / unit) * unit; };  // as printed
+    const nlohmann::ordered_json sim = {
+        {"world", s.world},
+        {"sim_time_s", fixed(s.simS, 1e-3)},
+        {"wall_time_s", fixed(s.wallS, 1e-3)},
+        {"rtf", fixed(s.wallS > 0 ? s.simS / s.wallS : 0.0, 1e-3)},
+        {"rtf_requested", fixed(s.rtfRequested, 1e-3)},
+        {"collisions", s.collisions},
+        {"distance_m", fixed(s.distanceM, 1e-3)},
+        {"frames", s.frames},
+        {"scans", s.scans},
+        {"end_reason", nameOf(s.end)},
+        {"robot_lost_at_s", s.robotLostAtS ? nlohmann::ordered_json(fixed(*s.robotLostAtS, 1e-3)) : nullptr},
+        {"cpu_s", fixed(processCpuSeconds(), 0.1)}};
+    return formats::writeFileAtomically(dir_ / "sim.json", sim.dump(2) + "\n");
   }
 
   [[nodiscard]] const fs::path& dir() const noexcept { return dir_; }
