@@ -21,7 +21,7 @@ target_include_directories(explorb_slam_tracking PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(explorb_slam_tracking PUBLIC explorb_slam_features explorb_slam_optim explorb_slam_ba explorb_slam_place PRIVATE explorb_warnings)
 
 add_executable(explorb-slam-offline tools/SlamOffline.cpp)
-target_link_libraries(explorb-slam-offline PRIVATE explorb_slam_tracking explorb_formats opencv_imgcodecs explorb_warnings)
+target_link_libraries(explorb-slam-offline PRIVATE explorb_slam_tracking explorb_formats explorb_config opencv_imgcodecs explorb_warnings)
 
 # Local bundle adjustment: LM on the Schur-reduced camera system, CHOLMOD (SuiteSparse) for the
 # reduced system; the CHOLMOD wrapper (solves, log-determinants) is shared with the pose graph.

@@ -8,5 +8,5 @@ target_compile_definitions(explorb_slam_place PUBLIC
 target_link_libraries(explorb_slam_place PUBLIC opencv_core explorb_slam_features PRIVATE explorb_formats explorb_warnings)
 
 add_executable(explorb-vocab-train VocabTrain.cpp)
-target_link_libraries(explorb-vocab-train PRIVATE explorb_slam_place explorb_slam_tracking explorb_formats opencv_imgcodecs
+target_link_libraries(explorb-vocab-train PRIVATE explorb_config explorb_slam_place explorb_slam_tracking explorb_formats opencv_imgcodecs
                       explorb_warnings)

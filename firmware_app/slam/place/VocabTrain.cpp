@@ -1,7 +1,8 @@
 // explorb-vocab-train: trains the place-recognition vocabulary (Vocabulary::train) on the ORB
-// descriptors of TUM RGB-D folders, extracted exactly as the SLAM extracts them (OrbOptions{} at
-// the folder's image size, buildFrame), so that the words match the onboard descriptors.
-//   explorb-vocab-train --out FILE [--k 10] [--levels 4] [--every 10] [--seed 1] DIR [DIR ...]
+// descriptors of TUM RGB-D folders, extracted exactly as the SLAM extracts them (the robot's
+// slam.orb settings at the folder's image size, buildFrame), so that the words match the onboard
+// descriptors.
+//   explorb-vocab-train --out FILE [--k 10] [--levels 4] [--every 10] [--seed 1] [--config FILE] DIR [DIR ...]
 #include <opencv2/imgcodecs.hpp>
 
 #include <chrono>
@@ -13,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "firmware_app/config/ConfigLoader.hpp"
 #include "firmware_app/slam/frame/Frame.hpp"
 #include "drivers/formats/Tum.hpp"
 #include "firmware_app/slam/place/Vocabulary.hpp"
@@ -23,11 +25,12 @@ using namespace explorb::slam;
 namespace tum = explorb::formats::tum;
 
 const char* kUsage =
-    "usage: explorb-vocab-train --out FILE [--k K] [--levels L] [--every N] [--seed S] DIR [DIR ...]\n"
+    "usage: explorb-vocab-train --out FILE [--k K] [--levels L] [--every N] [--seed S] [--config FILE] DIR [DIR ...]\n"
     "  Trains a k-majority vocabulary tree (K children per node, default 10; L levels, default 4;\n"
     "  about K^L words) on the ORB descriptors of every N-th frame (default 10) of each TUM RGB-D\n"
     "  folder DIR (rgb.txt + depth.txt or associations.txt), k-means++ seeded with S (default 1),\n"
-    "  and writes it to FILE (through FILE.part: complete or absent).\n"
+    "  and writes it to FILE (through FILE.part: complete or absent). The descriptors are extracted\n"
+    "  with the slam.orb.* settings of the robot's configuration FILE (default: the robot's defaults).\n"
     "Exit codes: 0 ok, 1 a file could not be read or written (nothing written), 2 bad command line.\n";
 
 int usage(const std::string& why) {
@@ -51,7 +54,7 @@ double secondsSince(std::chrono::steady_clock::time_point t0) {
 }
 
 // The descriptors of every `every`-th frame of the folder, appended to `images`; an error or "".
-std::string extract(const std::string& dir, int every, std::vector<cv::Mat>& images) {
+std::string extract(const std::string& dir, int every, const OrbOptions& options, std::vector<cv::Mat>& images) {
   auto loaded = tum::loadDataset(dir);
   if (auto* e = std::get_if<std::string>(&loaded)) return *e;
   const tum::Dataset& ds = std::get<tum::Dataset>(loaded);
@@ -67,7 +70,7 @@ std::string extract(const std::string& dir, int every, std::vector<cv::Mat>& ima
     }
     if (!orb || gray.cols != frame.width || gray.rows != frame.height) {
       try {
-        orb = std::make_unique<OrbExtractor>(OrbOptions{}, gray.cols, gray.rows);
+        orb = std::make_unique<OrbExtractor>(options, gray.cols, gray.rows);
       } catch (const std::invalid_argument& e) {
         return fr.rgbPath + ": " + e.what();
       }
@@ -89,6 +92,7 @@ int main(int argc, char** argv) {
   std::string out;
   long long k = 10, levels = 4, every = 10, seed = 1;
   std::vector<std::string> dirs;
+  explorb::app::Options robot;  // --config's slam.orb
   for (std::size_t i = 0; i < a.size(); ++i) {
     const bool hasValue = i + 1 < a.size();
     if (a[i] == "--out" && hasValue)
@@ -105,6 +109,10 @@ int main(int argc, char** argv) {
       if (!integer(a[++i], 1, 1000000, every)) return usage("--every expects a positive integer");
     } else if (a[i] == "--seed" && hasValue) {
       if (!integer(a[++i], 0, 0xFFFFFFFFLL, seed)) return usage("--seed expects an integer in [0, 2^32)");
+    } else if (a[i] == "--config" && hasValue) {
+      auto loaded = explorb::app::loadConfigFile(a[++i]);
+      if (auto* e = std::get_if<explorb::app::ConfigError>(&loaded)) return usage(e->message);
+      robot = std::get<explorb::app::Options>(loaded);
     } else if (a[i].rfind("--", 0) == 0) {
       return usage("bad or incomplete argument '" + a[i] + "'");
     } else {
@@ -118,7 +126,7 @@ int main(int argc, char** argv) {
   std::vector<cv::Mat> images;
   for (const std::string& dir : dirs) {
     const std::size_t before = images.size();
-    if (const std::string e = extract(dir, static_cast<int>(every), images); !e.empty()) return fail(e);
+    if (const std::string e = extract(dir, static_cast<int>(every), robot.slam.orb, images); !e.empty()) return fail(e);
     std::printf("%s: %zu images\n", dir.c_str(), images.size() - before);
   }
   std::size_t descriptors = 0;

@@ -14,11 +14,13 @@
 #include <cmath>
 #include <cstdio>
 #include <optional>
+#include <sstream>
 #include <string>
 #include <utility>
 #include <vector>
 
 #include "drivers/formats/Ate.hpp"
+#include "firmware_app/config/ConfigLoader.hpp"
 #include "firmware_app/slam/place/Vocabulary.hpp"
 #include "firmware_app/slam/tracking/Tracker.hpp"
 #include "firmware_app/topology/TaskTable.hpp"
@@ -31,6 +33,7 @@ namespace tum = explorb::formats::tum;
 const char* kUsage =
     "usage: explorb-slam-offline --tum DIR [--out FILE] [--ate GROUNDTRUTH] [--fx F --fy F --cx C --cy C] [--verbose]\n"
     "                            [--vocabulary FILE|none] [--loop-after N] [--blank FROM TO] [--no-depth FROM TO]\n"
+    "                            [--config FILE]\n"
     "       explorb-slam-offline --ate GROUNDTRUTH --traj ESTIMATE [--max-difference S] [--json]\n"
     "  --tum: runs the SLAM on a TUM RGB-D folder (rgb.txt + depth.txt or associations.txt, depth\n"
     "  value / 5000 = m; intrinsics from camera-intrinsics.txt or the flags), writes the camera\n"
@@ -41,6 +44,8 @@ const char* kUsage =
     "  last loop (default 10, ORB-SLAM2's). Fault injection: --blank replaces the frames from FROM to\n"
     "  TO s by a blank wall (uniform grey, flat depth 1.5 m); --no-depth drops their depth (a depth\n"
     "  blackout: the colour stays, every depth pixel invalid).\n"
+    "  --config: the robot's configuration file (explorb.yaml), for its slam.orb.* settings and\n"
+    "  camera.baseline (default: the robot's defaults).\n"
     "  --ate: absolute trajectory error against GROUNDTRUTH (associated by timestamp, closest first,\n"
     "  |dt| <= S, default 0.02 s; rigid alignment without scale), of --traj or of the --tum run.\n"
     "  With --tum it also checks each closed loop against GROUNDTRUTH and compares how well the\n"
@@ -73,6 +78,7 @@ struct RunOptions {
   double blankFrom{-1}, blankTo{-1};
   double noDepthFrom{-1}, noDepthTo{-1};
   int loopAfter{LoopDetectorOptions{}.keyframesAfterLoop};
+  explorb::app::Options robot;                          // --config's: slam.orb and camera.baseline, as on the robot
   const std::vector<tum::StampedPose>* truth{nullptr};  // --ate's: the observation fits at the end
 };
 
@@ -175,8 +181,11 @@ std::variant<SlamRun, std::string> runSlam(const std::string& dir, const RunOpti
   cam.fy = k->fy;
   cam.cx = k->cx;
   cam.cy = k->cy;
-  cam.bf = 0.0762 * cam.fx;  // the Kinect v1's virtual baseline (TUM: bf = 40 at fx = 525)
-  OrbExtractor orb(OrbOptions{}, first.cols, first.rows);
+  cam.bf = ro.robot.camera.baseline * cam.fx;  // the Kinect v1's virtual baseline (TUM: bf = 40 at fx = 525)
+  OrbExtractor orb(ro.robot.slam.orb, first.cols, first.rows);
+  std::ostringstream settings;
+  orb.options().print(settings);
+  std::printf("%s", settings.str().c_str());
   Vocabulary vocabulary;
   if (ro.vocabulary != "none") {
     auto loadedVoc = Vocabulary::load(ro.vocabulary);
@@ -363,6 +372,10 @@ int main(int argc, char** argv) {
         return usage(a[i] + " expects FROM TO seconds with 0 <= FROM < TO");
       }
       i += 2;
+    } else if (a[i] == "--config" && hasValue) {
+      auto loaded = explorb::app::loadConfigFile(a[++i]);
+      if (auto* e = std::get_if<explorb::app::ConfigError>(&loaded)) return usage(e->message);
+      ro.robot = std::get<explorb::app::Options>(loaded);
     } else if (a[i] == "--json")
       json = true;
     else if (a[i] == "--verbose")

@@ -12,6 +12,14 @@ add_test(NAME slam_ate_bad_file COMMAND ${CMAKE_COMMAND}
 add_test(NAME slam_offline_usage COMMAND ${CMAKE_COMMAND} "-DCMD=${OFFLINE}|--traj" -DEXPECT_EXIT=2
          "-DEXPECT_OUTPUT=bad or incomplete argument '--traj'" -P ${EXPECT})
 set_tests_properties(slam_ate_of_the_reference_is_zero slam_ate_bad_file slam_offline_usage PROPERTIES LABELS integration TIMEOUT 60)
+# The robot's slam.orb.* reach the offline tool through --config (issue 21: one entry, every user).
+set(ORB_CONFIG ${CMAKE_CURRENT_BINARY_DIR}/orb500.yaml)
+file(WRITE ${ORB_CONFIG} "slam: {orb: {features: 500, scale_factor: 1.5}}\n")
+add_test(NAME slam_offline_reads_the_robots_orb_settings COMMAND ${CMAKE_COMMAND}
+         "-DCMD=${OFFLINE}|--tum|${SEVEN}|--out|${CMAKE_CURRENT_BINARY_DIR}/orb500.tum|--vocabulary|none|--config|${ORB_CONFIG}"
+         -DEXPECT_EXIT=0 "-DEXPECT_OUTPUT=orb: features 500, scale factor 1.5" -P ${EXPECT})
+set_tests_properties(slam_offline_reads_the_robots_orb_settings PROPERTIES LABELS integration TIMEOUT 120
+                     SKIP_REGULAR_EXPRESSION "no such folder|cannot open|No such file")
 
 # Accuracy: the real Kinect frames of 7-Scenes (issue 6: ATE RMSE at most 2 cm, every frame tracked).
 add_test(NAME slam_seven_scenes_ate COMMAND ${CMAKE_COMMAND} -DOFFLINE=${OFFLINE} -DDIR=${SEVEN}
