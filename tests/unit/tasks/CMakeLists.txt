@@ -8,3 +8,6 @@ explorb_unit_test(unit_tasks_slam
                   SOURCES CameraInputTaskTest.cpp MapSnapshotTaskTest.cpp LocalMappingTaskTest.cpp LoopClosingTaskTest.cpp
                   TrackingTaskTest.cpp
                   LIBS explorb_tasks explorb_sim_drives explorb_can_transport)
+explorb_unit_test(unit_tasks_telemetry
+                  SOURCES GraphTaskTest.cpp
+                  LIBS explorb_tasks explorb_sim_drives explorb_can_transport)
