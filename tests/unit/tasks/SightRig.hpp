@@ -66,8 +66,9 @@ struct SightRig {
     return std::get_if<std::unique_ptr<T>>(&v) != nullptr ? std::move(std::get<std::unique_ptr<T>>(v)) : nullptr;
   }
   // One navigation period (50 ms): a frame through camera_input and tracking, a scan through
-  // sensor_input, all stamped now; navigation's run; five motor_control cycles. Its status.
-  MissionStatus step(bool seeing) {
+  // sensor_input, all stamped now; navigation's run; five motor_control cycles. Its status, unless
+  // `takeStatus` is false: then it is left for navigation's one reader (telemetry) and {} returned.
+  MissionStatus step(bool seeing, bool takeStatus = true) {
     const rt::Nanos t = drives.now();
     const View& v = seeing ? wall : blank;
     const std::uint64_t frames = camera->counters().published, scansIn = scans->received();
@@ -95,7 +96,9 @@ struct SightRig {
       nav.run(rt::TaskContext{t, t});
       navAllocations += scope.count();
     }
-    EXPECT_TRUE(nav.status(s));
+    if (takeStatus) {
+      EXPECT_TRUE(nav.status(s));
+    }
     for (int i = 0; i < 5; ++i) drives.cycle();
     return s;
   }
