@@ -9,5 +9,5 @@ explorb_unit_test(unit_tasks_slam
                   TrackingTaskTest.cpp
                   LIBS explorb_tasks explorb_sim_drives explorb_can_transport)
 explorb_unit_test(unit_tasks_telemetry
-                  SOURCES GraphTaskTest.cpp
+                  SOURCES GraphTaskTest.cpp TelemetryTaskTest.cpp
                   LIBS explorb_tasks explorb_sim_drives explorb_can_transport)
