@@ -11,3 +11,6 @@ explorb_unit_test(unit_tasks_slam
 explorb_unit_test(unit_tasks_telemetry
                   SOURCES GraphTaskTest.cpp TelemetryTaskTest.cpp
                   LIBS explorb_tasks explorb_sim_drives explorb_can_transport)
+# Tracking 640x480 frames is slow in the sanitizer builds (ThreadSanitizer: tracking's test about
+# 150 s, navigation's rig about 70 s): as unit_slam_odometry, a longer limit.
+set_tests_properties(unit_tasks_nav unit_tasks_slam unit_tasks_telemetry PROPERTIES TIMEOUT 400)

@@ -38,7 +38,7 @@ inline cv::Mat wallTexture() {
 
 // The wall seen by the camera at x = `tx` (optical frame, looking along +z), as rgb8 and depth (mm).
 struct View {
-  cv::Mat rgb{kH, kW, CV_8UC3};
+  cv::Mat rgb = cv::Mat(kH, kW, CV_8UC3);  // not {...}: that would be cv::Mat's initializer-list constructor
   std::vector<std::uint16_t> depth = std::vector<std::uint16_t>(kW * kH, static_cast<std::uint16_t>(kWallZ * 1000));
 };
 inline void render(const cv::Mat& texture, const slam::RgbdCamera& cam, double tx, View& out) {
