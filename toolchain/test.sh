@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The test command (README, CI): installs what is missing, builds with warnings as errors, runs
-# every default test (labels unit, integration, timing), then builds the unit tests with
-# ThreadSanitizer and with AddressSanitizer+UndefinedBehaviorSanitizer and runs them.
+# every default test (every label but benchmark and long: unit, structure, integration, timing, hil,
+# scenario), then builds the unit tests with ThreadSanitizer and with AddressSanitizer+
+# UndefinedBehaviorSanitizer and runs them.
 #
 #   toolchain/test.sh                 everything above
 #   toolchain/test.sh --no-sanitizers only the release build's tests
