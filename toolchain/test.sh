@@ -16,7 +16,7 @@ while [ $# -gt 0 ]; do
   case "$1" in
     --no-sanitizers) sanitizers=0 ;;
     -L) label="$2"; sanitizers=0; shift ;;
-    -h|--help) sed -n '2,10p' "$0"; exit 0 ;;
+    -h|--help) sed -n '2,9p' "$0"; exit 0 ;;
     *) echo "test.sh: unknown argument '$1' (see --help)" >&2; exit 2 ;;
   esac
   shift
