@@ -114,16 +114,7 @@ TEST(HealthTask, ASilentSimulatorClockAndAStaleScanAreSensorFaults) {
   c.clock.sec = 7;
   ASSERT_TRUE(std::get<0>(clockWriter).write(c).ok());
   std::vector<float> ranges(360, 3.0F);
-  dds::LaserScan s{};
-  s.header.stamp.sec = 7;
-  s.header.frame_id = const_cast<char*>("laser");
-  s.angle_min = static_cast<float>(-M_PI);
-  s.angle_increment = static_cast<float>(2 * M_PI / 360);
-  s.angle_max = s.angle_min + 359 * s.angle_increment;
-  s.range_min = 0.1F;
-  s.range_max = 12.0F;
-  dds::borrow(s.ranges, ranges.data(), 360);
-  ASSERT_TRUE(std::get<0>(scanWriter).write(s).ok());
+  ASSERT_TRUE(std::get<0>(scanWriter).write(tasktest::scanMessage(ranges, 7 * rt::kNanosPerSecond)).ok());
   ASSERT_TRUE(tasktest::pollUntil([&] {
     (void)clock.poll();
     (void)scans.poll();

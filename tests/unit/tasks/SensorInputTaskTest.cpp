@@ -20,19 +20,7 @@ dds::Time timeOf(rt::Nanos t) {
   return {static_cast<std::int32_t>(t / rt::kNanosPerSecond), static_cast<std::uint32_t>(t % rt::kNanosPerSecond)};
 }
 
-// A 360-beam scan, counter-clockwise from -pi, every beam at `range` (its ranges borrow `ranges`).
-dds::LaserScan scanMessage(std::vector<float>& ranges, rt::Nanos stamp) {
-  dds::LaserScan m{};
-  m.header.stamp = timeOf(stamp);
-  m.header.frame_id = const_cast<char*>("laser");
-  m.angle_min = static_cast<float>(-M_PI);
-  m.angle_increment = static_cast<float>(2 * M_PI / static_cast<double>(ranges.size()));
-  m.angle_max = m.angle_min + static_cast<float>(ranges.size() - 1) * m.angle_increment;
-  m.range_min = 0.1F;
-  m.range_max = 12.0F;
-  dds::borrow(m.ranges, ranges.data(), static_cast<std::uint32_t>(ranges.size()));
-  return m;
-}
+using tasktest::scanMessage;
 
 template <typename T>
 T take(std::variant<T, dds::Status> v) {

@@ -73,17 +73,7 @@ struct SightRig {
     const View& v = seeing ? wall : blank;
     const std::uint64_t frames = camera->counters().published, scansIn = scans->received();
     EXPECT_TRUE(feed.writeColor(v.rgb.data, kW, kH, t) && feed.writeDepth(v.depth.data(), kW, kH, t));
-    dds::LaserScan m{};
-    m.header.stamp.sec = static_cast<std::int32_t>(t / rt::kNanosPerSecond);
-    m.header.stamp.nanosec = static_cast<std::uint32_t>(t % rt::kNanosPerSecond);
-    m.header.frame_id = const_cast<char*>("laser");
-    m.angle_min = static_cast<float>(-M_PI);
-    m.angle_increment = static_cast<float>(2 * M_PI / 360);
-    m.angle_max = m.angle_min + 359 * m.angle_increment;
-    m.range_min = 0.1F;
-    m.range_max = 12.0F;
-    dds::borrow(m.ranges, ranges.data(), 360);
-    EXPECT_TRUE(std::get<0>(scanWriter).write(m).ok());
+    EXPECT_TRUE(std::get<0>(scanWriter).write(scanMessage(ranges, t)).ok());
     EXPECT_TRUE(pollUntil([&] {
       cameraTask.run(rt::TaskContext{t, t});
       sensorTask.run(rt::TaskContext{t, t});

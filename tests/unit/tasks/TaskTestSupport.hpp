@@ -9,11 +9,15 @@
 #include <unistd.h>
 
 #include <atomic>
+#include <cmath>
 #include <cstdint>
 #include <string>
 #include <variant>
+#include <vector>
 
 #include "drivers/dds/Participant.hpp"
+#include "drivers/dds/Endpoint.hpp"
+#include "drivers/dds/Types.hpp"
 #include "realtime/sched/Scheduler.hpp"
 #include "realtime/time/Clock.hpp"
 
@@ -69,6 +73,22 @@ bool pollUntil(Step&& step, double seconds = 10) {
     nanosleep(&ms, nullptr);
   }
   return step();
+}
+
+// A scan over the whole turn, counter-clockwise from -pi, one beam per range (its ranges borrow
+// `ranges`), stamped `stamp`: what the simulator's lidar sends on rt/scan.
+inline dds::LaserScan scanMessage(std::vector<float>& ranges, rt::Nanos stamp) {
+  dds::LaserScan m{};
+  m.header.stamp.sec = static_cast<std::int32_t>(stamp / rt::kNanosPerSecond);
+  m.header.stamp.nanosec = static_cast<std::uint32_t>(stamp % rt::kNanosPerSecond);
+  m.header.frame_id = const_cast<char*>("laser");
+  m.angle_min = static_cast<float>(-M_PI);
+  m.angle_increment = static_cast<float>(2 * M_PI / static_cast<double>(ranges.size()));
+  m.angle_max = m.angle_min + static_cast<float>(ranges.size() - 1) * m.angle_increment;
+  m.range_min = 0.1F;
+  m.range_max = 12.0F;
+  dds::borrow(m.ranges, ranges.data(), static_cast<std::uint32_t>(ranges.size()));
+  return m;
 }
 
 }  // namespace explorb::app::tasktest
