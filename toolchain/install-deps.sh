@@ -6,7 +6,7 @@ set -euo pipefail
 
 packages=(
   # build
-  build-essential cmake ninja-build pkg-config git clang-format
+  build-essential cmake ninja-build pkg-config git clang-format python3
   # libraries of the onboard binary and the simulator
   libeigen3-dev libopencv-dev liboctomap-dev libsuitesparse-dev
   cyclonedds-dev cyclonedds-tools libembree-dev libassimp-dev libtinyxml2-dev libyaml-cpp-dev nlohmann-json3-dev
