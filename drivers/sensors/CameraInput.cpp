@@ -35,7 +35,7 @@ bool CameraInput::fits(const dds::Image& m, const char* encoding, std::uint32_t 
          m.step == m.width * bpp && m.is_bigendian == 0;
 }
 
-void CameraInput::accept(const dds::Image& m, bool isColor) {
+void CameraInput::accept(const dds::Image& m, bool isColor, FrameObserver* observer) {
   if (!fits(m, isColor ? "rgb8" : "16UC1", isColor ? 3 : 2)) {
     wrongFormat_.fetch_add(1, std::memory_order_relaxed);
     return;
@@ -69,6 +69,7 @@ void CameraInput::accept(const dds::Image& m, bool isColor) {
     pendingHasDepth_ = true;
   }
   if (pendingHasColor_ && pendingHasDepth_) {
+    if (observer != nullptr) observer->seen(f);
     mailbox_.publish(std::move(pending_));  // an overwritten frame returns to the pool
     pending_.reset();
     pendingHasColor_ = pendingHasDepth_ = false;
@@ -76,13 +77,13 @@ void CameraInput::accept(const dds::Image& m, bool isColor) {
   }
 }
 
-std::size_t CameraInput::poll() {
+std::size_t CameraInput::poll(FrameObserver* observer) {
   const std::uint64_t before = published_.load(std::memory_order_relaxed);
   // Colour first, then depth, then colour again: a pair whose colour came after its depth in the
   // first pass is completed in the same poll.
-  colorReader_.take([this](const dds::Image& m, const dds_sample_info_t&) { accept(m, true); });
-  depthReader_.take([this](const dds::Image& m, const dds_sample_info_t&) { accept(m, false); });
-  colorReader_.take([this](const dds::Image& m, const dds_sample_info_t&) { accept(m, true); });
+  colorReader_.take([this, observer](const dds::Image& m, const dds_sample_info_t&) { accept(m, true, observer); });
+  depthReader_.take([this, observer](const dds::Image& m, const dds_sample_info_t&) { accept(m, false, observer); });
+  colorReader_.take([this, observer](const dds::Image& m, const dds_sample_info_t&) { accept(m, true, observer); });
   return static_cast<std::size_t>(published_.load(std::memory_order_relaxed) - before);
 }
 

@@ -29,6 +29,16 @@ struct RgbdFrame {
   std::vector<std::uint16_t> depth;  // millimetres, 0 = invalid, width * height used
 };
 
+// Sees each complete frame on poll()'s thread, just before it is published (what the robot derives
+// from every frame besides tracking: navigation's depth obstacles). Must not keep the reference.
+class FrameObserver {
+ public:
+  virtual void seen(const RgbdFrame& frame) noexcept = 0;
+
+ protected:
+  ~FrameObserver() = default;
+};
+
 struct CameraInputCounters {
   std::uint64_t published{0};    // frames handed to the mailbox
   std::uint64_t overwritten{0};  // published but replaced before tracking took them (latest wins)
@@ -49,8 +59,9 @@ class CameraInput {
 
   static std::variant<std::unique_ptr<CameraInput>, dds::Status> create(const dds::Participant& p, const Options& o);
 
-  // DDS side (wq:dds_io): takes what DDS has, publishes complete pairs. Returns frames published.
-  std::size_t poll();
+  // DDS side (wq:dds_io): takes what DDS has, publishes complete pairs, each shown to `observer`
+  // (if any) first. Returns frames published.
+  std::size_t poll(FrameObserver* observer = nullptr);
   // Real-time side (tracking): the newest frame since the last call, if any.
   [[nodiscard]] bool latest(FramePtr& out) noexcept { return mailbox_.take(out); }
 
@@ -59,7 +70,7 @@ class CameraInput {
  private:
   CameraInput(dds::Reader<dds::Image> color, dds::Reader<dds::Image> depth, const Options& o);
   bool fits(const dds::Image& m, const char* encoding, std::uint32_t bpp) const noexcept;
-  void accept(const dds::Image& m, bool isColor);
+  void accept(const dds::Image& m, bool isColor, FrameObserver* observer);
 
   Options options_;
   dds::Reader<dds::Image> colorReader_;

@@ -62,6 +62,13 @@ mapping::Velocity NavigationTask::lookAround(rt::Nanos now) noexcept {
   return {0, kLookSpeed};
 }
 
+const mapping::DepthScan* NavigationTask::obstaclesOf(rt::Nanos stamp) const noexcept {
+  for (const DepthObstacles& d : recent_) {
+    if (d.stamp == stamp && stamp != 0) return &d.scan;
+  }
+  return nullptr;
+}
+
 mapping::Velocity NavigationTask::recover(rt::Nanos now, const mapping::Scan* scan) noexcept {
   if (odometry_.empty()) return {0, 0};
   const double t = rt::toSeconds(now), yaw = odometry_.newest().odometry.yaw;
@@ -79,6 +86,9 @@ void NavigationTask::run(const rt::TaskContext&) noexcept {
   havePose_ = havePose_ || newPose;
   if (StampedOdometry o; motor_.odometry(OdometryReader::Navigation, o)) odometry_.push(o);
   if (scans_ != nullptr && scans_->latest(scan_)) haveScan_ = true;
+  while (obstacles_ != nullptr && obstacles_->try_pop(recent_[nextRecent_])) {
+    nextRecent_ = (nextRecent_ + 1) % recent_.size();
+  }
   if (const auto stop = static_cast<MissionEnd>(stopRequest_.load(std::memory_order_relaxed));
       stop != MissionEnd::None) {
     finish(stop);
@@ -107,7 +117,9 @@ void NavigationTask::run(const rt::TaskContext&) noexcept {
   } else if (follower_ != nullptr) {
     out_.state = lostSince_ >= 0 ? MissionState::Recovering : MissionState::Exploring;
     if (ok || lost) out_.base = basePose(pose_.Twc, CameraMount{}, origin_);  // LOST: the dead reckoning
-    if ((ok || lost) && newPose) follower_->addObstacles(out_.base, pose_.obstacles.view());
+    if ((ok || lost) && newPose) {
+      if (const mapping::DepthScan* d = obstaclesOf(pose_.stamp)) follower_->addObstacles(out_.base, d->view());
+    }
     if (lostSince_ >= 0) {
       const mapping::Velocity recovery = recover(now, scanFresh ? &scan : nullptr);
       if (poseFresh) cmd = recovery;  // frames still arrive: tracking can see what the recovery shows it

@@ -1,17 +1,15 @@
 #pragma once
 // navigation (SPEC section 3: 10 Hz, budget 20 ms, wq:nav): the mission's velocity. Takes the
-// newest SLAM pose (converted from the camera to the base) with its frame's depth obstacles, the
-// newest lidar scan and the mission clock (simulation time under clock.source rt_clock), runs the
-// route follower (mission/RouteFollower: occupancy grids from the scans and the depth, A*, a path
-// tracker) and commands motor_control. It stops the
-// base whenever it cannot see: the pose or the scan older than kStaleS, tracking not OK, or health
-// asking for a stop. Tracking LOST starts the recovery (SPEC section 5) on the odometry's dead
-// reckoning (tracking tries every frame from it, and by relocalisation; navigation/Recovery): a half turn
-// in place, on in the direction it was turning, so the camera sees another side; then a detour to
-// the keyframe within 2 m that sees the most map points (Tracker::recoveryKeyframe) and a turn to
-// its heading, so the camera sees what it saw; still LOST the mission's timeout after that, the
-// mission ends (SPEC section 8: never wander blind). Thin glue: the algorithms are in mapping/, navigation/ and
-// mission/.
+// newest SLAM pose (converted from the camera to the base), the depth obstacles camera_input made
+// of that pose's frame (placed at that pose), the newest lidar scan and the mission clock (simulation time under
+// clock.source rt_clock), runs the route follower (mission/RouteFollower: occupancy grids from the scans and the depth,
+// A*, a path tracker) and commands motor_control. It stops the base whenever it cannot see: the pose or the scan older
+// than kStaleS, tracking not OK, or health asking for a stop. Tracking LOST starts the recovery (SPEC section 5) on the
+// odometry's dead reckoning (tracking tries every frame from it, and by relocalisation; navigation/Recovery): a half
+// turn in place, on in the direction it was turning, so the camera sees another side; then a detour to the keyframe
+// within 2 m that sees the most map points (Tracker::recoveryKeyframe) and a turn to its heading, so the camera sees
+// what it saw; still LOST the mission's timeout after that, the mission ends (SPEC section 8: never wander blind). Thin
+// glue: the algorithms are in mapping/, navigation/ and mission/.
 //
 // Before the map exists (a start facing far walls has too few keypoints with depth), the robot
 // looks around: it turns in place in steps of kLookStep, holding still kLookPause between them, for
@@ -28,6 +26,7 @@
 #include "drivers/sensors/ScanInput.hpp"
 #include "firmware_app/navigation/Recovery.hpp"
 #include "firmware_app/mission/RouteFollower.hpp"
+#include "firmware_app/tasks/CameraInputTask.hpp"
 #include "firmware_app/tasks/MapFrame.hpp"
 #include "firmware_app/tasks/MotorControlTask.hpp"
 #include "firmware_app/tasks/OdometryHistory.hpp"
@@ -57,10 +56,10 @@ class NavigationTask final : public rt::Runnable {
                                           // of sim time after it is noticed)
 
   // `follower` null: mission.mode none, the base is held still. `origins`: origin() is published
-  // there once tracking started.
+  // there once tracking started. `obstacles`: camera_input's depth obstacles (null: none).
   NavigationTask(TrackingTask& tracking, sensors::ScanInput* scans, const rt::Clock& clock, MotorControlTask& motor,
                  std::unique_ptr<mission::RouteFollower> follower, const mapping::Pose2& start, double lostTimeoutS,
-                 rt::Mailbox<mapping::Pose2>* origins = nullptr)
+                 rt::Mailbox<mapping::Pose2>* origins = nullptr, DepthObstacleQueue* obstacles = nullptr)
       : tracking_(tracking),
         scans_(scans),
         clock_(clock),
@@ -68,7 +67,8 @@ class NavigationTask final : public rt::Runnable {
         follower_(std::move(follower)),
         start_(start),
         recovery_(navigation::RecoveryOptions{.wait = lostTimeoutS}),
-        origins_(origins) {}
+        origins_(origins),
+        obstacles_(obstacles) {}
   void run(const rt::TaskContext& ctx) noexcept override;
 
   // Any thread.
@@ -96,6 +96,8 @@ class NavigationTask final : public rt::Runnable {
   void finish(MissionEnd why) noexcept;
   // Before the first tracked frame: the look-around turn's command; sets origin_ once tracking started.
   mapping::Velocity lookAround(rt::Nanos now) noexcept;
+  // camera_input's obstacles of the frame with `stamp` (null: not among the newest, or none).
+  [[nodiscard]] const mapping::DepthScan* obstaclesOf(rt::Nanos stamp) const noexcept;
   // While LOST: the recovery's command (`scan`: null when not fresh); ends the mission when it did not help.
   mapping::Velocity recover(rt::Nanos now, const mapping::Scan* scan) noexcept;
 
@@ -107,6 +109,11 @@ class NavigationTask final : public rt::Runnable {
   mapping::Pose2 start_, origin_{start_};
   navigation::Recovery recovery_;
   rt::Mailbox<mapping::Pose2>* origins_;  // origin_ for the other tasks, once it is set
+  DepthObstacleQueue* obstacles_;
+  // The newest frames' obstacles, oldest overwritten: tracking's pose of a frame comes a frame or
+  // two after camera_input made its obstacles.
+  std::array<DepthObstacles, 8> recent_{};
+  std::size_t nextRecent_{0};
   bool initialised_{false}, turning_{false};
   double turnFrom_{0}, turned_{0};
   rt::Nanos pauseUntil_{0};

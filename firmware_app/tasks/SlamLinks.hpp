@@ -4,8 +4,7 @@
 //   camera_input   (wq:dds_io)    DDS colour + depth paired into pooled frames, latest wins;
 //   tracking       (wq:tracking)  one run per frame: ORB features, Tracker::track with the wheel
 //                                 odometry at the frame's stamp, the keyframe decision; merges
-//                                 finished mapping work first; the pose it publishes carries the
-//                                 frame's depth as a virtual scan (navigation's obstacles);
+//                                 finished mapping work first; publishes the frame's pose;
 //   local_mapping  (wq:mapping)   one run per keyframe: triangulation and local BA on its own copy
 //                                 of the keyframe's window (slam/mapping/LocalMapping.hpp);
 //   loop_closing   (wq:loop)      one run per loop candidate: verification, and once tracking
@@ -27,7 +26,6 @@
 
 #include <Eigen/Geometry>
 
-#include "firmware_app/mapping/DepthScan.hpp"
 #include "firmware_app/slam/loop/GlobalBa.hpp"
 #include "firmware_app/slam/loop/LoopClosing.hpp"
 #include "firmware_app/slam/map/MapSnapshot.hpp"
@@ -83,7 +81,6 @@ struct PoseEstimate {
   int state{0};              // slam::TrackingState of that frame (LOST with odometry: Twc is its dead reckoning)
   bool haveRecovery{false};  // LOST: the recovery keyframe's camera pose (Tracker::recoveryKeyframe)
   slam::SE3 recoveryTwc{slam::SE3::Identity()};
-  mapping::DepthScan obstacles;  // the frame's depth as a virtual scan in base_link (mapping/DepthScan)
 };
 
 // Each tracked frame relative to its reference keyframe (ORB-SLAM2's SaveTrajectoryTUM), recorded

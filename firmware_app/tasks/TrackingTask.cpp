@@ -2,8 +2,6 @@
 
 #include <opencv2/imgproc.hpp>
 
-#include "firmware_app/tasks/MapFrame.hpp"
-
 namespace explorb::app {
 
 TrackingTask::TrackingTask(sensors::CameraInput* in, const slam::RgbdCamera& cam, const slam::OrbOptions& orb,
@@ -13,7 +11,6 @@ TrackingTask::TrackingTask(sensors::CameraInput* in, const slam::RgbdCamera& cam
       motor_(odometry),
       orb_(orb, width, height),
       tracker_(cam, orb_.scales(), orb_.invSigma2(), options, vocabulary),
-      depthCamera_{cam.fx, cam.fy, cam.cx, cam.cy, CameraMount{}.forward, CameraMount{}.height},
       gray_(height, width, CV_8UC1),
       links_(links) {
   recorded_.reserve(kMaxRecordedFrames);
@@ -100,7 +97,6 @@ void TrackingTask::run(const rt::TaskContext&) noexcept {
   cv::cvtColor(rgb, gray_, cv::COLOR_RGB2GRAY);
   slam::buildFrame(orb_, gray_, depth, 1000.0, rt::toSeconds(f->stamp), frame_);  // depth in mm
   const rt::Nanos stamp = f->stamp;
-  (void)mapping::depthScan(f->depth.data(), w, h, depthCamera_, mapping::DepthScanOptions{}, obstacles_);
   f.reset();  // the camera's frame back to its pool before the tracking proper
   slam::SE3 Twb;
   const bool haveOdometry = odometryAt(stamp, Twb);
@@ -118,7 +114,6 @@ void TrackingTask::run(const rt::TaskContext&) noexcept {
   pose.stamp = stamp;
   pose.Twc = frame_.Tcw.inverse();
   pose.state = static_cast<int>(r.state);
-  pose.obstacles = obstacles_;
   if (const int k = tracker_.recoveryKeyframe(); k >= 0) {
     pose.haveRecovery = true;
     pose.recoveryTwc = tracker_.map().keyframe(k).Tcw.inverse();

@@ -1,8 +1,8 @@
 #pragma once
 // tracking (wq:tracking, one run per camera frame): ORB features, Tracker::track with the wheel
 // odometry at the frame's stamp, the keyframe decision; merges finished mapping and loop work
-// first; the pose it publishes carries the frame's depth as a virtual scan (navigation's
-// obstacles). Tracking owns the map (see SlamLinks.hpp for how the other SLAM tasks reach it).
+// first; publishes the frame's pose for navigation. Tracking owns the map (see SlamLinks.hpp for how the other SLAM
+// tasks reach it).
 #include <array>
 #include <atomic>
 #include <cstdint>
@@ -13,7 +13,6 @@
 #include <opencv2/core.hpp>
 
 #include "drivers/sensors/CameraInput.hpp"
-#include "firmware_app/mapping/DepthScan.hpp"
 #include "firmware_app/slam/map/MapSnapshot.hpp"
 #include "firmware_app/slam/tracking/Tracker.hpp"
 #include "firmware_app/tasks/MotorControlTask.hpp"
@@ -58,8 +57,6 @@ class TrackingTask final : public rt::Runnable {
   OdometryHistory odometry_;
   slam::OrbExtractor orb_;
   slam::Tracker tracker_;
-  mapping::DepthCamera depthCamera_;
-  mapping::DepthScan obstacles_;
   slam::Frame frame_;
   cv::Mat gray_;
   TrackingLinks links_;

@@ -140,9 +140,9 @@ rt::StepResult Deployment::startMission() {
     r.message = "not configured (mission.mode none): the base is held still";
   }
   sensorInput_ = std::make_unique<SensorInputTask>(scans_.get(), clockInput_.get());
-  navigation_ =
-      std::make_unique<NavigationTask>(*tracking_, scans_.get(), missionClock(), *motor_, std::move(follower),
-                                       mapping::Pose2{m.startX, m.startY, m.startYaw}, m.lostTimeoutS, &origins_);
+  navigation_ = std::make_unique<NavigationTask>(*tracking_, scans_.get(), missionClock(), *motor_, std::move(follower),
+                                                 mapping::Pose2{m.startX, m.startY, m.startYaw}, m.lostTimeoutS,
+                                                 &origins_, depthObstacles_.get());
   health_ = std::make_unique<HealthTask>(*motor_, *navigation_, clockInput_.get(), scans_.get(), *tracking_,
                                          missionClock(), options_.clock.lostAfterS);
   return r;
@@ -218,7 +218,11 @@ rt::StepResult Deployment::startSlam() {
                     localMapping_->interrupt(), *loopPool_, *loopJobs_, *loopDone_,
                     scheduler_->notifier("loop_closing"), scheduler_->notifier("map_snapshot")},
       vocabulary_.get(), trackerOptions, odometry ? motor_.get() : nullptr);
-  cameraTask_ = std::make_unique<CameraInputTask>(camera_.get(), scheduler_->notifier("tracking"));
+  depthObstacles_ = std::make_unique<DepthObstacleQueue>(table::kDepthObstacles.capacity);
+  const CameraMount mount;
+  cameraTask_ =
+      std::make_unique<CameraInputTask>(camera_.get(), scheduler_->notifier("tracking"), depthObstacles_.get(),
+                                        mapping::DepthCamera{c.fx, c.fy, c.cx, c.cy, mount.forward, mount.height});
   snapshotTask_ = std::make_unique<MapSnapshotTask>(*tracking_);
   std::string refused;
   telemetry::PoseGraphWriter graphWriter(camera_ && participant_ ? &*participant_ : nullptr, &refused);

@@ -119,6 +119,7 @@ class Deployment {
   std::unique_ptr<LoopPool> loopPool_;
   std::unique_ptr<LoopQueue> loopJobs_, loopDone_;
   std::unique_ptr<LoopClosingTask> loopClosing_;
+  std::unique_ptr<DepthObstacleQueue> depthObstacles_;  // camera_input -> navigation
   std::unique_ptr<CameraInputTask> cameraTask_;
   std::unique_ptr<MapSnapshotTask> snapshotTask_;
   std::unique_ptr<TrackingTask> tracking_;

@@ -88,6 +88,9 @@ inline constexpr QueueSpec kLoopDone{"loop_done", 2, "never full: one job out at
 // Latest wins between the tasks of the closed loop (each a triple buffer, one writer, one reader).
 inline constexpr QueueSpec kScans{"scans", 1, "latest wins (sensor_input -> navigation), overwritten scans counted"};
 inline constexpr QueueSpec kPoses{"poses", 1, "latest wins (tracking -> navigation)"};
+// Each frame's depth obstacles with its stamp (camera_input -> navigation, which keeps the newest
+// eight to place each with the pose of its frame); navigation takes them every 50 ms, 30 Hz fill it.
+inline constexpr QueueSpec kDepthObstacles{"depth_obstacles", 8, "newest dropped when full, counted"};
 inline constexpr QueueSpec kVelocity{"velocity", 1, "latest wins (navigation -> motor_control), stale after 100 ms"};
 inline constexpr QueueSpec kMotorStatus{"motor_status", 1, "latest wins (motor_control -> health)"};
 

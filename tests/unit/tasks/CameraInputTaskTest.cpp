@@ -1,7 +1,9 @@
 // camera_input: each run pairs what DDS has of colour and depth into a pooled frame (latest wins)
-// and wakes tracking only when a new frame is there; without a camera it idles.
+// and wakes tracking only when a new frame is there; without a camera it idles. Each frame's depth
+// becomes navigation's obstacles, queued with its stamp.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <vector>
 
 #include "firmware_app/tasks/CameraInputTask.hpp"
@@ -90,6 +92,45 @@ TEST(CameraInputTask, PairsColourAndDepthAndWakesTrackingOncePerFrame) {
   const sensors::CameraInputCounters c = camera.counters();
   EXPECT_EQ(c.overwritten, 1u);
   EXPECT_EQ(c.unpaired + c.poolEmpty + c.wrongFormat + c.rejected, 0u);
+}
+
+TEST(CameraInputTask, EachFramesDepthBecomesObstaclesWithItsStampAndAFullQueueIsCounted) {
+  auto participant = tasktest::loopback(219);
+  ASSERT_TRUE(std::holds_alternative<dds::Participant>(participant)) << std::get<dds::Status>(participant).message();
+  const dds::Participant& p = std::get<dds::Participant>(participant);
+  auto created = sensors::CameraInput::create(p, {kW, kH, 5});
+  ASSERT_TRUE(std::holds_alternative<std::unique_ptr<sensors::CameraInput>>(created));
+  sensors::CameraInput& camera = *std::get<0>(created);
+  tasktest::CameraFeed feed(p);
+  ASSERT_TRUE(feed.ok());
+  tasktest::NotifyProbe tracking;
+  DepthObstacleQueue obstacles(2);
+  // A 64 x 48 camera with a 60 degree view, 0.2 m ahead of the base centre: a wall 1.5 m ahead.
+  const mapping::DepthCamera cam{55.4, 55.4, 31.5, 23.5, 0.2, 0.21};
+  CameraInputTask task(&camera, tracking.notifier(), &obstacles, cam);
+  std::vector<std::uint8_t> rgb(kW * kH * 3, 100);
+  const std::vector<std::uint16_t> depth(kW * kH, 1500);
+  for (int k = 0; k < 3; ++k) {
+    const rt::Nanos s = rt::fromSeconds(1.0) + k * 33 * rt::kNanosPerMilli;
+    ASSERT_TRUE(feed.writeColor(rgb.data(), kW, kH, s));
+    ASSERT_TRUE(feed.writeDepth(depth.data(), kW, kH, s));
+    ASSERT_TRUE(tasktest::pollUntil([&] {
+      task.run(rt::TaskContext{s, s});
+      return camera.counters().published >= static_cast<std::uint64_t>(k + 1);
+    }));
+  }
+  EXPECT_EQ(task.obstaclesDropped(), 1u) << "the third frame found the queue of two full";
+  DepthObstacles d;
+  ASSERT_TRUE(obstacles.try_pop(d));
+  EXPECT_EQ(d.stamp, rt::fromSeconds(1.0));
+  float nearest = 1e9F;  // the beam through the image's centre column (the others are farther)
+  for (const float r : d.scan.ranges) {
+    if (r > 0) nearest = std::min(nearest, r);
+  }
+  EXPECT_NEAR(nearest, 1.7, 0.03) << "1.5 m ahead of the camera";
+  ASSERT_TRUE(obstacles.try_pop(d));
+  EXPECT_EQ(d.stamp, rt::fromSeconds(1.0) + 33 * rt::kNanosPerMilli);
+  EXPECT_FALSE(obstacles.try_pop(d));
 }
 
 }  // namespace

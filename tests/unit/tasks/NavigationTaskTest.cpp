@@ -148,6 +148,12 @@ TEST(NavigationTask, WithSightItFollowsTheRouteAndALostViewStartsTheRecovery) {
   EXPECT_NEAR(s.base.y, 2.0, 0.05);
   EXPECT_EQ(s.waypoint, 0);
   EXPECT_EQ(rig.navAllocations, 0u) << "navigation allocated while following the route";
+  // camera_input's depth obstacles, placed at the pose of their frame: the wall 2 m ahead of the
+  // camera, 2.2 m ahead of the base at (1, 2), is in the camera's grid; the lidar saw open space.
+  const mapping::LidarGrid& seen = rig.nav.follower()->cameraGrid();
+  EXPECT_EQ(seen.stateAt({1.0 + tasktest::kWallZ + 0.2, 2.0}), mapping::Cell::Occupied);
+  EXPECT_EQ(seen.stateAt({1.0 + tasktest::kWallZ - 0.5, 2.0}), mapping::Cell::Free);
+  EXPECT_EQ(rig.nav.follower()->grid().stateAt({1.0 + tasktest::kWallZ + 0.2, 2.0}), mapping::Cell::Free);
   // The view goes blank: LOST, the recovery turns the base in place (frames still arrive).
   for (int i = 0; i < 20 && s.state != MissionState::Recovering; ++i) s = rig.step(false);
   ASSERT_EQ(s.state, MissionState::Recovering);

@@ -46,7 +46,8 @@ struct SightRig {
                                       {},
                                       {}},
                         nullptr};
-  CameraInputTask cameraTask{camera.get(), {}};
+  DepthObstacleQueue obstacles{8};
+  CameraInputTask cameraTask{camera.get(), {}, &obstacles, depthCamera(links.cam)};
   SensorInputTask sensorTask{scans.get(), nullptr};
   NavigationTask nav;
   View wall, blank;
@@ -56,7 +57,7 @@ struct SightRig {
   SightRig(dds::Participant p, std::vector<mapping::Point> route)
       : participant(std::move(p)),
         nav(tracking, scans.get(), drives.clock, drives.motor, std::make_unique<mission::RouteFollower>(route),
-            {1.0, 2.0, 0.0}, 5.0) {
+            {1.0, 2.0, 0.0}, 5.0, nullptr, &obstacles) {
     render(wallTexture(), links.cam, 0, wall);
     blank.rgb.setTo(cv::Scalar(128, 128, 128));
   }

@@ -1,5 +1,5 @@
 // tracking: each run takes the newest camera frame (camera_input over loopback DDS, domain 214),
-// tracks it and publishes the pose with the frame's depth obstacles; keyframes go to local mapping
+// tracks it and publishes the pose (camera_input made the frame's depth obstacles); keyframes go to local mapping
 // (the real LocalMappingTask, run by the test) and come back merged; map_snapshot is woken when a
 // reader asked. The frames are rendered by hand: a textured wall 2 m ahead, the camera sliding
 // along it 1 cm a frame, so the true pose of every frame is known. A blank view is LOST.
@@ -25,6 +25,7 @@ namespace explorb::app {
 namespace {
 
 constexpr std::uint32_t kDomain = 214;
+using tasktest::depthCamera;
 using tasktest::kH;
 using tasktest::kW;
 using tasktest::kWallZ;
@@ -43,13 +44,14 @@ struct Rig {
   tasktest::NotifyProbe wakeTracking, wakeMapping, wakeLoop, wakeSnapshot;
   LocalMappingTask mapping{cam, pyramid, toMapping, fromMapping, wakeTracking.notifier()};
   std::unique_ptr<sensors::CameraInput> camera;
+  DepthObstacleQueue obstacles{64};
   std::unique_ptr<CameraInputTask> cameraTask;
   std::unique_ptr<TrackingTask> tracking;
 
   explicit Rig(const dds::Participant& p) {
     auto created = sensors::CameraInput::create(p, {kW, kH, 5});
     if (auto* c = std::get_if<std::unique_ptr<sensors::CameraInput>>(&created)) camera = std::move(*c);
-    cameraTask = std::make_unique<CameraInputTask>(camera.get(), wakeTracking.notifier());
+    cameraTask = std::make_unique<CameraInputTask>(camera.get(), wakeTracking.notifier(), &obstacles, depthCamera(cam));
     tracking = std::make_unique<TrackingTask>(
         camera.get(), cam, slam::OrbOptions{}, kW, kH,
         TrackingLinks{mappingPool, toMapping, fromMapping, wakeMapping.notifier(), mapping.interrupt(), loopPool,
@@ -123,9 +125,17 @@ TEST(TrackingTask, TracksASlidingViewOfAWallAndMapsItsKeyframes) {
   EXPECT_EQ(c.lost.load(), 0u);
   EXPECT_EQ(c.state.load(), static_cast<int>(slam::TrackingState::Ok));
   EXPECT_GT(c.mapPoints.load(), 100u);
-  // The wall as the obstacles of the frame's depth: 2 m ahead of the camera, 2.2 m from the base centre.
-  const float ahead = pose.obstacles.ranges[mapping::DepthScan::kBeams / 2];
-  EXPECT_NEAR(ahead, kWallZ + 0.2, 0.05);
+  // The wall as the obstacles of the frame's depth (camera_input's, one per frame, stamped as the
+  // frame's pose): 2 m ahead of the camera, 2.2 m from the base centre.
+  DepthObstacles d, last;
+  std::size_t made = 0;
+  while (rig.obstacles.try_pop(d)) {
+    last = d;
+    ++made;
+  }
+  EXPECT_EQ(made, static_cast<std::size_t>(kFrames));
+  EXPECT_EQ(last.stamp, pose.stamp);
+  EXPECT_NEAR(last.scan.ranges[mapping::DepthScan::kBeams / 2], kWallZ + 0.2, 0.05);
   // 40 cm along the wall: keyframes were made, each went to local mapping and came back merged.
   EXPECT_GE(c.keyframes.load(), 2u);
   EXPECT_EQ(rig.wakeMapping.count(), rig.mappingRuns);
@@ -149,7 +159,7 @@ TEST(TrackingTask, TracksASlidingViewOfAWallAndMapsItsKeyframes) {
   // Allocations once running. The ORB extractor's are OpenCV's (cv::resize, cv::GaussianBlur,
   // cv::FAST; see OrbExtractor.hpp), so a frame is measured against the same frame built by an
   // extractor of the test's own: on a frame that makes no keyframe and merges nothing, tracking's
-  // run allocates nothing beyond them (the Tracker, the depth obstacles, the pose mailbox: none).
+  // run allocates nothing beyond them (the Tracker, the pose mailbox: none).
   // Keyframe frames grow the map (reported, not bounded).
   // OpenCV on the calling thread only for this part: with its worker threads, how many of its
   // allocations land on this thread varies from frame to frame (by a few, either way).
