@@ -37,10 +37,7 @@ std::string Deployment::start() {
   static_assert(inOrder(kSteps), "a start-up step comes before a step it uses");
   for (const StartupStep& step : kSteps) {
     const rt::StepResult r = step.run(*this);
-    // A mission that cannot start (its route unreadable) stops the start-up: a configuration error.
-    if (step.name == "mission" && options_.mission.mode != MissionMode::None && !r.ok && navigation_ == nullptr) {
-      return r.message;
-    }
+    if (!fatal_.empty()) return fatal_;  // a configuration error: nothing is started
     if (!r.step.empty()) processSteps_.push_back(r);
   }
   // Each task of the table and the component that runs it (the table's names are its keys).
@@ -108,8 +105,7 @@ rt::StepResult Deployment::startMission() {
   if (m.mode == MissionMode::Route) {
     auto route = formats::loadRoute(m.route);
     if (auto* e = std::get_if<std::string>(&route)) {
-      r.ok = false;
-      r.message = "mission.route: " + *e;
+      fatal_ = "mission.route: " + *e;
       return r;
     }
     mission::RouteFollowerOptions o;

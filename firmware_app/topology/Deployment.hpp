@@ -86,7 +86,9 @@ class Deployment {
 
   // The start-up after the process steps (memory, scheduling), in order: each step after the
   // steps it uses (`after`), checked when compiled (Deployment::start). A step whose result has an
-  // empty `step` is not a line of the start-up report.
+  // empty `step` is not a line of the start-up report. A step that must stop the start-up (a
+  // configuration error, such as an unreadable route) says why in fatal_.
+  std::string fatal_;
   struct StartupStep {
     std::string_view name;
     rt::StepResult (*run)(Deployment&);
