@@ -4,6 +4,9 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <memory>
+#include <optional>
+#include <variant>
 #include <vector>
 
 #include "firmware_app/tasks/CameraInputTask.hpp"
@@ -16,6 +19,21 @@ namespace {
 constexpr std::uint32_t kDomain = 212;
 constexpr std::uint32_t kW = 64, kH = 48;
 
+// A camera (kW x kH) and a feed writing to it, over loopback DDS on a domain of the test's own.
+struct LoopbackCamera {
+  std::variant<dds::Participant, dds::Status> participant;
+  std::unique_ptr<sensors::CameraInput> camera;
+  std::optional<tasktest::CameraFeed> feed;
+  explicit LoopbackCamera(std::uint32_t domain) : participant(tasktest::loopback(domain)) {
+    const auto* p = std::get_if<dds::Participant>(&participant);
+    if (p == nullptr) return;
+    auto created = sensors::CameraInput::create(*p, {kW, kH, 5});
+    if (auto* c = std::get_if<std::unique_ptr<sensors::CameraInput>>(&created)) camera = std::move(*c);
+    feed.emplace(*p);
+  }
+  [[nodiscard]] bool ok() const { return camera != nullptr && feed && feed->ok(); }
+};
+
 TEST(CameraInputTask, WithoutACameraItNeverWakesTracking) {
   tasktest::NotifyProbe tracking;
   ASSERT_TRUE(tracking.notifier().valid());
@@ -25,14 +43,10 @@ TEST(CameraInputTask, WithoutACameraItNeverWakesTracking) {
 }
 
 TEST(CameraInputTask, PairsColourAndDepthAndWakesTrackingOncePerFrame) {
-  auto participant = tasktest::loopback(kDomain);
-  ASSERT_TRUE(std::holds_alternative<dds::Participant>(participant)) << std::get<dds::Status>(participant).message();
-  const dds::Participant& p = std::get<dds::Participant>(participant);
-  auto created = sensors::CameraInput::create(p, {kW, kH, 5});
-  ASSERT_TRUE(std::holds_alternative<std::unique_ptr<sensors::CameraInput>>(created));
-  sensors::CameraInput& camera = *std::get<0>(created);
-  tasktest::CameraFeed feed(p);
-  ASSERT_TRUE(feed.ok());
+  LoopbackCamera rig(kDomain);
+  ASSERT_TRUE(rig.ok());
+  sensors::CameraInput& camera = *rig.camera;
+  tasktest::CameraFeed& feed = *rig.feed;
   tasktest::NotifyProbe tracking;
   CameraInputTask task(&camera, tracking.notifier());
   rt::Nanos t = 0;
@@ -95,14 +109,10 @@ TEST(CameraInputTask, PairsColourAndDepthAndWakesTrackingOncePerFrame) {
 }
 
 TEST(CameraInputTask, EachFramesDepthBecomesObstaclesWithItsStampAndAFullQueueIsCounted) {
-  auto participant = tasktest::loopback(219);
-  ASSERT_TRUE(std::holds_alternative<dds::Participant>(participant)) << std::get<dds::Status>(participant).message();
-  const dds::Participant& p = std::get<dds::Participant>(participant);
-  auto created = sensors::CameraInput::create(p, {kW, kH, 5});
-  ASSERT_TRUE(std::holds_alternative<std::unique_ptr<sensors::CameraInput>>(created));
-  sensors::CameraInput& camera = *std::get<0>(created);
-  tasktest::CameraFeed feed(p);
-  ASSERT_TRUE(feed.ok());
+  LoopbackCamera rig(219);
+  ASSERT_TRUE(rig.ok());
+  sensors::CameraInput& camera = *rig.camera;
+  tasktest::CameraFeed& feed = *rig.feed;
   tasktest::NotifyProbe tracking;
   DepthObstacleQueue obstacles(2);
   // A 64 x 48 camera with a 60 degree view, 0.2 m ahead of the base centre: a wall 1.5 m ahead.
