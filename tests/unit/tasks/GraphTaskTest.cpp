@@ -22,7 +22,7 @@
 #include "firmware_app/tasks/GraphTask.hpp"
 #include "firmware_app/topology/TaskTable.hpp"
 #include "tests/unit/tasks/TaskTestSupport.hpp"
-#include "tests/unit/tasks/TwoViewScene.hpp"
+#include "tests/support/TwoViewScene.hpp"
 
 namespace explorb::app {
 namespace {
@@ -43,7 +43,7 @@ slam::Map depthMap(const slam::RgbdCamera& cam, const std::vector<double>& xs) {
     slam::Frame f;
     f.width = 640;
     f.height = 480;
-    f.Tcw = tasktest::cameraAt(x, 0);
+    f.Tcw = test::cameraAt(x, 0);
     for (const slam::Vec3& p : X) {
       const slam::Vec3 Xc = f.Tcw * p;
       const slam::Vec3 uvr = cam.project(Xc);

@@ -7,7 +7,7 @@
 #include "firmware_app/slam/tracking/Tracker.hpp"
 #include "firmware_app/tasks/LocalMappingTask.hpp"
 #include "tests/unit/tasks/TaskTestSupport.hpp"
-#include "tests/unit/tasks/TwoViewScene.hpp"
+#include "tests/support/TwoViewScene.hpp"
 
 namespace explorb::app {
 namespace {
@@ -17,7 +17,7 @@ struct Rig {
   MappingPool pool{2};
   MappingQueue in{2}, out{2};
   tasktest::NotifyProbe tracking;
-  tasktest::TwoViewScene scene = tasktest::twoViewScene();
+  test::TwoViewScene scene = test::twoViewScene();
   LocalMappingTask task{scene.cam, pyramid, in, out, tracking.notifier()};
   void queue(int keyframe) {  // tracking's side: the keyframe's window out
     rt::PoolPtr<slam::MappingWork> w = pool.acquire();

@@ -8,7 +8,7 @@
 #include "firmware_app/tasks/LoopClosingTask.hpp"
 #include "firmware_app/topology/TaskTable.hpp"
 #include "tests/unit/tasks/TaskTestSupport.hpp"
-#include "tests/unit/tasks/TwoViewScene.hpp"
+#include "tests/support/TwoViewScene.hpp"
 
 namespace explorb::app {
 namespace {
@@ -18,7 +18,7 @@ struct Rig {
   LoopPool pool{2};
   LoopQueue in{2}, out{2};
   tasktest::NotifyProbe tracking, self;
-  tasktest::TwoViewScene scene = tasktest::twoViewScene();
+  test::TwoViewScene scene = test::twoViewScene();
   LoopClosingTask task{
       scene.cam, pyramid.invSigma2, in, out, tracking.notifier(), self.notifier(), table::budgetOf("loop_closing")};
   Rig() {  // the map as local mapping leaves it: the far points triangulated and adjusted

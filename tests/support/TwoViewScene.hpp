@@ -1,5 +1,5 @@
 #pragma once
-// A synthetic map for the SLAM task tests (after SlamMappingTest's makeTwoViews): 200 points 4-12 m
+// A synthetic map for the SLAM tests (SlamMappingTest, the SLAM task tests): 200 points 4-12 m
 // ahead of two keyframes `baseline` apart along x, beyond the depth range (no depth, so local
 // mapping has to triangulate them), each with the same random descriptor in both views; one point
 // already mapped and seen by both (their covisibility).
@@ -11,7 +11,7 @@
 #include "firmware_app/slam/geometry/RgbdCamera.hpp"
 #include "firmware_app/slam/map/Map.hpp"
 
-namespace explorb::app::tasktest {
+namespace explorb::test {
 
 [[nodiscard]] inline slam::SE3 cameraAt(double x, double yawRad) {  // looking along +z, moved along x
   slam::SE3 Twc = slam::SE3::Identity();
@@ -23,6 +23,7 @@ namespace explorb::app::tasktest {
 struct TwoViewScene {
   slam::RgbdCamera cam;
   std::vector<slam::Vec3> truth;
+  std::vector<int> truthOf0;  // the true point of each keypoint of keyframe 0
   slam::Map map;
 };
 
@@ -53,11 +54,13 @@ struct TwoViewScene {
     for (std::size_t k = 0; k < rows.size(); ++k) desc.row(rows[k]).copyTo(f.descriptors.row(static_cast<int>(k)));
     f.depth.assign(f.size(), 0.0F);
     f.grid.build(f.keypoints, f.width, f.height);
+    if (s.map.keyframes() == 0) s.truthOf0 = rows;
     (void)s.map.addKeyFrame(f, std::vector<int>(f.size(), -1));
   }
+  // Covisibility comes from shared points: one anchor point seen by both makes them neighbours.
   const int anchor = s.map.addPoint(s.truth[0], 0, 0);
   s.map.addObservation(anchor, 1, 0);
   return s;
 }
 
-}  // namespace explorb::app::tasktest
+}  // namespace explorb::test
