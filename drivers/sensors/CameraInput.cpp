@@ -28,10 +28,10 @@ CameraInput::CameraInput(dds::Reader<dds::Image> color, dds::Reader<dds::Image> 
     : options_(o),
       colorReader_(std::move(color)),
       depthReader_(std::move(depth)),
-      pool_(o.poolFrames, o.maxWidth, o.maxHeight) {}
+      pool_(o.poolFrames, o.width, o.height) {}
 
 bool CameraInput::fits(const dds::Image& m, const char* encoding, std::uint32_t bpp) const noexcept {
-  return std::strcmp(m.encoding, encoding) == 0 && m.width <= options_.maxWidth && m.height <= options_.maxHeight &&
+  return std::strcmp(m.encoding, encoding) == 0 && m.width == options_.width && m.height == options_.height &&
          m.step == m.width * bpp && m.is_bigendian == 0;
 }
 

@@ -20,8 +20,7 @@
 namespace explorb::sensors {
 
 struct RgbdFrame {
-  RgbdFrame(std::uint32_t maxWidth, std::uint32_t maxHeight)
-      : color(std::size_t{maxWidth} * maxHeight * 3), depth(std::size_t{maxWidth} * maxHeight) {}
+  RgbdFrame(std::uint32_t w, std::uint32_t h) : color(std::size_t{w} * h * 3), depth(std::size_t{w} * h) {}
   rt::Nanos stamp{0};  // header stamp of both images (sensor time)
   std::uint32_t width{0};
   std::uint32_t height{0};
@@ -44,15 +43,17 @@ struct CameraInputCounters {
   std::uint64_t overwritten{0};  // published but replaced before tracking took them (latest wins)
   std::uint64_t poolEmpty{0};    // pairs dropped because every frame was still in use
   std::uint64_t unpaired{0};     // images whose partner never came (or came with another stamp)
-  std::uint64_t wrongFormat{0};  // valid images the camera path does not take (encoding, size)
+  std::uint64_t wrongFormat{0};  // valid images the camera path does not take (encoding, size, step)
   std::uint64_t rejected{0};     // samples the DDS layer's validation refused
 };
 
 class CameraInput {
  public:
   struct Options {
-    std::uint32_t maxWidth{640};
-    std::uint32_t maxHeight{480};
+    // The configured camera's image size: images of any other size are not this camera's (counted
+    // wrongFormat, never handed on: tracking's extractor is sized for this one).
+    std::uint32_t width{640};
+    std::uint32_t height{480};
     std::uint32_t poolFrames{5};  // tracking 1, mailbox up to 2 (newest + one overwritten), 1 being filled, 1 spare
   };
   using FramePtr = rt::PoolPtr<RgbdFrame>;

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <memory>
 #include <optional>
+#include <utility>
 #include <variant>
 #include <vector>
 
@@ -106,6 +107,33 @@ TEST(CameraInputTask, PairsColourAndDepthAndWakesTrackingOncePerFrame) {
   const sensors::CameraInputCounters c = camera.counters();
   EXPECT_EQ(c.overwritten, 1u);
   EXPECT_EQ(c.unpaired + c.poolEmpty + c.wrongFormat + c.rejected, 0u);
+}
+
+// Any participant on the domain may send well-formed images of another size: they are not this
+// camera's (tracking's extractor is sized for the configured one), so they are counted, not handed on.
+TEST(CameraInputTask, ImagesOfAnotherSizeThanTheConfiguredCameraAreCountedAndDropped) {
+  LoopbackCamera rig(220);
+  ASSERT_TRUE(rig.ok());
+  sensors::CameraInput& camera = *rig.camera;
+  tasktest::CameraFeed& feed = *rig.feed;
+  tasktest::NotifyProbe tracking;
+  CameraInputTask task(&camera, tracking.notifier());
+  for (const auto& [w, h] : {std::pair<std::uint32_t, std::uint32_t>{kW / 2, kH / 2}, {kW, kH + 2}, {kW + 2, kH}}) {
+    const std::vector<std::uint8_t> rgb(std::size_t{w} * h * 3, 7);
+    const std::vector<std::uint16_t> depth(std::size_t{w} * h, 1000);
+    const std::uint64_t before = camera.counters().wrongFormat;
+    ASSERT_TRUE(feed.writeColor(rgb.data(), w, h, rt::fromSeconds(1)));
+    ASSERT_TRUE(feed.writeDepth(depth.data(), w, h, rt::fromSeconds(1)));
+    EXPECT_TRUE(tasktest::pollUntil([&] {
+      task.run(rt::TaskContext{0, 0});
+      return camera.counters().wrongFormat >= before + 2;
+    })) << w
+        << "x" << h;
+  }
+  EXPECT_EQ(camera.counters().published, 0u);
+  EXPECT_EQ(tracking.count(), 0u);
+  sensors::CameraInput::FramePtr f;
+  EXPECT_FALSE(camera.latest(f));
 }
 
 TEST(CameraInputTask, EachFramesDepthBecomesObstaclesWithItsStampAndAFullQueueIsCounted) {
