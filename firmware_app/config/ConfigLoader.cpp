@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <functional>
 #include <optional>
@@ -158,6 +159,33 @@ std::string describe(const YAML::Node& n) {
   return "nothing";
 }
 
+// The keys of one mapping, each a name given once: YAML also allows a list or a mapping as a key
+// ("? [a]") and does not refuse a key given twice (the last would win unseen). `where`: the
+// section ("" for the root) for the messages.
+std::variant<std::vector<std::string>, ConfigError> keysOf(const YAML::Node& map, const std::string& where,
+                                                           const std::string& origin) {
+  std::vector<std::string> names;
+  std::vector<int> lines;
+  const std::string prefix = where.empty() ? "" : where + ".";
+  for (const auto& item : map) {
+    const int line = item.first.Mark().line + 1;
+    if (!item.first.IsScalar()) {
+      return ConfigError{origin + ": " + (where.empty() ? "the top level" : where) + ": expected a key name, got " +
+                         describe(item.first) + " at line " + std::to_string(line)};
+    }
+    const std::string& name = item.first.Scalar();
+    const auto seen = std::find(names.begin(), names.end(), name);
+    if (seen != names.end()) {
+      return ConfigError{origin + ": " + prefix + name + ": given twice (lines " +
+                         std::to_string(lines[static_cast<std::size_t>(seen - names.begin())]) + " and " +
+                         std::to_string(line) + "); expected each key once"};
+    }
+    names.push_back(name);
+    lines.push_back(line);
+  }
+  return names;
+}
+
 // The index of `v` among the entry's choices, -1 when it is none of them.
 int choiceOf(const Entry& e, const std::string& v) {
   const auto at = std::find(e.choices.begin(), e.choices.end(), v);
@@ -189,8 +217,11 @@ std::variant<double, std::string> convert(const Entry& e, const YAML::Node& n) {
 // The keys of one section (or subsection, "slam.orb") into `options`; the first error, if any.
 std::optional<ConfigError> applySection(Options& options, const std::string& name, const YAML::Node& node,
                                         const std::string& origin) {
+  const auto keys = keysOf(node, name, origin);
+  if (const auto* err = std::get_if<ConfigError>(&keys)) return *err;
+  std::size_t k = 0;
   for (const auto& item : node) {
-    const std::string key = item.first.as<std::string>();
+    const std::string& key = std::get<std::vector<std::string>>(keys)[k++];
     const std::string sub = name + "." + key;
     if (item.second.IsMap() && !known(sub).empty()) {
       if (auto err = applySection(options, sub, item.second, origin)) return err;
@@ -241,8 +272,11 @@ std::variant<Options, ConfigError> parseConfig(const std::string& text, const st
   if (!root.IsMap()) {
     return ConfigError{origin + ": expected a mapping of sections (" + known("") + "), got " + describe(root)};
   }
+  const auto sections = keysOf(root, "", origin);
+  if (const auto* err = std::get_if<ConfigError>(&sections)) return *err;
+  std::size_t k = 0;
   for (const auto& section : root) {
-    const std::string name = section.first.as<std::string>();
+    const std::string& name = std::get<std::vector<std::string>>(sections)[k++];
     if (known(name).empty()) {
       return ConfigError{origin + ": unknown section '" + name + "'; expected one of: " + known("")};
     }
@@ -261,10 +295,15 @@ std::variant<Options, ConfigError> parseConfig(const std::string& text, const st
 }
 
 std::variant<Options, ConfigError> loadConfigFile(const std::string& path) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) {
+    return ConfigError{path + ": is a folder, not a configuration file (expected a readable YAML file)"};
+  }
   std::ifstream in(path);
   if (!in) return ConfigError{path + ": cannot open the configuration file (expected a readable YAML file)"};
   std::stringstream text;
   text << in.rdbuf();
+  if (in.bad()) return ConfigError{path + ": cannot read the configuration file (expected a readable YAML file)"};
   return parseConfig(text.str(), path);
 }
 

@@ -30,6 +30,14 @@ explorb_cli_test(explorb_config_wrong_type 2
 explorb_cli_test(explorb_config_out_of_range 2
                  "realtime.prefault_heap_mib: expected an integer in 0..4096 \\(MiB\\), got \"99999\""
                  ARGS --config ${SCRATCH}/explorb_config_out_of_range.yaml INPUT "realtime:\n  prefault_heap_mib: 99999\n")
+# Keys YAML allows but a configuration cannot mean (a list as a key, a key given twice) and a
+# folder as --config: each names the entry and exits 2, nothing started (issue 22, item 2).
+explorb_cli_test(explorb_config_list_key 2 "the top level: expected a key name, got a list at line 1.*nothing was started"
+                 ARGS --config ${SCRATCH}/explorb_config_list_key.yaml INPUT "? [a]\n: 1\n")
+explorb_cli_test(explorb_config_key_twice 2 "run.duration_s: given twice \\(lines 2 and 3\\)"
+                 ARGS --config ${SCRATCH}/explorb_config_key_twice.yaml INPUT "run:\n  duration_s: 1\n  duration_s: 2\n")
+explorb_cli_test(explorb_config_folder 2 "config: is a folder, not a configuration file"
+                 ARGS --config ${PROJECT_SOURCE_DIR}/firmware_app/config)
 explorb_cli_test(explorb_self_check 0 "self-check: PASS"
                  ARGS --config ${PROJECT_SOURCE_DIR}/firmware_app/config/explorb.yaml --self-check --duration 1.5)
 add_subdirectory(dds)

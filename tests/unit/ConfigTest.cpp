@@ -94,6 +94,26 @@ TEST(Config, WrongTypesAreNamed) {
             "got a list");
 }
 
+// YAML allows keys that are lists or mappings and keys given twice: each is an error naming where.
+TEST(Config, KeysThatAreNotNamesOrAreGivenTwiceAreNamed) {
+  EXPECT_EQ(errorOf("? [a]\n: 1\n"), "test.yaml: the top level: expected a key name, got a list at line 1");
+  EXPECT_EQ(errorOf("run:\n  ? {a: 1}\n  : 2\n"), "test.yaml: run: expected a key name, got a mapping at line 2");
+  EXPECT_EQ(errorOf("slam:\n  orb:\n    ? [x]\n    : 1\n"),
+            "test.yaml: slam.orb: expected a key name, got a list at line 3");
+  EXPECT_EQ(errorOf("run:\n  duration_s: 1\n  duration_s: 2\n"),
+            "test.yaml: run.duration_s: given twice (lines 2 and 3); expected each key once");
+  EXPECT_EQ(errorOf("run: {duration_s: 1}\ncan: {left_node: 1}\nrun: {duration_s: 2}\n"),
+            "test.yaml: run: given twice (lines 1 and 3); expected each key once");
+}
+
+TEST(Config, AFolderIsNotAConfigurationFile) {
+  const auto r = loadConfigFile(EXPLORB_SOURCE_DIR "/firmware_app/config");
+  const auto* e = std::get_if<ConfigError>(&r);
+  ASSERT_NE(e, nullptr) << "a folder was read as an empty configuration";
+  EXPECT_EQ(e->message, EXPLORB_SOURCE_DIR
+            "/firmware_app/config: is a folder, not a configuration file (expected a readable YAML file)");
+}
+
 TEST(Config, OutOfRangeAndNonIntegerAreNamed) {
   EXPECT_EQ(errorOf("realtime: {prefault_heap_mib: 5000}\n"),
             "test.yaml: realtime.prefault_heap_mib: expected an integer in 0..4096 (MiB), got \"5000\"");
