@@ -80,6 +80,11 @@ TEST_F(RouteFiles, MalformedFilesNameTheFileTheLineAndWhatWasExpected) {
             std::string::npos);
   EXPECT_NE(errorOf(loadRoute(write("none.yaml", "poses: []\n"))).find("none.yaml: no waypoints"), std::string::npos);
   EXPECT_NE(errorOf(loadRoute(write("syntax.yaml", "poses: [\n"))).find("syntax.yaml: "), std::string::npos);
+  EXPECT_EQ(errorOf(loadRoute(write("nan.yaml", "poses:\n  - pose: {position: {x: .nan, y: 1}}\n"))),
+            (dir / "nan.yaml").string() + ": poses[0]: expected finite pose.position.x/y (metres), got .nan, 1");
+  EXPECT_NE(errorOf(loadRoute(write("inf.yaml", "poses:\n  - pose: {position: {x: 1, y: -.inf}}\n")))
+                .find("inf.yaml: poses[0]: expected finite"),
+            std::string::npos);
   EXPECT_NE(errorOf(loadRoute((dir / "missing.txt").string())).find("missing.txt: cannot open"), std::string::npos);
 }
 }  // namespace
