@@ -41,6 +41,10 @@ void CameraInput::accept(const dds::Image& m, bool isColor, FrameObserver* obser
     return;
   }
   const rt::Nanos stamp = stampOf(m);
+  if (stamp <= lastPublished_) {  // a frame as new was published: this one is late (or repeated)
+    outOfOrder_.fetch_add(1, std::memory_order_relaxed);
+    return;
+  }
   if (pending_ && (pending_->stamp != stamp || pending_->width != m.width || pending_->height != m.height)) {
     if (stamp < pending_->stamp) {  // older than what waits: its partner is long gone
       unpaired_.fetch_add(1, std::memory_order_relaxed);
@@ -70,6 +74,7 @@ void CameraInput::accept(const dds::Image& m, bool isColor, FrameObserver* obser
   }
   if (pendingHasColor_ && pendingHasDepth_) {
     if (observer != nullptr) observer->seen(f);
+    lastPublished_ = stamp;
     mailbox_.publish(std::move(pending_));  // an overwritten frame returns to the pool
     pending_.reset();
     pendingHasColor_ = pendingHasDepth_ = false;
@@ -94,6 +99,7 @@ CameraInputCounters CameraInput::counters() const noexcept {
   c.poolEmpty = poolEmpty_.load(std::memory_order_relaxed);
   c.unpaired = unpaired_.load(std::memory_order_relaxed);
   c.wrongFormat = wrongFormat_.load(std::memory_order_relaxed);
+  c.outOfOrder = outOfOrder_.load(std::memory_order_relaxed);
   c.rejected = colorReader_.counters().rejected + depthReader_.counters().rejected;
   return c;
 }

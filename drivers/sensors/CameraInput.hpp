@@ -8,6 +8,7 @@
 // them, pool exhaustion, images that found no partner, samples rejected by validation.
 #include <atomic>
 #include <cstdint>
+#include <limits>
 #include <memory>
 #include <variant>
 #include <vector>
@@ -45,6 +46,7 @@ struct CameraInputCounters {
   std::uint64_t unpaired{0};     // images whose partner never came (or came with another stamp)
   std::uint64_t wrongFormat{0};  // valid images the camera path does not take (encoding, size, step)
   std::uint64_t rejected{0};     // samples the DDS layer's validation refused
+  std::uint64_t outOfOrder{0};   // images stamped no later than the newest published frame (late, repeated)
 };
 
 class CameraInput {
@@ -81,7 +83,8 @@ class CameraInput {
   FramePtr pending_;  // a frame with one of its two images, waiting for the other
   bool pendingHasColor_{false};
   bool pendingHasDepth_{false};
-  std::atomic<std::uint64_t> published_{0}, poolEmpty_{0}, unpaired_{0}, wrongFormat_{0};
+  std::atomic<std::uint64_t> published_{0}, poolEmpty_{0}, unpaired_{0}, wrongFormat_{0}, outOfOrder_{0};
+  rt::Nanos lastPublished_{std::numeric_limits<rt::Nanos>::min()};  // the newest published frame's stamp
 };
 
 }  // namespace explorb::sensors

@@ -27,8 +27,13 @@ std::size_t ScanInput::poll() {
       rejected_.fetch_add(1, std::memory_order_relaxed);
       return;
     }
+    const rt::Nanos stamp = stampOf(m.header.stamp);
+    if (received_.load(std::memory_order_relaxed) > 0 && stamp <= lastStamp_.load(std::memory_order_relaxed)) {  // late or repeated: the newer scan stands
+      outOfOrder_.fetch_add(1, std::memory_order_relaxed);
+      return;
+    }
     LaserScan& s = scratch_;
-    s.stamp = stampOf(m.header.stamp);
+    s.stamp = stamp;
     s.angleMin = m.angle_min;
     s.angleIncrement = m.angle_increment;
     s.rangeMin = m.range_min;

@@ -33,6 +33,8 @@ class ScanInput {
   [[nodiscard]] std::uint64_t received() const noexcept { return received_.load(std::memory_order_relaxed); }
   [[nodiscard]] std::uint64_t rejected() const noexcept { return rejected_.load(std::memory_order_relaxed); }
   [[nodiscard]] std::uint64_t dropped() const noexcept { return mailbox_.drops(); }
+  // Scans stamped no later than the newest one taken (late, repeated): refused, the newer stands.
+  [[nodiscard]] std::uint64_t outOfOrder() const noexcept { return outOfOrder_.load(std::memory_order_relaxed); }
   [[nodiscard]] rt::Nanos lastStamp() const noexcept { return lastStamp_.load(std::memory_order_relaxed); }
 
  private:
@@ -41,6 +43,7 @@ class ScanInput {
   rt::Mailbox<LaserScan> mailbox_;
   LaserScan scratch_;
   std::atomic<std::uint64_t> received_{0}, rejected_{0};  // rejected: valid samples with more than kMaxBeams beams
+  std::atomic<std::uint64_t> outOfOrder_{0};
   std::atomic<rt::Nanos> lastStamp_{0};
 };
 

@@ -78,8 +78,8 @@ void printSlam(std::ostream& os, const Deployment& d) {
      << slam::toString(static_cast<slam::TrackingState>(c.state.load())) << " at the end); " << c.keyframes.load()
      << " keyframes (" << c.mapped.load() << " mapped, " << d.localMapping().interrupted() << " BAs cut short), "
      << c.mapPoints.load() << " map points; camera: " << in.published << " frames in, " << in.overwritten
-     << " overwritten before tracking took them, " << in.poolEmpty + in.unpaired + in.wrongFormat + in.rejected
-     << " lost on the way\n";
+     << " overwritten before tracking took them, "
+     << in.poolEmpty + in.unpaired + in.wrongFormat + in.rejected + in.outOfOrder << " lost on the way\n";
   os << "place recognition: " << (d.placeRecognition() ? "on" : "off") << "; " << c.relocalisations.load()
      << " relocalisations, " << c.loopsClosed.load() << " loops closed (" << c.loopsRejected.load()
      << " candidates rejected), " << c.globalBas.load() << " global BAs merged, " << c.refusedByOdometry.load()

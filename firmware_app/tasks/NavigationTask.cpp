@@ -98,9 +98,11 @@ void NavigationTask::run(const rt::TaskContext&) noexcept {
   const bool lost = havePose_ && pose_.state == static_cast<int>(slam::TrackingState::Lost);
   if (lost && lostSince_ < 0) lostSince_ = now;
   if (ok) lostSince_ = -1;
-  const rt::Nanos stale = rt::fromSeconds(kStaleS);
-  const bool poseFresh = havePose_ && now - pose_.stamp <= stale;
-  const bool scanFresh = haveScan_ && now - scan_.stamp <= stale;
+  const auto current = [now](rt::Nanos stamp) {
+    return now - stamp <= rt::fromSeconds(kStaleS) && stamp - now <= rt::fromSeconds(kAheadS);
+  };
+  const bool poseFresh = havePose_ && current(pose_.stamp);
+  const bool scanFresh = haveScan_ && current(scan_.stamp);
   const bool fresh = ok && poseFresh && scanFresh;
   const mapping::Scan scan{scan_.angleMin, scan_.angleIncrement, scan_.rangeMin,
                            scan_.rangeMax, scan_.ranges.data(),  scan_.count};

@@ -52,8 +52,12 @@ struct MissionStatus {
 class NavigationTask final : public rt::Runnable {
  public:
   static constexpr double kLookStep = 0.52, kLookPause = 1.5, kLookSpeed = 0.3;  // rad, s, rad/s
-  static constexpr double kStaleS = 0.3;  // the stream stops: the robot stops within 0.3 s + one period (SPEC: 200 ms
-                                          // of sim time after it is noticed)
+  // SPEC section 8: the robot stops within kStopWithinS of the last camera frame or lidar scan. A
+  // stream is stale once its newest stamp is older than kStaleS; navigation notices at its next run
+  // and motor_control sends the zero a period later (Deployment checks the sum against the table).
+  // A stamp more than kAheadS ahead of the mission clock is not fresh either (a wrong clock; rt/clock
+  // at 100 Hz trails the simulator's stamps by a sample or two).
+  static constexpr double kStopWithinS = 0.2, kStaleS = 0.14, kAheadS = 0.05;
 
   // `follower` null: mission.mode none, the base is held still. `origins`: origin() is published
   // there once tracking started. `obstacles`: camera_input's depth obstacles (null: none).

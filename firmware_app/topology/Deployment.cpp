@@ -23,6 +23,12 @@ Deployment::Deployment(const Options& options) : options_(options) {
   scheduler_ = std::make_unique<rt::Scheduler>(workers_, table::kTasks);
 }
 
+// A stream that stops is noticed at navigation's next run and the zero sent at motor_control's.
+static_assert(rt::fromSeconds(NavigationTask::kStaleS) + table::periodOf("navigation") +
+                      table::periodOf("motor_control") <=
+                  rt::fromSeconds(NavigationTask::kStopWithinS),
+              "a stopped sensor stream must stop the robot within SPEC's 200 ms");
+
 std::string Deployment::start() {
   if (!scheduler_->tableErrors().empty()) return "task table: " + scheduler_->tableErrors().front();
   processSteps_ = rt::setupProcess({options_.realtime.lockMemory, std::size_t{options_.realtime.prefaultHeapMiB} << 20,

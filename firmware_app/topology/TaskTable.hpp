@@ -63,6 +63,14 @@ inline constexpr rt::TaskSpec kTasks[] = {
 }
 static_assert(budgetOf("loop_closing") > 0 && budgetOf("graph_extraction") > 0);
 
+// A periodic task's period; 0 for a data task or a name the table lacks.
+[[nodiscard]] constexpr rt::Nanos periodOf(std::string_view task) noexcept {
+  for (const rt::TaskSpec& t : kTasks) {
+    if (t.name == task) return t.period;
+  }
+  return 0;
+}
+
 // The stall witness's threads (realtime/budget/StallWitness.hpp), one pinned to each CPU, above
 // every worker: each wakes every 2 ms; a wake-up over 1 ms late that its own run delay does not
 // explain is its CPU standing still, and a deadline miss or budget overrun on that CPU that such

@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <memory>
 
 #include "firmware_app/tasks/NavigationTask.hpp"
@@ -171,6 +172,60 @@ TEST(NavigationTask, WithSightItFollowsTheRouteAndALostViewStartsTheRecovery) {
   ASSERT_TRUE(rig.nav.status(s));
   EXPECT_EQ(s.v, 0);
   EXPECT_EQ(s.w, 0) << "a stale pose: no command";
+}
+
+// SPEC section 8: a camera or lidar stream that stops stops the robot within 200 ms of its last
+// frame or scan (navigation's zero goes on the bus at motor_control's next cycle, 10 ms later); a
+// scan stamped in the future is not fresh; when good data returns the route goes on.
+TEST(NavigationTask, AStoppedOrFutureStampedStreamStopsTheBaseWithin200Ms) {
+  auto participant = tasktest::loopback(221);
+  ASSERT_TRUE(std::holds_alternative<dds::Participant>(participant)) << std::get<dds::Status>(participant).message();
+  SightRig rig(std::move(std::get<dds::Participant>(participant)), {{4.0, 2.0}});  // 3 m ahead of the start
+  ASSERT_TRUE(rig.camera && rig.scans && rig.feed.ok());
+  for (int i = 0; i < 20; ++i) (void)rig.step(true);
+  ASSERT_EQ(rig.tracking.counters().state.load(), static_cast<int>(slam::TrackingState::Ok));
+  const auto driving = [&] {
+    MissionStatus s{};
+    for (int i = 0; i < 10; ++i) s = rig.step(true);
+    return s.v > 0.05;
+  };
+  // The time from the stream's last frame or scan to the first zero command.
+  const auto timeToStop = [&](bool& stream) {
+    const rt::Nanos last = rig.drives.now() - tasktest::ms(50);  // the previous step's
+    stream = false;
+    double stoppedAfter = -1;
+    for (int i = 0; i < 10 && stoppedAfter < 0; ++i) {
+      const rt::Nanos now = rig.drives.now();
+      const MissionStatus s = rig.step(true);
+      if (s.v == 0 && s.w == 0) stoppedAfter = rt::toSeconds(now - last);
+    }
+    stream = true;
+    return stoppedAfter;
+  };
+  ASSERT_TRUE(driving());
+  const double afterScan = timeToStop(rig.scanning);
+  EXPECT_GT(afterScan, 0.05) << "a scan 50 ms old is fresh: no stop at the first run without one";
+  EXPECT_LE(afterScan, NavigationTask::kStopWithinS - 0.01) << "stopped " << afterScan << " s after the last scan";
+  ASSERT_TRUE(driving()) << "the scans are back: the route goes on";
+  const double afterFrame = timeToStop(rig.framing);
+  EXPECT_GT(afterFrame, 0.05);
+  EXPECT_LE(afterFrame, NavigationTask::kStopWithinS - 0.01) << "stopped " << afterFrame << " s after the last frame";
+  ASSERT_TRUE(driving());
+  std::printf("stopped %.3f s after the last scan, %.3f s after the last frame\n", afterScan, afterFrame);
+  // Scans stamped a second ahead of the clock: not fresh, the base stops; right stamps again: it goes.
+  rig.scanAhead = rt::fromSeconds(1.0);
+  MissionStatus s{};
+  for (int i = 0; i < 5; ++i) s = rig.step(true);
+  EXPECT_EQ(s.v, 0) << "a scan from the future is not fresh";
+  rig.scanAhead = 0;
+  // The scan from the future stands until the clock passes it (the right ones are refused as late
+  // meanwhile): the base stays stopped, then goes on.
+  const std::uint64_t late = rig.scans->outOfOrder();
+  for (int i = 0; i < 5; ++i) s = rig.step(true);
+  EXPECT_EQ(s.v, 0);
+  EXPECT_EQ(rig.scans->outOfOrder(), late + 5);
+  for (int i = 0; i < 20; ++i) (void)rig.step(true);
+  EXPECT_TRUE(driving());
 }
 
 }  // namespace

@@ -100,6 +100,21 @@ TEST(SensorInputTask, MovesTheSimClockAndHandsOnTheNewestScan) {
   EXPECT_EQ(scans->rejected(), 1u);
   EXPECT_EQ(scans->received(), 1u);
   EXPECT_FALSE(scans->latest(out));
+
+  // A scan stamped no later than the newest one (late, or the same again) is refused and counted:
+  // the newer scan stands, and its age is what navigation and health see (SPEC section 8).
+  for (const double stamp : {12.3, 12.4}) {
+    const std::uint64_t before = scans->outOfOrder();
+    ASSERT_TRUE(scanWriter.write(scanMessage(ranges, rt::fromSeconds(stamp))).ok());
+    ASSERT_TRUE(tasktest::pollUntil([&] {
+      run();
+      return scans->outOfOrder() > before || scans->received() >= 2;
+    }));
+  }
+  EXPECT_EQ(scans->outOfOrder(), 2u);
+  EXPECT_EQ(scans->received(), 1u);
+  EXPECT_EQ(scans->lastStamp(), rt::fromSeconds(12.4));
+  EXPECT_FALSE(scans->latest(out));
 }
 
 }  // namespace

@@ -53,6 +53,8 @@ struct SightRig {
   View wall, blank;
   std::vector<float> ranges = std::vector<float>(360, 5.0F);
   std::uint64_t navAllocations{0};
+  bool framing{true}, scanning{true};  // step() sends a camera frame, a scan
+  rt::Nanos scanAhead{0};              // the scans' stamps ahead of the clock (a wrong clock)
 
   SightRig(dds::Participant p, std::vector<mapping::Point> route)
       : participant(std::move(p)),
@@ -67,18 +69,24 @@ struct SightRig {
     return std::get_if<std::unique_ptr<T>>(&v) != nullptr ? std::move(std::get<std::unique_ptr<T>>(v)) : nullptr;
   }
   // One navigation period (50 ms): a frame through camera_input and tracking, a scan through
-  // sensor_input, all stamped now; navigation's run; five motor_control cycles. Its status, unless
-  // `takeStatus` is false: then it is left for navigation's one reader (telemetry) and {} returned.
+  // sensor_input (each unless turned off: framing, scanning), all stamped now; navigation's run; five motor_control
+  // cycles. Its status, unless `takeStatus` is false: then it is left for navigation's one reader (telemetry) and {}
+  // returned.
   MissionStatus step(bool seeing, bool takeStatus = true) {
     const rt::Nanos t = drives.now();
     const View& v = seeing ? wall : blank;
-    const std::uint64_t frames = camera->counters().published, scansIn = scans->received();
-    EXPECT_TRUE(feed.writeColor(v.rgb.data, kW, kH, t) && feed.writeDepth(v.depth.data(), kW, kH, t));
-    EXPECT_TRUE(std::get<0>(scanWriter).write(scanMessage(ranges, t)).ok());
+    const std::uint64_t frames = camera->counters().published, scansIn = scans->received() + scans->outOfOrder();
+    if (framing) {
+      EXPECT_TRUE(feed.writeColor(v.rgb.data, kW, kH, t) && feed.writeDepth(v.depth.data(), kW, kH, t));
+    }
+    if (scanning) {
+      EXPECT_TRUE(std::get<0>(scanWriter).write(scanMessage(ranges, t + scanAhead)).ok());
+    }
     EXPECT_TRUE(pollUntil([&] {
       cameraTask.run(rt::TaskContext{t, t});
       sensorTask.run(rt::TaskContext{t, t});
-      return camera->counters().published > frames && scans->received() > scansIn;
+      return (!framing || camera->counters().published > frames) &&
+             (!scanning || scans->received() + scans->outOfOrder() > scansIn);
     }));
     tracking.run(rt::TaskContext{t, t});
     MissionStatus s{};
