@@ -28,7 +28,8 @@ std::size_t ScanInput::poll() {
       return;
     }
     const rt::Nanos stamp = stampOf(m.header.stamp);
-    if (received_.load(std::memory_order_relaxed) > 0 && stamp <= lastStamp_.load(std::memory_order_relaxed)) {  // late or repeated: the newer scan stands
+    if (received_.load(std::memory_order_relaxed) > 0 &&
+        stamp <= lastStamp_.load(std::memory_order_relaxed)) {  // late or repeated: the newer scan stands
       outOfOrder_.fetch_add(1, std::memory_order_relaxed);
       return;
     }
