@@ -53,6 +53,8 @@ const std::vector<Entry>& schema() {
        [](Options& o, double v) { o.can.transport = static_cast<CanTransport>(v); }, nullptr, kCanTransportNames},
       {"can", "interface", Kind::Text, 0, 15, "characters", nullptr,
        [](Options& o, const std::string& v) { o.can.interface = v; }},
+      {"can", "udp_local_host", Kind::Text, 0, 15, "characters (IPv4)", nullptr,
+       [](Options& o, const std::string& v) { o.can.udpLocalHost = v; }},
       {"can", "udp_local_port", Kind::Integer, 1, 65535, "",
        [](Options& o, double v) { o.can.udpLocalPort = static_cast<std::uint32_t>(v); }},
       {"can", "udp_remote_host", Kind::Text, 0, 15, "characters (IPv4)", nullptr,

@@ -11,10 +11,10 @@ void Options::print(std::ostream& os) const {
      << "\n  cpu_latency_qos: " << b(realtime.cpuLatencyQos) << "\n"
      << "dds:\n  domain_id: " << dds.domainId << "\n  deployment_xml: \"" << dds.deploymentXml << "\"\n"
      << "can:\n  transport: " << nameOf(can.transport)
-     << "\n  interface: " << can.interface << "\n  udp_local_port: " << can.udpLocalPort
-     << "\n  udp_remote_host: " << can.udpRemoteHost << "\n  udp_remote_port: " << can.udpRemotePort
-     << "\n  left_node: " << can.leftNode << "\n  right_node: " << can.rightNode
-     << "\n  counts_per_rev: " << can.countsPerRev << "\n"
+     << "\n  interface: " << can.interface << "\n  udp_local_host: " << can.udpLocalHost
+     << "\n  udp_local_port: " << can.udpLocalPort << "\n  udp_remote_host: " << can.udpRemoteHost
+     << "\n  udp_remote_port: " << can.udpRemotePort << "\n  left_node: " << can.leftNode
+     << "\n  right_node: " << can.rightNode << "\n  counts_per_rev: " << can.countsPerRev << "\n"
      << "camera:\n  width: " << camera.width << "\n  height: " << camera.height << "\n  fx: " << camera.fx
      << "\n  fy: " << camera.fy << "\n  cx: " << camera.cx << "\n  cy: " << camera.cy
      << "\n  baseline: " << camera.baseline << "\n"

@@ -59,6 +59,8 @@ struct DdsOptions {
 struct CanOptions {
   CanTransport transport{CanTransport::None};  // can.transport: none | udp (cannelloni) | socketcan
   std::string interface { "can0" };            // can.interface: SocketCAN interface
+  std::string udpLocalHost{"127.0.0.1"};       // can.udp_local_host: the address this end binds (only loopback
+                                               // by default: the drives' bus is not for the network to see)
   std::uint32_t udpLocalPort{20000};           // can.udp_local_port: where this end listens
   std::string udpRemoteHost{"127.0.0.1"};      // can.udp_remote_host: the peer (simulator, cannelloni)
   std::uint32_t udpRemotePort{20001};          // can.udp_remote_port

@@ -20,6 +20,7 @@ can:
   transport: none          # the wheel drives' bus: none (no drives), udp (cannelloni over UDP, e.g. to
                            # explorb-sim), socketcan (a real or virtual CAN interface)
   interface: can0          # SocketCAN interface (transport socketcan)
+  udp_local_host: 127.0.0.1  # the address this end binds (IPv4): loopback unless the peer is elsewhere
   udp_local_port: 20000    # where this end listens (transport udp), 1..65535
   udp_remote_host: 127.0.0.1  # the peer: explorb-sim or a cannelloni bridge (IPv4)
   udp_remote_port: 20001   # 1..65535

@@ -248,7 +248,7 @@ rt::StepResult Deployment::startCan() {
   std::unique_ptr<can::Transport> bus;
   std::string error;
   if (c.transport == CanTransport::Udp) {
-    auto t = can::UdpTransport::open({"0.0.0.0", static_cast<std::uint16_t>(c.udpLocalPort), c.udpRemoteHost,
+    auto t = can::UdpTransport::open({c.udpLocalHost, static_cast<std::uint16_t>(c.udpLocalPort), c.udpRemoteHost,
                                       static_cast<std::uint16_t>(c.udpRemotePort)});
     if (auto* e = std::get_if<std::string>(&t))
       error = *e;

@@ -128,7 +128,8 @@ TEST(VirtualBus, ReceiveWaitsAtMostItsTimeout) {
   EXPECT_LT(waited, 2 * rt::kNanosPerSecond) << "a generous bound: the VMs here stall";
 }
 
-std::uint16_t basePort() { return static_cast<std::uint16_t>(30000 + (::getpid() % 5000) * 4); }
+// Eight ports of this process (30000..61999): no two test processes running at once share one.
+std::uint16_t basePort() { return static_cast<std::uint16_t>(30000 + (::getpid() % 4000) * 8); }
 
 std::unique_ptr<UdpTransport> openUdp(std::uint16_t local, std::uint16_t remote) {
   auto r = UdpTransport::open({"127.0.0.1", local, "127.0.0.1", remote});
@@ -183,6 +184,27 @@ TEST(UdpTransport, MalformedDatagramsAndSequenceGapsAreCounted) {
   EXPECT_EQ(ids, (std::vector<std::uint32_t>{0x181, 0x182, 0x183}));
   EXPECT_EQ(a->status().malformed, 1u);
   EXPECT_EQ(a->status().lost, 2u);
+  ::close(raw);
+}
+
+// SPEC section 8, network exposure: the drives' port is this transport's alone. A second socket
+// on it (SO_REUSEADDR included, as the transport itself once set) would take the drives' frames.
+TEST(UdpTransport, ItsPortIsNotShared) {
+  const std::uint16_t p = basePort() + 6;
+  auto a = openUdp(p, p + 1);
+  ASSERT_TRUE(a);
+  auto again = UdpTransport::open({"127.0.0.1", p, "127.0.0.1", static_cast<std::uint16_t>(p + 1)});
+  ASSERT_TRUE(std::holds_alternative<std::string>(again)) << "a second transport bound the same port";
+  EXPECT_EQ(std::get<std::string>(again),
+            "CAN over UDP: cannot bind 127.0.0.1:" + std::to_string(p) + ": Address already in use");
+  const int raw = ::socket(AF_INET, SOCK_DGRAM, 0);
+  const int one = 1;
+  ASSERT_EQ(::setsockopt(raw, SOL_SOCKET, SO_REUSEADDR, &one, sizeof one), 0);
+  sockaddr_in any{};
+  any.sin_family = AF_INET;
+  any.sin_addr.s_addr = htonl(INADDR_ANY);
+  any.sin_port = htons(p);
+  EXPECT_NE(::bind(raw, reinterpret_cast<sockaddr*>(&any), sizeof any), 0) << "0.0.0.0 with SO_REUSEADDR";
   ::close(raw);
 }
 

@@ -35,8 +35,7 @@ std::variant<std::unique_ptr<UdpTransport>, std::string> UdpTransport::open(cons
   const int fd = ::socket(AF_INET, SOCK_DGRAM | SOCK_NONBLOCK | SOCK_CLOEXEC, 0);
   if (fd < 0) return std::string("CAN over UDP: socket: ") + std::strerror(errno);
   std::unique_ptr<UdpTransport> t(new UdpTransport(fd));
-  const int one = 1;
-  (void)::setsockopt(fd, SOL_SOCKET, SO_REUSEADDR, &one, sizeof one);
+  // No SO_REUSEADDR: with it a second socket could bind the same port and take the drives' frames.
   if (::bind(fd, reinterpret_cast<const sockaddr*>(&local), sizeof local) != 0) {
     return "CAN over UDP: cannot bind " + where(c.localAddress, c.localPort) + ": " + std::strerror(errno);
   }
