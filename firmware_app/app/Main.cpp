@@ -25,17 +25,24 @@ constexpr int kExitMissionFailed = 3;
 enum class Stop { Signal, Duration, Mission };
 
 // Waits for SIGINT/SIGTERM, until `seconds` have passed (0 = no limit) or until the mission ends,
-// printing a progress line every 5 s. The signals are blocked in every thread (the workers inherit
-// the mask), so only this wait receives them.
-Stop waitForStop(const sigset_t& signals, double seconds, const explorb::app::Deployment& d) {
+// printing a progress line and writing a checkpoint of the run folder every 5 s. The signals are blocked in every
+// thread (the workers inherit the mask), so only this wait receives them.
+Stop waitForStop(const sigset_t& signals, double seconds, explorb::app::Deployment& d,
+                 explorb::app::Checkpoints& checkpoints) {
   using namespace explorb;
   const rt::Nanos start = rt::monotonicNow();
+  bool reported = false;
   const rt::Nanos end = start + rt::fromSeconds(seconds);
   rt::Nanos nextProgress = start + 5 * rt::kNanosPerSecond;
   for (;;) {
     const rt::Nanos now = rt::monotonicNow();
     if (seconds > 0 && now >= end) return Stop::Duration;
     if (d.navigation().ended() != app::MissionEnd::None) return Stop::Mission;
+    app::RunSummary sofar{"running", rt::toSeconds(now - start), rt::toSeconds(d.missionClock().now())};
+    if (const std::string e = checkpoints.poll(d, sofar); !e.empty() && !reported) {
+      std::cerr << "explorb: run folder checkpoint: " << e << " (the run goes on)\n";
+      reported = true;
+    }
     if (now >= nextProgress) {
       app::printProgress(std::cout, d, rt::toSeconds(now - start));
       nextProgress += 5 * rt::kNanosPerSecond;
@@ -119,7 +126,8 @@ int main(int argc, char** argv) {
             << "...\n"
             << std::flush;
   const explorb::rt::Nanos runStart = explorb::rt::monotonicNow();
-  const Stop why = waitForStop(signals, options.run.durationS, deployment);
+  explorb::app::Checkpoints checkpoints(options.run.outputDir, 5.0);
+  const Stop why = waitForStop(signals, options.run.durationS, deployment, checkpoints);
   bool interrupted = why == Stop::Signal;
   if (why == Stop::Mission && deployment.navigation().ended() == MissionEnd::RouteDone) {
     // As ORB-SLAM2 at shutdown: a closed loop's global BA finishes and is merged before the map is written.

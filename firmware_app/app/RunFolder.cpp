@@ -70,15 +70,15 @@ std::string timingJson(const rt::Scheduler& s) {
 // A finite number, or null.
 Json number(double v) { return std::isfinite(v) ? Json(v) : Json(); }
 
-std::string robotJson(const Deployment& d, const RunSummary& r) {
+// What any thread may read while the workers run (atomics): the checkpoints' robot.json, and the
+// final one's first part.
+Json countersJson(const Deployment& d, const RunSummary& r) {
   const SlamCounters& c = d.tracking().counters();
   const sensors::CameraInputCounters cam =
       d.camera() != nullptr ? d.camera()->counters() : sensors::CameraInputCounters{};
   rusage u{};
   getrusage(RUSAGE_SELF, &u);
-  const mapping::Pose2& origin = d.navigation().origin();
-  const mission::RouteFollower* f = d.navigation().follower();
-  Json out = {
+  return {
       {"end_reason", r.endReason},
       {"wall_time_s", number(r.wallTimeS)},
       {"sim_time_s", number(r.simTimeS)},
@@ -94,7 +94,6 @@ std::string robotJson(const Deployment& d, const RunSummary& r) {
       {"tracking_lost_ever", c.lost.load() > 0},
       {"frames_dropped", cam.overwritten + cam.poolEmpty},
       {"frames_unpaired", cam.unpaired},
-      {"frames_not_recorded", d.tracking().framesNotRecorded()},
       {"keyframes", c.keyframes.load()},
       {"map_points", c.mapPoints.load()},
       {"loop_closures", c.loopsClosed.load()},
@@ -104,16 +103,24 @@ std::string robotJson(const Deployment& d, const RunSummary& r) {
       {"places_refused_by_odometry", c.refusedByOdometry.load()},
       {"distance_m", number(d.health().distance())},
       {"scans", d.scans() != nullptr ? d.scans()->received() : 0},
-      {"slam_origin", {{"x", number(origin.x)}, {"y", number(origin.y)}, {"yaw", number(origin.yaw)}}},
-      {"drives_stopped", d.drivesStopped()},
       {"faults_at_end", d.health().faults()},
       {"telemetry_published", d.telemetry().published()},
-      {"waypoints", f != nullptr ? f->route().size() : 0},
-      {"waypoints_reached", f != nullptr ? f->counters().reached : 0},
-      {"waypoints_skipped", f != nullptr ? f->counters().skipped : 0},
-      {"replans", f != nullptr ? f->counters().replans : 0},
-      {"blocked_s", number(f != nullptr ? f->counters().blocked_s : 0.0)},
   };
+}
+
+// After the workers stopped: the counters and what only the stopped tasks' own state holds.
+std::string robotJson(const Deployment& d, const RunSummary& r) {
+  const mapping::Pose2& origin = d.navigation().origin();
+  const mission::RouteFollower* f = d.navigation().follower();
+  Json out = countersJson(d, r);
+  out["frames_not_recorded"] = d.tracking().framesNotRecorded();
+  out["slam_origin"] = {{"x", number(origin.x)}, {"y", number(origin.y)}, {"yaw", number(origin.yaw)}};
+  out["drives_stopped"] = d.drivesStopped();
+  out["waypoints"] = f != nullptr ? f->route().size() : 0;
+  out["waypoints_reached"] = f != nullptr ? f->counters().reached : 0;
+  out["waypoints_skipped"] = f != nullptr ? f->counters().skipped : 0;
+  out["replans"] = f != nullptr ? f->counters().replans : 0;
+  out["blocked_s"] = number(f != nullptr ? f->counters().blocked_s : 0.0);
   Json events = Json::array();
   for (const mission::Event& e : d.navigation().events()) {
     Json item = {{"t_s", number(e.t_s)}, {"event", mission::toString(e.kind)}, {"waypoint", e.waypoint}};
@@ -135,7 +142,40 @@ std::string robotJson(const Deployment& d, const RunSummary& r) {
   return out.dump(2) + "\n";
 }
 
+std::string writeTrajectory(const fs::path& dir, const std::vector<std::pair<double, slam::SE3>>& Twc,
+                            const mapping::Pose2& origin) {
+  std::vector<formats::tum::StampedPose> base;
+  base.reserve(Twc.size());
+  for (const auto& [stamp, pose] : Twc) base.push_back({stamp, baseInMap(pose, CameraMount{}, origin)});
+  return formats::tum::writeTrajectory((dir / "trajectory.tum").string(), base, "base_link in map");
+}
+
 }  // namespace
+
+Checkpoints::Checkpoints(std::string dir, double periodS)
+    : dir_(std::move(dir)), period_(rt::fromSeconds(periodS)), next_(rt::monotonicNow() + period_) {}
+
+std::string Checkpoints::poll(Deployment& d, const RunSummary& sofar) {
+  for (std::pair<double, slam::SE3> p; d.tracking().takeLive(p);) live_.push_back(p);
+  const rt::Nanos now = rt::monotonicNow();
+  if (dir_.empty() || now < next_) return {};
+  next_ = now + period_;
+  const fs::path dir(dir_);
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec) return "cannot create the run folder " + dir_ + ": " + ec.message();
+  mapping::Pose2 origin;
+  if (!live_.empty() && d.navigation().originKnown(origin)) {
+    if (std::string e = writeTrajectory(dir, live_, origin); !e.empty()) return e;
+  }
+  if (std::string e = writeFile(dir, "timing.json", timingJson(d.scheduler())); !e.empty()) return e;
+  Json robot = countersJson(d, sofar);
+  robot["checkpoint"] = true;  // the run had not ended: a later checkpoint or the end replaces it
+  robot["live_poses_dropped"] = d.tracking().liveDropped();
+  if (std::string e = writeFile(dir, "robot.json", robot.dump(2) + "\n"); !e.empty()) return e;
+  ++written_;
+  return {};
+}
 
 std::variant<std::vector<std::string>, std::string> writeRunFolder(const std::string& dirName, Deployment& d,
                                                                    const RunSummary& summary) {
@@ -145,14 +185,7 @@ std::variant<std::vector<std::string>, std::string> writeRunFolder(const std::st
   if (ec) return "cannot create the run folder " + dirName + ": " + ec.message();
   std::vector<std::string> written;
 
-  std::vector<formats::tum::StampedPose> base;
-  for (const auto& [stamp, Twc] : d.tracking().trajectory()) {
-    base.push_back({stamp, baseInMap(Twc, CameraMount{}, d.navigation().origin())});
-  }
-  if (std::string e = formats::tum::writeTrajectory((dir / "trajectory.tum").string(), base, "base_link in map");
-      !e.empty()) {
-    return e;
-  }
+  if (std::string e = writeTrajectory(dir, d.tracking().trajectory(), d.navigation().origin()); !e.empty()) return e;
   written.push_back("trajectory.tum");
 
   if (d.camera() != nullptr) {

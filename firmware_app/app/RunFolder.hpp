@@ -23,4 +23,24 @@ struct RunSummary {
 std::variant<std::vector<std::string>, std::string> writeRunFolder(const std::string& dir, Deployment& d,
                                                                    const RunSummary& summary);
 
+// The run folder while the workers run, so that a killed or crashed run keeps what it had (SPEC
+// section 8): every `periodS` trajectory.tum (each tracked frame's pose as tracked then; loop
+// corrections come only with the final file), timing.json and robot.json (the counters any thread
+// may read, "checkpoint": true), each written atomically. On the main thread, off the real-time
+// path; writeRunFolder at the end replaces all three.
+class Checkpoints {
+ public:
+  Checkpoints(std::string dir, double periodS);  // dir empty: no run folder, nothing written
+  // Every 100 ms or so: takes tracking's new poses, and writes once a period has passed. The first
+  // error (naming the file), else empty.
+  std::string poll(Deployment& d, const RunSummary& sofar);
+  [[nodiscard]] int written() const noexcept { return written_; }
+
+ private:
+  std::string dir_;
+  rt::Nanos period_, next_;
+  std::vector<std::pair<double, slam::SE3>> live_;
+  int written_{0};
+};
+
 }  // namespace explorb::app

@@ -38,6 +38,7 @@ mapping::Velocity NavigationTask::lookAround(rt::Nanos now) noexcept {
       origin_ = {start_.x + c * dx - s * dy, start_.y + s * dx + c * dy,
                  std::remainder(start_.yaw + o.yaw - o0.yaw, 2 * M_PI)};
     }
+    originSet_.store(true, std::memory_order_release);
     if (origins_ != nullptr) origins_->publish(origin_);
     return {0, 0};
   }

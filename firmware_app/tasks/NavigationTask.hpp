@@ -85,6 +85,12 @@ class NavigationTask final : public rt::Runnable {
   [[nodiscard]] bool status(MissionStatus& out) noexcept { return status_.take(out); }  // one reader (telemetry)
   // base_link in the map at the SLAM's origin (the start pose until tracking started), after the workers stopped.
   [[nodiscard]] const mapping::Pose2& origin() const noexcept { return origin_; }
+  // Any thread: the origin once tracking started (it is set once), false before.
+  [[nodiscard]] bool originKnown(mapping::Pose2& out) const noexcept {
+    if (!originSet_.load(std::memory_order_acquire)) return false;
+    out = origin_;
+    return true;
+  }
   [[nodiscard]] int waypoint() const noexcept { return waypoint_.load(std::memory_order_relaxed); }  // any thread
   [[nodiscard]] int waypoints() const noexcept {
     return follower_ != nullptr ? static_cast<int>(follower_->route().size()) : 0;
@@ -131,6 +137,7 @@ class NavigationTask final : public rt::Runnable {
   std::size_t events_{0};
   rt::Mailbox<MissionStatus> status_;
   std::atomic<std::uint8_t> stopRequest_{0}, end_{0};
+  std::atomic<bool> originSet_{false};
   std::atomic<int> waypoint_{0};
 };
 

@@ -128,6 +128,7 @@ void TrackingTask::run(const rt::TaskContext&) noexcept {
     } else {
       ++notRecorded_;
     }
+    if (!live_.try_push({frame_.stamp, pose.Twc})) liveDropped_.fetch_add(1, std::memory_order_relaxed);
   }
   if (r.keyframeWaiting) links_.interruptMapping.store(true, std::memory_order_relaxed);
   if (r.keyframe) {

@@ -41,6 +41,12 @@ class TrackingTask final : public rt::Runnable {
   // After the workers stopped: every recorded frame's camera pose in the SLAM's world as the map has it now.
   [[nodiscard]] std::vector<std::pair<double, slam::SE3>> trajectory() const;
   [[nodiscard]] std::uint64_t framesNotRecorded() const noexcept { return notRecorded_; }
+  // While running, for one reader (the run folder's checkpoints): each tracked frame's camera pose in
+  // the SLAM's world as tracked then (loop corrections come only in trajectory()). A reader that
+  // falls behind by kLiveFrames loses the newest, counted.
+  [[nodiscard]] bool takeLive(std::pair<double, slam::SE3>& out) noexcept { return live_.try_pop(out); }
+  [[nodiscard]] std::uint64_t liveDropped() const noexcept { return liveDropped_.load(std::memory_order_relaxed); }
+  static constexpr std::size_t kLiveFrames = 256;  // 8.5 s at 30 Hz; the checkpoint writer takes them every 0.1 s
   // After the workers stopped: the first kMaxLoops loops closed.
   [[nodiscard]] std::span<const ClosedLoop> loops() const noexcept { return {loops_.data(), loopCount_}; }
   static constexpr std::size_t kMaxLoops = 64;
@@ -67,6 +73,8 @@ class TrackingTask final : public rt::Runnable {
   rt::Mailbox<PoseEstimate> pose_;
   std::vector<TrackedFrame> recorded_;  // capacity reserved at construction
   std::uint64_t notRecorded_{0};
+  rt::SpscQueue<std::pair<double, slam::SE3>> live_{kLiveFrames};
+  std::atomic<std::uint64_t> liveDropped_{0};
   std::array<ClosedLoop, kMaxLoops> loops_{};
   std::size_t loopCount_{0};
 };

@@ -47,3 +47,7 @@ add_subdirectory(can)
 add_subdirectory(slam)
 add_subdirectory(graph)
 add_subdirectory(report)
+# A run killed with SIGKILL keeps its run folder's last checkpoint (issue 22, item 11).
+add_test(NAME explorb_killed_run_keeps_its_checkpoint
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run/killed_run.sh $<TARGET_FILE:explorb> ${SCRATCH})
+set_tests_properties(explorb_killed_run_keeps_its_checkpoint PROPERTIES LABELS integration TIMEOUT 60)

@@ -47,7 +47,7 @@ def tum_lines(name):
 
 
 leftovers = [f for f in os.listdir(run) if f.endswith(".part")] if os.path.isdir(run) else []
-robot = load_json("robot.json") if what != "kill_robot" else None
+robot = load_json("robot.json")  # kill_robot: its last checkpoint (explorb writes one every 5 s)
 sim = load_json("sim.json") if what != "kill_simulator" else None
 metrics = load_json("metrics.json")
 
@@ -109,10 +109,21 @@ else:
             after = [r for r in gt if r[0] >= lost_at + 0.5]  # the drives stop 250 ms after the master's last frame
             moved = math.hypot(after[-1][1] - after[0][1], after[-1][2] - after[0][2]) if after else None
             check(moved is not None and moved < 0.05, f"the base stopped: {moved} m moved after the robot was lost")
+        # The killed robot's run folder holds its last checkpoint (5 s of wall time apart at most).
+        if robot:
+            check(robot.get("checkpoint") is True and robot.get("end_reason") == "running",
+                  f"robot.json is the last checkpoint (checkpoint {robot.get('checkpoint')}, {robot.get('end_reason')})")
+        est = tum_lines("trajectory.tum")
+        check(len(est) > 100, f"trajectory.tum checkpointed: {len(est)} poses")
+        if est and lost_at is not None:
+            check(est[-1][0] >= lost_at - 10, f"trajectory.tum up to {est[-1][0]:.1f} s, the robot lost at {lost_at:.1f} s")
+        check(os.path.isfile(path("timing.json")), "timing.json checkpointed")
     if metrics:
         files = metrics.get("files", {})
-        gone = "robot.json" if what == "kill_robot" else "sim.json"
-        check(files.get(gone) == "missing", f"metrics.json says {gone} is missing ({files.get(gone)})")
+        if what == "kill_simulator":
+            check(files.get("sim.json") == "missing", f"metrics.json says sim.json is missing ({files.get('sim.json')})")
+        else:
+            check(files.get("robot.json") == "ok", f"metrics.json read the checkpoint's robot.json ({files.get('robot.json')})")
 
 print("PASS" if not failures else f"{len(failures)} check(s) failed")
 sys.exit(0 if not failures else 1)
