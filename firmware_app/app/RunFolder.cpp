@@ -116,6 +116,9 @@ std::string robotJson(const Deployment& d, const RunSummary& r) {
   out["frames_not_recorded"] = d.tracking().framesNotRecorded();
   out["slam_origin"] = {{"x", number(origin.x)}, {"y", number(origin.y)}, {"yaw", number(origin.yaw)}};
   out["drives_stopped"] = d.drivesStopped();
+  const can::BaseCounters& base = d.motor().counters();
+  out["heartbeat_losses"] = base.heartbeatLosses;
+  out["safe_stop_after_heartbeat_s"] = number(rt::toSeconds(base.worstHeartbeatStop));  // 0: none lost
   out["waypoints"] = f != nullptr ? f->route().size() : 0;
   out["waypoints_reached"] = f != nullptr ? f->counters().reached : 0;
   out["waypoints_skipped"] = f != nullptr ? f->counters().skipped : 0;

@@ -53,6 +53,8 @@ class MotorControlTask final : public rt::Runnable {
     return odometry_[static_cast<std::size_t>(r)].take(out);
   }
   [[nodiscard]] bool active() const noexcept { return bus_ != nullptr; }
+  // After the workers stopped: the base's counters.
+  [[nodiscard]] const can::BaseCounters& counters() const noexcept { return controller_.counters(); }
 
   void run(const rt::TaskContext& ctx) noexcept override;
   // After the workers stopped (main thread): zero velocity and shutdown to both drives.

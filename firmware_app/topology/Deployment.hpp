@@ -59,6 +59,7 @@ class Deployment {
   [[nodiscard]] MotorControlTask& motorControl() noexcept { return *motor_; }
   [[nodiscard]] const TrackingTask& tracking() const noexcept { return *tracking_; }
   [[nodiscard]] TrackingTask& tracking() noexcept { return *tracking_; }
+  [[nodiscard]] const MotorControlTask& motor() const noexcept { return *motor_; }
   [[nodiscard]] const LocalMappingTask& localMapping() const noexcept { return *localMapping_; }
   [[nodiscard]] const LoopClosingTask& loopClosing() const noexcept { return *loopClosing_; }
   [[nodiscard]] bool placeRecognition() const noexcept { return vocabulary_ != nullptr; }

@@ -1,5 +1,7 @@
 #include "drivers/can/device/BaseController.hpp"
 
+#include <algorithm>
+
 namespace explorb::can {
 
 using canopen::NodeId;
@@ -75,8 +77,9 @@ void BaseController::updateMode(rt::Nanos now) noexcept {
   for (std::size_t w = 0; w < 2; ++w) {
     const auto h = heartbeats_.health(nodes_[w]);
     const bool alive = h && h->alive;
-    if (wheels_[w].alive && !alive) {  // lost just now
+    if (wheels_[w].alive && !alive) {  // lost just now: this cycle's frames quick-stop the base
       ++counters_.heartbeatLosses;
+      if (h) counters_.worstHeartbeatStop = std::max(counters_.worstHeartbeatStop, now - h->lastSeen);
       wheels_[w].faulted = true;
       drives_[w].forget();
     }

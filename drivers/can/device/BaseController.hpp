@@ -56,6 +56,9 @@ struct WheelState {
 
 struct BaseCounters {
   std::uint64_t cycles{0}, staleCommands{0}, quickStops{0}, heartbeatLosses{0}, emergencies{0}, malformed{0};
+  // The longest time from a lost drive's last heartbeat to the cycle that quick-stopped the base
+  // for it (SPEC section 8: the heartbeat consumer time plus one control period at most).
+  rt::Nanos worstHeartbeatStop{0};
 };
 
 class BaseController {

@@ -292,6 +292,10 @@ void scenarios(can::Transport& masterBus, can::Transport& drivesBus, const Setti
       [&] { return drives.with(1, [](auto& d) { return d.state() == State::QuickStopActive; }); }, 1000, 0.1, &master);
   check(lossMs >= 0 && lossMs <= 270 + settings.slackMs,
         fmt("heartbeat loss: the base quick-stopped %.0f ms after drive 2 went quiet (timeout 250 ms)", lossMs));
+  // SPEC section 8's rule on the master's own clock: the consumer time plus one control period.
+  const double ruleMs = rt::toMillis(master.status().counters.worstHeartbeatStop);
+  check(ruleMs >= 250 && ruleMs <= 260 + settings.slackMs,
+        fmt("heartbeat rule: quick stop %.0f ms after the lost drive's last heartbeat (250 + 10 ms)", ruleMs));
   drives.with(2, [](auto& d) {
     d.inject(sim::drives::Fault::Recover);
     return 0;
