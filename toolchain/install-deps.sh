@@ -7,9 +7,10 @@ set -euo pipefail
 packages=(
   # build
   build-essential cmake ninja-build pkg-config git clang-format python3
-  # libraries of the onboard binary and the simulator
+  # libraries of the onboard binary and the simulator (libcli11-dev: every program's command line)
   libeigen3-dev libopencv-dev liboctomap-dev libsuitesparse-dev
   cyclonedds-dev cyclonedds-tools libembree-dev libassimp-dev libtinyxml2-dev libyaml-cpp-dev nlohmann-json3-dev
+  libcli11-dev
   # tests and benchmarks (moodycamel queues are the benchmark's peer)
   libgtest-dev libgmock-dev libbenchmark-dev libreaderwriterqueue-dev libconcurrentqueue-dev
   # vcan hardware-in-the-loop VM and CAN witnesses

@@ -27,6 +27,7 @@ explorb_unit_test(unit_rt_pipeline SOURCES RtPipelineTest.cpp ${PROJECT_SOURCE_D
 
 # drivers/formats: the floor shared with the off-board tools
 explorb_unit_test(unit_formats SOURCES FormatsAtomicFileTest.cpp FormatsRouteFileTest.cpp FormatsTumAteTest.cpp FormatsG2oTest.cpp
+                  FormatsCommandLineTest.cpp
                   LIBS explorb_formats)
 
 # drivers/dds
