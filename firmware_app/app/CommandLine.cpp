@@ -1,7 +1,6 @@
 #include "firmware_app/app/CommandLine.hpp"
 
-#include <cmath>
-#include <cstdlib>
+#include "drivers/formats/CommandLine.hpp"
 
 namespace explorb::app {
 
@@ -24,35 +23,18 @@ const char* usageText() {
 
 std::variant<CommandLine, UsageError> parseCommandLine(const std::vector<std::string>& args) {
   CommandLine cl;
-  for (std::size_t i = 0; i < args.size(); ++i) {
-    const std::string& a = args[i];
-    auto value = [&]() -> std::optional<std::string> {
-      if (i + 1 >= args.size()) return std::nullopt;
-      return args[++i];
-    };
-    if (a == "--help" || a == "-h") {
-      cl.help = true;
-    } else if (a == "--version") {
-      cl.version = true;
-    } else if (a == "--self-check") {
-      cl.selfCheck = true;
-    } else if (a == "--config") {
-      const auto v = value();
-      if (!v) return UsageError{"--config needs a FILE argument"};
-      cl.configPath = *v;
-    } else if (a == "--duration") {
-      const auto v = value();
-      if (!v) return UsageError{"--duration needs a SECONDS argument"};
-      char* end = nullptr;
-      const double d = std::strtod(v->c_str(), &end);
-      if (v->empty() || *end != '\0' || !std::isfinite(d) || d < 0 || d > 86400) {
-        return UsageError{"--duration: expected a number of seconds in 0..86400, got \"" + *v + "\""};
-      }
-      cl.durationS = d;
-    } else {
-      return UsageError{"unknown argument \"" + a + "\" (see --help)"};
-    }
-  }
+  formats::cli::Parser p;
+  p.flag("-h,--help", cl.help);  // not a stop: a mistake anywhere on the line still counts
+  p.flag("--version", cl.version);
+  p.flag("--self-check", cl.selfCheck);
+  p.text("--config", cl.configPath, "--config needs a FILE argument");
+  p.option("--duration", 1, "--duration needs a SECONDS argument", [&cl](const formats::cli::Values& v) {
+    cl.durationS = formats::cli::number(v[0], 0, 86400);
+    return cl.durationS ? "" : "--duration: expected a number of seconds in 0..86400, got \"" + v[0] + "\"";
+  });
+  const std::string error =
+      p.parse(args, [](const std::string& a) { return "unknown argument \"" + a + "\" (see --help)"; });
+  if (!error.empty()) return UsageError{error};
   return cl;
 }
 
