@@ -1,24 +1,21 @@
 #include "sim_bridge/simulator/app/CommandLine.hpp"
 
-#include <cmath>
-#include <cstdlib>
 #include <functional>
 #include <map>
+#include <optional>
+
+#include "drivers/formats/CommandLine.hpp"
 
 namespace explorb::sim {
 namespace {
 
-bool toDouble(const std::string& s, double& v) {
-  char* end = nullptr;
-  v = std::strtod(s.c_str(), &end);
-  return !s.empty() && *end == '\0' && std::isfinite(v);
-}
+namespace cli = formats::cli;
 
 struct OptionSpec {
   int arity;          // values after the flag
   const char* form;   // for messages: "--rtf R (> 0, or 0 for as fast as possible)"
   unsigned commands;  // bit per SimCommand
-  std::function<bool(SimOptions&, const std::vector<std::string>&)> apply;
+  std::function<bool(SimOptions&, const cli::Values&)> apply;
 };
 
 constexpr unsigned bit(SimCommand c) { return 1U << static_cast<unsigned>(c); }
@@ -26,8 +23,11 @@ constexpr unsigned kAll =
     bit(SimCommand::Render) | bit(SimCommand::Run) | bit(SimCommand::Drive) | bit(SimCommand::Route);
 constexpr unsigned kLive = bit(SimCommand::Run) | bit(SimCommand::Drive);
 
-bool number(const std::string& s, double lo, double hi, double& out) {
-  return toDouble(s, out) && out >= lo && out <= hi;
+// `out` = a checked value; false when it is not one.
+template <typename T>
+bool set(std::optional<double> v, T& out) {
+  if (v) out = static_cast<T>(*v);
+  return v.has_value();
 }
 
 const std::map<std::string, OptionSpec>& options() {
@@ -47,22 +47,16 @@ const std::map<std::string, OptionSpec>& options() {
       {"--seed",
        {1, "--seed N (0..4294967295)", kAll,
         [](SimOptions& o, const auto& v) {
-          double s = 0;
-          if (!number(v[0], 0, 4294967295.0, s) || s != std::floor(s)) return false;
-          o.world.seed = static_cast<std::uint32_t>(s);
-          o.sim.seed = static_cast<std::uint64_t>(s);
-          return true;
+          const std::optional<double> seed = cli::wholeNumber(v[0], 0, 4294967295.0);
+          return set(seed, o.world.seed) && set(seed, o.sim.seed);
         }}},
       {"--camera",
        {1, "--camera kinect|paper720", kAll,
         [](SimOptions& o, const auto& v) {
+          const std::optional<std::size_t> model = cli::oneOf(v[0], {"kinect", "paper720"});
+          if (!model) return false;
           const CameraModel keep = o.sim.camera;
-          if (v[0] == "kinect")
-            o.sim.camera = CameraModel::kinect();
-          else if (v[0] == "paper720")
-            o.sim.camera = CameraModel::paper720();
-          else
-            return false;
+          o.sim.camera = *model == 0 ? CameraModel::kinect() : CameraModel::paper720();
           o.sim.camera.noiseA = keep.noiseA;  // --noise may have come first
           o.sim.camera.noiseB = keep.noiseB;
           return true;
@@ -70,9 +64,10 @@ const std::map<std::string, OptionSpec>& options() {
       {"--noise",
        {1, "--noise on|off", kAll,
         [](SimOptions& o, const auto& v) {
-          if (v[0] != "on" && v[0] != "off") return false;
+          const std::optional<std::size_t> choice = cli::oneOf(v[0], {"on", "off"});
+          if (!choice) return false;
           const CameraModel clean = CameraModel::kinect();
-          const bool on = v[0] == "on";
+          const bool on = *choice == 0;
           o.sim.camera.noiseA = on ? clean.noiseA : 0;
           o.sim.camera.noiseB = on ? clean.noiseB : 0;
           o.sim.lidar.sigma = on ? LidarModel{}.sigma : 0;
@@ -81,7 +76,8 @@ const std::map<std::string, OptionSpec>& options() {
       {"--pose",
        {3, "--pose X Y YAW (m, m, rad)", kAll,
         [](SimOptions& o, const auto& v) {
-          return toDouble(v[0], o.sim.start.x) && toDouble(v[1], o.sim.start.y) && toDouble(v[2], o.sim.start.yaw);
+          return set(cli::number(v[0]), o.sim.start.x) && set(cli::number(v[1]), o.sim.start.y) &&
+                 set(cli::number(v[2]), o.sim.start.yaw);
         }}},
       {"--out",
        {1, "--out DIR (route: FILE)", bit(SimCommand::Render) | bit(SimCommand::Drive) | bit(SimCommand::Route),
@@ -91,32 +87,24 @@ const std::map<std::string, OptionSpec>& options() {
         }}},
       {"--domain",
        {1, "--domain N (0..232)", bit(SimCommand::Run),
-        [](SimOptions& o, const auto& v) {
-          double d = 0;
-          if (!number(v[0], 0, 232, d) || d != std::floor(d)) return false;
-          o.domain = static_cast<std::uint32_t>(d);
-          return true;
-        }}},
+        [](SimOptions& o, const auto& v) { return set(cli::wholeNumber(v[0], 0, 232), o.domain); }}},
       {"--rtf",
        {1, "--rtf R (0.01..100, or 0 for as fast as possible)", bit(SimCommand::Run),
         [](SimOptions& o, const auto& v) {
-          return number(v[0], 0, 100, o.realTimeFactor) && (o.realTimeFactor == 0 || o.realTimeFactor >= 0.01);
+          return set(cli::number(v[0], 0, 100), o.realTimeFactor) &&
+                 (o.realTimeFactor == 0 || o.realTimeFactor >= 0.01);
         }}},
       {"--duration",
        {1, "--duration S (sim seconds > 0)", kLive,
-        [](SimOptions& o, const auto& v) { return number(v[0], 1e-3, 1e7, o.durationS); }}},
+        [](SimOptions& o, const auto& v) { return set(cli::number(v[0], 1e-3, 1e7), o.durationS); }}},
       {"--cmd-timeout",
        {1, "--cmd-timeout S (sim seconds > 0)", bit(SimCommand::Run),
-        [](SimOptions& o, const auto& v) { return number(v[0], 1e-3, 1e4, o.cmdTimeoutS); }}},
+        [](SimOptions& o, const auto& v) { return set(cli::number(v[0], 1e-3, 1e4), o.cmdTimeoutS); }}},
       {"--can-udp",
        {2, "--can-udp LOCAL_PORT REMOTE_PORT (1..65535)", bit(SimCommand::Run),
         [](SimOptions& o, const auto& v) {
-          double a = 0, b = 0;
-          if (!number(v[0], 1, 65535, a) || !number(v[1], 1, 65535, b) || a != std::floor(a) || b != std::floor(b))
-            return false;
-          o.canLocalPort = static_cast<std::uint16_t>(a);
-          o.canRemotePort = static_cast<std::uint16_t>(b);
-          return true;
+          return set(cli::wholeNumber(v[0], 1, 65535), o.canLocalPort) &&
+                 set(cli::wholeNumber(v[1], 1, 65535), o.canRemotePort);
         }}},
       {"--can-host",
        {1, "--can-host IPV4 (the onboard binary's address)", bit(SimCommand::Run),
@@ -132,10 +120,10 @@ const std::map<std::string, OptionSpec>& options() {
         }}},
       {"--camera-hz",
        {1, "--camera-hz F (0..120, 0 = off)", kLive,
-        [](SimOptions& o, const auto& v) { return number(v[0], 0, 120, o.sim.cameraHz); }}},
+        [](SimOptions& o, const auto& v) { return set(cli::number(v[0], 0, 120), o.sim.cameraHz); }}},
       {"--scan-hz",
        {1, "--scan-hz F (0..100, 0 = off)", kLive,
-        [](SimOptions& o, const auto& v) { return number(v[0], 0, 100, o.sim.scanHz); }}},
+        [](SimOptions& o, const auto& v) { return set(cli::number(v[0], 0, 100), o.sim.scanHz); }}},
       {"--path",
        {1, "--path FILE (route.yaml, or one \"x y\" waypoint per line)", kLive | bit(SimCommand::Route),
         [](SimOptions& o, const auto& v) {
@@ -187,29 +175,28 @@ const char* simUsageText() {
 std::variant<SimOptions, SimUsageError> parseSimCommandLine(const std::vector<std::string>& args,
                                                             const std::string& defaultDataDir) {
   if (args.empty()) return SimUsageError{"a command is required (render, run, drive or route)"};
+  const std::optional<std::size_t> c = cli::oneOf(args[0], {"render", "run", "drive", "route"});  // as SimCommand
+  if (!c) return SimUsageError{"unknown command '" + args[0] + "' (expected render, run, drive or route)"};
   SimOptions o;
   o.world.dataDir = defaultDataDir;
-  const std::map<std::string, SimCommand> commands = {{"render", SimCommand::Render},
-                                                      {"run", SimCommand::Run},
-                                                      {"drive", SimCommand::Drive},
-                                                      {"route", SimCommand::Route}};
-  const auto c = commands.find(args[0]);
-  if (c == commands.end())
-    return SimUsageError{"unknown command '" + args[0] + "' (expected render, run, drive or route)"};
-  o.command = c->second;
-  for (std::size_t i = 1; i < args.size(); ++i) {
-    const auto spec = options().find(args[i]);
-    if (spec == options().end()) return SimUsageError{"unknown option '" + args[i] + "'"};
-    const OptionSpec& s = spec->second;
-    if ((s.commands & bit(o.command)) == 0) return SimUsageError{args[i] + " does not apply to " + args[0]};
-    if (i + static_cast<std::size_t>(s.arity) >= args.size())
-      return SimUsageError{args[i] + " expects a value: " + s.form};
-    const std::vector<std::string> values(args.begin() + static_cast<std::ptrdiff_t>(i) + 1,
-                                          args.begin() + static_cast<std::ptrdiff_t>(i) + 1 + s.arity);
-    if (!s.apply(o, values)) return SimUsageError{"bad value for " + args[i] + ": expected " + s.form};
-    i += static_cast<std::size_t>(s.arity);
+  o.command = static_cast<SimCommand>(*c);
+  const std::string& command = args[0];
+  cli::Parser p;
+  for (const auto& entry : options()) {
+    const std::string& name = entry.first;
+    const OptionSpec& s = entry.second;
+    if ((s.commands & bit(o.command)) == 0) {  // another command's: named as misplaced where it stands
+      p.option(name, 0, "", [&](const cli::Values&) { return name + " does not apply to " + command; });
+    } else {
+      p.option(name, s.arity, name + " expects a value: " + s.form, [&o, &name, &s](const cli::Values& v) {
+        return s.apply(o, v) ? "" : "bad value for " + name + ": expected " + s.form;
+      });
+    }
   }
-  if (o.command != SimCommand::Run && o.out.empty()) return SimUsageError{"--out DIR is required for " + args[0]};
+  const std::string error =
+      p.parse({args.begin() + 1, args.end()}, [](const std::string& a) { return "unknown option '" + a + "'"; });
+  if (!error.empty()) return SimUsageError{error};
+  if (o.command != SimCommand::Run && o.out.empty()) return SimUsageError{"--out DIR is required for " + command};
   if (o.command == SimCommand::Run && !o.path.empty() && o.canLocalPort != 0) {
     return SimUsageError{"--path and --can-udp both drive the base: give one"};
   }
