@@ -1,7 +1,10 @@
 #include "sim_bridge/ground/report/CommandLine.hpp"
 
-#include <charconv>
 #include <cstdint>
+#include <functional>
+#include <optional>
+
+#include "drivers/formats/CommandLine.hpp"
 
 namespace explorb::report {
 
@@ -20,41 +23,40 @@ const char* reportUsageText() {
 
 std::variant<ReportOptions, UsageError> parseReportCommandLine(const std::vector<std::string>& args,
                                                                const std::string& defaultDataDir) {
+  namespace cli = formats::cli;
   ReportOptions o;
   o.world.dataDir = defaultDataDir;
-  for (std::size_t i = 0; i < args.size(); ++i) {
-    const std::string& a = args[i];
-    if (a == "--help" || a == "-h") {
-      o.help = true;
-      return o;
-    }
-    const bool takesValue = a == "--world" || a == "--data" || a == "--seed";
-    if (takesValue) {
-      const char* form = a == "--world"  ? "--world house|bookstore|procedural|FILE.world"
-                         : a == "--data" ? "--data DIR (the folder holding worlds/)"
-                                         : "--seed N (0..4294967295)";
-      if (i + 1 >= args.size() || args[i + 1].empty()) return UsageError{a + " expects a value: " + form};
-      const std::string& v = args[++i];
-      if (a == "--world") {
-        o.world.name = v;
-      } else if (a == "--data") {
-        o.world.dataDir = v;
-      } else {
-        std::uint32_t seed = 0;
-        const auto [end, ec] = std::from_chars(v.data(), v.data() + v.size(), seed);
-        if (ec != std::errc() || end != v.data() + v.size())
-          return UsageError{"bad value for --seed: expected " + std::string(form)};
-        o.world.seed = seed;
-      }
-    } else if (!a.empty() && a[0] == '-') {
-      return UsageError{"unknown option '" + a + "'"};
-    } else if (o.runDir.empty()) {
-      if (a.empty()) return UsageError{"an empty RUN_DIR"};
-      o.runDir = a;
-    } else {
-      return UsageError{"one RUN_DIR expected, got '" + o.runDir + "' and '" + a + "'"};
-    }
-  }
+  cli::Parser p;
+  p.stopFlag("-h,--help", o.help);
+  // Each value is required, and not empty: "--world ''" is a missing value too.
+  auto value = [&p](const std::string& name, const std::string& form,
+                    std::function<std::string(const std::string&)> read) {
+    const std::string missing = name + " expects a value: " + form;
+    p.option(name, 1, missing, [missing, read](const cli::Values& v) { return v[0].empty() ? missing : read(v[0]); });
+  };
+  value("--world", "--world house|bookstore|procedural|FILE.world", [&o](const std::string& v) {
+    o.world.name = v;
+    return "";
+  });
+  value("--data", "--data DIR (the folder holding worlds/)", [&o](const std::string& v) {
+    o.world.dataDir = v;
+    return "";
+  });
+  value("--seed", "--seed N (0..4294967295)", [&o](const std::string& v) -> std::string {
+    const std::optional<std::uint64_t> seed = cli::unsignedInteger(v, 0, 0xFFFFFFFF);
+    if (!seed) return "bad value for --seed: expected --seed N (0..4294967295)";
+    o.world.seed = static_cast<std::uint32_t>(*seed);
+    return "";
+  });
+  const std::string error = p.parse(args, [&o](const std::string& a) -> std::string {
+    if (!a.empty() && a[0] == '-') return "unknown option '" + a + "'";
+    if (!o.runDir.empty()) return "one RUN_DIR expected, got '" + o.runDir + "' and '" + a + "'";
+    if (a.empty()) return "an empty RUN_DIR";
+    o.runDir = a;
+    return "";
+  });
+  if (!error.empty()) return UsageError{error};
+  if (o.help) return o;
   if (o.runDir.empty()) return UsageError{"no RUN_DIR given"};
   return o;
 }
