@@ -15,4 +15,4 @@ target_link_libraries(explorb_gs PUBLIC explorb_dds explorb_mcap PRIVATE explorb
                       explorb_warnings)
 
 add_executable(explorb-gs Main.cpp)
-target_link_libraries(explorb-gs PRIVATE explorb_gs explorb_warnings)
+target_link_libraries(explorb-gs PRIVATE explorb_gs explorb_formats explorb_warnings)

@@ -3,9 +3,13 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <limits>
+#include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
+#include "drivers/formats/CommandLine.hpp"
 #include "sim_bridge/ground/station/Recording.hpp"
 #include "sim_bridge/ground/station/Views.hpp"
 
@@ -29,36 +33,35 @@ int usage(const std::string& why) {
   return 2;
 }
 
-bool number(const std::string& s, double& out) {
-  char* end = nullptr;
-  out = std::strtod(s.c_str(), &end);
-  return !s.empty() && *end == '\0' && out >= 0;
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
   using namespace explorb;
-  std::vector<std::string> args(argv + 1, argv + argc);
+  namespace cli = formats::cli;
   double domain = std::getenv("EXPLORB_DDS_DOMAIN") ? std::atof(std::getenv("EXPLORB_DDS_DOMAIN")) : 0;
   double seconds = 0, rate = 1.0, waitReaders = 0;
+  bool help = false;
   std::vector<std::string> positional;
-  for (std::size_t i = 0; i < args.size(); ++i) {
-    const std::string& a = args[i];
-    if (a == "-h" || a == "--help") {
-      std::printf("%s", kUsage);
-      return 0;
-    }
-    if (a == "--domain" || a == "--seconds" || a == "--rate" || a == "--wait-readers") {
-      double v = 0;
-      if (i + 1 >= args.size() || !number(args[i + 1], v)) return usage(a + " needs a non-negative number");
-      ++i;
-      (a == "--domain" ? domain : a == "--seconds" ? seconds : a == "--rate" ? rate : waitReaders) = v;
-    } else if (a.rfind("--", 0) == 0) {
-      return usage("unknown option " + a);
-    } else {
-      positional.push_back(a);
-    }
+  cli::Parser line;
+  line.stopFlag("-h,--help", help);
+  for (auto [name, target] :
+       {std::pair{"--domain", &domain}, {"--seconds", &seconds}, {"--rate", &rate}, {"--wait-readers", &waitReaders}}) {
+    const std::string why = std::string(name) + " needs a non-negative number";
+    line.option(name, 1, why, [target, why](const cli::Values& v) {
+      const std::optional<double> x = cli::number(v[0], 0, std::numeric_limits<double>::infinity());
+      if (x) *target = *x;
+      return x ? "" : why;
+    });
+  }
+  const std::string error = line.parse({argv + 1, argv + argc}, [&positional](const std::string& a) {
+    if (a.rfind("--", 0) == 0) return "unknown option " + a;
+    positional.push_back(a);
+    return std::string();
+  });
+  if (!error.empty()) return usage(error);
+  if (help) {
+    std::printf("%s", kUsage);
+    return 0;
   }
   if (positional.empty()) return usage("no command given");
   const std::string cmd = positional[0];
