@@ -20,6 +20,7 @@
 #include <utility>
 #include <vector>
 
+#include "drivers/formats/CommandLine.hpp"
 #include "drivers/formats/G2o.hpp"
 #include "firmware_app/decision/DOptimality.hpp"
 
@@ -86,24 +87,22 @@ Anchored anchoredCriteria(int n, const std::vector<WeightedEdge>& edges) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  const std::vector<std::string> a(argv + 1, argv + argc);
   std::string file;
-  bool json = false, all = false;
-  for (const std::string& arg : a) {
-    if (arg == "--help" || arg == "-h") {
-      std::printf("%s", kUsage);
-      return 0;
-    }
-    if (arg == "--json")
-      json = true;
-    else if (arg == "--all")
-      all = true;
-    else if (!arg.empty() && arg[0] == '-')
-      return usage("unknown argument '" + arg + "'");
-    else if (file.empty())
-      file = arg;
-    else
-      return usage("one file only, got '" + file + "' and '" + arg + "'");
+  bool help = false, json = false, all = false;
+  cli::Parser p;
+  p.stopFlag("-h,--help", help);
+  p.flag("--json", json);
+  p.flag("--all", all);
+  const std::string error = p.parse({argv + 1, argv + argc}, [&file](const std::string& arg) -> std::string {
+    if (!arg.empty() && arg[0] == '-') return "unknown argument '" + arg + "'";
+    if (!file.empty()) return "one file only, got '" + file + "' and '" + arg + "'";
+    file = arg;
+    return "";
+  });
+  if (!error.empty()) return usage(error);
+  if (help) {
+    std::printf("%s", kUsage);
+    return 0;
   }
   if (file.empty()) return usage("no g2o file given");
 

@@ -10,10 +10,12 @@
 #include <cstdlib>
 #include <filesystem>
 #include <memory>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
+#include "drivers/formats/CommandLine.hpp"
 #include "firmware_app/config/ConfigLoader.hpp"
 #include "firmware_app/slam/frame/Frame.hpp"
 #include "drivers/formats/Tum.hpp"
@@ -41,12 +43,6 @@ int usage(const std::string& why) {
 int fail(const std::string& why) {
   std::fprintf(stderr, "explorb-vocab-train: %s\n", why.c_str());
   return 1;
-}
-
-bool integer(const std::string& s, long long lo, long long hi, long long& v) {
-  char* end = nullptr;
-  v = std::strtoll(s.c_str(), &end, 10);
-  return !s.empty() && *end == '\0' && v >= lo && v <= hi;
 }
 
 double secondsSince(std::chrono::steady_clock::time_point t0) {
@@ -84,8 +80,9 @@ std::string extract(const std::string& dir, int every, const OrbOptions& options
 }  // namespace
 
 int main(int argc, char** argv) {
+  namespace cli = explorb::formats::cli;
   const std::vector<std::string> a(argv + 1, argv + argc);
-  if (!a.empty() && (a[0] == "--help" || a[0] == "-h")) {
+  if (!a.empty() && (a[0] == "--help" || a[0] == "-h")) {  // first only: elsewhere a bad argument
     std::printf("%s", kUsage);
     return 0;
   }
@@ -93,32 +90,36 @@ int main(int argc, char** argv) {
   long long k = 10, levels = 4, every = 10, seed = 1;
   std::vector<std::string> dirs;
   explorb::app::Options robot;  // --config's slam.orb
-  for (std::size_t i = 0; i < a.size(); ++i) {
-    const bool hasValue = i + 1 < a.size();
-    if (a[i] == "--out" && hasValue)
-      out = a[++i];
-    else if (a[i] == "--k" && hasValue) {
-      if (!integer(a[++i], 2, Vocabulary::kMaxK, k)) {
-        return usage("--k expects an integer in [2, " + std::to_string(Vocabulary::kMaxK) + "]");
-      }
-    } else if (a[i] == "--levels" && hasValue) {
-      if (!integer(a[++i], 1, Vocabulary::kMaxLevels, levels)) {
-        return usage("--levels expects an integer in [1, " + std::to_string(Vocabulary::kMaxLevels) + "]");
-      }
-    } else if (a[i] == "--every" && hasValue) {
-      if (!integer(a[++i], 1, 1000000, every)) return usage("--every expects a positive integer");
-    } else if (a[i] == "--seed" && hasValue) {
-      if (!integer(a[++i], 0, 0xFFFFFFFFLL, seed)) return usage("--seed expects an integer in [0, 2^32)");
-    } else if (a[i] == "--config" && hasValue) {
-      auto loaded = explorb::app::loadConfigFile(a[++i]);
-      if (auto* e = std::get_if<explorb::app::ConfigError>(&loaded)) return usage(e->message);
-      robot = std::get<explorb::app::Options>(loaded);
-    } else if (a[i].rfind("--", 0) == 0) {
-      return usage("bad or incomplete argument '" + a[i] + "'");
-    } else {
-      dirs.push_back(a[i]);
-    }
-  }
+  cli::Parser p;
+  // An unknown option and an option without its value, in the same words.
+  auto bad = [](const std::string& arg) { return "bad or incomplete argument '" + arg + "'"; };
+  auto integerOption = [&](const std::string& name, long long& target, long long lo, long long hi, std::string why) {
+    p.option(name, 1, bad(name), [&target, lo, hi, why](const cli::Values& v) -> std::string {
+      const std::optional<long long> n = cli::integer(v[0], lo, hi);
+      if (!n) return why;
+      target = *n;
+      return "";
+    });
+  };
+  p.text("--out", out, bad("--out"));
+  integerOption("--k", k, 2, Vocabulary::kMaxK,
+                "--k expects an integer in [2, " + std::to_string(Vocabulary::kMaxK) + "]");
+  integerOption("--levels", levels, 1, Vocabulary::kMaxLevels,
+                "--levels expects an integer in [1, " + std::to_string(Vocabulary::kMaxLevels) + "]");
+  integerOption("--every", every, 1, 1000000, "--every expects a positive integer");
+  integerOption("--seed", seed, 0, 0xFFFFFFFFLL, "--seed expects an integer in [0, 2^32)");
+  p.option("--config", 1, bad("--config"), [&robot](const cli::Values& v) -> std::string {
+    auto loaded = explorb::app::loadConfigFile(v[0]);
+    if (auto* e = std::get_if<explorb::app::ConfigError>(&loaded)) return e->message;
+    robot = std::get<explorb::app::Options>(loaded);
+    return "";
+  });
+  const std::string error = p.parse(a, [&](const std::string& arg) {
+    if (arg.rfind("--", 0) == 0) return bad(arg);
+    dirs.push_back(arg);
+    return std::string();
+  });
+  if (!error.empty()) return usage(error);
   if (out.empty()) return usage("--out FILE is required");
   if (dirs.empty()) return usage("give at least one TUM RGB-D folder");
 

@@ -16,10 +16,12 @@
 #include <optional>
 #include <sstream>
 #include <string>
+#include <tuple>
 #include <utility>
 #include <vector>
 
 #include "drivers/formats/Ate.hpp"
+#include "drivers/formats/CommandLine.hpp"
 #include "firmware_app/config/ConfigLoader.hpp"
 #include "firmware_app/slam/place/Vocabulary.hpp"
 #include "firmware_app/slam/tracking/Tracker.hpp"
@@ -317,17 +319,12 @@ void checkLoops(const std::vector<std::pair<double, double>>& loops, const std::
   std::printf("loops against the ground truth: %d of %zu true\n", correct, loops.size());
 }
 
-bool number(const std::string& s, double& v) {
-  char* end = nullptr;
-  v = std::strtod(s.c_str(), &end);
-  return !s.empty() && *end == '\0' && std::isfinite(v);
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
+  namespace cli = explorb::formats::cli;
   const std::vector<std::string> a(argv + 1, argv + argc);
-  if (!a.empty() && (a[0] == "--help" || a[0] == "-h")) {
+  if (!a.empty() && (a[0] == "--help" || a[0] == "-h")) {  // first only: elsewhere a bad argument
     std::printf("%s", kUsage);
     return 0;
   }
@@ -337,52 +334,54 @@ int main(int argc, char** argv) {
   tum::Intrinsics k;
   int intrinsicFlags = 0;
   RunOptions ro;
-  for (std::size_t i = 0; i < a.size(); ++i) {
-    const bool hasValue = i + 1 < a.size();
-    double* target = a[i] == "--fx"   ? &k.fx
-                     : a[i] == "--fy" ? &k.fy
-                     : a[i] == "--cx" ? &k.cx
-                     : a[i] == "--cy" ? &k.cy
-                                      : nullptr;
-    if (target != nullptr && hasValue) {
-      if (!number(a[++i], *target)) return usage(a[i - 1] + " expects a number");
+  cli::Parser p;
+  // An unknown argument and an option without its values, in the same words.
+  auto bad = [](const std::string& arg) { return "bad or incomplete argument '" + arg + "'"; };
+  for (auto [name, target] : {std::pair{"--fx", &k.fx}, {"--fy", &k.fy}, {"--cx", &k.cx}, {"--cy", &k.cy}}) {
+    p.option(name, 1, bad(name), [name, target, &intrinsicFlags](const cli::Values& v) -> std::string {
+      const std::optional<double> x = cli::number(v[0]);
+      if (!x) return std::string(name) + " expects a number";
+      *target = *x;
       ++intrinsicFlags;
-    } else if (a[i] == "--ate" && hasValue)
-      reference = a[++i];
-    else if (a[i] == "--traj" && hasValue)
-      estimate = a[++i];
-    else if (a[i] == "--tum" && hasValue)
-      dir = a[++i];
-    else if (a[i] == "--out" && hasValue)
-      out = a[++i];
-    else if (a[i] == "--max-difference" && hasValue) {
-      if (!number(a[++i], maxDifference) || !(maxDifference > 0 && maxDifference < 10))
-        return usage("--max-difference expects seconds in (0, 10)");
-    } else if (a[i] == "--vocabulary" && hasValue) {
-      ro.vocabulary = a[++i];
-    } else if (a[i] == "--loop-after" && hasValue) {
-      double n = 0;
-      if (!number(a[++i], n) || n < 1 || n > 1000 || n != std::floor(n))
-        return usage("--loop-after expects a whole number of keyframes in [1, 1000]");
-      ro.loopAfter = static_cast<int>(n);
-    } else if ((a[i] == "--blank" || a[i] == "--no-depth") && i + 2 < a.size()) {
-      double& from = a[i] == "--blank" ? ro.blankFrom : ro.noDepthFrom;
-      double& to = a[i] == "--blank" ? ro.blankTo : ro.noDepthTo;
-      if (!number(a[i + 1], from) || !number(a[i + 2], to) || !(from >= 0 && to > from)) {
-        return usage(a[i] + " expects FROM TO seconds with 0 <= FROM < TO");
-      }
-      i += 2;
-    } else if (a[i] == "--config" && hasValue) {
-      auto loaded = explorb::app::loadConfigFile(a[++i]);
-      if (auto* e = std::get_if<explorb::app::ConfigError>(&loaded)) return usage(e->message);
-      ro.robot = std::get<explorb::app::Options>(loaded);
-    } else if (a[i] == "--json")
-      json = true;
-    else if (a[i] == "--verbose")
-      verbose = true;
-    else
-      return usage("bad or incomplete argument '" + a[i] + "'");
+      return "";
+    });
   }
+  p.text("--ate", reference, bad("--ate"));
+  p.text("--traj", estimate, bad("--traj"));
+  p.text("--tum", dir, bad("--tum"));
+  p.text("--out", out, bad("--out"));
+  p.text("--vocabulary", ro.vocabulary, bad("--vocabulary"));
+  p.option("--max-difference", 1, bad("--max-difference"), [&maxDifference](const cli::Values& v) -> std::string {
+    const std::optional<double> s = cli::number(v[0]);
+    if (!s || !(*s > 0 && *s < 10)) return "--max-difference expects seconds in (0, 10)";
+    maxDifference = *s;
+    return "";
+  });
+  p.option("--loop-after", 1, bad("--loop-after"), [&ro](const cli::Values& v) -> std::string {
+    const std::optional<double> n = cli::wholeNumber(v[0], 1, 1000);
+    if (!n) return "--loop-after expects a whole number of keyframes in [1, 1000]";
+    ro.loopAfter = static_cast<int>(*n);
+    return "";
+  });
+  for (auto [name, from, to] :
+       {std::tuple{"--blank", &ro.blankFrom, &ro.blankTo}, {"--no-depth", &ro.noDepthFrom, &ro.noDepthTo}}) {
+    p.option(name, 2, bad(name), [name, from, to](const cli::Values& v) -> std::string {
+      const std::optional<double> f = cli::number(v[0]), t = cli::number(v[1]);
+      if (!f || !t || !(*f >= 0 && *t > *f)) return std::string(name) + " expects FROM TO seconds with 0 <= FROM < TO";
+      *from = *f;
+      *to = *t;
+      return "";
+    });
+  }
+  p.option("--config", 1, bad("--config"), [&ro](const cli::Values& v) -> std::string {
+    auto loaded = explorb::app::loadConfigFile(v[0]);
+    if (auto* e = std::get_if<explorb::app::ConfigError>(&loaded)) return e->message;
+    ro.robot = std::get<explorb::app::Options>(loaded);
+    return "";
+  });
+  p.flag("--json", json);
+  p.flag("--verbose", verbose);
+  if (const std::string e = p.parse(a, bad); !e.empty()) return usage(e);
   if (intrinsicFlags != 0 && intrinsicFlags != 4) return usage("give all of --fx --fy --cx --cy, or none");
   if (dir.empty() && (reference.empty() || estimate.empty()))
     return usage("--tum DIR, or --ate GROUNDTRUTH with --traj ESTIMATE");
