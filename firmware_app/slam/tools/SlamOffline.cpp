@@ -13,6 +13,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <optional>
 #include <sstream>
 #include <string>
@@ -218,6 +219,10 @@ std::variant<SlamRun, std::string> runSlam(const std::string& dir, const RunOpti
       return fr.rgbPath + " / " + fr.depthPath +
              ": cannot read (expected 8-bit colour and 16-bit depth of the same size)";
     }
+    if (gray.size() != first.size()) {  // the extractor is sized for the first frame's camera
+      return fr.rgbPath + ": " + std::to_string(gray.cols) + "x" + std::to_string(gray.rows) + ", expected " +
+             std::to_string(first.cols) + "x" + std::to_string(first.rows) + " as the first frame (one camera)";
+    }
     const double t = fr.rgbStamp - t0Stamp;
     if (t >= ro.noDepthFrom && t < ro.noDepthTo) depth.setTo(0);  // a depth blackout
     if (t >= ro.blankFrom && t < ro.blankTo) {                    // a blank wall 1.5 m ahead
@@ -339,8 +344,9 @@ int main(int argc, char** argv) {
   auto bad = [](const std::string& arg) { return "bad or incomplete argument '" + arg + "'"; };
   for (auto [name, target] : {std::pair{"--fx", &k.fx}, {"--fy", &k.fy}, {"--cx", &k.cx}, {"--cy", &k.cy}}) {
     p.option(name, 1, bad(name), [name, target, &intrinsicFlags](const cli::Values& v) -> std::string {
-      const std::optional<double> x = cli::number(v[0]);
-      if (!x) return std::string(name) + " expects a number";
+      const bool focal = name[2] == 'f';  // --fx, --fy: a focal length, > 0
+      const std::optional<double> x = focal ? cli::number(v[0], std::numeric_limits<double>::min()) : cli::number(v[0]);
+      if (!x) return std::string(name) + (focal ? " expects a number > 0 (pixels)" : " expects a number");
       *target = *x;
       ++intrinsicFlags;
       return "";

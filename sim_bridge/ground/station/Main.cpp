@@ -38,14 +38,26 @@ int usage(const std::string& why) {
 int main(int argc, char** argv) {
   using namespace explorb;
   namespace cli = formats::cli;
-  double domain = std::getenv("EXPLORB_DDS_DOMAIN") ? std::atof(std::getenv("EXPLORB_DDS_DOMAIN")) : 0;
+  // A DDS domain id as Cyclone takes it (0..232), from the environment or --domain.
+  constexpr std::uint64_t kMaxDomain = 232;
+  const auto domainOf = [](const std::string& s) { return cli::unsignedInteger(s, 0, kMaxDomain); };
+  std::uint32_t domain = 0;
+  if (const char* env = std::getenv("EXPLORB_DDS_DOMAIN"); env != nullptr) {
+    const auto d = domainOf(env);
+    if (!d) return usage("EXPLORB_DDS_DOMAIN: expected a domain id in 0..232, got \"" + std::string(env) + "\"");
+    domain = static_cast<std::uint32_t>(*d);
+  }
   double seconds = 0, rate = 1.0, waitReaders = 0;
   bool help = false;
   std::vector<std::string> positional;
   cli::Parser line;
   line.stopFlag("-h,--help", help);
-  for (auto [name, target] :
-       {std::pair{"--domain", &domain}, {"--seconds", &seconds}, {"--rate", &rate}, {"--wait-readers", &waitReaders}}) {
+  line.option("--domain", 1, "--domain needs a domain id in 0..232", [&domain, domainOf](const cli::Values& v) {
+    const auto d = domainOf(v[0]);
+    if (d) domain = static_cast<std::uint32_t>(*d);
+    return d ? "" : "--domain: expected a domain id in 0..232, got \"" + v[0] + "\"";
+  });
+  for (auto [name, target] : {std::pair{"--seconds", &seconds}, {"--rate", &rate}, {"--wait-readers", &waitReaders}}) {
     const std::string why = std::string(name) + " needs a non-negative number";
     line.option(name, 1, why, [target, why](const cli::Values& v) {
       const std::optional<double> x = cli::number(v[0], 0, std::numeric_limits<double>::infinity());
@@ -69,7 +81,7 @@ int main(int argc, char** argv) {
 
   std::signal(SIGINT, onSignal);
   std::signal(SIGTERM, onSignal);
-  auto created = dds::Participant::create({static_cast<std::uint32_t>(domain), {}});
+  auto created = dds::Participant::create({domain, {}});
   if (auto* s = std::get_if<dds::Status>(&created)) {
     std::fprintf(stderr, "explorb-gs: %s\n", s->message().c_str());
     return 1;

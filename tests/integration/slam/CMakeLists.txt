@@ -97,3 +97,11 @@ add_test(NAME slam_live_explorb_on_explorb_sim
                  -P ${PROJECT_SOURCE_DIR}/tests/integration/expect_run.cmake)
 set_tests_properties(slam_live_explorb_on_explorb_sim PROPERTIES LABELS integration TIMEOUT 150
                      SKIP_REGULAR_EXPRESSION "no AWS worlds under")
+# Bad input (issue 22, item 3): a focal length <= 0 is a usage error; a frame of another size than
+# the first a clear error naming it.
+add_test(NAME slam_offline_focal_length_positive COMMAND ${CMAKE_COMMAND}
+         "-DCMD=${OFFLINE}|--tum|.|--fx|0|--fy|525|--cx|320|--cy|240" -DEXPECT_EXIT=2
+         "-DEXPECT_OUTPUT=--fx expects a number > 0 \\(pixels\\)" -P ${EXPECT})
+add_test(NAME slam_offline_frame_of_another_size
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/other_size.sh $<TARGET_FILE:explorb-sim> ${OFFLINE} ${CMAKE_CURRENT_BINARY_DIR})
+set_tests_properties(slam_offline_focal_length_positive slam_offline_frame_of_another_size PROPERTIES LABELS integration TIMEOUT 120)
