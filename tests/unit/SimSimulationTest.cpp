@@ -129,6 +129,12 @@ TEST(SimCommandLine, OptionsAndTheirErrors) {
   EXPECT_EQ(o.sim.camera.noiseA, 0.0) << "--noise off holds whatever order --camera comes in";
   EXPECT_EQ(o.sim.lidar.sigma, 0.0);
 
+  // The emulated drives' CAN end binds loopback unless told otherwise (SPEC section 8: exposure).
+  EXPECT_EQ(o.canBind, "127.0.0.1");
+  const auto bound = parseSimCommandLine({"run", "--can-udp", "20001", "20000", "--can-bind", "10.0.0.2"}, "/data");
+  ASSERT_TRUE(std::holds_alternative<SimOptions>(bound)) << std::get<SimUsageError>(bound).message;
+  EXPECT_EQ(std::get<SimOptions>(bound).canBind, "10.0.0.2");
+
   EXPECT_EQ(parseError({}), "a command is required (render, run, drive or route)");
   EXPECT_EQ(parseError({"fly"}), "unknown command 'fly' (expected render, run, drive or route)");
   EXPECT_EQ(parseError({"render", "--pose", "1", "two", "3", "--out", "x"}),

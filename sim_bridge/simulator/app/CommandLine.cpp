@@ -112,6 +112,12 @@ const std::map<std::string, OptionSpec>& options() {
           o.canHost = v[0];
           return !v[0].empty();
         }}},
+      {"--can-bind",
+       {1, "--can-bind IPV4 (the address the drives' end binds)", bit(SimCommand::Run),
+        [](SimOptions& o, const auto& v) {
+          o.canBind = v[0];
+          return !v[0].empty();
+        }}},
       {"--run-dir",
        {1, "--run-dir DIR (created if missing)", bit(SimCommand::Run),
         [](SimOptions& o, const auto& v) {
@@ -143,8 +149,9 @@ const char* simUsageText() {
          "          the world live over DDS: rt/camera/{color,depth}/image_raw, rt/camera/camera_info, rt/scan,\n"
          "          rt/clock, rt/sim/ground_truth; the base follows rt/cmd_vel (stopped after --cmd-timeout\n"
          "          sim seconds without one, default 0.5). Ctrl-C (or SIGTERM) stops it.\n"
-         "          [--can-udp LOCAL_PORT REMOTE_PORT] [--can-host IP]: the wheels are two emulated CANopen\n"
-         "          CiA 402 drives (nodes 1, 2) on a cannelloni UDP link instead (rt/cmd_vel ignored); each\n"
+         "          [--can-udp LOCAL_PORT REMOTE_PORT] [--can-host IP] [--can-bind IP (127.0.0.1)]: the wheels\n"
+         "          are two emulated CANopen CiA 402 drives (nodes 1, 2) on a cannelloni UDP link instead\n"
+         "          (rt/cmd_vel ignored), bound to --can-bind's address only; each\n"
          "          quick-stops after 250 sim ms without the master's RPDO1 and SYNC. Once the master was heard,\n"
          "          0.5 s of wall time without a CAN frame from it: the robot is lost; the world runs on for 1 sim\n"
          "          second (the drives stop themselves) and the run ends (exit 3).\n"

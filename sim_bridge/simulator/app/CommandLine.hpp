@@ -28,6 +28,7 @@ struct SimOptions {
   // cannelloni UDP link to the onboard binary (rt/cmd_vel is then ignored); 0 = off.
   std::uint16_t canLocalPort{0}, canRemotePort{0};
   std::string canHost{"127.0.0.1"};
+  std::string canBind{"127.0.0.1"};  // the drives' end binds this address only (loopback: unseen by the network)
   // run --run-dir DIR: the simulator's part of a run folder (ground_truth.tum, sim.json); empty = none.
   std::string runDir;
   // drive

@@ -218,7 +218,7 @@ int runCommand(const SimOptions& o, const LoadedWorld& world) {
   Simulation sim(world.world, *world.scene, *world.collider, o.sim);
   std::unique_ptr<CanWheels> wheels;
   if (o.canLocalPort != 0) {
-    auto opened = CanWheels::open({"0.0.0.0", o.canLocalPort, o.canHost, o.canRemotePort}, o.sim.limits);
+    auto opened = CanWheels::open({o.canBind, o.canLocalPort, o.canHost, o.canRemotePort}, o.sim.limits);
     if (auto* e = std::get_if<std::string>(&opened)) {
       std::fprintf(stderr, "explorb-sim: %s\n", e->c_str());
       return 1;
