@@ -45,6 +45,7 @@ explorb_unit_test(unit_sim_features SOURCES SimFeaturesTest.cpp LIBS explorb_sim
 explorb_unit_test(unit_app_config SOURCES ConfigTest.cpp LIBS explorb_config explorb_app)
 explorb_unit_test(unit_app_deployment SOURCES DeploymentTest.cpp LIBS explorb_app)
 explorb_unit_test(unit_gs_mcap SOURCES McapTest.cpp LIBS explorb_mcap)
+explorb_unit_test(unit_gs_play SOURCES GsPlayTest.cpp LIBS explorb_gs)
 explorb_unit_test(unit_sim_world SOURCES WorldLoaderTest.cpp LIBS explorb_sim_world)
 explorb_unit_test(unit_sim_planner SOURCES SimPlannerTest.cpp LIBS explorb_sim_core)
 explorb_unit_test(unit_sim_simulation SOURCES SimSimulationTest.cpp LIBS explorb_sim_dds)

@@ -109,8 +109,11 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "explorb-gs play: %s: %s\n", positional[1].c_str(), r.error.c_str());
       return 1;
     }
-    std::printf("played %llu messages (%u channels skipped: not in the topic table)\n",
-                static_cast<unsigned long long>(r.messages), r.skippedChannels);
+    std::printf(
+        "played %llu messages (%u channels skipped: not in the topic table; %llu messages undecodable, skipped; "
+        "%llu log-time gaps over 10 s cut)\n",
+        static_cast<unsigned long long>(r.messages), r.skippedChannels, static_cast<unsigned long long>(r.undecodable),
+        static_cast<unsigned long long>(r.gapsCut));
     return 0;
   }
   if (cmd == "snapshot" && needs(2)) {

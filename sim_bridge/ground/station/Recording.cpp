@@ -1,8 +1,10 @@
 #include "sim_bridge/ground/station/Recording.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <map>
 #include <memory>
+#include <optional>
 #include <thread>
 #include <vector>
 
@@ -95,20 +97,34 @@ PlayResult play(const dds::Participant& p, const std::string& path, const PlayOp
     for (const auto& [id, w] : writers) all = all && w->matchedReaders() > 0;
     if (!all) std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
+  // Each message is due its log time's step from the previous one after the previous one was due
+  // (over `rate`). A step longer than kMaxGap, or back in time, is a clock that jumped or a log
+  // time that is wrong, not a pause to keep: it is cut to kMaxGap (and counted), so that no log
+  // time can hold the playback (one stamped years ahead once slept until then). The wait looks at
+  // `stop` every 100 ms.
+  constexpr std::uint64_t kMaxGapNs = 10'000'000'000;  // 10 s
   McapReader::Message m;
-  std::uint64_t firstLog = 0;
-  const auto start = std::chrono::steady_clock::now();
+  std::optional<std::uint64_t> lastLog;
+  auto due = std::chrono::steady_clock::now();
   while (!stop.load() && in.next(m)) {
-    if (firstLog == 0) firstLog = m.logTimeNs;
-    if (options.rate > 0) {
-      const auto offset = std::chrono::nanoseconds(
-          static_cast<std::int64_t>(static_cast<double>(m.logTimeNs - firstLog) / options.rate));
-      std::this_thread::sleep_until(start + offset);
+    if (options.rate > 0 && lastLog) {
+      std::uint64_t step = m.logTimeNs >= *lastLog ? m.logTimeNs - *lastLog : kMaxGapNs + 1;
+      if (step > kMaxGapNs) {
+        step = kMaxGapNs;
+        ++result.gapsCut;
+      }
+      due += std::chrono::nanoseconds(static_cast<std::int64_t>(static_cast<double>(step) / options.rate));
+      while (!stop.load() && std::chrono::steady_clock::now() < due) {
+        std::this_thread::sleep_until(std::min(due, std::chrono::steady_clock::now() + std::chrono::milliseconds(100)));
+      }
     }
+    lastLog = m.logTimeNs;
     const auto it = writers.find(m.channelId);
     if (it == writers.end()) continue;
-    if (dds::Status s = it->second->write(m.data.data(), m.data.size()); !s.ok())
-      return PlayResult::failed(s.message());
+    if (dds::Status s = it->second->write(m.data.data(), m.data.size()); !s.ok()) {
+      ++result.undecodable;  // one bad message is not the recording: skip it, count it, go on
+      continue;
+    }
     ++result.messages;
   }
   if (!in.error().empty()) result.error = in.error();

@@ -38,6 +38,8 @@ struct PlayResult {
   std::string error;
   std::uint64_t messages{0};
   std::uint32_t skippedChannels{0};  // topics the table does not know
+  std::uint64_t undecodable{0};      // messages the topic's type refused (skipped: the playback goes on)
+  std::uint64_t gapsCut{0};          // waits cut to kMaxGap (a log time far ahead of, or before, the last)
 };
 PlayResult play(const dds::Participant& p, const std::string& path, const PlayOptions& options,
                 const std::atomic<bool>& stop);
