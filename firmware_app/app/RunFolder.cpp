@@ -118,6 +118,7 @@ std::string robotJson(const Deployment& d, const RunSummary& r) {
   out["drives_stopped"] = d.drivesStopped();
   const can::BaseCounters& base = d.motor().counters();
   out["heartbeat_losses"] = base.heartbeatLosses;
+  out["bus_faults"] = base.busFaults;
   out["safe_stop_after_heartbeat_s"] = number(rt::toSeconds(base.worstHeartbeatStop));  // 0: none lost
   out["waypoints"] = f != nullptr ? f->route().size() : 0;
   out["waypoints_reached"] = f != nullptr ? f->counters().reached : 0;

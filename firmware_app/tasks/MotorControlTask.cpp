@@ -9,7 +9,7 @@ void MotorControlTask::cycle(rt::Nanos now) noexcept {
   for (int i = 0; i < kMaxFramesPerCycle && bus_->receive(f, 0); ++i) controller_.onFrame(f, now);
   (void)commands_.take(command_);  // keeps the last one when nothing new came (its stamp ages)
   out_.clear();
-  controller_.cycle(now, command_, out_);
+  controller_.cycle(now, command_, out_, bus_->status().state);     // error-passive, bus-off, down: a stop
   for (const can::CanFrame& frame : out_) (void)bus_->send(frame);  // drops are counted by the transport
 }
 

@@ -4,7 +4,9 @@
 set -eu
 
 echo "== scenarios on vcan0, candump recording"
-candump -L vcan0 >/tmp/bus.log 2>&1 &
+# candump ends when the bus-fault scenario takes vcan0 down: started again, it records on after.
+: >/tmp/bus.log
+(while :; do candump -L vcan0 >>/tmp/bus.log 2>/dev/null || true; sleep 0.05; done) &
 dump=$!
 sleep 0.2
 # TCG emulates the CPU: a 100 Hz cycle costs more than the robot's 1 ms budget here, and the
@@ -12,7 +14,7 @@ sleep 0.2
 # policy), so the in-program SYNC count over 2 s is only reported loosely (50 %) and the timing
 # bounds get 150 ms of slack; the wire's median SYNC period (below) keeps the 2 % bound.
 ./can_scenarios --transport socketcan --interface vcan0 --budget-ms 20 --sync-tolerance 0.5 --slack-ms 150
-kill "$dump"; wait "$dump" 2>/dev/null || true
+kill "$dump"; wait "$dump" 2>/dev/null || true; killall candump 2>/dev/null || true
 echo "candump recorded $(wc -l </tmp/bus.log) frames"
 
 # The start-up order on the wire: SDO to both drives, then NMT start, then the enable sequence

@@ -141,6 +141,38 @@ TEST(BaseController, SpuriousEmergencyStopsThenResumes) {
   EXPECT_EQ(c.counters().emergencies, 1u);
 }
 
+// SPEC section 8: a bus that goes error-passive, bus-off or down is a drive fault: both drives
+// quick-stop at once, and the base moves again only after the bus has been good for busRecovery.
+TEST(BaseController, ABusInTroubleQuickStopsUntilItHasBeenGoodForTheRecoveryTime) {
+  for (const BusState bad : {BusState::ErrorPassive, BusState::BusOff, BusState::Down}) {
+    SCOPED_TRACE(toString(bad));
+    BaseController c;  // busRecovery 500 ms
+    FrameBuffer out;
+    report(c, State::OperationEnabled, ms(0));
+    c.cycle(ms(0), {0.1, 0, ms(0)}, out);
+    ASSERT_EQ(c.mode(), BaseMode::Running);
+    rt::Nanos resumedAt = -1;
+    for (rt::Nanos t = ms(10); t <= ms(1200); t += ms(10)) {
+      report(c, State::OperationEnabled, t);
+      out.clear();
+      c.cycle(t, {0.1, 0, t}, out, t >= ms(100) && t < ms(200) ? bad : BusState::Active);
+      if (t == ms(100)) {
+        EXPECT_EQ(c.mode(), BaseMode::Stopping) << "in the cycle that saw the bus";
+        EXPECT_EQ(c.lastTargets().left, 0);
+        EXPECT_EQ(canopen::decodeRpdo1(out[0], 1)->controlword, cia402::kQuickStop);
+        EXPECT_EQ(canopen::decodeRpdo1(out[1], 2)->controlword, cia402::kQuickStop);
+      }
+      if (t == ms(600)) {
+        EXPECT_EQ(c.mode(), BaseMode::Stopping) << "good for 400 ms only";
+      }
+      if (resumedAt < 0 && t > ms(100) && c.mode() == BaseMode::Running) resumedAt = t;
+    }
+    EXPECT_GE(resumedAt, ms(700)) << "the bus good again at 200 ms, plus the 500 ms recovery";
+    EXPECT_LE(resumedAt, ms(720));
+    EXPECT_EQ(c.counters().busFaults, 1u);
+  }
+}
+
 TEST(BaseController, StaleCommandsAndMalformedPdos) {
   BaseController c;
   FrameBuffer out;

@@ -72,8 +72,19 @@ void BaseController::clearFaultLatch() noexcept {
   for (Cia402Drive& d : drives_) d.clearFaultLatch();
 }
 
+void BaseController::updateBus(BusState bus, rt::Nanos now) noexcept {
+  if (bus != BusState::Active && bus != BusState::ErrorWarning) {
+    if (!busStop_) ++counters_.busFaults;
+    busStop_ = true;
+    busGoodSince_ = -rt::kNever;  // not good now
+    return;
+  }
+  if (busGoodSince_ == -rt::kNever) busGoodSince_ = now;
+  if (now - busGoodSince_ >= o_.busRecovery) busStop_ = false;
+}
+
 void BaseController::updateMode(rt::Nanos now) noexcept {
-  bool trouble = false, latched = false, allEnabled = true;
+  bool trouble = busStop_, latched = false, allEnabled = true;
   for (std::size_t w = 0; w < 2; ++w) {
     const auto h = heartbeats_.health(nodes_[w]);
     const bool alive = h && h->alive;
@@ -115,8 +126,9 @@ void BaseController::updateMode(rt::Nanos now) noexcept {
   }
 }
 
-void BaseController::cycle(rt::Nanos now, const VelocityCommand& cmd, FrameBuffer& out) noexcept {
+void BaseController::cycle(rt::Nanos now, const VelocityCommand& cmd, FrameBuffer& out, BusState bus) noexcept {
   ++counters_.cycles;
+  updateBus(bus, now);
   (void)heartbeats_.poll(now);
   updateMode(now);
 

@@ -7,6 +7,9 @@
 //   - a drive's heartbeat lost (250 ms) or an EMCY from it: both drives quick-stop (the base stops
 //     straight), the faulted one is reset (Cia402Drive's paced, limited resets) and both are
 //     re-enabled once every drive is back and enabled;
+//   - the bus error-passive, bus-off or down (the transport's state, given each cycle): both drives
+//     quick-stop, as for a drive fault; they are re-enabled once the bus has been error-active
+//     (or warning) again for `busRecovery`;
 //   - malformed frames from the drives' COB-IDs are counted and ignored.
 // Pure: no I/O, clock injected, no allocation. Start-up configuration (SDO, NMT start) is
 // configureDrives() in DriveSetup.hpp; this class assumes the drives are operational.
@@ -18,6 +21,7 @@
 #include "drivers/can/device/DiffBase.hpp"
 #include "drivers/can/protocol/HeartbeatConsumer.hpp"
 #include "drivers/can/protocol/Pdo.hpp"
+#include "drivers/can/transport/Transport.hpp"
 
 namespace explorb::can {
 
@@ -29,6 +33,7 @@ struct BaseControllerOptions {
   rt::Nanos commandTimeout{100 * rt::kNanosPerMilli};
   rt::Nanos heartbeatTimeout{250 * rt::kNanosPerMilli};
   rt::Nanos masterHeartbeatPeriod{100 * rt::kNanosPerMilli};
+  rt::Nanos busRecovery{500 * rt::kNanosPerMilli};  // five heartbeat periods of a good bus before moving again
   Cia402Drive::Options drive;
 };
 
@@ -56,6 +61,7 @@ struct WheelState {
 
 struct BaseCounters {
   std::uint64_t cycles{0}, staleCommands{0}, quickStops{0}, heartbeatLosses{0}, emergencies{0}, malformed{0};
+  std::uint64_t busFaults{0};  // the bus went error-passive, bus-off or down
   // The longest time from a lost drive's last heartbeat to the cycle that quick-stopped the base
   // for it (SPEC section 8: the heartbeat consumer time plus one control period at most).
   rt::Nanos worstHeartbeatStop{0};
@@ -67,8 +73,8 @@ class BaseController {
 
   // Every frame received since the last cycle.
   void onFrame(const CanFrame& f, rt::Nanos now) noexcept;
-  // One control cycle at `now` following `cmd`; appends the frames to send to `out`.
-  void cycle(rt::Nanos now, const VelocityCommand& cmd, FrameBuffer& out) noexcept;
+  // One control cycle at `now` following `cmd`, on a bus in state `bus`; appends the frames to send to `out`.
+  void cycle(rt::Nanos now, const VelocityCommand& cmd, FrameBuffer& out, BusState bus = BusState::Active) noexcept;
   // Disables both drives (shutdown) from the next cycle on, e.g. before the program exits.
   void disable() noexcept { disabled_ = true; }
   // Quick stop held until released (e.g. the control task itself keeps overrunning its budget).
@@ -76,6 +82,8 @@ class BaseController {
   void clearFaultLatch() noexcept;
 
   [[nodiscard]] BaseMode mode() const noexcept { return mode_; }
+  // The bus stops the base: in trouble now, or not yet good for busRecovery.
+  [[nodiscard]] bool busStop() const noexcept { return busStop_; }
   [[nodiscard]] const WheelState& left() const noexcept { return wheels_[0]; }
   [[nodiscard]] const WheelState& right() const noexcept { return wheels_[1]; }
   [[nodiscard]] const Odometry& odometry() const noexcept { return base_.odometry(); }
@@ -85,6 +93,7 @@ class BaseController {
  private:
   int wheelOf(canopen::NodeId node) const noexcept;
   void updateMode(rt::Nanos now) noexcept;
+  void updateBus(BusState bus, rt::Nanos now) noexcept;
 
   BaseControllerOptions o_;
   std::array<canopen::NodeId, 2> nodes_;  // left, right: the order of every per-wheel array here
@@ -97,6 +106,8 @@ class BaseController {
   BaseMode mode_{BaseMode::Enabling};
   bool disabled_{false};
   bool held_{false};
+  bool busStop_{false};
+  rt::Nanos busGoodSince_{0};  // the bus error-active (or warning) since
   rt::Nanos nextMasterHeartbeat_{0};
   rt::Nanos lastOdometry_{-1};
   WheelTargets targets_;

@@ -18,6 +18,8 @@
 #include <cstdarg>
 #include <cmath>
 #include <cstdio>
+#include <functional>
+#include <cstdlib>
 #include <cstring>
 #include <memory>
 #include <mutex>
@@ -205,7 +207,12 @@ struct Settings {
   double slackMs{100};
 };
 
-void scenarios(can::Transport& masterBus, can::Transport& drivesBus, const Settings& settings) {
+// Puts the master's bus in trouble (true) or back to good (false); null where the transport cannot
+// be made to (UDP).
+using BusFault = std::function<void(bool)>;
+
+void scenarios(can::Transport& masterBus, can::Transport& drivesBus, const Settings& settings,
+               const BusFault& faultBus) {
   Drives drives(drivesBus);
   sleepMs(50);  // the drives boot (boot-up heartbeats)
   const can::canopen::NodeId nodes[] = {1, 2};
@@ -317,6 +324,26 @@ void scenarios(can::Transport& masterBus, can::Transport& drivesBus, const Setti
         fmt("EMCY: fault reset and running again after %.0f ms (%.0f EMCYs: the fault and its reset)", resetMs,
             static_cast<double>(master.status().left.emergencies)));
 
+  // The bus in trouble (SPEC section 8: error-passive, bus-off, down): the base quick-stops, and
+  // moves again only after the bus has been good for the recovery time (500 ms).
+  if (faultBus) {
+    const auto faults0 = master.status().counters.busFaults;
+    faultBus(true);
+    const double busStopMs =
+        waitFor([&] { return master.status().mode != can::BaseMode::Running; }, 1000, 0.1, &master);
+    check(busStopMs >= 0 && busStopMs <= 20 + settings.slackMs,
+          fmt("bus fault: the base stopped %.0f ms after the bus went bad", busStopMs));
+    drive(master, 0.1, 300);
+    faultBus(false);
+    const double busBackMs =
+        waitFor([&] { return master.status().mode == can::BaseMode::Running; }, 5000, 0.1, &master);
+    check(busBackMs >= 500 && master.status().counters.busFaults == faults0 + 1,
+          fmt("bus fault: running again %.0f ms after the bus was good (500 ms of recovery at least), %.0f fault",
+              busBackMs, static_cast<double>(master.status().counters.busFaults - faults0)));
+  } else {
+    std::printf("     (bus fault: this transport cannot be made to fail; the unit test covers the rule)\n");
+  }
+
   // Garbage from drive 2: counted as malformed, nothing else happens.
   const auto malformed0 = master.status().counters.malformed;
   drives.with(2, [](auto& d) {
@@ -374,16 +401,22 @@ int main(int argc, char** argv) {
     can::VirtualBus bus;
     auto& a = bus.connect(1024);
     auto& b = bus.connect(1024);
-    scenarios(a, b, settings);
+    // Error-passive: the master's frames still go out (its quick stop reaches the drives).
+    scenarios(a, b, settings,
+              [&a](bool bad) { a.setState(bad ? can::BusState::ErrorPassive : can::BusState::Active); });
   } else if (transport == "udp") {
     const auto p = static_cast<std::uint16_t>(port);
     auto a = opened(can::UdpTransport::open({"127.0.0.1", p, "127.0.0.1", static_cast<std::uint16_t>(p + 1)}));
     auto b = opened(can::UdpTransport::open({"127.0.0.1", static_cast<std::uint16_t>(p + 1), "127.0.0.1", p}));
-    scenarios(*a, *b, settings);
+    scenarios(*a, *b, settings, nullptr);
   } else if (transport == "socketcan") {
     auto a = opened(can::SocketCanTransport::open({interface, {}, false}));
     auto b = opened(can::SocketCanTransport::open({interface, {}, false}));
-    scenarios(*a, *b, settings);
+    // The interface taken down and up again (in the VM: root, a vcan of its own).
+    scenarios(*a, *b, settings, [&interface](bool bad) {
+      const std::string cmd = "ip link set " + interface + (bad ? " down" : " up");
+      if (std::system(cmd.c_str()) != 0) std::printf("     (%s failed)\n", cmd.c_str());
+    });
   } else {
     die("--transport must be virtual, udp or socketcan");
   }
