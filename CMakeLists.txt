@@ -16,6 +16,7 @@ option(EXPLORB_WERROR "Treat warnings as errors (CI builds)" OFF)
 option(EXPLORB_BUILD_TESTS "Build the tests" ON)
 option(EXPLORB_BUILD_BENCHMARKS "Build the explorb-bench-* benchmarks" ON)
 set(EXPLORB_SANITIZER "" CACHE STRING "Sanitizer build: '', 'address' (ASan+UBSan) or 'thread' (TSan)")
+option(EXPLORB_FUZZ "Build the libFuzzer harnesses of tests/fuzz (clang, with EXPLORB_SANITIZER=address)" OFF)
 
 # Programs land in bin/ of the build tree, so `build/bin/explorb` and `build/bin/explorb-bench-*`.
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
@@ -35,6 +36,18 @@ elseif(EXPLORB_SANITIZER STREQUAL "thread")
 elseif(NOT EXPLORB_SANITIZER STREQUAL "")
   message(FATAL_ERROR "EXPLORB_SANITIZER must be '', 'address' or 'thread', got '${EXPLORB_SANITIZER}'")
 endif()
+# Fuzzing (the `fuzz` preset): every library gets libFuzzer's coverage instrumentation on top of
+# ASan+UBSan (-fsanitize=fuzzer-no-link); only the harnesses of tests/fuzz link libFuzzer's main
+# (-fsanitize=fuzzer), so the other executables of the tree still link.
+if(EXPLORB_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang" OR NOT CMAKE_C_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "EXPLORB_FUZZ needs clang and clang++ (libFuzzer), got ${CMAKE_C_COMPILER_ID}/${CMAKE_CXX_COMPILER_ID}")
+  endif()
+  if(NOT EXPLORB_SANITIZER STREQUAL "address")
+    message(FATAL_ERROR "EXPLORB_FUZZ needs EXPLORB_SANITIZER=address (a harness reports what ASan and UBSan see)")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
 
 find_package(Threads REQUIRED)
 
@@ -46,4 +59,8 @@ add_subdirectory(sim_bridge)
 if(EXPLORB_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+if(EXPLORB_FUZZ)
+  enable_testing()
+  add_subdirectory(tests/fuzz)
 endif()

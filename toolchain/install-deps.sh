@@ -5,8 +5,8 @@
 set -euo pipefail
 
 packages=(
-  # build
-  build-essential cmake ninja-build pkg-config git clang-format python3
+  # build (clang: the fuzz preset, libFuzzer)
+  build-essential cmake ninja-build pkg-config git clang-format python3 clang
   # libraries of the onboard binary and the simulator
   libeigen3-dev libopencv-dev liboctomap-dev libsuitesparse-dev
   cyclonedds-dev cyclonedds-tools libembree-dev libassimp-dev libtinyxml2-dev libyaml-cpp-dev nlohmann-json3-dev

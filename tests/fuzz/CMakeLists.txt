@@ -1,0 +1,23 @@
+# libFuzzer harnesses (issue 22), built only with EXPLORB_FUZZ=ON (the `fuzz` preset; clang, the
+# libraries instrumented with -fsanitize=fuzzer-no-link on top of ASan+UBSan). One executable
+# fuzz_NAME per parser, its seed corpus in corpus/NAME/ (small files, the project's own valid
+# inputs; crashing inputs stay there as regressions once fixed). Each is a ctest test, label "fuzz":
+# run_harness.sh runs it EXPLORB_FUZZ_SECONDS on a copy of its corpus in the build tree and fails
+# on any crash, leak, UB or timeout. toolchain/fuzz.sh runs them long.
+# explorb_fuzz builds every harness (the fuzz build preset builds only this).
+set(EXPLORB_FUZZ_SECONDS 5 CACHE STRING "Seconds each fuzz_* ctest runs its harness")
+add_custom_target(explorb_fuzz)
+
+function(explorb_fuzz_harness name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(fuzz_${name} ${ARG_SOURCES})
+  target_include_directories(fuzz_${name} PRIVATE ${PROJECT_SOURCE_DIR})
+  target_link_libraries(fuzz_${name} PRIVATE ${ARG_LIBS} explorb_warnings)
+  target_link_options(fuzz_${name} PRIVATE -fsanitize=fuzzer)
+  add_dependencies(explorb_fuzz fuzz_${name})
+  add_test(NAME fuzz_${name}
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_harness.sh $<TARGET_FILE:fuzz_${name}>
+                   ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${name} ${CMAKE_CURRENT_BINARY_DIR}/regression/${name}
+                   ${EXPLORB_FUZZ_SECONDS})
+  set_tests_properties(fuzz_${name} PROPERTIES LABELS "fuzz" TIMEOUT 300)
+endfunction()
