@@ -21,3 +21,15 @@ function(explorb_fuzz_harness name)
                    ${EXPLORB_FUZZ_SECONDS})
   set_tests_properties(fuzz_${name} PROPERTIES LABELS "fuzz" TIMEOUT 300)
 endfunction()
+
+# drivers/dds: the sample validators, fed through Cyclone's normaliser and deserialiser
+explorb_fuzz_harness(dds_samples SOURCES DdsSamples.cpp LIBS explorb_dds)
+# drivers/can: frame decoders, the cannelloni codec, SDO
+explorb_fuzz_harness(can_frames SOURCES CanFrames.cpp LIBS explorb_can_protocol)
+explorb_fuzz_harness(cannelloni SOURCES Cannelloni.cpp LIBS explorb_can_transport)
+explorb_fuzz_harness(sdo_responses SOURCES SdoResponses.cpp LIBS explorb_can_protocol)
+# The seed writer (see SeedWriter.cpp): a plain program, not linked with libFuzzer.
+add_executable(explorb-fuzz-seeds SeedWriter.cpp)
+target_include_directories(explorb-fuzz-seeds PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(explorb-fuzz-seeds PRIVATE explorb_dds explorb_can_protocol explorb_can_transport explorb_formats
+                      explorb_mcap explorb_slam_place explorb_warnings)
