@@ -28,6 +28,15 @@ explorb_fuzz_harness(dds_samples SOURCES DdsSamples.cpp LIBS explorb_dds)
 explorb_fuzz_harness(can_frames SOURCES CanFrames.cpp LIBS explorb_can_protocol)
 explorb_fuzz_harness(cannelloni SOURCES Cannelloni.cpp LIBS explorb_can_transport)
 explorb_fuzz_harness(sdo_responses SOURCES SdoResponses.cpp LIBS explorb_can_protocol)
+# firmware_app: the configuration, the vocabulary file
+explorb_fuzz_harness(config SOURCES Config.cpp LIBS explorb_config)
+explorb_fuzz_harness(vocabulary SOURCES Vocabulary.cpp LIBS explorb_slam_place)
+# drivers/formats: route files, g2o, TUM trajectories and dataset folders
+explorb_fuzz_harness(route_yaml SOURCES RouteYaml.cpp LIBS explorb_formats)
+explorb_fuzz_harness(route_text SOURCES RouteText.cpp LIBS explorb_formats)
+explorb_fuzz_harness(g2o SOURCES G2o.cpp LIBS explorb_formats)
+explorb_fuzz_harness(tum_trajectory SOURCES TumTrajectory.cpp LIBS explorb_formats)
+explorb_fuzz_harness(tum_dataset SOURCES TumDataset.cpp LIBS explorb_formats)
 # The seed writer (see SeedWriter.cpp): a plain program, not linked with libFuzzer.
 add_executable(explorb-fuzz-seeds SeedWriter.cpp)
 target_include_directories(explorb-fuzz-seeds PRIVATE ${PROJECT_SOURCE_DIR})
