@@ -37,6 +37,11 @@ explorb_fuzz_harness(route_text SOURCES RouteText.cpp LIBS explorb_formats)
 explorb_fuzz_harness(g2o SOURCES G2o.cpp LIBS explorb_formats)
 explorb_fuzz_harness(tum_trajectory SOURCES TumTrajectory.cpp LIBS explorb_formats)
 explorb_fuzz_harness(tum_dataset SOURCES TumDataset.cpp LIBS explorb_formats)
+# sim_bridge: the SDF world loader, the COLLADA import, the MCAP reader
+explorb_fuzz_harness(sdf_world SOURCES SdfWorld.cpp LIBS explorb_sim_world)
+explorb_fuzz_harness(collada SOURCES Collada.cpp LIBS explorb_sim_world)
+explorb_fuzz_harness(mcap SOURCES Mcap.cpp LIBS explorb_mcap)
+
 # The seed writer (see SeedWriter.cpp): a plain program, not linked with libFuzzer.
 add_executable(explorb-fuzz-seeds SeedWriter.cpp)
 target_include_directories(explorb-fuzz-seeds PRIVATE ${PROJECT_SOURCE_DIR})

@@ -12,6 +12,7 @@ rm -rf "$work"
 mkdir -p "$work/corpus"
 cp -R "$corpus/." "$work/corpus/"
 export UBSAN_OPTIONS="${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}"
+export LSAN_OPTIONS="${LSAN_OPTIONS:-suppressions=$(dirname "$0")/lsan.supp}"
 # -timeout: an input taking 10 s is a hang; -rss_limit_mb: a parser must not take GBs of memory.
 "$harness" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 \
   -artifact_prefix="$work/" "$work/corpus"
