@@ -19,7 +19,11 @@ std::variant<std::vector<Waypoint>, std::string> fromYaml(const std::string& pat
     for (std::size_t i = 0; i < poses.size(); ++i) {
       const YAML::Node pos = poses[i]["pose"]["position"];
       if (!pos || !pos["x"] || !pos["y"]) return path + ": poses[" + std::to_string(i) + "] has no pose.position.x/y";
-      out.push_back({pos["x"].as<double>(), pos["y"].as<double>()});
+      const Waypoint w{pos["x"].as<double>(), pos["y"].as<double>()};
+      if (!std::isfinite(w.x) || !std::isfinite(w.y)) {  // YAML reads .nan and .inf as numbers
+        return path + ": poses[" + std::to_string(i) + "].pose.position is not finite (expected x, y in metres)";
+      }
+      out.push_back(w);
     }
     return out;
   } catch (const YAML::Exception& e) {  // unreadable file, bad syntax, a non-number coordinate

@@ -76,6 +76,9 @@ TEST_F(RouteFiles, MalformedFilesNameTheFileTheLineAndWhatWasExpected) {
   EXPECT_NE(errorOf(loadRoute(write("nopos.yaml", "poses:\n  - pose: {}\n")))
                 .find("nopos.yaml: poses[0] has no pose.position"),
             std::string::npos);
+  EXPECT_NE(errorOf(loadRoute(write("nan.yaml", "poses:\n  - pose: {position: {x: .nan, y: 1}}\n")))
+                .find("nan.yaml: poses[0].pose.position is not finite"),
+            std::string::npos);
   EXPECT_NE(errorOf(loadRoute(write("noposes.yaml", "mode: x\n"))).find("noposes.yaml: expected a 'poses' list"),
             std::string::npos);
   EXPECT_NE(errorOf(loadRoute(write("none.yaml", "poses: []\n"))).find("none.yaml: no waypoints"), std::string::npos);
