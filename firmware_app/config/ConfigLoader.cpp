@@ -190,7 +190,11 @@ std::variant<double, std::string> convert(const Entry& e, const YAML::Node& n) {
 std::optional<ConfigError> applySection(Options& options, const std::string& name, const YAML::Node& node,
                                         const std::string& origin) {
   for (const auto& item : node) {
-    const std::string key = item.first.as<std::string>();
+    if (!item.first.IsScalar()) {  // `? [a, b]: 1` is valid YAML; as<std::string>() would throw
+      return ConfigError{origin + ": " + name + ": expected a key name (" + known(name) + "), got " +
+                         describe(item.first)};
+    }
+    const std::string key = item.first.Scalar();
     const std::string sub = name + "." + key;
     if (item.second.IsMap() && !known(sub).empty()) {
       if (auto err = applySection(options, sub, item.second, origin)) return err;
@@ -242,7 +246,10 @@ std::variant<Options, ConfigError> parseConfig(const std::string& text, const st
     return ConfigError{origin + ": expected a mapping of sections (" + known("") + "), got " + describe(root)};
   }
   for (const auto& section : root) {
-    const std::string name = section.first.as<std::string>();
+    if (!section.first.IsScalar()) {
+      return ConfigError{origin + ": expected a section name (" + known("") + "), got " + describe(section.first)};
+    }
+    const std::string name = section.first.Scalar();
     if (known(name).empty()) {
       return ConfigError{origin + ": unknown section '" + name + "'; expected one of: " + known("")};
     }

@@ -181,6 +181,14 @@ TEST(Config, BrokenYamlNamesTheLine) {
   EXPECT_EQ(e.rfind("test.yaml: not valid YAML at line ", 0), 0u) << e;
 }
 
+TEST(Config, KeysThatAreNotNamesAreNamed) {
+  // Valid YAML (complex keys), found by tests/fuzz (fuzz_config): it threw out of parseConfig.
+  EXPECT_EQ(errorOf("? [run, dds]\n: {duration_s: 1}\n").rfind("test.yaml: expected a section name (run, ", 0), 0u)
+      << errorOf("? [run, dds]\n: {duration_s: 1}\n");
+  EXPECT_EQ(errorOf("run: {? {a: 1} : 2}\n").rfind("test.yaml: run: expected a key name (duration_s, ", 0), 0u)
+      << errorOf("run: {? {a: 1} : 2}\n");
+}
+
 TEST(Config, MissingFileIsNamed) {
   const auto r = loadConfigFile("/nonexistent/explorb.yaml");
   ASSERT_TRUE(std::holds_alternative<ConfigError>(r));
