@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "sim_bridge/simulator/world/FreeSpace.hpp"
+#include "sim_bridge/simulator/world/MeshImport.hpp"
 #include "sim_bridge/simulator/world/ProceduralWorld.hpp"
 #include "sim_bridge/simulator/world/WorldLoader.hpp"
 
@@ -424,6 +425,40 @@ TEST(ProceduralWorld, RoomsConnectedAndStartFree) {
     }
     expectStartFree(w, 0.5F);
   }
+}
+
+// Assimp 5.2 trusts the counts of a COLLADA file (a short array made it read through a null
+// pointer, too few <p> indices made it allocate gigabytes: tests/fuzz found both); importMeshFile
+// checks them first and names the element.
+TEST_F(SyntheticWorld, ColladaCountsAreCheckedBeforeAssimp) {
+  const auto dae = [](const std::string& arrayCount, const std::string& p) {
+    return R"(<?xml version="1.0"?><COLLADA xmlns="http://www.collada.org/2005/11/COLLADASchema" version="1.4.1">
+      <library_geometries><geometry id="g"><mesh>
+        <source id="pos"><float_array id="pos-array" count=")" +
+           arrayCount + R"(">0 0 0 1 0 0 1 1 0 0 1 0</float_array>
+          <technique_common><accessor source="#pos-array" count="4" stride="3">
+            <param name="X" type="float"/><param name="Y" type="float"/><param name="Z" type="float"/>
+          </accessor></technique_common></source>
+        <vertices id="v"><input semantic="POSITION" source="#pos"/></vertices>
+        <triangles count="2"><input semantic="VERTEX" source="#v" offset="0"/><p>)" +
+           p + R"(</p></triangles>
+      </mesh></geometry></library_geometries>
+      <library_visual_scenes><visual_scene id="s"><node id="n"><instance_geometry url="#g"/></node></visual_scene>
+      </library_visual_scenes><scene><instance_visual_scene url="#s"/></scene></COLLADA>)";
+  };
+  const auto import = [this](const std::string& name, const std::string& text) {
+    write(name, text);
+    std::string error;
+    const auto f = detail::importMeshFile(path(name), error);
+    return f ? std::string("<imported>") : error;
+  };
+  EXPECT_EQ(import("good.dae", dae("12", "0 1 2 0 2 3")), "<imported>");
+  EXPECT_EQ(import("short.dae", dae("0", "0 1 2 0 2 3")),
+            path("short.dae") + ": <float_array> count 0, but it holds 12 values");
+  EXPECT_EQ(import("few.dae", dae("12", "0 1 2 0")),
+            path("few.dae") + ": <triangles> count 2 needs 6 indices, its <p> holds 4");
+  EXPECT_EQ(import("word.dae", dae("12", "0 1 2 0!2 3")),
+            path("word.dae") + ": <triangles> has a <p> index that is not a number");
 }
 
 }  // namespace

@@ -5,8 +5,13 @@
 #include <assimp/material.h>
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
+#include <tinyxml2.h>
 
+#include <algorithm>
+#include <cctype>
 #include <cmath>
+#include <cstdlib>
+#include <map>
 #include <numbers>
 
 namespace explorb::sim::detail {
@@ -43,9 +48,139 @@ void walk(const aiScene& scene, const aiNode& node, const aiMatrix4x4& parent, L
   for (unsigned i = 0; i < node.mNumChildren; ++i) walk(scene, *node.mChildren[i], m, out);
 }
 
+// The whitespace-separated tokens of `text`; `numeric` false when one is not a number.
+std::size_t tokens(const char* text, bool& numeric) {
+  std::size_t n = 0;
+  numeric = true;
+  for (const char* p = text == nullptr ? "" : text; *p != '\0';) {
+    while (*p != '\0' && std::isspace(static_cast<unsigned char>(*p)) != 0) ++p;
+    if (*p == '\0') break;
+    const char* start = p;
+    while (*p != '\0' && std::isspace(static_cast<unsigned char>(*p)) == 0) ++p;
+    char* end = nullptr;
+    (void)std::strtod(start, &end);
+    if (end != p) numeric = false;
+    ++n;
+  }
+  return n;
+}
+
+std::uint64_t attribute(const tinyxml2::XMLElement& e, const char* name, std::uint64_t fallback) {
+  return e.Attribute(name) == nullptr ? fallback : e.Unsigned64Attribute(name, UINT64_MAX);
+}
+
+// Assimp 5.2's COLLADA parser trusts the counts a file states: an array shorter than its count or
+// than an accessor reads, or <p> indices fewer than count x inputs, make it read through a null
+// pointer or allocate gigabytes (found by tests/fuzz, fuzz_collada and fuzz_sdf_world). So the
+// counts are checked first: every array holds `count` values, every accessor's values lie in its
+// array, every primitive's <p> holds count x vertices x inputs indices. "" when they agree.
+std::string checkColladaCounts(const std::filesystem::path& file) {
+  tinyxml2::XMLDocument doc;
+  if (doc.LoadFile(file.string().c_str()) != tinyxml2::XML_SUCCESS) return "";  // Assimp says what is wrong
+  std::map<std::string, std::uint64_t> arrays;                                  // id -> count
+  std::vector<const tinyxml2::XMLElement*> stack{doc.RootElement()};
+  std::vector<const tinyxml2::XMLElement*> accessors, primitives;
+  const std::string where = file.string() + ": ";
+  while (!stack.empty()) {
+    const tinyxml2::XMLElement* e = stack.back();
+    stack.pop_back();
+    if (e == nullptr) continue;
+    const std::string name = e->Name();
+    if (name.size() > 6 && name.ends_with("_array") && e->Attribute("count") != nullptr) {
+      bool numeric = true;
+      const std::size_t n = tokens(e->GetText(), numeric);
+      const std::uint64_t count = attribute(*e, "count", 0);
+      if (n != count) {
+        return where + "<" + name + "> count " + std::to_string(count) + ", but it holds " + std::to_string(n) +
+               " values";
+      }
+      if (name != "Name_array" && name != "IDREF_array" && !numeric) return where + "<" + name + "> holds a non-number";
+      if (e->Attribute("id") != nullptr) arrays[e->Attribute("id")] = count;
+    } else if (name == "accessor") {
+      accessors.push_back(e);
+    } else if (name == "triangles" || name == "polylist" || name == "lines" || name == "polygons" ||
+               name == "linestrips" || name == "tristrips" || name == "trifans") {
+      primitives.push_back(e);
+    }
+    for (const tinyxml2::XMLElement* c = e->FirstChildElement(); c != nullptr; c = c->NextSiblingElement()) {
+      stack.push_back(c);
+    }
+  }
+  for (const tinyxml2::XMLElement* a : accessors) {
+    const char* source = a->Attribute("source");
+    if (source == nullptr || source[0] != '#') continue;  // Assimp refuses it itself
+    const auto it = arrays.find(source + 1);
+    if (it == arrays.end()) return where + "<accessor source=\"" + source + "\"> names no array of the file";
+    const std::uint64_t count = attribute(*a, "count", UINT64_MAX), stride = attribute(*a, "stride", 1),
+                        offset = attribute(*a, "offset", 0);
+    if (count > it->second || offset > it->second ||
+        (count > 0 && (stride == 0 || stride > it->second || count * stride + offset > it->second))) {
+      return where + "<accessor source=\"" + source + "\"> reads beyond the array's " + std::to_string(it->second) +
+             " values";
+    }
+  }
+  for (const tinyxml2::XMLElement* p : primitives) {
+    const std::string name = p->Name();
+    std::uint64_t inputs = 0;
+    for (const auto* in = p->FirstChildElement("input"); in != nullptr; in = in->NextSiblingElement("input")) {
+      inputs = std::max(inputs, attribute(*in, "offset", 0) + 1);
+    }
+    std::uint64_t indices = 0;
+    for (const auto* q = p->FirstChildElement("p"); q != nullptr; q = q->NextSiblingElement("p")) {
+      bool numeric = true;
+      indices += tokens(q->GetText(), numeric);
+      if (!numeric) return where + "<" + name + "> has a <p> index that is not a number";
+    }
+    if (inputs == 0 || inputs > 64 || indices % inputs != 0) {
+      return where + "<" + name + "> has " + std::to_string(indices) + " indices for " + std::to_string(inputs) +
+             " inputs (expected 1..64 inputs and a multiple)";
+    }
+    const std::uint64_t count = attribute(*p, "count", 0);
+    if (count > indices) {  // also keeps the products below from overflowing
+      return where + "<" + name + "> count " + std::to_string(count) + ", but its <p> holds only " +
+             std::to_string(indices) + " indices";
+    }
+    std::uint64_t vertices = 0;  // what count announces, where the element says it
+    if (name == "triangles") {
+      vertices = 3 * count;
+    } else if (name == "lines") {
+      vertices = 2 * count;
+    } else if (name == "polylist") {
+      bool numeric = true;
+      const tinyxml2::XMLElement* vc = p->FirstChildElement("vcount");
+      const char* text = vc == nullptr ? "" : vc->GetText();
+      if (tokens(text, numeric) != count || !numeric) {
+        return where + "<polylist> count " + std::to_string(count) + " does not match its <vcount>";
+      }
+      for (const char* q = text == nullptr ? "" : text; *q != '\0';) {
+        char* end = nullptr;
+        vertices += std::strtoull(q, &end, 10);
+        if (end == q || vertices > indices) break;
+        q = end;
+      }
+    } else {
+      continue;  // strips, fans and polygons: one <p> each, no total to check
+    }
+    if (indices != vertices * inputs) {
+      return where + "<" + name + "> count " + std::to_string(count) + " needs " + std::to_string(vertices * inputs) +
+             " indices, its <p> holds " + std::to_string(indices);
+    }
+  }
+  return "";
+}
+
 }  // namespace
 
 std::optional<LocalFile> importMeshFile(const std::filesystem::path& file, std::string& error) {
+  std::string ext = file.extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  if (ext == ".dae") {
+    if (std::string e = checkColladaCounts(file); !e.empty()) {
+      error = std::move(e);
+      return std::nullopt;
+    }
+  }
   Assimp::Importer importer;
   importer.SetPropertyBool(AI_CONFIG_IMPORT_COLLADA_IGNORE_UP_DIRECTION, true);
   importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE, aiPrimitiveType_POINT | aiPrimitiveType_LINE);
