@@ -457,6 +457,7 @@ TEST_F(SyntheticWorld, ColladaCountsAreCheckedBeforeAssimp) {
             path("short.dae") + ": <float_array> count 0, but it holds 12 values");
   EXPECT_EQ(import("few.dae", dae("12", "0 1 2 0")),
             path("few.dae") + ": <triangles> count 2 needs 6 indices, its <p> holds 4");
+  EXPECT_EQ(import("junk.dae", dae("12", "0 1 2 0 2 3") + "poly").rfind(path("junk.dae") + ": not valid XML (", 0), 0U);
   EXPECT_EQ(import("word.dae", dae("12", "0 1 2 0!2 3")),
             path("word.dae") + ": <triangles> has a <p> index that is not a number");
 }

@@ -72,12 +72,16 @@ std::uint64_t attribute(const tinyxml2::XMLElement& e, const char* name, std::ui
 // Assimp 5.2's COLLADA parser trusts the counts a file states: an array shorter than its count or
 // than an accessor reads, or <p> indices fewer than count x inputs, make it read through a null
 // pointer or allocate gigabytes (found by tests/fuzz, fuzz_collada and fuzz_sdf_world). So the
-// counts are checked first: every array holds `count` values, every accessor's values lie in its
-// array, every primitive's <p> holds count x vertices x inputs indices. "" when they agree.
+// counts are checked first: the file is well-formed XML, every array holds `count` values, every
+// accessor's values lie in its array, every primitive's <p> holds count x vertices x inputs
+// indices. "" when they agree.
 std::string checkColladaCounts(const std::filesystem::path& file) {
   tinyxml2::XMLDocument doc;
-  if (doc.LoadFile(file.string().c_str()) != tinyxml2::XML_SUCCESS) return "";  // Assimp says what is wrong
-  std::map<std::string, std::uint64_t> arrays;                                  // id -> count
+  // Not well-formed XML is refused too: Assimp's own, laxer XML reading would skip these checks.
+  if (doc.LoadFile(file.string().c_str()) != tinyxml2::XML_SUCCESS) {
+    return file.string() + ": not valid XML (" + doc.ErrorStr() + ")";
+  }
+  std::map<std::string, std::uint64_t> arrays;  // id -> count
   std::vector<const tinyxml2::XMLElement*> stack{doc.RootElement()};
   std::vector<const tinyxml2::XMLElement*> accessors, primitives;
   const std::string where = file.string() + ": ";
