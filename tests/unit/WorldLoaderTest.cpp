@@ -458,6 +458,8 @@ TEST_F(SyntheticWorld, ColladaCountsAreCheckedBeforeAssimp) {
   EXPECT_EQ(import("few.dae", dae("12", "0 1 2 0")),
             path("few.dae") + ": <triangles> count 2 needs 6 indices, its <p> holds 4");
   EXPECT_EQ(import("junk.dae", dae("12", "0 1 2 0 2 3") + "poly").rfind(path("junk.dae") + ": not valid XML (", 0), 0U);
+  EXPECT_EQ(import("dot.dae", dae("12", "0 1 2 .0 2 3")),
+            path("dot.dae") + ": <triangles> has a <p> index that is not a number");
   EXPECT_EQ(import("word.dae", dae("12", "0 1 2 0!2 3")),
             path("word.dae") + ": <triangles> has a <p> index that is not a number");
 }

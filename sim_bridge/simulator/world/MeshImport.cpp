@@ -48,18 +48,28 @@ void walk(const aiScene& scene, const aiNode& node, const aiMatrix4x4& parent, L
   for (unsigned i = 0; i < node.mNumChildren; ++i) walk(scene, *node.mChildren[i], m, out);
 }
 
-// The whitespace-separated tokens of `text`; `numeric` false when one is not a number.
-std::size_t tokens(const char* text, bool& numeric) {
+enum class Token : std::uint8_t { Text, Number, Index };
+
+// The whitespace-separated tokens of `text`; `ok` false when one is not of `kind` (Number: what
+// strtod reads whole; Index: decimal digits only, what Assimp's index reader expects).
+std::size_t tokens(const char* text, Token kind, bool& ok) {
   std::size_t n = 0;
-  numeric = true;
+  ok = true;
   for (const char* p = text == nullptr ? "" : text; *p != '\0';) {
     while (*p != '\0' && std::isspace(static_cast<unsigned char>(*p)) != 0) ++p;
     if (*p == '\0') break;
     const char* start = p;
-    while (*p != '\0' && std::isspace(static_cast<unsigned char>(*p)) == 0) ++p;
-    char* end = nullptr;
-    (void)std::strtod(start, &end);
-    if (end != p) numeric = false;
+    bool digits = true;
+    for (; *p != '\0' && std::isspace(static_cast<unsigned char>(*p)) == 0; ++p) {
+      digits = digits && std::isdigit(static_cast<unsigned char>(*p)) != 0;
+    }
+    if (kind == Token::Number) {
+      char* end = nullptr;
+      (void)std::strtod(start, &end);
+      ok = ok && end == p;
+    } else if (kind == Token::Index) {
+      ok = ok && digits;
+    }
     ++n;
   }
   return n;
@@ -92,13 +102,14 @@ std::string checkColladaCounts(const std::filesystem::path& file) {
     const std::string name = e->Name();
     if (name.size() > 6 && name.ends_with("_array") && e->Attribute("count") != nullptr) {
       bool numeric = true;
-      const std::size_t n = tokens(e->GetText(), numeric);
+      const bool text = name == "Name_array" || name == "IDREF_array";
+      const std::size_t n = tokens(e->GetText(), text ? Token::Text : Token::Number, numeric);
       const std::uint64_t count = attribute(*e, "count", 0);
       if (n != count) {
         return where + "<" + name + "> count " + std::to_string(count) + ", but it holds " + std::to_string(n) +
                " values";
       }
-      if (name != "Name_array" && name != "IDREF_array" && !numeric) return where + "<" + name + "> holds a non-number";
+      if (!numeric) return where + "<" + name + "> holds a non-number";
       if (e->Attribute("id") != nullptr) arrays[e->Attribute("id")] = count;
     } else if (name == "accessor") {
       accessors.push_back(e);
@@ -132,7 +143,7 @@ std::string checkColladaCounts(const std::filesystem::path& file) {
     std::uint64_t indices = 0;
     for (const auto* q = p->FirstChildElement("p"); q != nullptr; q = q->NextSiblingElement("p")) {
       bool numeric = true;
-      indices += tokens(q->GetText(), numeric);
+      indices += tokens(q->GetText(), Token::Index, numeric);
       if (!numeric) return where + "<" + name + "> has a <p> index that is not a number";
     }
     if (inputs == 0 || inputs > 64 || indices % inputs != 0) {
@@ -153,7 +164,7 @@ std::string checkColladaCounts(const std::filesystem::path& file) {
       bool numeric = true;
       const tinyxml2::XMLElement* vc = p->FirstChildElement("vcount");
       const char* text = vc == nullptr ? "" : vc->GetText();
-      if (tokens(text, numeric) != count || !numeric) {
+      if (tokens(text, Token::Index, numeric) != count || !numeric) {
         return where + "<polylist> count " + std::to_string(count) + " does not match its <vcount>";
       }
       for (const char* q = text == nullptr ? "" : text; *q != '\0';) {
