@@ -201,6 +201,13 @@ TEST(Config, BrokenYamlNamesTheLine) {
   EXPECT_EQ(e.rfind("test.yaml: not valid YAML at line ", 0), 0u) << e;
 }
 
+TEST(Config, KeysThatAreNotNamesAreNamed) {
+  // Valid YAML (complex keys), found by tests/fuzz (fuzz_config): it threw out of parseConfig.
+  EXPECT_EQ(errorOf("? [run, dds]\n: {duration_s: 1}\n"),
+            "test.yaml: the top level: expected a key name, got a list at line 1");
+  EXPECT_EQ(errorOf("run: {? {a: 1} : 2}\n"), "test.yaml: run: expected a key name, got a mapping at line 1");
+}
+
 TEST(Config, MissingFileIsNamed) {
   const auto r = loadConfigFile("/nonexistent/explorb.yaml");
   ASSERT_TRUE(std::holds_alternative<ConfigError>(r));
