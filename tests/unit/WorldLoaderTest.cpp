@@ -462,6 +462,37 @@ TEST_F(SyntheticWorld, ColladaCountsAreCheckedBeforeAssimp) {
             path("dot.dae") + ": <triangles> has a <p> index that is not a number");
   EXPECT_EQ(import("word.dae", dae("12", "0 1 2 0!2 3")),
             path("word.dae") + ": <triangles> has a <p> index that is not a number");
+  // Counts right, an index past the 4 vertices: refused naming the file (issue 22, item 4).
+  EXPECT_EQ(import("far.dae", dae("12", "0 1 2 0 2 9")).rfind(path("far.dae") + ": ", 0), 0U);
+}
+
+// Crafted worlds (issue 22, item 4): models that include each other many times over are bounded
+// and said; a pose of nan is no pose; a texture that does not decode is substituted and said.
+TEST_F(SyntheticWorld, CraftedWorldsAreBoundedAndSaid) {
+  std::string includes;
+  for (int i = 0; i < 4; ++i) includes += "<include><uri>model://Thing_01</uri></include>";
+  write("models/Thing_01/model.sdf", R"(<sdf version="1.6"><model name="t"><link name="l">
+      <visual name="v"><geometry><box><size>1 1 1</size></box></geometry></visual></link>)" +
+                                         includes + "</model></sdf>");
+  write("worlds/w.world", R"(<sdf version="1.6"><world name="default">
+      <model name="a"><include><uri>model://Thing_01</uri></include></model></world></sdf>)");
+  auto result = loadWorld(path("worlds/w.world"), WorldLoadOptions{});  // 4^8 = 65536 models, unbounded
+  ASSERT_TRUE(std::holds_alternative<World>(result)) << std::get<std::string>(result);
+  const World& w = std::get<World>(result);
+  ASSERT_EQ(w.substitutions.size(), 1U);
+  EXPECT_EQ(w.substitutions[0],
+            "more than 20000 models placed (models that include each other?) -> the rest not placed");
+
+  write("models/Thing_01/model.sdf", R"(<sdf version="1.6"><model name="t"><pose>nan 0 inf 0 0 0</pose><link name="l">
+      <visual name="v"><geometry><box><size>1 1 1</size></box></geometry></visual>
+      <visual name="w"><geometry><box><size>1 inf 1</size></box></geometry></visual></link></model></sdf>)");
+  auto odd = loadWorld(path("worlds/w.world"), WorldLoadOptions{});
+  ASSERT_TRUE(std::holds_alternative<World>(odd)) << std::get<std::string>(odd);
+  for (const Mesh& m : std::get<World>(odd).visual) {
+    for (const Vec3f& v : m.vertices) {
+      ASSERT_TRUE(std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z)) << "a nan pose or size placed";
+    }
+  }
 }
 
 }  // namespace

@@ -18,7 +18,8 @@ namespace explorb::sim::detail {
 
 namespace {
 
-// Appends `mesh` (transformed by `m`) to `out`, keeping uvs either empty or one per vertex.
+// Appends `mesh` (transformed by `m`) to `out`, keeping uvs either empty or one per vertex. Its
+// faces' indices were checked against its vertices (checkIndices).
 void appendMesh(const aiMesh& mesh, const aiMatrix4x4& m, LocalMesh& out) {
   const auto base = static_cast<std::uint32_t>(out.vertices.size());
   const bool hasUv = mesh.HasTextureCoords(0);
@@ -38,14 +39,46 @@ void appendMesh(const aiMesh& mesh, const aiMatrix4x4& m, LocalMesh& out) {
   }
 }
 
-void walk(const aiScene& scene, const aiNode& node, const aiMatrix4x4& parent, LocalFile& out) {
+// "" when every face of `mesh` indexes its own vertices, else what is wrong.
+std::string checkIndices(const aiMesh& mesh, unsigned index) {
+  for (unsigned f = 0; f < mesh.mNumFaces; ++f) {
+    const aiFace& face = mesh.mFaces[f];
+    for (unsigned k = 0; k < face.mNumIndices; ++k) {
+      if (face.mIndices[k] >= mesh.mNumVertices) {
+        return "mesh " + std::to_string(index) + " face " + std::to_string(f) + " indexes vertex " +
+               std::to_string(face.mIndices[k]) + " of " + std::to_string(mesh.mNumVertices);
+      }
+    }
+  }
+  return "";
+}
+
+constexpr int kMaxNodeDepth = 64;  // a scene graph deeper than this is not a model: refused, not recursed into
+
+// The scene graph's meshes into `out`, each by its material; "" or what in the scene is wrong (a
+// mesh, material or vertex index out of range: Assimp passes what the file says).
+std::string walk(const aiScene& scene, const aiNode& node, const aiMatrix4x4& parent, LocalFile& out, int depth) {
+  if (depth > kMaxNodeDepth) return "the scene graph is deeper than " + std::to_string(kMaxNodeDepth) + " nodes";
   const aiMatrix4x4 m = parent * node.mTransformation;
   for (unsigned i = 0; i < node.mNumMeshes; ++i) {
-    const aiMesh* mesh = scene.mMeshes[node.mMeshes[i]];
+    const unsigned index = node.mMeshes[i];
+    if (index >= scene.mNumMeshes) {
+      return "a node names mesh " + std::to_string(index) + " of " + std::to_string(scene.mNumMeshes);
+    }
+    const aiMesh* mesh = scene.mMeshes[index];
     if (mesh == nullptr || (mesh->mPrimitiveTypes & aiPrimitiveType_TRIANGLE) == 0) continue;
+    if (mesh->mMaterialIndex >= out.meshes.size()) {
+      return "mesh " + std::to_string(index) + " names material " + std::to_string(mesh->mMaterialIndex) + " of " +
+             std::to_string(out.meshes.size());
+    }
+    if (std::string e = checkIndices(*mesh, index); !e.empty()) return e;
     appendMesh(*mesh, m, out.meshes[mesh->mMaterialIndex]);
   }
-  for (unsigned i = 0; i < node.mNumChildren; ++i) walk(scene, *node.mChildren[i], m, out);
+  for (unsigned i = 0; i < node.mNumChildren; ++i) {
+    if (node.mChildren[i] == nullptr) continue;
+    if (std::string e = walk(scene, *node.mChildren[i], m, out, depth + 1); !e.empty()) return e;
+  }
+  return "";
 }
 
 enum class Token : std::uint8_t { Text, Number, Index };
@@ -199,10 +232,10 @@ std::optional<LocalFile> importMeshFile(const std::filesystem::path& file, std::
   Assimp::Importer importer;
   importer.SetPropertyBool(AI_CONFIG_IMPORT_COLLADA_IGNORE_UP_DIRECTION, true);
   importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE, aiPrimitiveType_POINT | aiPrimitiveType_LINE);
-  const aiScene* scene =
-      importer.ReadFile(file.string(), aiProcess_Triangulate | aiProcess_JoinIdenticalVertices | aiProcess_SortByPType);
+  const aiScene* scene = importer.ReadFile(file.string(), aiProcess_ValidateDataStructure | aiProcess_Triangulate |
+                                                              aiProcess_JoinIdenticalVertices | aiProcess_SortByPType);
   if (scene == nullptr || scene->mRootNode == nullptr) {
-    error = importer.GetErrorString();
+    error = file.string() + ": " + importer.GetErrorString();
     return std::nullopt;
   }
   LocalFile out;
@@ -219,7 +252,10 @@ std::optional<LocalFile> importMeshFile(const std::filesystem::path& file, std::
     }
     out.meshes[i].material = static_cast<int>(i);
   }
-  walk(*scene, *scene->mRootNode, aiMatrix4x4(), out);
+  if (std::string e = walk(*scene, *scene->mRootNode, aiMatrix4x4(), out, 0); !e.empty()) {
+    error = file.string() + ": " + e;
+    return std::nullopt;
+  }
   std::erase_if(out.meshes, [](const LocalMesh& m) { return m.triangles.empty(); });
   return out;
 }

@@ -2,6 +2,7 @@
 
 #include <cctype>
 #include <charconv>
+#include <cmath>
 #include <numbers>
 #include <string_view>
 
@@ -20,7 +21,7 @@ std::vector<double> numbers(const char* text) {
     }
     double v = 0;
     const auto [end, ec] = std::from_chars(s.data() + i, s.data() + s.size(), v);
-    if (ec != std::errc()) break;
+    if (ec != std::errc() || !std::isfinite(v)) break;  // "nan" and "inf" are not a pose's or a size's numbers
     out.push_back(v);
     i = static_cast<std::size_t>(end - s.data());
   }

@@ -45,11 +45,15 @@ cv::Mat loadTextureRgb(const std::filesystem::path& path) {
   std::vector<std::uint8_t> bytes(static_cast<std::size_t>(size));
   in.seekg(0);
   if (!in.read(reinterpret_cast<char*>(bytes.data()), size)) return {};
-  cv::Mat bgr = cv::imdecode(withoutIccp(std::move(bytes)), cv::IMREAD_COLOR);  // 8-bit BGR, alpha dropped
-  if (bgr.empty() || bgr.type() != CV_8UC3) return {};
-  cv::Mat rgb;
-  cv::cvtColor(bgr, rgb, cv::COLOR_BGR2RGB);
-  return rgb;
+  try {  // a corrupt file can make a decoder throw: it is then a texture that cannot be decoded
+    cv::Mat bgr = cv::imdecode(withoutIccp(std::move(bytes)), cv::IMREAD_COLOR);  // 8-bit BGR, alpha dropped
+    if (bgr.empty() || bgr.type() != CV_8UC3) return {};
+    cv::Mat rgb;
+    cv::cvtColor(bgr, rgb, cv::COLOR_BGR2RGB);
+    return rgb;
+  } catch (const cv::Exception&) {
+    return {};
+  }
 }
 
 namespace {

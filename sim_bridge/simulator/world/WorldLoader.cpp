@@ -31,6 +31,9 @@ using detail::poseOf;
 using tinyxml2::XMLElement;
 
 constexpr int kMaxDepth = 8;  // nested models/includes
+// Models placed in all (the AWS worlds place a few hundred): depth alone does not bound a world
+// whose models include others many times over (n includes a level, 8 levels: n^8).
+constexpr int kMaxModels = 20000;
 
 struct Bounds {
   std::array<float, 3> lo{std::numeric_limits<float>::max(), std::numeric_limits<float>::max(),
@@ -104,6 +107,11 @@ class Loader {
   void model(const XMLElement& m, const Pose& parent, const Pose* override, const Context& ctx, Instance& inst,
              int depth) {
     if (depth > kMaxDepth) return;
+    if (++placed_ > kMaxModels) {
+      substitute("kMaxModels", "more than " + std::to_string(kMaxModels) +
+                                   " models placed (models that include each other?) -> the rest not placed");
+      return;
+    }
     const Pose pose = parent * (override != nullptr ? *override : poseOf(m));
     const char* name = m.Attribute("name");
     if (name != nullptr && inst.name.empty()) inst.name = name;
@@ -348,6 +356,7 @@ class Loader {
   std::vector<std::string>& notes_;
   std::map<std::string, std::optional<detail::LocalFile>> meshCache_;
   std::map<std::string, std::string> meshErrors_;
+  int placed_{0};  // models placed so far (kMaxModels)
   std::map<std::string, int> textureCache_;
   std::map<std::tuple<float, float, float, int>, int> materialCache_;
   std::set<std::string> substituted_;
