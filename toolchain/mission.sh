@@ -6,7 +6,7 @@
 #
 #   toolchain/mission.sh [house|bookstore|procedural] [--rtf R] [--route FILE] [--pose X Y YAW]
 #                        [--out DIR] [--domain N] [--ports LOCAL REMOTE] [--bin DIR] [--no-watch]
-#                        [--duration S]
+#                        [--duration S] [--pause-sensors AT S]
 #
 # Stopping: at the end of the route explorb stops itself; Ctrl-C (or SIGTERM) stops explorb first
 # (its drives get zero velocity and are disabled), then the simulator. If either program dies, the
@@ -18,7 +18,7 @@ set -uo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 
 world="" rtf="" route="" out="" domain="${EXPLORB_DOMAIN:-0}" bin="$root/build/bin" watch=auto duration=0
-pose=(0 0 0) ports=(20000 20001)
+pose=(0 0 0) ports=(20000 20001) pause=()
 usage() { sed -n '6,9p' "$0" | sed 's/^# \{0,3\}//'; }
 while (($#)); do
   case "$1" in
@@ -32,6 +32,7 @@ while (($#)); do
     --bin) bin="${2:?--bin needs a folder}"; shift ;;
     --no-watch) watch=no ;;
     --duration) duration="${2:?--duration needs seconds}"; shift ;;
+    --pause-sensors) pause=(--pause-sensors "${2:?}" "${3:?--pause-sensors needs AT S}"); shift 2 ;;
     -h|--help) usage; exit 0 ;;
     *) echo "mission.sh: unknown argument '$1'" >&2; usage >&2; exit 2 ;;
   esac
@@ -104,7 +105,7 @@ trap 'interrupted=1' INT TERM
 trap cleanup EXIT
 
 "$bin/explorb-sim" run --world "$world" --pose "${pose[@]}" --rtf "$rtf" --domain "$domain" \
-  --can-udp "${ports[1]}" "${ports[0]}" --run-dir "$out" >"$out/sim.log" 2>&1 &
+  --can-udp "${ports[1]}" "${ports[0]}" --run-dir "$out" "${pause[@]}" >"$out/sim.log" 2>&1 &
 sim_pid=$!
 for _ in $(seq 1 300); do  # the world loads (AWS meshes: a few seconds)
   grep -q '^running on DDS domain' "$out/sim.log" 2>/dev/null && break

@@ -109,6 +109,7 @@ void NavigationTask::run(const rt::TaskContext&) noexcept {
                            scan_.rangeMax, scan_.ranges.data(),  scan_.count};
 
   mapping::Velocity cmd{0, 0};
+  bool blind = false;  // following, but the pose or the scan is not fresh: zero now (a safety stop), no ramp
   out_.state = MissionState::Idle;
   if (ended() != MissionEnd::None) {
     out_.state = ended() == MissionEnd::RouteDone ? MissionState::Done
@@ -126,12 +127,15 @@ void NavigationTask::run(const rt::TaskContext&) noexcept {
     if (lostSince_ >= 0) {
       const mapping::Velocity recovery = recover(now, scanFresh ? &scan : nullptr);
       if (poseFresh) cmd = recovery;  // frames still arrive: tracking can see what the recovery shows it
+      blind = !poseFresh;
     } else if (fresh) {
       cmd = follower_->update(rt::toSeconds(now), out_.base, &scan);
       if (follower_->state() == mission::RouteFollower::State::Done) finish(MissionEnd::RouteDone);
+    } else {
+      blind = true;
     }
   }
-  motor_.command(can::VelocityCommand{cmd.v, cmd.w, now});
+  motor_.command(can::VelocityCommand{cmd.v, cmd.w, now, blind});
   out_.stamp = now;
   out_.v = cmd.v;
   out_.w = cmd.w;

@@ -57,6 +57,14 @@ if what == "loop":
     for name in ["trajectory.tum", "ground_truth.tum", "pose_graph.g2o", "timing.json", "metrics.json", "robot.json",
                  "sim.json", "map.png"]:
         check(os.path.isfile(path(name)) and os.path.getsize(path(name)) > 0, f"{name} present")
+    # The sensors' pause (scenario.sh): the drives commanded to zero within 200 ms of the last sample.
+    pause = sim.get("sensor_pause") if sim else None
+    check(pause is not None, f"sim.json sensor_pause ({pause})")
+    if pause:
+        zero = pause.get("drives_zero_after_last_sample_s")
+        check(pause.get("moving_at_pause") is True, f"the base was moving when the sensors paused ({pause})")
+        check(zero is not None and zero <= 0.2,
+              f"drives commanded to zero {zero} s after the last camera frame or scan (at most 0.2 s)")
     est, gt = tum_lines("trajectory.tum"), tum_lines("ground_truth.tum")
     check(len(est) > 1000 and len(gt) > 1000, f"trajectories of more than 1000 poses ({len(est)} estimated, {len(gt)} true)")
     with open(path("map.png"), "rb") as f:

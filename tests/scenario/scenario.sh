@@ -5,7 +5,9 @@
 #   4 minutes at the 2-core real-time factor 0.5): ends with route_done, no collision, tracking
 #   never LOST, ATE RMSE under 5 cm, at least one loop closed (the
 #   route returns to its start), every run-folder file present and well-formed, no motor_control
-#   deadline miss.
+#   deadline miss. 30 s into it the simulator's camera and lidar pause for 1 s: the robot's drives
+#   must be commanded to zero within 200 ms of the last frame or scan (SPEC section 8), and the
+#   route go on when they return.
 # kill_simulator / kill_robot: SIGKILL one program 20 s of sim time into the same route; the other
 #   notices within a second (the robot stops its wheels; the simulator's drives stop by themselves)
 #   and the run folder says what happened.
@@ -25,7 +27,7 @@ args=(house --route "$route" --pose 0 0 3.14159 --rtf 0.5 --out "$out" --bin "$b
 py=/usr/bin/python3
 
 if [[ "$what" == loop ]]; then
-  bash "$mission" "${args[@]}"
+  bash "$mission" "${args[@]}" --pause-sensors 30 1
   rc=$?
   echo "mission.sh exit code $rc"
   exec "$py" "$here/check_run.py" "$out" loop "$rc" "$bin"

@@ -173,6 +173,29 @@ TEST(BaseController, ABusInTroubleQuickStopsUntilItHasBeenGoodForTheRecoveryTime
   }
 }
 
+// A halt (the commander cannot see: SPEC section 8's stop within 200 ms) is zero in the next cycle,
+// not down the acceleration ramp a zero command takes.
+TEST(BaseController, AHaltIsZeroAtOnceAZeroCommandRampsDown) {
+  for (const bool halt : {false, true}) {
+    BaseController c;
+    FrameBuffer out;
+    for (rt::Nanos t = 0; t <= ms(1000); t += ms(10)) {
+      report(c, State::OperationEnabled, t);
+      out.clear();
+      c.cycle(t, {0.2, 0, t}, out);
+    }
+    ASSERT_GT(c.lastTargets().left, 0);
+    out.clear();
+    c.cycle(ms(1010), {0, 0, ms(1010), halt}, out);
+    if (halt) {
+      EXPECT_EQ(c.lastTargets().left, 0) << "a halt: zero in this cycle";
+      EXPECT_EQ(c.lastTargets().right, 0);
+    } else {
+      EXPECT_GT(c.lastTargets().left, 0) << "a zero command: down the ramp";
+    }
+  }
+}
+
 TEST(BaseController, StaleCommandsAndMalformedPdos) {
   BaseController c;
   FrameBuffer out;

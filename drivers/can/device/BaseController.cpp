@@ -133,7 +133,7 @@ void BaseController::cycle(rt::Nanos now, const VelocityCommand& cmd, FrameBuffe
   updateMode(now);
 
   const bool fresh = now - cmd.stamp <= o_.commandTimeout;
-  if (mode_ == BaseMode::Running && fresh && !disabled_) {
+  if (mode_ == BaseMode::Running && fresh && !disabled_ && !cmd.halt) {
     targets_ = base_.command(cmd.v, cmd.w, rt::toSeconds(o_.cycle));
   } else {
     if (mode_ == BaseMode::Running && !fresh) ++counters_.staleCommands;

@@ -40,6 +40,9 @@ struct BaseControllerOptions {
 struct VelocityCommand {
   double v{0}, w{0};
   rt::Nanos stamp{-rt::kNever};  // when the command was made; stale ones are not obeyed
+  // Zero now, not down the ramp: a safety stop (the commander cannot see); the drives decelerate
+  // on their own profile.
+  bool halt{false};
 };
 
 enum class BaseMode : std::uint8_t {

@@ -30,6 +30,10 @@ void CanWheels::travel(double& left, double& right) noexcept {
   rightAngle_ = rr;
 }
 
+bool CanWheels::targetsZero() const noexcept {
+  return drives_.drive(1)->targetVelocity() == 0 && drives_.drive(2)->targetVelocity() == 0;
+}
+
 std::uint64_t CanWheels::commLossStops() const noexcept {
   return drives_.drive(1)->counters().commLoss + drives_.drive(2)->counters().commLoss;
 }

@@ -34,6 +34,8 @@ class CanWheels {
   // The wall time of the last step that received a frame from the master; nullopt until the first.
   [[nodiscard]] std::optional<WallClock::time_point> lastHeard() const noexcept { return lastHeard_; }
   [[nodiscard]] const drives::DriveBusCounters& counters() const noexcept { return drives_.counters(); }
+  // Both drives' target velocities (the master's RPDO1) are zero.
+  [[nodiscard]] bool targetsZero() const noexcept;
   // Quick stops of both drives for want of the master's RPDO1 and SYNC.
   [[nodiscard]] std::uint64_t commLossStops() const noexcept;
 

@@ -100,6 +100,12 @@ const std::map<std::string, OptionSpec>& options() {
       {"--cmd-timeout",
        {1, "--cmd-timeout S (sim seconds > 0)", bit(SimCommand::Run),
         [](SimOptions& o, const auto& v) { return set(cli::number(v[0], 1e-3, 1e4), o.cmdTimeoutS); }}},
+      {"--pause-sensors",
+       {2, "--pause-sensors AT S (sim seconds >= 0, > 0)", bit(SimCommand::Run),
+        [](SimOptions& o, const auto& v) {
+          return set(cli::number(v[0], 0, 1e7), o.pauseSensorsAtS) &&
+                 set(cli::number(v[1], 1e-3, 1e7), o.pauseSensorsForS);
+        }}},
       {"--can-udp",
        {2, "--can-udp LOCAL_PORT REMOTE_PORT (1..65535)", bit(SimCommand::Run),
         [](SimOptions& o, const auto& v) {
@@ -157,6 +163,8 @@ const char* simUsageText() {
          "          second (the drives stop themselves) and the run ends (exit 3).\n"
          "          [--path FILE]: a scripted base instead, along the planned route through FILE's waypoints\n"
          "          (as drive; rt/cmd_vel ignored); the run ends when the base has stopped at its end.\n"
+         "          [--pause-sensors AT S]: no camera frame and no scan from sim time AT for S s (a fault for\n"
+         "          the robot: it must stop within 200 ms; sim.json sensor_pause says when its drives did).\n"
          "          --run-dir DIR (created if missing; the robot writes its own files there too):\n"
          "          DIR/ground_truth.tum (base_link in the world at every camera frame: t x y z qx qy qz qw,\n"
          "          t in sim seconds) and, at the end, DIR/sim.json (world, sim_time_s, wall_time_s, rtf,\n"

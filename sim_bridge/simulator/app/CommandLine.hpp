@@ -29,6 +29,9 @@ struct SimOptions {
   std::uint16_t canLocalPort{0}, canRemotePort{0};
   std::string canHost{"127.0.0.1"};
   std::string canBind{"127.0.0.1"};  // the drives' end binds this address only (loopback: unseen by the network)
+  // run --pause-sensors AT S: no camera frame and no scan from sim time AT for S sim seconds (the
+  // clock runs on), and sim.json says how long after the last of them the drives' targets were zero.
+  double pauseSensorsAtS{0}, pauseSensorsForS{0};
   // run --run-dir DIR: the simulator's part of a run folder (ground_truth.tum, sim.json); empty = none.
   std::string runDir;
   // drive

@@ -102,6 +102,8 @@ class LiveRun {
 
   [[nodiscard]] double distanceM() const noexcept { return distanceM_; }
   [[nodiscard]] std::optional<double> lostAtS() const noexcept { return lostAtS_; }
+  [[nodiscard]] std::optional<double> stoppedAfterPauseS() const noexcept { return stoppedAfterPauseS_; }
+  [[nodiscard]] bool movingAtPause() const noexcept { return movingAtPause_; }
   [[nodiscard]] WallClock::time_point wallStart() const noexcept { return wallStart_; }
 
   void printProgress(const char* what) const {
@@ -168,11 +170,24 @@ class LiveRun {
       bridge_.publishCameraInfo(o_.sim.camera, sim_.now());
       nextInfo_ += rt::kNanosPerSecond;
     }
+    const rt::Nanos now = sim_.now();
+    const bool paused = o_.pauseSensorsForS > 0 && now >= rt::fromSeconds(o_.pauseSensorsAtS) &&
+                        now < rt::fromSeconds(o_.pauseSensorsAtS + o_.pauseSensorsForS);
     if (due.camera) {
-      bridge_.publishFrame(sim_.renderCamera(), sim_.drive().pose, sim_.now());
-      if (folder_) folder_->addPose(sim_.now(), sim_.drive().pose);
+      if (!paused) bridge_.publishFrame(sim_.renderCamera(), sim_.drive().pose, now);
+      if (folder_) folder_->addPose(now, sim_.drive().pose);
     }
-    if (due.scan) bridge_.publishScan(o_.sim.lidar, o_.sim.scanHz, sim_.castLidar(), sim_.now());
+    if (due.scan && !paused) bridge_.publishScan(o_.sim.lidar, o_.sim.scanHz, sim_.castLidar(), now);
+    if (!paused && (due.camera || due.scan)) lastSampleAt_ = now;
+    // The robot must stop within 200 ms of the last frame or scan (SPEC section 8): when its drives
+    // were both commanded to zero, after the last sample before the pause.
+    if (paused && wheels_ != nullptr && !pauseSeen_) {
+      pauseSeen_ = true;
+      movingAtPause_ = !wheels_->targetsZero();
+    }
+    if (paused && wheels_ != nullptr && !stoppedAfterPauseS_ && wheels_->targetsZero()) {
+      stoppedAfterPauseS_ = rt::toSeconds(now - lastSampleAt_);
+    }
     if (sim_.now() >= nextProgress_) {
       printProgress("progress:");
       nextProgress_ += 5 * rt::kNanosPerSecond;
@@ -193,6 +208,9 @@ class LiveRun {
   double lagS_{0}, distanceM_{0};
   bool routeDone_{false};
   std::optional<double> lostAtS_;
+  rt::Nanos lastSampleAt_{0};                     // the newest camera frame or scan published
+  std::optional<double> stoppedAfterPauseS_;      // --pause-sensors: its drives zero this long after it
+  bool pauseSeen_{false}, movingAtPause_{false};  // the drives' targets not zero when the pause began
 };
 
 std::variant<std::unique_ptr<PathFollower>, std::string> openScript(const SimOptions& o, const LoadedWorld& world) {
@@ -267,6 +285,7 @@ int runCommand(const SimOptions& o, const LoadedWorld& world) {
   int rc = end == EndReason::RobotLost ? 3 : 0;
   if (folder) {
     const BridgeCounters& c = bridge.counters();
+    const bool paused = o.pauseSensorsForS > 0;
     const RunSummary summary{.world = world.world.name,
                              .simS = rt::toSeconds(sim.now()),
                              .wallS = wallS,
@@ -276,7 +295,11 @@ int runCommand(const SimOptions& o, const LoadedWorld& world) {
                              .scans = c.scans,
                              .distanceM = run.distanceM(),
                              .end = end,
-                             .robotLostAtS = run.lostAtS()};
+                             .robotLostAtS = run.lostAtS(),
+                             .sensorPauseAtS = paused ? std::optional(o.pauseSensorsAtS) : std::nullopt,
+                             .sensorPauseForS = paused ? std::optional(o.pauseSensorsForS) : std::nullopt,
+                             .stoppedAfterPauseS = run.stoppedAfterPauseS(),
+                             .movingAtPause = run.movingAtPause()};
     if (std::string e = folder->finish(summary); !e.empty()) {
       std::fprintf(stderr, "explorb-sim: run folder: %s\n", e.c_str());
       rc = 1;

@@ -54,6 +54,10 @@ struct RunSummary {
   double distanceM{0};  // length of the true path of base_link
   EndReason end{EndReason::Duration};
   std::optional<double> robotLostAtS;  // sim seconds
+  // --pause-sensors: when the pause began, its length, and how long after the last frame or scan
+  // before it both drives' target velocities were zero (nullopt: they never were during the pause).
+  std::optional<double> sensorPauseAtS, sensorPauseForS, stoppedAfterPauseS;
+  bool movingAtPause{false};  // the drives' targets were not zero when the pause began
 };
 
 // The simulator's files in a run folder (the robot writes its own beside them). Each file is
@@ -99,6 +103,15 @@ class SimRunFolder {
         {"scans", s.scans},
         {"end_reason", nameOf(s.end)},
         {"robot_lost_at_s", s.robotLostAtS ? nlohmann::ordered_json(fixed(*s.robotLostAtS, 1e-3)) : nullptr},
+        {"sensor_pause",
+         s.sensorPauseAtS
+             ? nlohmann::ordered_json{{"at_s", fixed(*s.sensorPauseAtS, 1e-3)},
+                                      {"for_s", fixed(s.sensorPauseForS.value_or(0), 1e-3)},
+                                      {"moving_at_pause", s.movingAtPause},
+                                      {"drives_zero_after_last_sample_s",
+                                       s.stoppedAfterPauseS ? nlohmann::ordered_json(fixed(*s.stoppedAfterPauseS, 1e-3))
+                                                            : nullptr}}
+             : nlohmann::ordered_json(nullptr)},
         {"cpu_s", fixed(processCpuSeconds(), 0.1)}};
     return formats::writeFileAtomically(dir_ / "sim.json", sim.dump(2) + "\n");
   }
