@@ -13,6 +13,6 @@ target_include_directories(explorb_can_protocol PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(explorb_can_protocol PUBLIC explorb_rt_time PRIVATE explorb_warnings)
 
 add_library(explorb_can_device STATIC
-  device/Cia402Drive.cpp device/DiffBase.cpp device/BaseController.cpp device/DriveSetup.cpp)
+  device/Cia402Drive.cpp device/DiffBase.cpp device/BaseController.cpp device/DriveSetup.cpp device/DriveRestart.cpp)
 target_include_directories(explorb_can_device PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(explorb_can_device PUBLIC explorb_can_protocol explorb_can_transport PRIVATE explorb_warnings)

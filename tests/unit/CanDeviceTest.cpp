@@ -196,6 +196,57 @@ TEST(BaseController, AHaltIsZeroAtOnceAZeroCommandRampsDown) {
   }
 }
 
+// A rebooted drive's set-up, one SDO transfer in flight at a time inside the control cycle: the
+// answers it needs, a lost one sent again, a wrong one a failure naming the object.
+TEST(DriveRestart, RunsTheSetUpStepByStepThenStartsTheDrive) {
+  using canopen::SdoRequest;
+  using canopen::SdoResponse;
+  const auto answer = [](const CanFrame& request, std::uint32_t value) {
+    std::optional<SdoResponse> abort;
+    const auto r = canopen::decodeRequest(request, 2, abort);
+    EXPECT_TRUE(r.has_value());
+    const SdoResponse::Kind kind =
+        r->kind == SdoRequest::Kind::Upload ? SdoResponse::Kind::Uploaded : SdoResponse::Kind::Downloaded;
+    return canopen::encodeResponse(2, SdoResponse{kind, r->address, value, 4});
+  };
+  DriveRestart r(2, DriveSetupOptions{});
+  FrameBuffer out;
+  r.begin();
+  rt::Nanos t = 0;
+  const std::uint32_t values[] = {0x00020192, 0, 3, 0};  // device type, mode set, mode display, heartbeat set
+  for (std::size_t step = 0; step < 4; ++step) {
+    out.clear();
+    ASSERT_EQ(r.cycle(t += ms(10), out), DriveRestart::Status::Working);
+    ASSERT_EQ(out.size(), 1u) << "step " << step;
+    if (step == 1) {  // this answer is lost: after the SDO timeout the request goes out again
+      const CanFrame lost = out[0];
+      for (int i = 0; i < 10; ++i) {  // the 100 ms SDO timeout
+        out.clear();
+        (void)r.cycle(t += ms(10), out);
+        ASSERT_EQ(out.size(), 0u) << "waits for the answer";
+      }
+      out.clear();
+      (void)r.cycle(t += ms(10), out);
+      ASSERT_EQ(out.size(), 1u) << "sent again after the timeout";
+      EXPECT_EQ(out[0], lost);
+    }
+    EXPECT_TRUE(r.onFrame(answer(out[0], values[step])));
+  }
+  out.clear();
+  EXPECT_EQ(r.cycle(t += ms(10), out), DriveRestart::Status::Done) << "the last answer taken, the drive started";
+  ASSERT_EQ(out.size(), 1u);
+  EXPECT_EQ(out[0], canopen::nmtCommand(canopen::NmtCommand::Start, 2));
+
+  // A drive that says it is not a CiA 402 device: failed, on object 0x1000.
+  r.begin();
+  out.clear();
+  (void)r.cycle(t += ms(10), out);
+  EXPECT_TRUE(r.onFrame(answer(out[0], 0x00000191)));
+  out.clear();
+  EXPECT_EQ(r.cycle(t += ms(10), out), DriveRestart::Status::Failed);
+  EXPECT_EQ(r.failedObject(), 0x1000);
+}
+
 TEST(BaseController, StaleCommandsAndMalformedPdos) {
   BaseController c;
   FrameBuffer out;

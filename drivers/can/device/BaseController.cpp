@@ -25,12 +25,16 @@ BaseController::BaseController(const BaseControllerOptions& o) noexcept
       nodes_{o.leftNode, o.rightNode},
       base_(o.geometry),
       heartbeats_(nodes_, o.heartbeatTimeout),
-      drives_{Cia402Drive(o.drive), Cia402Drive(o.drive)} {}
+      drives_{Cia402Drive(o.drive), Cia402Drive(o.drive)},
+      restarts_{DriveRestart(o.leftNode, o.setup), DriveRestart(o.rightNode, o.setup)} {}
 
 int BaseController::wheelOf(NodeId node) const noexcept { return node == nodes_[0] ? 0 : node == nodes_[1] ? 1 : -1; }
 
 void BaseController::onFrame(const CanFrame& f, rt::Nanos now) noexcept {
   if (heartbeats_.onFrame(f, now)) return;
+  for (DriveRestart& r : restarts_) {
+    if (r.onFrame(f)) return;
+  }
   if (const auto e = canopen::parseEmergency(f)) {
     const int w = wheelOf(e->node);
     if (w < 0) return;
@@ -70,6 +74,7 @@ void BaseController::onFrame(const CanFrame& f, rt::Nanos now) noexcept {
 
 void BaseController::clearFaultLatch() noexcept {
   for (Cia402Drive& d : drives_) d.clearFaultLatch();
+  restartFailed_ = {};
 }
 
 void BaseController::updateBus(BusState bus, rt::Nanos now) noexcept {
@@ -83,7 +88,25 @@ void BaseController::updateBus(BusState bus, rt::Nanos now) noexcept {
   if (now - busGoodSince_ >= o_.busRecovery) busStop_ = false;
 }
 
+void BaseController::watchReboots() noexcept {
+  for (std::size_t w = 0; w < 2; ++w) {
+    const auto h = heartbeats_.health(nodes_[w]);
+    if (!h) continue;
+    const bool booted = h->bootUps > bootUps_[w] || h->state == canopen::NmtState::BootUp ||
+                        h->state == canopen::NmtState::PreOperational;
+    bootUps_[w] = h->bootUps;
+    if (h->state == canopen::NmtState::Operational) wasOperational_[w] = true;
+    if (!booted || !wasOperational_[w]) continue;  // the start-up's own boot, or one already being served
+    wasOperational_[w] = false;
+    ++counters_.reboots;
+    wheels_[w].faulted = true;
+    drives_[w].forget();
+    restarts_[w].begin();
+  }
+}
+
 void BaseController::updateMode(rt::Nanos now) noexcept {
+  watchReboots();
   bool trouble = busStop_, latched = false, allEnabled = true;
   for (std::size_t w = 0; w < 2; ++w) {
     const auto h = heartbeats_.health(nodes_[w]);
@@ -101,7 +124,8 @@ void BaseController::updateMode(rt::Nanos now) noexcept {
       wheels_[w].faulted = false;
     }
     trouble = trouble || wheels_[w].faulted || !alive;
-    latched = latched || drives_[w].faultLatched();
+    latched = latched || drives_[w].faultLatched() || restartFailed_[w];
+    trouble = trouble || restarts_[w].active();
     allEnabled = allEnabled && drives_[w].enabled();
   }
   const BaseMode before = mode_;
@@ -132,6 +156,12 @@ void BaseController::cycle(rt::Nanos now, const VelocityCommand& cmd, FrameBuffe
   (void)heartbeats_.poll(now);
   updateMode(now);
 
+  for (std::size_t w = 0; w < 2; ++w) {
+    if (restarts_[w].active() && restarts_[w].cycle(now, out) == DriveRestart::Status::Failed) {
+      restartFailed_[w] = true;  // held until clearFaultLatch()
+      ++counters_.restartFailures;
+    }
+  }
   const bool fresh = now - cmd.stamp <= o_.commandTimeout;
   if (mode_ == BaseMode::Running && fresh && !disabled_ && !cmd.halt) {
     targets_ = base_.command(cmd.v, cmd.w, rt::toSeconds(o_.cycle));

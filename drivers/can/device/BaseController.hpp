@@ -10,6 +10,9 @@
 //   - the bus error-passive, bus-off or down (the transport's state, given each cycle): both drives
 //     quick-stop, as for a drive fault; they are re-enabled once the bus has been error-active
 //     (or warning) again for `busRecovery`;
+//   - a drive that reboots (a boot-up or pre-operational heartbeat after it was operational) gets
+//     its set-up again and NMT start (DriveRestart), then the enable sequence; both quick-stop
+//     meanwhile. A set-up that fails latches the stop;
 //   - malformed frames from the drives' COB-IDs are counted and ignored.
 // Pure: no I/O, clock injected, no allocation. Start-up configuration (SDO, NMT start) is
 // configureDrives() in DriveSetup.hpp; this class assumes the drives are operational.
@@ -19,6 +22,7 @@
 #include "drivers/can/FrameBuffer.hpp"
 #include "drivers/can/device/Cia402Drive.hpp"
 #include "drivers/can/device/DiffBase.hpp"
+#include "drivers/can/device/DriveRestart.hpp"
 #include "drivers/can/protocol/HeartbeatConsumer.hpp"
 #include "drivers/can/protocol/Pdo.hpp"
 #include "drivers/can/transport/Transport.hpp"
@@ -35,6 +39,7 @@ struct BaseControllerOptions {
   rt::Nanos masterHeartbeatPeriod{100 * rt::kNanosPerMilli};
   rt::Nanos busRecovery{500 * rt::kNanosPerMilli};  // five heartbeat periods of a good bus before moving again
   Cia402Drive::Options drive;
+  DriveSetupOptions setup;  // a rebooted drive's set-up (the same as at start-up)
 };
 
 struct VelocityCommand {
@@ -64,7 +69,8 @@ struct WheelState {
 
 struct BaseCounters {
   std::uint64_t cycles{0}, staleCommands{0}, quickStops{0}, heartbeatLosses{0}, emergencies{0}, malformed{0};
-  std::uint64_t busFaults{0};  // the bus went error-passive, bus-off or down
+  std::uint64_t busFaults{0};                    // the bus went error-passive, bus-off or down
+  std::uint64_t reboots{0}, restartFailures{0};  // drives that rebooted; set-ups of them that failed
   // The longest time from a lost drive's last heartbeat to the cycle that quick-stopped the base
   // for it (SPEC section 8: the heartbeat consumer time plus one control period at most).
   rt::Nanos worstHeartbeatStop{0};
@@ -97,12 +103,17 @@ class BaseController {
   int wheelOf(canopen::NodeId node) const noexcept;
   void updateMode(rt::Nanos now) noexcept;
   void updateBus(BusState bus, rt::Nanos now) noexcept;
+  // A drive that rebooted since it was last operational: its restart begins.
+  void watchReboots() noexcept;
 
   BaseControllerOptions o_;
   std::array<canopen::NodeId, 2> nodes_;  // left, right: the order of every per-wheel array here
   DiffBase base_;
   canopen::HeartbeatConsumer heartbeats_;
   std::array<Cia402Drive, 2> drives_;
+  std::array<DriveRestart, 2> restarts_;
+  std::array<bool, 2> wasOperational_{}, restartFailed_{};
+  std::array<std::uint32_t, 2> bootUps_{};
   std::array<WheelState, 2> wheels_{};
   std::array<bool, 2> freshPosition_{};
   std::array<rt::Nanos, 2> lastEmergency_{-rt::kNever, -rt::kNever};

@@ -48,28 +48,39 @@ std::string transfer(Transport& bus, SdoClient& c, const SdoRequest& r, const Dr
 
 std::string configureOne(Transport& bus, canopen::NodeId node, const DriveSetupOptions& o) {
   SdoClient c(node, o.sdoTimeout);
-  using Kind = SdoRequest::Kind;
-  std::uint32_t v = 0;
-  if (auto e = transfer(bus, c, {Kind::Upload, {cia402::kDeviceType, 0}, 0, 4}, o, v); !e.empty()) return e;
-  if ((v & 0xFFFF) != 402)
-    return "drive " + std::to_string(node) + ": device type " + hex(v, 8) +
-           " is not a CiA 402 drive (expected profile 402 = 0x0192 in the low 16 bits)";
-  if (auto e = transfer(
-          bus, c,
-          {Kind::Download, {cia402::kModesOfOperation, 0}, static_cast<std::uint32_t>(cia402::kProfileVelocityMode), 1},
-          o, v);
-      !e.empty())
-    return e;
-  if (auto e = transfer(bus, c, {Kind::Upload, {cia402::kModesDisplay, 0}, 0, 4}, o, v); !e.empty()) return e;
-  if (static_cast<std::int8_t>(v) != cia402::kProfileVelocityMode)
-    return "drive " + std::to_string(node) + ": mode display 0x6061 = " + std::to_string(static_cast<std::int8_t>(v)) +
-           " after setting profile velocity mode (3)";
-  if (auto e = transfer(bus, c, {Kind::Download, {cia402::kProducerHeartbeat, 0}, o.heartbeatMs, 2}, o, v); !e.empty())
-    return e;
+  for (const SetupStep& step : setupSteps(o)) {
+    std::uint32_t v = 0;
+    if (auto e = transfer(bus, c, step.request, o, v); !e.empty()) return e;
+    if (const char* wrong = step.check(v); wrong != nullptr) {
+      return "drive " + std::to_string(node) + ", object " + hex(step.request.address.index, 4) + ": " + hex(v, 8) +
+             " " + wrong;
+    }
+  }
   return {};
 }
 
 }  // namespace
+
+std::array<SetupStep, kSetupSteps> setupSteps(const DriveSetupOptions& o) noexcept {
+  using Kind = SdoRequest::Kind;
+  constexpr auto any = [](std::uint32_t) noexcept -> const char* { return nullptr; };
+  return {{
+      {{Kind::Upload, {cia402::kDeviceType, 0}, 0, 4},
+       [](std::uint32_t v) noexcept -> const char* {
+         return (v & 0xFFFF) == 402 ? nullptr
+                                    : "is not a CiA 402 drive (expected profile 402 = 0x0192 in the low 16 bits)";
+       }},
+      {{Kind::Download, {cia402::kModesOfOperation, 0}, static_cast<std::uint32_t>(cia402::kProfileVelocityMode), 1},
+       any},
+      {{Kind::Upload, {cia402::kModesDisplay, 0}, 0, 4},
+       [](std::uint32_t v) noexcept -> const char* {
+         return static_cast<std::int8_t>(v) == cia402::kProfileVelocityMode
+                    ? nullptr
+                    : "in mode display 0x6061 after setting profile velocity mode (expected 3)";
+       }},
+      {{Kind::Download, {cia402::kProducerHeartbeat, 0}, o.heartbeatMs, 2}, any},
+  }};
+}
 
 std::string configureDrives(Transport& bus, std::span<const canopen::NodeId> nodes, const DriveSetupOptions& o) {
   for (const canopen::NodeId n : nodes) {

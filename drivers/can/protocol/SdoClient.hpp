@@ -26,6 +26,7 @@ class SdoClient {
   [[nodiscard]] const SdoResponse& response() const noexcept { return response_; }
   [[nodiscard]] rt::Nanos deadline() const noexcept { return deadline_; }
   [[nodiscard]] NodeId server() const noexcept { return server_; }
+  [[nodiscard]] rt::Nanos timeout() const noexcept { return timeout_; }
 
  private:
   NodeId server_;

@@ -81,6 +81,14 @@ void EmulatedDrive::settle() noexcept {
 
 rt::Nanos EmulatedDrive::poll(rt::Nanos now, FrameBuffer& out) noexcept {
   advance(now);
+  if (rebootPending_) {
+    rebootPending_ = false;
+    leaveOperational();
+    resetApplication();
+    heartbeatMs_ = params_.heartbeatMs;
+    nmt_ = NmtState::BootUp;
+    bootAt_ = now + rt::Nanos{kRebootMs} * rt::kNanosPerMilli;
+  }
   if (nmt_ == NmtState::BootUp) {
     if (now < bootAt_) return bootAt_;
     boot(now, out);
@@ -123,6 +131,9 @@ void EmulatedDrive::inject(Fault fault) noexcept {
     case Fault::Recover:
       heartbeatStopped_ = false;
       silent_ = false;
+      break;
+    case Fault::Reboot:
+      rebootPending_ = true;
       break;
   }
 }

@@ -61,7 +61,10 @@ enum class Fault : std::uint8_t {
   Silent,         // off the bus: sends nothing, ignores everything; the motor stops (connection lost)
   Garbage,        // the next poll also sends a burst of malformed frames
   Recover,        // ends StopHeartbeat and Silent
+  Reboot,         // a power cycle: the set-up lost (mode of operation, heartbeat period), deaf for
+                  // kRebootMs, then boot-up and pre-operational, as at power-on
 };
+inline constexpr int kRebootMs = 50;
 
 // EMCY error codes this drive sends (CiA 301 table 21, CiA 402).
 inline constexpr std::uint16_t kEmcyErrorReset = 0x0000;
@@ -155,6 +158,7 @@ class EmulatedDrive {
   std::uint32_t profileAcceleration_;
   bool errorActive_{false};  // an EMCY was sent and not yet reset
   bool heartbeatStopped_{false}, silent_{false}, emergencyPending_{false}, garbagePending_{false};
+  bool rebootPending_{false};
   std::uint32_t rng_;
   DriveCounters counters_;
 };

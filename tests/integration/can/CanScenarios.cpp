@@ -344,6 +344,24 @@ void scenarios(can::Transport& masterBus, can::Transport& drivesBus, const Setti
     std::printf("     (bus fault: this transport cannot be made to fail; the unit test covers the rule)\n");
   }
 
+  // Drive 2 reboots (a power cycle: its set-up lost): the base stops, the master configures it
+  // again by SDO, starts it and enables it, and the base runs on (SPEC section 8).
+  (void)waitFor([&] { return master.status().mode == can::BaseMode::Running; }, 2000, 0.1, &master);
+  const auto reboots0 = master.status().counters.reboots;
+  drives.with(2, [](auto& d) {
+    d.inject(sim::drives::Fault::Reboot);
+    return 0;
+  });
+  const double rebootStopMs = waitFor([&] { return master.status().counters.reboots > reboots0; }, 1000, 0.1, &master);
+  check(rebootStopMs >= 0 && master.status().mode != can::BaseMode::Running,
+        fmt("reboot: seen %.0f ms after drive 2 rebooted, the base stopped", rebootStopMs));
+  const double rebootBackMs =
+      waitFor([&] { return master.status().mode == can::BaseMode::Running; }, 5000, 0.1, &master);
+  const bool setUp = drives.with(
+      2, [](auto& d) { return d.modeOfOperation() == 3 && d.nmtState() == can::canopen::NmtState::Operational; });
+  check(rebootBackMs >= 0 && setUp && master.status().counters.restartFailures == 0,
+        fmt("reboot: drive 2 configured, started and enabled again, running after %.0f ms", rebootBackMs));
+
   // Garbage from drive 2: counted as malformed, nothing else happens.
   const auto malformed0 = master.status().counters.malformed;
   drives.with(2, [](auto& d) {
