@@ -32,8 +32,10 @@ explorb_fuzz_harness(sdo_responses SOURCES SdoResponses.cpp LIBS explorb_can_pro
 explorb_fuzz_harness(config SOURCES Config.cpp LIBS explorb_config)
 explorb_fuzz_harness(vocabulary SOURCES Vocabulary.cpp LIBS explorb_slam_place)
 # drivers/formats: route files, g2o, TUM trajectories and dataset folders
-explorb_fuzz_harness(route_yaml SOURCES RouteYaml.cpp LIBS explorb_formats)
-explorb_fuzz_harness(route_text SOURCES RouteText.cpp LIBS explorb_formats)
+explorb_fuzz_harness(route_yaml SOURCES Route.cpp LIBS explorb_formats)
+target_compile_definitions(fuzz_route_yaml PRIVATE EXPLORB_ROUTE_EXT=".yaml")
+explorb_fuzz_harness(route_text SOURCES Route.cpp LIBS explorb_formats)
+target_compile_definitions(fuzz_route_text PRIVATE EXPLORB_ROUTE_EXT=".txt")
 explorb_fuzz_harness(g2o SOURCES G2o.cpp LIBS explorb_formats)
 explorb_fuzz_harness(tum_trajectory SOURCES TumTrajectory.cpp LIBS explorb_formats)
 explorb_fuzz_harness(tum_dataset SOURCES TumDataset.cpp LIBS explorb_formats)

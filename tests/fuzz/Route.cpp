@@ -1,6 +1,7 @@
-// Fuzzes the route file loader (drivers/formats/RouteFile) on its YAML form (route_manager's
-// route.yaml): any file gives waypoints, all finite, or an error naming the file. Seed: a route.yaml
-// of the unit tests' form.
+// Fuzzes the route file loader (drivers/formats/RouteFile) on one of its forms, by the file name's
+// extension EXPLORB_ROUTE_EXT: ".txt" ("x y" lines, '#' comments; seeds: the SLAM tests' house
+// loops) or ".yaml" (route_manager's route.yaml; seed: a route.yaml of the unit tests' form). Any
+// file gives waypoints, all finite, or an error naming the file.
 #include <cstddef>
 #include <cstdint>
 #include <cmath>
@@ -12,7 +13,7 @@
 #include "tests/fuzz/FuzzSupport.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  const std::string path = (explorb::fuzz::Scratch::dir() / "route.yaml").string();
+  const std::string path = (explorb::fuzz::Scratch::dir() / ("route" EXPLORB_ROUTE_EXT)).string();
   explorb::fuzz::writeFile(path, explorb::fuzz::bytesOf(data, size));
   const auto r = explorb::formats::loadRoute(path);
   if (const auto* w = std::get_if<std::vector<explorb::formats::Waypoint>>(&r)) {
