@@ -25,13 +25,24 @@ done
 
 toolchain/install-deps.sh
 
+# ctest with these arguments, then the ten slowest of its tests (where the time goes). ctest's exit code.
+run_ctest() {
+  local log rc=0
+  log=$(mktemp)
+  ctest "$@" 2>&1 | tee "$log" || rc=1
+  echo "-- the ten slowest:"
+  sed -nE 's/.*Test +#[0-9]+: ([^ ]+) .* ([0-9.]+) sec$/\2 s  \1/p' "$log" | sort -rn | head -10
+  rm -f "$log"
+  return "$rc"
+}
+
 echo "== release build (warnings as errors)"
 cmake --preset release >/dev/null
 cmake --build --preset release
 if [ -n "$label" ]; then
-  ctest --preset release -L "$label"
+  run_ctest --preset release -L "$label"
 else
-  ctest --preset release
+  run_ctest --preset release
 fi
 
 if [ "$sanitizers" = 1 ]; then
@@ -39,10 +50,10 @@ if [ "$sanitizers" = 1 ]; then
     echo "== unit tests under ${s}"
     cmake --preset "$s" >/dev/null
     cmake --build --preset "$s" --target explorb_unit_tests
-    ctest --preset "$s"
+    run_ctest --preset "$s"
   done
   echo "== fuzz harnesses on their corpora (regression)"
   cmake --preset fuzz >/dev/null
   cmake --build --preset fuzz
-  ctest --preset fuzz
+  run_ctest --preset fuzz
 fi
