@@ -1,15 +1,18 @@
 #pragma once
 // navigation (SPEC section 3: 10 Hz, budget 20 ms, wq:nav): the mission's velocity. Takes the
 // newest SLAM pose (converted from the camera to the base), the depth obstacles camera_input made
-// of that pose's frame (placed at that pose), the newest lidar scan and the mission clock (simulation time under
-// clock.source rt_clock), runs the route follower (mission/RouteFollower: occupancy grids from the scans and the depth,
-// A*, a path tracker) and commands motor_control. It stops the base whenever it cannot see: the pose or the scan older
-// than kStaleS, tracking not OK, or health asking for a stop. Tracking LOST starts the recovery (SPEC section 5) on the
-// odometry's dead reckoning (tracking tries every frame from it, and by relocalisation; navigation/Recovery): a half
-// turn in place, on in the direction it was turning, so the camera sees another side; then a detour to the keyframe
-// within 2 m that sees the most map points (Tracker::recoveryKeyframe) and a turn to its heading, so the camera sees
-// what it saw; still LOST the mission's timeout after that, the mission ends (SPEC section 8: never wander blind). Thin
-// glue: the algorithms are in mapping/, navigation/ and mission/.
+// of that pose's frame (placed at that pose), the newest lidar scan and the mission clock
+// (simulation time under clock.source rt_clock), runs the route follower (mission/RouteFollower:
+// occupancy grids from the scans and the depth, A*, a path tracker) and commands motor_control.
+// It stops the base whenever it cannot see: the pose or the scan older than kStaleS (or stamped
+// ahead of the clock), tracking not OK, or health asking for a stop; not seeing while it follows
+// the route is a halt (zero in motor_control's next cycle, not down the ramp). Tracking LOST starts
+// the recovery (SPEC section 5) on the odometry's dead reckoning (tracking tries every frame from
+// it, and by relocalisation; navigation/Recovery): a half turn in place, on in the direction it was
+// turning, so the camera sees another side; then a detour to the keyframe within 2 m that sees the
+// most map points (Tracker::recoveryKeyframe) and a turn to its heading, so the camera sees what it
+// saw; still LOST the mission's timeout after that, the mission ends (SPEC section 8: never wander
+// blind). Thin glue: the algorithms are in mapping/, navigation/ and mission/.
 //
 // Before the map exists (a start facing far walls has too few keypoints with depth), the robot
 // looks around: it turns in place in steps of kLookStep, holding still kLookPause between them, for
