@@ -221,10 +221,8 @@ rt::StepResult Deployment::startSlam() {
                     scheduler_->notifier("loop_closing"), scheduler_->notifier("map_snapshot")},
       vocabulary_.get(), trackerOptions, odometry ? motor_.get() : nullptr);
   depthObstacles_ = std::make_unique<DepthObstacleQueue>(table::kDepthObstacles.capacity);
-  const CameraMount mount;
-  cameraTask_ =
-      std::make_unique<CameraInputTask>(camera_.get(), scheduler_->notifier("tracking"), depthObstacles_.get(),
-                                        mapping::DepthCamera{c.fx, c.fy, c.cx, c.cy, mount.forward, mount.height});
+  cameraTask_ = std::make_unique<CameraInputTask>(camera_.get(), scheduler_->notifier("tracking"),
+                                                  depthObstacles_.get(), depthCameraOf(cam, CameraMount{}));
   snapshotTask_ = std::make_unique<MapSnapshotTask>(*tracking_);
   std::string refused;
   telemetry::PoseGraphWriter graphWriter(camera_ && participant_ ? &*participant_ : nullptr, &refused);

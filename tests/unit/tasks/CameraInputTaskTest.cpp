@@ -33,6 +33,15 @@ struct LoopbackCamera {
     feed.emplace(*p);
   }
   [[nodiscard]] bool ok() const { return camera != nullptr && feed && feed->ok(); }
+  // Writes one colour + depth pair stamped `stamp` and runs `task` until `published` frames are out.
+  [[nodiscard]] bool send(CameraInputTask& task, const std::vector<std::uint8_t>& rgb,
+                          const std::vector<std::uint16_t>& depth, rt::Nanos stamp, std::uint64_t published) {
+    return feed->writeColor(rgb.data(), kW, kH, stamp) && feed->writeDepth(depth.data(), kW, kH, stamp) &&
+           tasktest::pollUntil([&] {
+             task.run(rt::TaskContext{stamp, stamp});
+             return camera->counters().published >= published;
+           });
+  }
 };
 
 TEST(CameraInputTask, WithoutACameraItNeverWakesTracking) {
@@ -140,7 +149,6 @@ TEST(CameraInputTask, EachFramesDepthBecomesObstaclesWithItsStampAndAFullQueueIs
   LoopbackCamera rig(219);
   ASSERT_TRUE(rig.ok());
   sensors::CameraInput& camera = *rig.camera;
-  tasktest::CameraFeed& feed = *rig.feed;
   tasktest::NotifyProbe tracking;
   DepthObstacleQueue obstacles(2);
   // A 64 x 48 camera with a 60 degree view, 0.2 m ahead of the base centre: a wall 1.5 m ahead.
@@ -149,13 +157,8 @@ TEST(CameraInputTask, EachFramesDepthBecomesObstaclesWithItsStampAndAFullQueueIs
   std::vector<std::uint8_t> rgb(kW * kH * 3, 100);
   const std::vector<std::uint16_t> depth(kW * kH, 1500);
   for (int k = 0; k < 3; ++k) {
-    const rt::Nanos s = rt::fromSeconds(1.0) + k * 33 * rt::kNanosPerMilli;
-    ASSERT_TRUE(feed.writeColor(rgb.data(), kW, kH, s));
-    ASSERT_TRUE(feed.writeDepth(depth.data(), kW, kH, s));
-    ASSERT_TRUE(tasktest::pollUntil([&] {
-      task.run(rt::TaskContext{s, s});
-      return camera.counters().published >= static_cast<std::uint64_t>(k + 1);
-    }));
+    ASSERT_TRUE(rig.send(task, rgb, depth, rt::fromSeconds(1.0) + k * 33 * rt::kNanosPerMilli,
+                         static_cast<std::uint64_t>(k + 1)));
   }
   EXPECT_EQ(task.obstaclesDropped(), 1u) << "the third frame found the queue of two full";
   DepthObstacles d;

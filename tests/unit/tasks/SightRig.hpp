@@ -47,7 +47,7 @@ struct SightRig {
                                       {}},
                         nullptr};
   DepthObstacleQueue obstacles{8};
-  CameraInputTask cameraTask{camera.get(), {}, &obstacles, depthCamera(links.cam)};
+  CameraInputTask cameraTask{camera.get(), {}, &obstacles, depthCameraOf(links.cam, CameraMount{})};
   SensorInputTask sensorTask{scans.get(), nullptr};
   NavigationTask nav;
   View wall, blank;

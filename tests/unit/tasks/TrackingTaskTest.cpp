@@ -15,6 +15,7 @@
 #include "firmware_app/tasks/CameraInputTask.hpp"
 #include "firmware_app/tasks/LocalMappingTask.hpp"
 #include "firmware_app/tasks/MapSnapshotTask.hpp"
+#include "firmware_app/tasks/MapFrame.hpp"
 #include "firmware_app/tasks/TrackingTask.hpp"
 #include "tests/support/AllocCounter.hpp"
 #include "tests/unit/tasks/CameraFeed.hpp"
@@ -25,7 +26,6 @@ namespace explorb::app {
 namespace {
 
 constexpr std::uint32_t kDomain = 214;
-using tasktest::depthCamera;
 using tasktest::kH;
 using tasktest::kW;
 using tasktest::kWallZ;
@@ -51,7 +51,8 @@ struct Rig {
   explicit Rig(const dds::Participant& p) {
     auto created = sensors::CameraInput::create(p, {kW, kH, 5});
     if (auto* c = std::get_if<std::unique_ptr<sensors::CameraInput>>(&created)) camera = std::move(*c);
-    cameraTask = std::make_unique<CameraInputTask>(camera.get(), wakeTracking.notifier(), &obstacles, depthCamera(cam));
+    cameraTask = std::make_unique<CameraInputTask>(camera.get(), wakeTracking.notifier(), &obstacles,
+                                                   depthCameraOf(cam, CameraMount{}));
     tracking = std::make_unique<TrackingTask>(
         camera.get(), cam, slam::OrbOptions{}, kW, kH,
         TrackingLinks{mappingPool, toMapping, fromMapping, wakeMapping.notifier(), mapping.interrupt(), loopPool,

@@ -9,9 +9,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "firmware_app/mapping/DepthScan.hpp"
 #include "firmware_app/slam/geometry/RgbdCamera.hpp"
-#include "firmware_app/tasks/MapFrame.hpp"
 
 namespace explorb::app::tasktest {
 
@@ -19,12 +17,6 @@ constexpr int kW = 640, kH = 480;
 constexpr double kWallZ = 2.0;     // m ahead of the first camera
 constexpr double kTexel = 0.0025;  // m per texel of the wall's texture
 constexpr int kTexture = 2000;     // texels a side: a 5 m x 5 m wall centred on the first camera's axis
-
-// The depth camera of `cam`, mounted as the robot's is (MapFrame.hpp's CameraMount).
-inline mapping::DepthCamera depthCamera(const slam::RgbdCamera& cam) {
-  const CameraMount mount;
-  return {cam.fx, cam.fy, cam.cx, cam.cy, mount.forward, mount.height};
-}
 
 // Blobs and boxes of random grey on a mid-grey wall, slightly blurred: corners at every scale.
 inline cv::Mat wallTexture() {
