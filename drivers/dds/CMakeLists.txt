@@ -16,6 +16,6 @@ target_include_directories(explorb_dds_types PUBLIC ${CMAKE_CURRENT_BINARY_DIR})
 
 # The C++ layer: RAII entities, participant with the embedded configuration, QoS profiles,
 # typed writers/readers (Endpoint.hpp, header-only templates), sample validation.
-add_library(explorb_dds STATIC Participant.cpp Qos.cpp RawTopic.cpp Types.cpp Validation.cpp)
+add_library(explorb_dds STATIC NetworkTrace.cpp Participant.cpp Qos.cpp RawTopic.cpp Types.cpp Validation.cpp)
 target_include_directories(explorb_dds PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(explorb_dds PUBLIC explorb_dds_types PRIVATE explorb_warnings)

@@ -12,6 +12,7 @@
 #include <utility>
 #include <variant>
 
+#include "drivers/dds/NetworkTrace.hpp"
 #include "drivers/dds/Status.hpp"
 
 namespace explorb::dds {
@@ -58,6 +59,9 @@ class Participant {
   static std::variant<Participant, Status> create(const DomainConfig& cfg);
   [[nodiscard]] dds_entity_t get() const noexcept { return participant_.get(); }
   [[nodiscard]] std::uint32_t domainId() const noexcept { return domainId_; }
+  // The interfaces and peers the domain ended up with, from Cyclone's config trace when this
+  // process created the domain; not `known` when the configuration sets Tracing itself.
+  [[nodiscard]] Network network() const;
 
  private:
   Participant(Entity participant, std::uint32_t id) : participant_(std::move(participant)), domainId_(id) {}

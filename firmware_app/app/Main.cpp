@@ -181,6 +181,7 @@ int main(int argc, char** argv) {
     std::cout << "  " << (c.ok ? "[ ok ] " : "[FAIL] ") << c.what << "\n";
     pass = pass && c.ok;
   }
+  for (const std::string& w : selfWarnings(deployment)) std::cout << "  [warn] " << w << "\n";
   std::cout << "self-check: " << (pass ? "PASS" : "FAIL") << "\n";
   return pass ? kExitOk : kExitCheckFailed;
 }

@@ -113,4 +113,17 @@ std::vector<Check> selfChecks(const Deployment& d, double durationS) {
   return out;
 }
 
+std::vector<std::string> selfWarnings(const Deployment& d) {
+  std::vector<std::string> out;
+  if (d.participant() == nullptr) return out;
+  const dds::Network n = d.participant()->network();
+  if (!n.known) {
+    out.push_back("DDS: the interfaces and peers are not known (the configuration sets Tracing itself)");
+  } else if (!n.loopbackOnly()) {
+    out.push_back("DDS is not loopback-only: " + n.describe() +
+                  "; the robot's topics and commands are open to that network (CYCLONEDDS_URI or dds.deployment_xml)");
+  }
+  return out;
+}
+
 }  // namespace explorb::app

@@ -22,5 +22,8 @@ void printSlam(std::ostream& os, const Deployment& d);
 void printProgress(std::ostream& os, const Deployment& d, double wallS);
 // The self-check's functional checks after a run of `durationS` seconds (workers stopped).
 std::vector<Check> selfChecks(const Deployment& d, double durationS);
+// What the self-check warns of without failing: DDS on a network other than loopback (SPEC section
+// 8: a CYCLONEDDS_URI or deployment XML can open it to the robot's network), or not known.
+std::vector<std::string> selfWarnings(const Deployment& d);
 
 }  // namespace explorb::app

@@ -84,6 +84,7 @@ rt::StepResult Deployment::startDds() {
   r.message = options_.dds.deploymentXml.empty() ? "embedded localhost-only configuration"
                                                  : "embedded configuration + dds.deployment_xml";
   if (std::getenv("CYCLONEDDS_URI") != nullptr) r.message += " + CYCLONEDDS_URI";
+  r.message += "; " + participant_->network().describe();
   if (options_.clock.source == ClockSource::RtClock) {
     auto clock = sensors::ClockInput::create(*participant_, simClock_);
     if (auto* s = std::get_if<dds::Status>(&clock)) {

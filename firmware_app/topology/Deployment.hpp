@@ -67,6 +67,8 @@ class Deployment {
   [[nodiscard]] const slam::RgbdCamera& rgbdCamera() const noexcept { return cam_; }
   [[nodiscard]] const Options& options() const noexcept { return options_; }
   [[nodiscard]] const sensors::CameraInput* camera() const noexcept { return camera_.get(); }
+  // The DDS participant (nullptr when DDS was refused at start-up).
+  [[nodiscard]] const dds::Participant* participant() const noexcept { return participant_ ? &*participant_ : nullptr; }
   [[nodiscard]] const sensors::ScanInput* scans() const noexcept { return scans_.get(); }
   [[nodiscard]] const sensors::ClockInput* clockInput() const noexcept { return clockInput_.get(); }
   [[nodiscard]] NavigationTask& navigation() noexcept { return *navigation_; }

@@ -22,8 +22,9 @@ function(explorb_fuzz_harness name)
   set_tests_properties(fuzz_${name} PROPERTIES LABELS "fuzz" TIMEOUT 300)
 endfunction()
 
-# drivers/dds: the sample validators, fed through Cyclone's normaliser and deserialiser
+# drivers/dds: the sample validators, fed through Cyclone's normaliser and deserialiser; the config trace
 explorb_fuzz_harness(dds_samples SOURCES DdsSamples.cpp LIBS explorb_dds)
+explorb_fuzz_harness(dds_trace SOURCES DdsTrace.cpp LIBS explorb_dds)
 # drivers/can: frame decoders, the cannelloni codec, SDO
 explorb_fuzz_harness(can_frames SOURCES CanFrames.cpp LIBS explorb_can_protocol)
 explorb_fuzz_harness(cannelloni SOURCES Cannelloni.cpp LIBS explorb_can_transport)

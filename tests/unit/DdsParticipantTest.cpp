@@ -6,6 +6,8 @@
 #include <gtest/gtest.h>
 
 #include <cstdlib>
+#include <string>
+#include <vector>
 
 namespace explorb::dds {
 namespace {
@@ -39,11 +41,58 @@ TEST(DdsParticipant, BadDeploymentXmlIsReportedWithCyclonesText) {
 }
 
 TEST(DdsParticipant, CreatesOnLoopback) {
+  unsetenv("CYCLONEDDS_URI");
   const auto r = Participant::create({198, {}});
   ASSERT_TRUE(std::holds_alternative<Participant>(r)) << std::get<Status>(r).message();
   EXPECT_GT(std::get<Participant>(r).get(), 0);
+  const Network n = std::get<Participant>(r).network();
+  EXPECT_TRUE(n.loopbackOnly()) << n.describe();
+  EXPECT_EQ(n.describe(), "interfaces lo (127.0.0.1); peers 127.0.0.1; no multicast");
   const auto again = Participant::create({198, {}});  // the domain exists already in this process
-  EXPECT_TRUE(std::holds_alternative<Participant>(again));
+  ASSERT_TRUE(std::holds_alternative<Participant>(again));
+  EXPECT_EQ(std::get<Participant>(again).network().describe(), n.describe()) << "the domain's, kept from its creation";
+}
+
+TEST(DdsParticipant, APeerBeyondLoopbackIsWhatTheDomainEndsUpWith) {
+  setenv("CYCLONEDDS_URI", "<Discovery><Peers><Peer address=\"192.0.2.7\"/></Peers></Discovery>", 1);
+  const auto r = Participant::create({197, {}});
+  unsetenv("CYCLONEDDS_URI");
+  ASSERT_TRUE(std::holds_alternative<Participant>(r)) << std::get<Status>(r).message();
+  const Network n = std::get<Participant>(r).network();
+  ASSERT_TRUE(n.known);
+  EXPECT_FALSE(n.loopbackOnly());
+  EXPECT_EQ(n.peers, (std::vector<std::string>{"127.0.0.1", "192.0.2.7"}));
+}
+
+TEST(DdsParticipant, AConfigurationWithItsOwnTracingLeavesTheNetworkUnknown) {
+  setenv("CYCLONEDDS_URI", "<Tracing><Verbosity>warning</Verbosity><OutputFile>stderr</OutputFile></Tracing>", 1);
+  const auto r = Participant::create({196, {}});
+  unsetenv("CYCLONEDDS_URI");
+  ASSERT_TRUE(std::holds_alternative<Participant>(r)) << std::get<Status>(r).message();
+  EXPECT_FALSE(std::get<Participant>(r).network().known);
+  EXPECT_FALSE(std::get<Participant>(r).network().loopbackOnly());
+}
+
+// Lines as Cyclone DDS 0.10.2 writes them (ddsperf with the config category traced).
+TEST(DdsNetworkTrace, ReadsTheSelectedInterfacesTheirAddressesAndThePeers) {
+  const Network lo = parseNetworkTrace(
+      "1798061698.272516 [240]    ddsperf: interfaces: lo udp/127.0.0.1(q1) eth0 udp/192.0.2.2(q9)\n"
+      "1798061698.272522 [240]    ddsperf: selected interfaces: lo (index 1 priority 2)\n"
+      "1798061698.272560 [240]    ddsperf: ownip: udp/127.0.0.1\n"
+      "1798061698.272570 [240]    ddsperf: SPDP MC: udp/239.255.0.1\n"
+      "1798061698.272856 [240]    ddsperf: add_peer_addresses: add udp/127.0.0.1:67410, :67412, :67414\n");
+  EXPECT_TRUE(lo.known);
+  EXPECT_TRUE(lo.loopbackOnly());
+  EXPECT_EQ(lo.describe(), "interfaces lo (127.0.0.1); peers 127.0.0.1; no multicast");
+  const Network both = parseNetworkTrace(
+      "x: selected interfaces: lo (index 1 priority 2), eth0 (index 4 priority 0)\n"
+      "x: ownip: udp/127.0.0.1, udp/192.0.2.2\n"
+      "x: Multicast Ports: discovery 57400 data 57401 \n"
+      "x: add_peer_addresses: add udp6/[::1]:7410, :7412\n");
+  EXPECT_FALSE(both.loopbackOnly());
+  EXPECT_EQ(both.describe(), "interfaces lo, eth0 (127.0.0.1, 192.0.2.2); peers ::1; multicast");
+  EXPECT_FALSE(parseNetworkTrace("x: udp initialized\n").known);
+  EXPECT_FALSE(parseNetworkTrace("").loopbackOnly()) << "nothing known is not loopback";
 }
 
 }  // namespace
