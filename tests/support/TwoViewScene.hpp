@@ -33,7 +33,7 @@ struct TwoViewScene {
   std::uniform_real_distribution<double> ux(-3, 3), uz(4, 12);
   std::normal_distribution<double> noise(0, noisePx);
   std::uniform_int_distribution<int> byte(0, 255);
-  for (int i = 0; i < 200; ++i) s.truth.emplace_back(ux(rng), ux(rng) * 0.5, uz(rng));
+  for (int i = 0; i < 200; ++i) s.truth.push_back(slam::Vec3{ux(rng), ux(rng) * 0.5, uz(rng)});
   cv::Mat desc(static_cast<int>(s.truth.size()), 32, CV_8UC1);
   for (int r = 0; r < desc.rows; ++r)
     for (int c = 0; c < 32; ++c) desc.at<std::uint8_t>(r, c) = static_cast<std::uint8_t>(byte(rng));

@@ -35,8 +35,8 @@ std::vector<std::string> fieldsOf(const std::string& line) {
 SE3 randomPose(std::mt19937& rng) {
   std::normal_distribution<double> n(0, 1);
   SE3 T = SE3::Identity();
-  T.linear() = Eigen::Quaterniond(n(rng), n(rng), n(rng), n(rng)).normalized().toRotationMatrix();
-  T.translation() = Vec3(n(rng), n(rng), n(rng)) * 3.0;
+  T.linear() = Eigen::Quaterniond{n(rng), n(rng), n(rng), n(rng)}.normalized().toRotationMatrix();
+  T.translation() = Vec3{n(rng), n(rng), n(rng)} * 3.0;
   return T;
 }
 

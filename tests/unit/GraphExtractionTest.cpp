@@ -37,7 +37,7 @@ slam::MapSnapshot makeMap(const std::vector<double>& xs, const std::vector<unsig
   std::uniform_real_distribution<double> spread(-0.8, 0.8);
   std::vector<Vec3> X;
   for (std::size_t p = 0; p < seenBy.size(); ++p)
-    X.emplace_back(spread(rng) * depth * 0.5, spread(rng) * depth * 0.4, depth * (1 + 0.2 * spread(rng)));
+    X.push_back(Vec3{spread(rng) * depth * 0.5, spread(rng) * depth * 0.4, depth * (1 + 0.2 * spread(rng))});
   s.points.resize(X.size());
   std::vector<std::vector<slam::MapSnapshot::Observation>> observations(X.size());
   for (std::size_t k = 0; k < xs.size(); ++k) {

@@ -65,14 +65,20 @@ Scene makeScene(const SceneSpec& s, double rotDeg = 1, double transM = 0.02, dou
   std::mt19937 rng(s.seed), outliers(s.seed + 1000);
   std::uniform_real_distribution<double> uni(0, 1), bad(0, 1);
   std::normal_distribution<double> gauss(0, 1);
-  auto direction = [&] { return Vec3(gauss(rng), gauss(rng), gauss(rng)).normalized(); };
+  // Each vector's coordinates drawn last first: the scene the tolerances below were measured on
+  // (GCC's order of the unsequenced draws these once were), whatever the compiler.
+  auto draw = [&](auto& d) {
+    const double z = d(rng), y = d(rng), x = d(rng);
+    return Vec3{x, y, z};
+  };
+  auto direction = [&] { return draw(gauss).normalized(); };
   for (int i = 0; i < s.cameras; ++i) {
     const double a = (-s.arcDeg / 2 + s.arcDeg * i / std::max(1, s.cameras - 1)) * kPi / 180;
     const Vec3 C(s.radius * std::sin(a), -0.3 + 0.1 * std::cos(3.0 * i), -s.radius * std::cos(a));
     sc.truthCams.push_back({lookAt(C, Vec3::Zero()), i == 0});
   }
   for (int j = 0; j < s.points; ++j)
-    sc.truthPts.push_back({Vec3((2 * uni(rng) - 1) * 1.0, (2 * uni(rng) - 1) * 0.7, (2 * uni(rng) - 1) * 0.5), false});
+    sc.truthPts.push_back({(2 * draw(uni) - Vec3::Ones()).cwiseProduct(Vec3{1.0, 0.7, 0.5}), false});
   for (int i = 0; i < s.cameras; ++i) {
     for (int j = 0; j < s.points; ++j) {
       const Vec3 Xc = sc.truthCams[i].Tcw * sc.truthPts[j].Xw;
@@ -86,7 +92,7 @@ Scene makeScene(const SceneSpec& s, double rotDeg = 1, double transM = 0.02, dou
       o.point = j;
       o.obs.stereo = uni(rng) < s.stereoFraction;
       o.obs.information = 1 / (sigma * sigma);
-      o.obs.z = z + sigma * Vec3(gauss(rng), gauss(rng), gauss(rng));
+      o.obs.z = z + sigma * draw(gauss);
       const bool outlier = bad(outliers) < s.outlierFraction;  // its own generator: same scene with or without
       if (outlier) {
         const double du = (bad(outliers) < 0.5 ? -1 : 1) * (15 + 25 * bad(outliers));

@@ -62,7 +62,10 @@ std::vector<cv::KeyPoint> randomKeypoints(std::mt19937& rng, std::size_t n, int 
   std::uniform_int_distribution<int> octave(0, 7);
   std::vector<cv::KeyPoint> kps;
   kps.reserve(n);
-  for (std::size_t i = 0; i < n; ++i) kps.push_back(keypoint(ux(rng), uy(rng), octave(rng)));
+  for (std::size_t i = 0; i < n; ++i) {
+    const float x = ux(rng), y = uy(rng);
+    kps.push_back(keypoint(x, y, octave(rng)));
+  }
   return kps;
 }
 
@@ -108,7 +111,7 @@ TEST(FeatureGrid, MatchesTheReferenceOnClusteredKeypointsAndOtherImageSizes) {
   for (const auto& [w, h] : {std::pair{640, 480}, std::pair{320, 240}, std::pair{1000, 37}, std::pair{50, 50}}) {
     std::vector<cv::KeyPoint> kps = randomKeypoints(rng, 1500, w, h);
     std::uniform_real_distribution<float> jitter(-4.0F, 4.0F);
-    for (std::size_t i = 0; i < kps.size(); i += 3) kps[i].pt = kps[0].pt + cv::Point2f(jitter(rng), jitter(rng));
+    for (std::size_t i = 0; i < kps.size(); i += 3) kps[i].pt = kps[0].pt + cv::Point2f{jitter(rng), jitter(rng)};
     ReferenceGrid ref;
     grid.build(kps, w, h);
     ref.build(kps, w, h);

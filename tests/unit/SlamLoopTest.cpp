@@ -47,7 +47,8 @@ struct Scene {
     std::vector<int> out;
     for (int i = 0; i < n; ++i) {
       const double depth = z(rng);
-      out.push_back(add(Tcw.inverse() * Vec3(u(rng) * depth * 0.5, u(rng) * depth * 0.35, depth)));
+      const double y = u(rng), x = u(rng);  // y first: the scene the tolerances were measured on
+      out.push_back(add(Tcw.inverse() * Vec3{x * depth * 0.5, y * depth * 0.35, depth}));
     }
     return out;
   }
@@ -330,7 +331,7 @@ TEST(GlobalBa, SlicesGoOnWithTheSameCopyAndMergeOnce) {
   const std::vector<SE3> truth = fourKeyframes(s, map);
   std::mt19937 rng(3);
   std::normal_distribution<double> noise(0, 0.02);
-  for (int p = 0; p < map.points(); ++p) map.point(p).Xw += Vec3(noise(rng), noise(rng), noise(rng));
+  for (int p = 0; p < map.points(); ++p) map.point(p).Xw += Vec3{noise(rng), noise(rng), noise(rng)};
   for (int k = 1; k < map.keyframes(); ++k) map.keyframe(k).Tcw.translation() += Vec3(0.03, 0, 0);
   GlobalBaWork w;
   prepareGlobalBa(map, s.cam, kInvSigma2, w, 5);

@@ -78,10 +78,10 @@ TEST(PoseOptimizer, ThePriorHoldsWhatTheMatchesCannotSee) {
   std::normal_distribution<double> noise(0, 0.5);
   std::vector<PoseMatch> matches;
   for (int i = 0; i < 80; ++i) {
-    const Vec3 Xc(u(rng) * 120, u(rng) * 90, 200);
+    const Vec3 Xc{u(rng) * 120, u(rng) * 90, 200};
     PoseMatch m;
     m.Xw = truth.inverse() * Xc;
-    m.obs.z = cam.project(Xc) + Vec3(noise(rng), noise(rng), 0);
+    m.obs.z = cam.project(Xc) + Vec3{noise(rng), noise(rng), 0};
     matches.push_back(m);
   }
   PosePrior prior;
@@ -108,7 +108,7 @@ struct Scene {
     std::uniform_real_distribution<double> x(-4.0, 4.0), y(-1.0, 1.2), z(1.5, 5.0);
     std::uniform_int_distribution<int> byte(0, 255);
     for (int i = 0; i < 2500; ++i) {
-      points.emplace_back(x(rng), y(rng), z(rng));
+      points.push_back(Vec3{x(rng), y(rng), z(rng)});
       cv::Mat d(1, 32, CV_8UC1);
       for (int c = 0; c < 32; ++c) d.at<std::uint8_t>(0, c) = static_cast<std::uint8_t>(byte(rng));
       descriptors.push_back(d);

@@ -71,13 +71,13 @@ TEST(PoseOptimizer, ConvergesFromAPerturbedStartAndFlagsOutliers) {
   std::vector<PoseMatch> matches;
   std::vector<bool> isOutlier;
   while (matches.size() < 300) {
-    const Vec3 Xc(ux(rng), ux(rng) * 0.75, uz(rng));
+    const Vec3 Xc{ux(rng), ux(rng) * 0.75, uz(rng)};
     const Vec3 z = cam.project(Xc);
     if (z.x() < 0 || z.x() >= 640 || z.y() < 0 || z.y() >= 480) continue;
     PoseMatch m;
     m.Xw = truth.inverse() * Xc;
     const bool outlier = matches.size() % 10 == 0;  // 10 % wrong matches: anywhere in the image
-    m.obs.z = outlier ? Vec3(upix(rng), upix(rng) * 0.75, 0) : z + Vec3(noise(rng), noise(rng), noise(rng));
+    m.obs.z = outlier ? Vec3{upix(rng), upix(rng) * 0.75, 0} : Vec3(z + Vec3{noise(rng), noise(rng), noise(rng)});
     if (outlier) m.obs.z.z() = m.obs.z.x() - 20;
     m.obs.stereo = matches.size() % 5 != 1;  // most keypoints have depth
     matches.push_back(m);

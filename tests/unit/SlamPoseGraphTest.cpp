@@ -29,7 +29,8 @@ Vec6 twist(double wx, double wy, double wz, double vx, double vy, double vz) {
 
 Vec6 randomTwist(std::mt19937& rng, double rot, double trans) {
   std::normal_distribution<double> g(0, 1);
-  return twist(rot * g(rng), rot * g(rng), rot * g(rng), trans * g(rng), trans * g(rng), trans * g(rng));
+  const double r[6] = {rot * g(rng), rot * g(rng), rot * g(rng), trans * g(rng), trans * g(rng), trans * g(rng)};
+  return twist(r[0], r[1], r[2], r[3], r[4], r[5]);
 }
 
 Vec3 centre(const SE3& Tcw) { return -Tcw.linear().transpose() * Tcw.translation(); }
@@ -273,7 +274,7 @@ TEST(PoseGraph, FiveHundredVerticesConverge) {
 std::vector<Vec3> randomPoints(std::mt19937& rng, int n, double extent) {
   std::uniform_real_distribution<double> u(-extent, extent);
   std::vector<Vec3> p;
-  for (int i = 0; i < n; ++i) p.emplace_back(u(rng), u(rng), u(rng) + 2 * extent);
+  for (int i = 0; i < n; ++i) p.push_back(Vec3{u(rng), u(rng), u(rng) + 2 * extent});
   return p;
 }
 
@@ -347,12 +348,12 @@ Correspondences makeCorrespondences(std::mt19937& rng, int n, double outlierFrac
   std::normal_distribution<double> g(0, 1);
   for (int i = 0; i < n; ++i) {
     const double z = 1 + 4 * u(rng);
-    const Vec3 p(z * (u(rng) - 0.5), z * (u(rng) - 0.5) * 0.75, z);
+    const Vec3 p{z * (u(rng) - 0.5), z * (u(rng) - 0.5) * 0.75, z};
     const double sigma = 0.0015 * z * z;
     const bool bad = u(rng) < outlierFraction;
     c.a.push_back(p);
-    c.b.push_back(bad ? Vec3(5 * (u(rng) - 0.5), 4 * (u(rng) - 0.5), 1 + 4 * u(rng))
-                      : Vec3(c.T * p + sigma * Vec3(g(rng), g(rng), g(rng))));
+    c.b.push_back(bad ? Vec3{5 * (u(rng) - 0.5), 4 * (u(rng) - 0.5), 1 + 4 * u(rng)}
+                      : Vec3(c.T * p + sigma * Vec3{g(rng), g(rng), g(rng)}));
     c.tolerance.push_back(7.815 * sigma * sigma);
     c.outlier.push_back(bad);
   }

@@ -47,7 +47,7 @@ slam::MapSnapshot corridor(int keyframes, int perKeyframe) {
     s.keyframes.push_back(kf);
     for (int i = 0; i < perKeyframe; ++i) {
       slam::MapSnapshot::PointView p;
-      p.Xw = Twc * Vec3(1.5 * u(rng) + 0.3, 1.0 * u(rng), 3.5 + 1.5 * u(rng));
+      p.Xw = Twc * Vec3{1.5 * u(rng) + 0.3, 1.0 * u(rng), 3.5 + 1.5 * u(rng)};
       const int last = std::min(keyframes - 1, k + span(rng) - 1);
       for (int j = k; j <= last; ++j) seen[static_cast<std::size_t>(j)].push_back(static_cast<int>(s.points.size()));
       s.points.push_back(p);

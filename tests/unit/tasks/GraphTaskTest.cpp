@@ -38,7 +38,7 @@ slam::Map depthMap(const slam::RgbdCamera& cam, const std::vector<double>& xs) {
   std::uniform_real_distribution<double> ux(-1, 1), uz(2, 4);
   std::uniform_int_distribution<int> byte(0, 255);
   std::vector<slam::Vec3> X;
-  for (int i = 0; i < 150; ++i) X.emplace_back(ux(rng), ux(rng) * 0.6, uz(rng));
+  for (int i = 0; i < 150; ++i) X.push_back(slam::Vec3{ux(rng), ux(rng) * 0.6, uz(rng)});
   for (const double x : xs) {
     slam::Frame f;
     f.width = 640;
