@@ -27,6 +27,11 @@ target_compile_options(explorb_warnings INTERFACE
   -Wall -Wextra -Wpedantic -Wshadow -Wcast-align -Wnull-dereference -Wdouble-promotion -Wformat=2
   -Wimplicit-fallthrough $<$<COMPILE_LANGUAGE:CXX>:-Wnon-virtual-dtor -Woverloaded-virtual>
   $<$<BOOL:${EXPLORB_WERROR}>:-Werror>)
+# clang's -Wdouble-promotion also flags each exact float-to-double initialisation (`double r =
+# ranges[i]`); GCC's, the product compiler's, flags the arithmetic promotions the project means.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+  target_compile_options(explorb_warnings INTERFACE -Wno-double-promotion)
+endif()
 if(EXPLORB_SANITIZER STREQUAL "address")
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
@@ -35,6 +40,11 @@ elseif(EXPLORB_SANITIZER STREQUAL "thread")
   add_link_options(-fsanitize=thread)
 elseif(NOT EXPLORB_SANITIZER STREQUAL "")
   message(FATAL_ERROR "EXPLORB_SANITIZER must be '', 'address' or 'thread', got '${EXPLORB_SANITIZER}'")
+endif()
+# GCC's -Wmaybe-uninitialized gives false positives under the sanitizers' instrumentation (GCC's
+# manual says so; seen in libstdc++'s <regex> at -O1). The release build, -O2 without them, keeps it.
+if(NOT EXPLORB_SANITIZER STREQUAL "" AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  add_compile_options(-Wno-maybe-uninitialized)
 endif()
 # Fuzzing (the `fuzz` preset): every library gets libFuzzer's coverage instrumentation on top of
 # ASan+UBSan (-fsanitize=fuzzer-no-link); only the harnesses of tests/fuzz link libFuzzer's main

@@ -120,9 +120,11 @@ void Map::replacePoint(int from, int to) {
   if (from == to) return;
   const std::vector<std::pair<int, int>> seen = points_[static_cast<std::size_t>(from)].observations;
   erasePoint(from);
-  for (const auto& [kf, kp] : seen) {
+  for (const std::pair<int, int>& o : seen) {
     const auto& obs = points_[static_cast<std::size_t>(to)].observations;
-    if (std::none_of(obs.begin(), obs.end(), [&](const auto& o) { return o.first == kf; })) addObservation(to, kf, kp);
+    if (std::none_of(obs.begin(), obs.end(), [&](const auto& q) { return q.first == o.first; })) {
+      addObservation(to, o.first, o.second);
+    }
   }
 }
 
