@@ -28,7 +28,7 @@ std::string writeFile(const fs::path& dir, const std::string& name, const std::s
 using Json = nlohmann::ordered_json;  // keys in the order written
 
 // Milliseconds to the microsecond (the statistics' resolution is finer than anyone reads).
-double ms(rt::Nanos t) { return std::round(rt::toMillis(t) * 1000) / 1000; }
+double roundedMs(rt::Nanos t) { return std::round(rt::toMillis(t) * 1000) / 1000; }
 
 std::string timingJson(const rt::Scheduler& s) {
   Json tasks = Json::array();
@@ -38,17 +38,17 @@ std::string timingJson(const rt::Scheduler& s) {
     tasks.push_back({{"name", t.name},
                      {"worker", t.worker},
                      {"runs", st.runs},
-                     {"budget_ms", ms(t.budget)},
-                     {"mean_ms", ms(st.meanExec)},
-                     {"p50_ms", ms(st.p50Exec)},
-                     {"p99_ms", ms(st.p99Exec)},
-                     {"max_ms", ms(st.maxExec)},
+                     {"budget_ms", roundedMs(t.budget)},
+                     {"mean_ms", roundedMs(st.meanExec)},
+                     {"p50_ms", roundedMs(st.p50Exec)},
+                     {"p99_ms", roundedMs(st.p99Exec)},
+                     {"max_ms", roundedMs(st.maxExec)},
                      {"overruns", st.budgetOverruns},
                      {"deadline_misses", st.deadlineMisses},
                      {"misses_preempted", st.preemptedMisses},
                      {"overruns_stalled", st.overrunsStalled},
                      {"skipped", st.skippedReleases},
-                     {"jitter_p99_ms", ms(st.p99AbsJitter)}});
+                     {"jitter_p99_ms", roundedMs(st.p99AbsJitter)}});
   }
   Json out = {{"tasks", std::move(tasks)}};
   if (const rt::StallWitness* w = s.stallWitness(); w != nullptr) {
@@ -58,8 +58,8 @@ std::string timingJson(const rt::Scheduler& s) {
     const rt::StallWitnessCounters c = w->counters();
     out["machine_stalls"] = {{"cpus_watched", s.stallWitnessThreads()},
                              {"count", c.stalls},
-                             {"longest_ms", ms(c.longestStall)},
-                             {"total_ms", ms(c.stalledTotal)},
+                             {"longest_ms", roundedMs(c.longestStall)},
+                             {"total_ms", roundedMs(c.stalledTotal)},
                              {"misses_explained", c.missesExplained},
                              {"overruns_explained", c.overrunsExplained},
                              {"wakeups", c.wakeups}};

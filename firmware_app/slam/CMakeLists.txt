@@ -3,6 +3,9 @@ find_package(OpenCV REQUIRED COMPONENTS core imgproc features2d)
 
 # ORB features: pyramid, FAST per cell with a threshold fallback, quadtree spreading, rBRIEF.
 add_library(explorb_slam_features STATIC features/OrbExtractor.cpp features/Quadtree.cpp features/Rbrief.cpp)
+# Its State keeps a type of the file's anonymous namespace: GCC refuses that in a unity file
+# (-Wsubobject-linkage, as in a header), so it is compiled on its own in unity builds.
+set_source_files_properties(features/OrbExtractor.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 target_include_directories(explorb_slam_features PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(explorb_slam_features PUBLIC opencv_core opencv_imgproc opencv_features2d PRIVATE explorb_warnings)
 

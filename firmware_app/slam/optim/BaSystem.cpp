@@ -6,17 +6,17 @@
 #include <unordered_map>
 #include <utility>
 
+#include "firmware_app/slam/optim/Marquardt.hpp"
+
 namespace explorb::slam {
 namespace {
 
-constexpr double kMinDiagonal = 1e-6;
-
 bool validCamera(int i, size_t ncams) { return i >= 0 && static_cast<size_t>(i) < ncams; }
 
-// Marquardt: H_ii += lambda * max(H_ii, kMinDiagonal).
+// Marquardt: H_ii += lambda * max(H_ii, marquardt::kMinDiagonal).
 template <typename M>
 void damp(M& H, double lambda) {
-  for (int i = 0; i < H.rows(); ++i) H(i, i) += lambda * std::max(H(i, i), kMinDiagonal);
+  for (int i = 0; i < H.rows(); ++i) H(i, i) += lambda * std::max(H(i, i), marquardt::kMinDiagonal);
 }
 
 }  // namespace

@@ -5,11 +5,10 @@
 #include <cmath>
 
 #include "firmware_app/slam/optim/BaSystem.hpp"
+#include "firmware_app/slam/optim/Marquardt.hpp"
 
 namespace explorb::slam {
 namespace {
-
-constexpr int kMaxTries = 10;  // lambda increases per iteration before "converged"
 
 struct Cost {
   double value{0};
@@ -130,7 +129,7 @@ BaReport BundleAdjuster::optimize(std::vector<BaCamera>& cams, std::vector<BaPoi
       bool accepted = false;
       double decrease = 0;
       double tryMs = 0;  // one damped solve and its evaluation
-      for (int tries = 0; tries < kMaxTries && !accepted; ++tries) {
+      for (int tries = 0; tries < marquardt::kMaxTries && !accepted; ++tries) {
         // A step refused costs a solve more: not one that would end after the limit either.
         const double before = sinceStart();
         if (tries > 0 && o.maxMillis > 0 && before + tryMs > o.maxMillis) {

@@ -7,12 +7,11 @@
 #include <utility>
 
 #include "firmware_app/slam/optim/Cholmod.hpp"
+#include "firmware_app/slam/optim/Marquardt.hpp"
 
 namespace explorb::slam {
 namespace {
 
-constexpr double kMinDiagonal = 1e-6;
-constexpr int kMaxTries = 10;
 constexpr double kMinStep = 1e-12;
 constexpr double kMinRelativeDecrease = 1e-10;
 
@@ -156,7 +155,7 @@ class PoseGraphSystem {
       for (int k = 0; k < 6; ++k) {
         double* col = x + blockOffset_[b * 6 + static_cast<std::size_t>(k)];
         for (int r = 0; r < (diagonal ? k + 1 : 6); ++r) col[r] = blocks_[b](r, k);
-        if (diagonal) col[k] += lambda * std::max(blocks_[b](k, k), kMinDiagonal);
+        if (diagonal) col[k] += lambda * std::max(blocks_[b](k, k), marquardt::kMinDiagonal);
       }
     }
     const Eigen::VectorXd rhs = -g_;
@@ -227,7 +226,7 @@ PoseGraphReport optimizePoseGraph(std::vector<SE3>& Tcw, const std::vector<char>
     ++rep.iterations;
     bool accepted = false;
     const double before = chi2;
-    for (int tries = 0; tries < kMaxTries && !accepted && !rep.converged; ++tries) {
+    for (int tries = 0; tries < marquardt::kMaxTries && !accepted && !rep.converged; ++tries) {
       if (sys.solve(lambda, dx)) {
         if (dx.lpNorm<Eigen::Infinity>() < kMinStep) {
           rep.converged = true;

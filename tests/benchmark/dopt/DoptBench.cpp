@@ -58,7 +58,6 @@ const char* kUsage =
     "  --only-extraction: the graph_extraction section only.\n"
     "Exit codes: 0 measured (goals missed or not), 1 a result disagreed or failed, 2 bad command line.\n";
 
-double ms(Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double, std::milli>(b - a).count(); }
 const char* verdict(bool ok) { return ok ? "ok" : "MISSED"; }
 double relDiff(double a, double b) { return std::fabs(a - b) / std::max(std::fabs(b), 1e-300); }
 

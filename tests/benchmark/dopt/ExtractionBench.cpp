@@ -24,8 +24,6 @@ constexpr int kFullRuns = 9, kIncrementalRuns = 40;
 constexpr double kTol = 1e-9;
 const std::vector<float> kInvSigma2 = {1.0F, 0.694F, 0.482F, 0.335F, 0.233F, 0.162F, 0.112F, 0.078F};
 
-double ms(Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double, std::milli>(b - a).count(); }
-
 // A corridor walk: keyframe k 0.1 m after k - 1, looking along +z with a slow yaw; ids with gaps
 // (one keyframe in 8 culled). Each keyframe makes `perKeyframe` points 2-5 m ahead, each seen by
 // it and the next 1-7 keyframes (about 5 observations a point, ~500 points a keyframe); keypoints at
