@@ -18,7 +18,7 @@ set -uo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 
 world="" rtf="" route="" out="" domain="${EXPLORB_DOMAIN:-0}" bin="$root/build/bin" watch=auto duration=0
-pose=(0 0 0) ports=(20000 20001) pause=()
+pose=(0 0 0) ports=() pause=()
 usage() { sed -n '6,9p' "$0" | sed 's/^# \{0,3\}//'; }
 while (($#)); do
   case "$1" in
@@ -73,6 +73,11 @@ done
 if [[ -z "$route" ]]; then
   route="$out/route.txt"
   "$bin/explorb-sim" route --world "$world" --pose "${pose[@]}" --out "$route" >/dev/null || exit 1
+fi
+
+# CAN over UDP on two ports free now (unless --ports), so runs side by side never share one.
+if ((${#ports[@]} == 0)); then
+  read -r -a ports < <(python3 "$root/toolchain/free_udp_ports.py" 2) || { echo "mission.sh: no free UDP ports" >&2; exit 1; }
 fi
 
 cat >"$out/explorb.yaml" <<EOF

@@ -8,7 +8,8 @@ foreach(name loop kill_simulator kill_robot)
   add_test(NAME scenario_house_${name}
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scenario.sh ${name} ${MISSION} ${BIN} ${ROUTE}
                    ${CMAKE_CURRENT_BINARY_DIR}/${name})
-  # Real-time runs: alone on the machine. Each uses its own DDS domain and CAN ports (scenario.sh).
+  # Real-time runs: alone on the machine. Each uses its own DDS domain (scenario.sh) and CAN ports
+  # (mission.sh chooses free ones).
   set_tests_properties(scenario_house_${name} PROPERTIES LABELS scenario RUN_SERIAL TRUE TIMEOUT 420
                        SKIP_RETURN_CODE 77)
 endforeach()

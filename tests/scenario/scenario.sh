@@ -8,7 +8,7 @@
 #   deadline miss. 30 s into it the simulator's camera and lidar pause for 1 s: the robot's drives
 #   must be commanded to zero within 200 ms of the last frame or scan (SPEC section 8), and the
 #   route go on when they return.
-# kill_simulator / kill_robot: SIGKILL one program 20 s of sim time into the same route; the other
+# kill_simulator / kill_robot: SIGKILL one program 10 s of sim time into the same route; the other
 #   notices within a second (the robot stops its wheels; the simulator's drives stop by themselves)
 #   and the run folder says what happened.
 set -uo pipefail
@@ -21,9 +21,8 @@ if [[ ! -d "$data/worlds/small-house" ]]; then
 fi
 rm -rf "$out"
 case "$what" in loop) domain=181 ;; kill_simulator) domain=182 ;; kill_robot) domain=183 ;; esac
-ports=(20$domain 21$domain)
 args=(house --route "$route" --pose 0 0 3.14159 --rtf 0.5 --out "$out" --bin "$bin" --no-watch
-      --domain "$domain" --ports "${ports[@]}")
+      --domain "$domain")  # CAN over UDP on ports mission.sh chooses free
 py=/usr/bin/python3
 
 if [[ "$what" == loop ]]; then
@@ -33,11 +32,11 @@ if [[ "$what" == loop ]]; then
   exec "$py" "$here/check_run.py" "$out" loop "$rc" "$bin"
 fi
 
-# Kill one program once the robot has driven 20 s of sim time.
+# Kill one program once the robot has driven 10 s of sim time (two checkpoints of its run folder).
 bash "$mission" "${args[@]}" &
 mission_pid=$!
 for _ in $(seq 1 1800); do
-  grep -qE '^progress: sim (2[0-9]|[3-9][0-9])\.' "$out/explorb.log" 2>/dev/null && break
+  grep -qE '^progress: sim ([1-9][0-9])\.' "$out/explorb.log" 2>/dev/null && break
   kill -0 "$mission_pid" 2>/dev/null || break
   sleep 0.1
 done

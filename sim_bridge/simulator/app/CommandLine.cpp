@@ -130,6 +130,12 @@ const std::map<std::string, OptionSpec>& options() {
           o.runDir = v[0];
           return !v[0].empty();
         }}},
+      {"--ready",
+       {1, "--ready FILE (written when the first frame and scan are out)", bit(SimCommand::Run),
+        [](SimOptions& o, const auto& v) {
+          o.readyFile = v[0];
+          return !v[0].empty();
+        }}},
       {"--camera-hz",
        {1, "--camera-hz F (0..120, 0 = off)", kLive,
         [](SimOptions& o, const auto& v) { return set(cli::number(v[0], 0, 120), o.sim.cameraHz); }}},
@@ -163,6 +169,8 @@ const char* simUsageText() {
          "          second (the drives stop themselves) and the run ends (exit 3).\n"
          "          [--path FILE]: a scripted base instead, along the planned route through FILE's waypoints\n"
          "          (as drive; rt/cmd_vel ignored); the run ends when the base has stopped at its end.\n"
+         "          [--ready FILE]: FILE is written once the first camera frame and scan are out (a script\n"
+         "          waits for it, instead of a delay, before it starts the robot).\n"
          "          [--pause-sensors AT S]: no camera frame and no scan from sim time AT for S s (a fault for\n"
          "          the robot: it must stop within 200 ms; sim.json sensor_pause says when its drives did).\n"
          "          --run-dir DIR (created if missing; the robot writes its own files there too):\n"

@@ -34,6 +34,9 @@ struct SimOptions {
   double pauseSensorsAtS{0}, pauseSensorsForS{0};
   // run --run-dir DIR: the simulator's part of a run folder (ground_truth.tum, sim.json); empty = none.
   std::string runDir;
+  // run --ready FILE: written (atomically) once the first camera frame and scan are out, for a
+  // script that starts the robot then instead of after a guessed delay; empty = none.
+  std::string readyFile;
   // drive
   std::string path;  // waypoints file (route.yaml or "x y" lines); empty = figure-eight
 };

@@ -19,6 +19,7 @@
 #include <optional>
 #include <string>
 
+#include "drivers/formats/AtomicFile.hpp"
 #include "sim_bridge/simulator/motion/PathFollower.hpp"
 #include "sim_bridge/simulator/app/CanWheels.hpp"
 #include "sim_bridge/simulator/app/Commands.hpp"
@@ -179,6 +180,14 @@ class LiveRun {
     }
     if (due.scan && !paused) bridge_.publishScan(o_.sim.lidar, o_.sim.scanHz, sim_.castLidar(), now);
     if (!paused && (due.camera || due.scan)) lastSampleAt_ = now;
+    framed_ = framed_ || (due.camera && !paused) || o_.sim.cameraHz == 0;
+    scanned_ = scanned_ || (due.scan && !paused) || o_.sim.scanHz == 0;
+    if (!o_.readyFile.empty() && !ready_ && framed_ && scanned_) {
+      ready_ = true;
+      if (const std::string e = formats::writeFileAtomically(o_.readyFile, "ready\n"); !e.empty()) {
+        std::fprintf(stderr, "explorb-sim: --ready: %s\n", e.c_str());
+      }
+    }
     // The robot must stop within 200 ms of the last frame or scan (SPEC section 8): when its drives
     // were both commanded to zero, after the last sample before the pause.
     if (paused && wheels_ != nullptr && !pauseSeen_) {
@@ -208,9 +217,10 @@ class LiveRun {
   double lagS_{0}, distanceM_{0};
   bool routeDone_{false};
   std::optional<double> lostAtS_;
-  rt::Nanos lastSampleAt_{0};                     // the newest camera frame or scan published
-  std::optional<double> stoppedAfterPauseS_;      // --pause-sensors: its drives zero this long after it
-  bool pauseSeen_{false}, movingAtPause_{false};  // the drives' targets not zero when the pause began
+  rt::Nanos lastSampleAt_{0};                           // the newest camera frame or scan published
+  std::optional<double> stoppedAfterPauseS_;            // --pause-sensors: its drives zero this long after it
+  bool pauseSeen_{false}, movingAtPause_{false};        // the drives' targets not zero when the pause began
+  bool framed_{false}, scanned_{false}, ready_{false};  // --ready: the first frame and scan, the file
 };
 
 std::variant<std::unique_ptr<PathFollower>, std::string> openScript(const SimOptions& o, const LoadedWorld& world) {

@@ -12,7 +12,13 @@
 // --budget-ms sets motor_control's budget (1 ms, the task table's): under the VM's emulation a
 // cycle takes longer, and three overruns in a row would stop the base for good, as they should.
 //   can_scenarios --transport virtual|udp|socketcan [--interface vcan0] [--port P] [--sync-tolerance F]
+//                 (--port: UDP ports P and P+1; default two ports free when it runs)
 //                 [--soak S] [--budget-ms B] [--slack-ms M (added to every timing bound)]
+#include <arpa/inet.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
 #include <algorithm>
 #include <atomic>
 #include <cstdarg>
@@ -390,11 +396,32 @@ void scenarios(can::Transport& masterBus, can::Transport& drivesBus, const Setti
   check(offMs >= 0, "stop: both drives at zero and out of operation enabled");
 }
 
+// Two UDP ports free on 127.0.0.1 now: bound to port 0 (the kernel's choice from its ephemeral
+// range, not reused at once) and released, so that tests running side by side never share one.
+std::pair<std::uint16_t, std::uint16_t> freeUdpPorts() {
+  std::uint16_t ports[2]{};
+  int fds[2]{-1, -1};
+  for (int k = 0; k < 2; ++k) {
+    fds[k] = ::socket(AF_INET, SOCK_DGRAM, 0);
+    sockaddr_in a{};
+    a.sin_family = AF_INET;
+    a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    socklen_t len = sizeof a;
+    if (fds[k] < 0 || ::bind(fds[k], reinterpret_cast<sockaddr*>(&a), sizeof a) != 0 ||
+        ::getsockname(fds[k], reinterpret_cast<sockaddr*>(&a), &len) != 0) {
+      die("no free UDP port on 127.0.0.1");
+    }
+    ports[k] = ntohs(a.sin_port);
+  }
+  for (int fd : fds) ::close(fd);
+  return {ports[0], ports[1]};
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   std::string transport = "virtual", interface = "vcan0";
-  int port = 24000;
+  int port = 0;
   Settings settings;
   for (int i = 1; i + 1 < argc; i += 2) {
     if (std::strcmp(argv[i], "--transport") == 0)
@@ -423,9 +450,11 @@ int main(int argc, char** argv) {
     scenarios(a, b, settings,
               [&a](bool bad) { a.setState(bad ? can::BusState::ErrorPassive : can::BusState::Active); });
   } else if (transport == "udp") {
-    const auto p = static_cast<std::uint16_t>(port);
-    auto a = opened(can::UdpTransport::open({"127.0.0.1", p, "127.0.0.1", static_cast<std::uint16_t>(p + 1)}));
-    auto b = opened(can::UdpTransport::open({"127.0.0.1", static_cast<std::uint16_t>(p + 1), "127.0.0.1", p}));
+    const auto [pa, pb] =
+        port == 0 ? freeUdpPorts() : std::pair{static_cast<std::uint16_t>(port), static_cast<std::uint16_t>(port + 1)};
+    std::printf("   CAN over UDP on 127.0.0.1 ports %u and %u\n", unsigned{pa}, unsigned{pb});
+    auto a = opened(can::UdpTransport::open({"127.0.0.1", pa, "127.0.0.1", pb}));
+    auto b = opened(can::UdpTransport::open({"127.0.0.1", pb, "127.0.0.1", pa}));
     scenarios(*a, *b, settings, nullptr);
   } else if (transport == "socketcan") {
     auto a = opened(can::SocketCanTransport::open({interface, {}, false}));

@@ -85,10 +85,12 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "scheduler start failed\n");
     return 2;
   }
-  std::this_thread::sleep_for(std::chrono::milliseconds(1000));  // discovery and the first frames
+  // Measured from tracking's first frame on (discovery done, the stream flowing; at most 10 s).
+  for (int i = 0; i < 1000 && tracking.taken_.load() == 0; ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
   const std::uint64_t allocBefore = test::allocationsOfThread(scheduler.workerThreadId(1));
   const std::uint64_t takenBefore = tracking.taken_.load();
-  std::this_thread::sleep_for(std::chrono::duration<double>(seconds - 1));
+  std::this_thread::sleep_for(std::chrono::duration<double>(seconds));
   const std::uint64_t allocAfter = test::allocationsOfThread(scheduler.workerThreadId(1));
   const std::uint64_t taken = tracking.taken_.load() - takenBefore;
   scheduler.stop();
@@ -101,13 +103,13 @@ int main(int argc, char** argv) {
   std::printf(
       "tracking took %llu frames in %.1f s (%llu bad); camera input: published %llu, overwritten %llu, "
       "pool empty %llu, unpaired %llu, wrong format %llu, rejected %llu; real-time worker allocations %llu\n",
-      static_cast<unsigned long long>(taken), seconds - 1, static_cast<unsigned long long>(tracking.bad_.load()),
+      static_cast<unsigned long long>(taken), seconds, static_cast<unsigned long long>(tracking.bad_.load()),
       static_cast<unsigned long long>(c.published), static_cast<unsigned long long>(c.overwritten),
       static_cast<unsigned long long>(c.poolEmpty), static_cast<unsigned long long>(c.unpaired),
       static_cast<unsigned long long>(c.wrongFormat), static_cast<unsigned long long>(c.rejected),
       static_cast<unsigned long long>(allocAfter - allocBefore));
   if (!accounted) std::printf("published frames are not all accounted for\n");
-  const bool ok = accounted && tracking.bad_.load() == 0 && static_cast<double>(taken) >= 0.6 * 30 * (seconds - 1) &&
+  const bool ok = accounted && tracking.bad_.load() == 0 && static_cast<double>(taken) >= 0.6 * 30 * seconds &&
                   allocAfter == allocBefore && c.poolEmpty == 0 && c.wrongFormat == 0 && c.rejected == 0;
   return ok ? 0 : 1;
 }

@@ -7,6 +7,8 @@
 //   dds_probe expect-malformed --domain D --timeout S            all bad ones rejected and counted
 //   dds_probe stream   --domain D --seconds S [--rate HZ]        640x480 rgb8 + 16UC1 depth
 //   dds_probe receive-stream --domain D --seconds S --min-fraction F   frames, loss, latency
+// Every mode takes --ready FILE: written once its endpoints are up (a sender's after its first
+// samples), so run_pair.sh and gs_tests.sh start the other side then, not after a guessed delay.
 // Exit 0 on success, 1 on a failed expectation, 2 on bad usage or a DDS error.
 #include <algorithm>
 #include <chrono>
@@ -122,6 +124,7 @@ int send(const Participant& p, const Args& a) {
         if (!pub.latched) pub.publish(k % 9000 + 1);
       }
     }
+    markReady(a);
     sleepFor(0.05);
   }
   return 0;
@@ -129,6 +132,7 @@ int send(const Participant& p, const Args& a) {
 
 int expect(const Participant& p, const Args& a) {
   auto exps = allExpectations(p);
+  markReady(a);
   const explorb::rt::Nanos start = explorb::rt::monotonicNow();
   for (;;) {
     std::size_t pending = 0;
@@ -172,6 +176,8 @@ int main(int argc, char** argv) {
       a.minFraction = next();
     else if (k == "--latched-only")
       a.latchedOnly = true;
+    else if (k == "--ready" && i + 1 < argc)
+      a.ready = argv[++i];
     else
       die("unknown argument " + k);
   }

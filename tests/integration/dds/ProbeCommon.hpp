@@ -7,6 +7,7 @@
 #include <thread>
 #include <variant>
 
+#include "drivers/formats/AtomicFile.hpp"
 #include "realtime/time/Clock.hpp"
 #include "drivers/dds/Topics.hpp"
 #include "tests/integration/dds/SampleFactory.hpp"
@@ -23,6 +24,7 @@ struct Args {
   double rate{30};
   double minFraction{0.95};
   bool latchedOnly{false};
+  std::string ready;  // --ready FILE: written once this probe's endpoints are up (and, sending, its first samples out)
 };
 
 [[noreturn]] inline void die(const std::string& why) {
@@ -41,6 +43,14 @@ inline QosProfile tableQos(std::string_view topic) {
   const TopicSpec* t = findTopic(topic);
   if (t == nullptr) die("topic " + std::string(topic) + " is not in the topic table");
   return t->qos;
+}
+
+// Writes --ready's file, once: the script waiting for it starts the other process then.
+inline void markReady(const Args& a) {
+  static bool marked = false;
+  if (marked || a.ready.empty()) return;
+  marked = true;
+  if (const std::string e = formats::writeFileAtomically(a.ready, "ready\n"); !e.empty()) die("--ready: " + e);
 }
 
 inline void sleepFor(double s) { std::this_thread::sleep_for(std::chrono::duration<double>(s)); }

@@ -58,6 +58,7 @@ int sendMalformed(const Participant& p, const Args& a) {
       pose.pose.position.y = std::numeric_limits<double>::quiet_NaN();  // NaN pose
     }
     if (!images.write(img).ok() || !scans.write(scan).ok() || !poses.write(pose).ok()) die("write failed");
+    markReady(a);
     sleepFor(0.02);
   }
   return 0;
@@ -67,6 +68,7 @@ int expectMalformed(const Participant& p, const Args& a) {
   auto images = value(Reader<Image>::create(p, "rt/camera/color/image_raw", tableQos("rt/camera/color/image_raw")));
   auto scans = value(Reader<LaserScan>::create(p, "rt/scan", tableQos("rt/scan")));
   auto poses = value(Reader<PoseStamped>::create(p, "rt/sim/ground_truth", tableQos("rt/sim/ground_truth")));
+  markReady(a);
   std::set<std::string> imageReasons;
   std::uint64_t seenRejections = 0;
   bool allGood = true;
@@ -132,6 +134,7 @@ int stream(const Participant& p, const Args& a) {
     borrow(d.data, mm.data(), static_cast<std::uint32_t>(mm.size()));
     c.header.stamp = d.header.stamp = stampNow();
     if (!color.write(c).ok() || !depth.write(d).ok()) die("write failed");
+    markReady(a);
   }
   const double wall = elapsed(start);
   std::printf("sender: %llu frame pairs in %.2f s, CPU %.1f %% of one core\n", static_cast<unsigned long long>(frame),
@@ -142,6 +145,7 @@ int stream(const Participant& p, const Args& a) {
 int receiveStream(const Participant& p, const Args& a) {
   auto color = value(Reader<Image>::create(p, "rt/camera/color/image_raw", tableQos("rt/camera/color/image_raw")));
   auto depth = value(Reader<Image>::create(p, "rt/camera/depth/image_raw", tableQos("rt/camera/depth/image_raw")));
+  markReady(a);
   struct Stream {
     std::uint64_t first{UINT64_MAX}, last{0}, received{0};
     std::vector<rt::Nanos> latency;

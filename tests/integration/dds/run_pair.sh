@@ -1,17 +1,30 @@
 #!/usr/bin/env bash
-# Runs two processes of a DDS test: A in the background, then (after DELAY s) B in the
-# foreground. Passes when B exits 0 and A exits 0 (or is still running, then it is stopped).
-#   run_pair.sh DELAY -- A... -- B...
+# Runs two processes of a live test: A in the background, then B in the foreground once A is ready.
+# Passes when B exits 0 and A exits 0 (or is still running, then it is stopped).
+#   run_pair.sh -- A... -- B...
+# An argument @READY@ in A's command is replaced by a fresh file name: A writes that file when it is
+# ready (dds_probe --ready, explorb-sim run --ready), and B starts then (at most 120 s later; A
+# exiting first fails the test). Without @READY@, B starts at once.
 set -u
-delay="$1"; shift
-[ "$1" = "--" ] || { echo "run_pair.sh: expected -- after DELAY" >&2; exit 2; }
+[ "${1:-}" = "--" ] || { echo "run_pair.sh: expected -- A... -- B..." >&2; exit 2; }
 shift
-a=(); while [ $# -gt 0 ] && [ "$1" != "--" ]; do a+=("$1"); shift; done
+ready=""
+a=(); while [ $# -gt 0 ] && [ "$1" != "--" ]; do
+  if [ "$1" = "@READY@" ]; then ready="$(mktemp -u "${TMPDIR:-/tmp}/run_pair.XXXXXX.ready")"; a+=("$ready"); else a+=("$1"); fi
+  shift
+done
 shift
 b=("$@")
 "${a[@]}" & apid=$!
-trap 'kill $apid 2>/dev/null' EXIT
-sleep "$delay"
+trap 'kill $apid 2>/dev/null; [ -n "$ready" ] && rm -f "$ready"' EXIT
+if [ -n "$ready" ]; then
+  waited=0
+  until [ -f "$ready" ]; do
+    kill -0 $apid 2>/dev/null || { wait $apid; echo "run_pair: A exited ($?) before it was ready"; exit 1; }
+    [ $waited -lt 12000 ] || { echo "run_pair: A not ready after 120 s"; exit 1; }
+    sleep 0.01; waited=$((waited + 1))
+  done
+fi
 timeout 120 "${b[@]}"; brc=$?
 if kill -0 $apid 2>/dev/null; then kill $apid; wait $apid 2>/dev/null; arc=0; else wait $apid; arc=$?; fi
 echo "run_pair: A exit $arc, B exit $brc"

@@ -13,12 +13,24 @@ pids=()
 cleanup() { for p in "${pids[@]}"; do kill "$p" 2>/dev/null; wait "$p" 2>/dev/null; done; }
 trap cleanup EXIT
 fail() { echo "FAIL: $*"; exit 1; }
+# Starts dds_probe in the background and returns once it is ready (its --ready file: endpoints up,
+# a sender's first samples out), instead of a guessed delay.
+probe_ready() {
+  local ready="$scratch/probe.$$.ready" waited=0
+  rm -f "$ready"
+  "$probe" "$@" --ready "$ready" & pids+=($!)
+  until [ -f "$ready" ]; do
+    kill -0 "${pids[-1]}" 2>/dev/null || fail "dds_probe $1 exited before it was ready"
+    [ $waited -lt 3000 ] || fail "dds_probe $1 not ready after 30 s"
+    sleep 0.01; waited=$((waited + 1))
+  done
+  rm -f "$ready"
+}
 
 case "$test" in
   record_play)
     rec="$scratch/record_play.mcap"; rm -f "$rec" "$rec.part"
-    "$probe" send --domain "$domain" --seconds 30 & pids+=($!)
-    sleep 0.5
+    probe_ready send --domain "$domain" --seconds 30
     "$gs" --domain "$domain" record "$rec" --seconds 3 | tee "$scratch/record.out" || fail "record failed"
     grep -q "on 13 topics" "$scratch/record.out" || fail "not every topic was recorded"
     [ -f "$rec" ] && [ ! -f "$rec.part" ] || fail "the recording was not finished under its final name"
@@ -28,8 +40,7 @@ case "$test" in
   snapshot)
     "$gs" --domain "$domain" snapshot "$scratch/empty" --seconds 0.5 | tee "$scratch/empty.out" || fail "snapshot without a robot"
     grep -q "map placeholder, pose graph placeholder, frontiers placeholder" "$scratch/empty.out" || fail "no placeholders"
-    "$probe" send --domain "$domain" --seconds 30 & pids+=($!)
-    sleep 0.5
+    probe_ready send --domain "$domain" --seconds 30
     "$gs" --domain "$domain" snapshot "$scratch/full" --seconds 10 | tee "$scratch/full.out" || fail "snapshot failed"
     grep -q "map yes, pose graph yes, frontiers yes" "$scratch/full.out" || fail "not everything drawn"
     head -c 8 "$scratch/full/snapshot.png" | od -An -tx1 | grep -q "89 50 4e 47" || fail "not a PNG"
@@ -38,13 +49,11 @@ case "$test" in
     "$gs" --domain "$domain" command start --seconds 0.5 && fail "acknowledged with nobody listening"
     "$gs" --domain "$domain" command launch && fail "accepted a bad command"
     [ $? -eq 2 ] || fail "a bad command must exit 2"
-    "$probe" expect --domain "$domain" --timeout 20 & pids+=($!)
-    sleep 0.5
+    probe_ready expect --domain "$domain" --timeout 20
     "$gs" --domain "$domain" command start --seconds 5 | grep -q "acknowledged by the robot" || fail "not acknowledged"
     ;;
   watch)
-    "$probe" send --domain "$domain" --seconds 30 & pids+=($!)
-    sleep 0.5
+    probe_ready send --domain "$domain" --seconds 30
     "$gs" --domain "$domain" watch --seconds 2 > "$scratch/watch.out" || fail "watch failed"
     cat "$scratch/watch.out" | tail -15
     grep -q "mission exploring  tracking ok" "$scratch/watch.out" || fail "no state"

@@ -33,8 +33,8 @@ add_executable(sim_stream_check SimStreamCheck.cpp)
 target_include_directories(sim_stream_check PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(sim_stream_check PRIVATE explorb_sensors explorb_rt_time explorb_warnings)
 add_test(NAME sim_run_streams_over_dds
-         COMMAND ${PROJECT_SOURCE_DIR}/tests/integration/dds/run_pair.sh 0 --
-                 ${SIM} run --world procedural --seed 3 --domain 130 --rtf 0.5 --duration 60 --
+         COMMAND ${PROJECT_SOURCE_DIR}/tests/integration/dds/run_pair.sh --
+                 ${SIM} run --world procedural --seed 3 --domain 130 --rtf 0.5 --duration 60 --ready @READY@ --
                  $<TARGET_FILE:sim_stream_check> --domain 130 --turn 2 --timeout 60)
 set_tests_properties(sim_run_streams_over_dds PROPERTIES LABELS integration TIMEOUT 120)
 
@@ -69,3 +69,5 @@ add_test(NAME sim_robot_lost_exit_3
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_robot_lost.sh ${SIM} $<TARGET_FILE:can_master_stub> 172 24310 24311
                  ${SCRATCH}/robot-lost)
 set_tests_properties(sim_run_dir_written sim_robot_lost_exit_3 PROPERTIES LABELS integration TIMEOUT 120)
+# Live: processes on timers with rates or delays asserted; each runs alone under `ctest -j2`.
+set_tests_properties(sim_run_streams_over_dds sim_run_dir_written sim_robot_lost_exit_3 PROPERTIES PROCESSORS 2)

@@ -89,14 +89,14 @@ set_tests_properties(slam_house_depth_blackout_loop_within_3cm PROPERTIES LABELS
 set(SLAM_CONFIG ${CMAKE_CURRENT_BINARY_DIR}/explorb-slam.yaml)
 file(WRITE ${SLAM_CONFIG} "dds: {domain_id: 132}\nslam: {enabled: true}\n")
 add_test(NAME slam_live_explorb_on_explorb_sim
-         COMMAND ${PROJECT_SOURCE_DIR}/tests/integration/dds/run_pair.sh 6 --
-                 $<TARGET_FILE:explorb-sim> run --world house --domain 132 --rtf 0.5 --duration 300
+         COMMAND ${PROJECT_SOURCE_DIR}/tests/integration/dds/run_pair.sh --
+                 $<TARGET_FILE:explorb-sim> run --world house --domain 132 --rtf 0.5 --duration 300 --ready @READY@
                  --path ${PROJECT_SOURCE_DIR}/../shared/data/worlds/small-house/routes/route.yaml --
                  ${CMAKE_COMMAND} "-DCMD=$<TARGET_FILE:explorb>|--config|${SLAM_CONFIG}|--self-check|--duration|30"
                  -DEXPECT_EXIT=0 "-DEXPECT_OUTPUT=SLAM: [1-9][0-9][0-9]+ frames, [0-9]+ tracked, 0 lost, [0-9]+ before initialisation .* [1-9][0-9]* keyframes \\([1-9][0-9]* mapped, [0-9]+ BAs cut short\\).*place recognition: on; [0-9]+ relocalisations, [0-9]+ loops closed .*pose graph: [1-9][0-9]* extracted \\([1-9][0-9]* published\\), the last with [1-9][0-9]* keyframes, [1-9][0-9]* edges"
                  -P ${PROJECT_SOURCE_DIR}/tests/integration/expect_run.cmake)
-set_tests_properties(slam_live_explorb_on_explorb_sim PROPERTIES LABELS integration TIMEOUT 150
-                     SKIP_REGULAR_EXPRESSION "no AWS worlds under")
+set_tests_properties(slam_live_explorb_on_explorb_sim PROPERTIES LABELS integration TIMEOUT 150 PROCESSORS 2
+                     SKIP_REGULAR_EXPRESSION "no AWS worlds under")  # live: alone under ctest -j2
 # Bad input (issue 22, item 3): a focal length <= 0 is a usage error; a frame of another size than
 # the first a clear error naming it.
 add_test(NAME slam_offline_focal_length_positive COMMAND ${CMAKE_COMMAND}
