@@ -17,6 +17,7 @@ option(EXPLORB_BUILD_TESTS "Build the tests" ON)
 option(EXPLORB_BUILD_BENCHMARKS "Build the explorb-bench-* benchmarks" ON)
 set(EXPLORB_SANITIZER "" CACHE STRING "Sanitizer build: '', 'address' (ASan+UBSan) or 'thread' (TSan)")
 option(EXPLORB_FUZZ "Build the libFuzzer harnesses of tests/fuzz (clang, with EXPLORB_SANITIZER=address)" OFF)
+option(EXPLORB_FUZZ_COVERAGE "With EXPLORB_FUZZ: every library instrumented for libFuzzer's coverage too" ON)
 
 # Programs land in bin/ of the build tree, so `build/bin/explorb` and `build/bin/explorb-bench-*`.
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
@@ -46,9 +47,11 @@ endif()
 if(NOT EXPLORB_SANITIZER STREQUAL "" AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
   add_compile_options(-Wno-maybe-uninitialized)
 endif()
-# Fuzzing (the `fuzz` preset): every library gets libFuzzer's coverage instrumentation on top of
-# ASan+UBSan (-fsanitize=fuzzer-no-link); only the harnesses of tests/fuzz link libFuzzer's main
-# (-fsanitize=fuzzer), so the other executables of the tree still link.
+# Fuzzing: EXPLORB_FUZZ builds the harnesses of tests/fuzz (each links libFuzzer's main with
+# -fsanitize=fuzzer, and is itself instrumented for coverage). EXPLORB_FUZZ_COVERAGE instruments
+# every library too (-fsanitize=fuzzer-no-link; the other executables of the tree still link): the
+# `fuzz` preset's long runs need it to find new paths; the `asan` preset's regression runs replay
+# their corpora without it, which keeps its unit tests at half the run time.
 if(EXPLORB_FUZZ)
   if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang" OR NOT CMAKE_C_COMPILER_ID STREQUAL "Clang")
     message(FATAL_ERROR "EXPLORB_FUZZ needs clang and clang++ (libFuzzer), got ${CMAKE_C_COMPILER_ID}/${CMAKE_CXX_COMPILER_ID}")
@@ -56,7 +59,9 @@ if(EXPLORB_FUZZ)
   if(NOT EXPLORB_SANITIZER STREQUAL "address")
     message(FATAL_ERROR "EXPLORB_FUZZ needs EXPLORB_SANITIZER=address (a harness reports what ASan and UBSan see)")
   endif()
-  add_compile_options(-fsanitize=fuzzer-no-link)
+  if(EXPLORB_FUZZ_COVERAGE)
+    add_compile_options(-fsanitize=fuzzer-no-link)
+  endif()
 endif()
 
 find_package(Threads REQUIRED)

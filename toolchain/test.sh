@@ -1,23 +1,29 @@
 #!/usr/bin/env bash
-# The test command (README, CI): installs what is missing, builds with warnings as errors, runs
-# every default test (every label but benchmark and long: unit, structure, integration, timing, hil,
-# scenario), then builds the unit tests with ThreadSanitizer and with AddressSanitizer+
-# UndefinedBehaviorSanitizer and runs them, then the fuzz harnesses (clang, libFuzzer) for a few
-# seconds each on their seed corpora (a regression check; toolchain/fuzz.sh runs them long).
+# The test command (README, CI): installs what is missing, then
+#   1. the release build (GCC, warnings as errors) and its tests but the unit tests: structure,
+#      integration, timing, hil, scenario (ctest preset `system`, two at a time; live ones alone);
+#   2. the asan build (clang, AddressSanitizer + UndefinedBehaviorSanitizer): every unit test, and
+#      each fuzz harness (libFuzzer) a few seconds on its seed corpus (a regression check;
+#      toolchain/fuzz.sh runs them long);
+#   3. the tsan build (clang, ThreadSanitizer): the unit tests that run threads (label "threads").
+# Each stage ends with its ten slowest tests, the run with each stage's time.
 #
-#   toolchain/test.sh                 everything above
-#   toolchain/test.sh --no-sanitizers only the release build's tests (no sanitizers, no fuzzing)
+#   toolchain/test.sh                 everything above (CI)
+#   toolchain/test.sh --all           also the unit tests in the release build and the benchmarks'
+#                                     smoke runs (label benchmark)
+#   toolchain/test.sh --no-sanitizers only the release build, with its unit tests
 #   toolchain/test.sh -L LABEL        only the release build's tests with that ctest label
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
-sanitizers=1
+sanitizers=1 all=0
 label=""
 while [ $# -gt 0 ]; do
   case "$1" in
+    --all) all=1 ;;
     --no-sanitizers) sanitizers=0 ;;
-    -L) label="$2"; sanitizers=0; shift ;;
-    -h|--help) sed -n '2,10p' "$0"; exit 0 ;;
+    -L) label="${2:?-L needs a label}"; sanitizers=0; shift ;;
+    -h|--help) sed -n '2,14p' "$0"; exit 0 ;;
     *) echo "test.sh: unknown argument '$1' (see --help)" >&2; exit 2 ;;
   esac
   shift
@@ -36,24 +42,42 @@ run_ctest() {
   return "$rc"
 }
 
+stages=()
+stage_done() { stages+=("$(printf '%-44s %4d s' "$1" $((SECONDS - stage_start)))"); }
+
+stage_start=$SECONDS
 echo "== release build (warnings as errors)"
 cmake --preset release >/dev/null
-cmake --build --preset release
+if [ -n "$label" ] || [ "$sanitizers" = 0 ] || [ "$all" = 1 ]; then
+  cmake --build --preset release  # with the unit tests
+else
+  cmake --build build --target all
+fi
 if [ -n "$label" ]; then
   run_ctest --preset release -L "$label"
-else
+elif [ "$sanitizers" = 0 ] || [ "$all" = 1 ]; then
   run_ctest --preset release
+else
+  run_ctest --preset system
+fi
+stage_done "release build and tests"
+if [ "$all" = 1 ]; then
+  stage_start=$SECONDS
+  echo "== benchmarks' smoke runs"
+  run_ctest --test-dir build -L benchmark
+  stage_done "benchmarks' smoke runs"
 fi
 
 if [ "$sanitizers" = 1 ]; then
-  for s in tsan asan; do
-    echo "== unit tests under ${s}"
+  for s in asan tsan; do
+    stage_start=$SECONDS
+    echo "== ${s} build and tests"
     cmake --preset "$s" >/dev/null
-    cmake --build --preset "$s" --target explorb_unit_tests
+    cmake --build --preset "$s"
     run_ctest --preset "$s"
+    stage_done "${s} build and tests"
   done
-  echo "== fuzz harnesses on their corpora (regression)"
-  cmake --preset fuzz >/dev/null
-  cmake --build --preset fuzz
-  run_ctest --preset fuzz
 fi
+echo "== time per stage"
+printf '%s\n' "${stages[@]}"
+printf '%-44s %4d s\n' "the whole run" "$SECONDS"

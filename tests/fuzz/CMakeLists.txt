@@ -1,10 +1,11 @@
-# libFuzzer harnesses (issue 22), built only with EXPLORB_FUZZ=ON (the `fuzz` preset; clang, the
-# libraries instrumented with -fsanitize=fuzzer-no-link on top of ASan+UBSan). One executable
+# libFuzzer harnesses (issue 22), built only with EXPLORB_FUZZ=ON: the `fuzz` preset (clang, ASan+
+# UBSan, the libraries instrumented with -fsanitize=fuzzer-no-link) for toolchain/fuzz.sh's long
+# runs, and the `asan` preset (only the harnesses instrumented) for the regression runs. One executable
 # fuzz_NAME per parser, its seed corpus in corpus/NAME/ (small files, the project's own valid
 # inputs; crashing inputs stay there as regressions once fixed). Each is a ctest test, label "fuzz":
 # run_harness.sh runs it EXPLORB_FUZZ_SECONDS on a copy of its corpus in the build tree and fails
 # on any crash, leak, UB or timeout. toolchain/fuzz.sh runs them long.
-# explorb_fuzz builds every harness (the fuzz build preset builds only this).
+# explorb_fuzz builds every harness (the fuzz build preset builds only this, the asan one also it).
 set(EXPLORB_FUZZ_SECONDS 5 CACHE STRING "Seconds each fuzz_* ctest runs its harness")
 add_custom_target(explorb_fuzz)
 
@@ -13,6 +14,7 @@ function(explorb_fuzz_harness name)
   add_executable(fuzz_${name} ${ARG_SOURCES})
   target_include_directories(fuzz_${name} PRIVATE ${PROJECT_SOURCE_DIR})
   target_link_libraries(fuzz_${name} PRIVATE ${ARG_LIBS} explorb_warnings)
+  target_compile_options(fuzz_${name} PRIVATE -fsanitize=fuzzer-no-link)
   target_link_options(fuzz_${name} PRIVATE -fsanitize=fuzzer)
   add_dependencies(explorb_fuzz fuzz_${name})
   add_test(NAME fuzz_${name}

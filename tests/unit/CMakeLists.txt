@@ -1,28 +1,41 @@
 # Unit tests: one executable per component, label "unit". Every executable links the allocation
 # counter, so any test may prove that a path allocates nothing.
-# explorb_unit_tests builds them all (the sanitizer presets build only this).
+# explorb_unit_tests builds them all, outside `all` (the release and asan build presets name it;
+# toolchain/test.sh runs them under ASan+UBSan, not in the release build). THREADS marks the tests
+# that run more than one thread of the project's code (label "threads": the tsan preset builds
+# explorb_threaded_unit_tests and runs only these). ThreadSanitizer reports races between threads;
+# the other tests run the project's code on one thread (the task tests' Cyclone threads are a
+# library built without TSan, whose accesses it cannot see), so it would have nothing to report.
 add_custom_target(explorb_unit_tests)
+add_custom_target(explorb_threaded_unit_tests)
 function(explorb_unit_test name)
-  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
-  add_executable(${name} ${ARG_SOURCES} $<TARGET_OBJECTS:explorb_test_alloc_counter>)
+  cmake_parse_arguments(ARG "THREADS" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} EXCLUDE_FROM_ALL ${ARG_SOURCES} $<TARGET_OBJECTS:explorb_test_alloc_counter>)
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
   target_compile_definitions(${name} PRIVATE EXPLORB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest_main explorb_warnings)
+  # Each test file keeps its own rigs in an anonymous namespace: never one unity file (the sanitizer
+  # presets build the libraries so).
+  set_target_properties(${name} PROPERTIES UNITY_BUILD OFF)
   add_dependencies(explorb_unit_tests ${name})
   add_test(NAME ${name} COMMAND ${name})
   set_tests_properties(${name} PROPERTIES LABELS "unit" TIMEOUT 120)
+  if(ARG_THREADS)
+    add_dependencies(explorb_threaded_unit_tests ${name})
+    set_tests_properties(${name} PROPERTIES LABELS "unit;threads")
+  endif()
 endfunction()
 
-# realtime/ (also run under TSan and ASan+UBSan: see toolchain/test.sh)
-explorb_unit_test(unit_rt_spsc_queue SOURCES SpscQueueTest.cpp LIBS explorb_rt_queues)
-explorb_unit_test(unit_rt_mpmc_queue SOURCES MpmcQueueTest.cpp LIBS explorb_rt_queues)
-explorb_unit_test(unit_rt_mailbox SOURCES MailboxTest.cpp LIBS explorb_rt_queues)
-explorb_unit_test(unit_rt_object_pool SOURCES ObjectPoolTest.cpp LIBS explorb_rt_queues)
-explorb_unit_test(unit_rt_budget SOURCES BudgetTest.cpp LIBS explorb_rt_budget)
-explorb_unit_test(unit_rt_work_queue SOURCES WorkQueueTest.cpp LIBS explorb_rt_sched)
-explorb_unit_test(unit_rt_wake_event SOURCES WakeEventTest.cpp LIBS explorb_rt_sched)
-explorb_unit_test(unit_rt_scheduler SOURCES SchedulerTest.cpp LIBS explorb_rt_sched explorb_rt_queues)
-explorb_unit_test(unit_rt_pipeline SOURCES RtPipelineTest.cpp ${PROJECT_SOURCE_DIR}/tests/support/DemoPipeline.cpp
+# realtime/ (the threaded ones also run under TSan, all under ASan+UBSan: see toolchain/test.sh)
+explorb_unit_test(unit_rt_spsc_queue THREADS SOURCES SpscQueueTest.cpp LIBS explorb_rt_queues)
+explorb_unit_test(unit_rt_mpmc_queue THREADS SOURCES MpmcQueueTest.cpp LIBS explorb_rt_queues)
+explorb_unit_test(unit_rt_mailbox THREADS SOURCES MailboxTest.cpp LIBS explorb_rt_queues)
+explorb_unit_test(unit_rt_object_pool THREADS SOURCES ObjectPoolTest.cpp LIBS explorb_rt_queues)
+explorb_unit_test(unit_rt_budget THREADS SOURCES BudgetTest.cpp LIBS explorb_rt_budget)
+explorb_unit_test(unit_rt_work_queue THREADS SOURCES WorkQueueTest.cpp LIBS explorb_rt_sched)
+explorb_unit_test(unit_rt_wake_event THREADS SOURCES WakeEventTest.cpp LIBS explorb_rt_sched)
+explorb_unit_test(unit_rt_scheduler THREADS SOURCES SchedulerTest.cpp LIBS explorb_rt_sched explorb_rt_queues)
+explorb_unit_test(unit_rt_pipeline THREADS SOURCES RtPipelineTest.cpp ${PROJECT_SOURCE_DIR}/tests/support/DemoPipeline.cpp
                   LIBS explorb_rt_sched explorb_rt_queues)
 
 # drivers/formats: the floor shared with the off-board tools
@@ -43,7 +56,7 @@ explorb_unit_test(unit_sim_features SOURCES SimFeaturesTest.cpp LIBS explorb_sim
 
 # firmware_app/
 explorb_unit_test(unit_app_config SOURCES ConfigTest.cpp LIBS explorb_config explorb_app)
-explorb_unit_test(unit_app_deployment SOURCES DeploymentTest.cpp LIBS explorb_app)
+explorb_unit_test(unit_app_deployment THREADS SOURCES DeploymentTest.cpp LIBS explorb_app)
 explorb_unit_test(unit_gs_mcap SOURCES McapTest.cpp LIBS explorb_mcap)
 explorb_unit_test(unit_gs_play SOURCES GsPlayTest.cpp LIBS explorb_gs)
 explorb_unit_test(unit_sim_world SOURCES WorldLoaderTest.cpp LIBS explorb_sim_world)
