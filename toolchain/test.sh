@@ -9,8 +9,8 @@
 # Each stage ends with its ten slowest tests, the run with each stage's time.
 #
 #   toolchain/test.sh                 everything above (CI)
-#   toolchain/test.sh --all           also the unit tests in the release build and the benchmarks'
-#                                     smoke runs (label benchmark)
+#   toolchain/test.sh --all           also the unit tests in the release build, the benchmarks'
+#                                     smoke runs (label benchmark) and the long tests (label long)
 #   toolchain/test.sh --no-sanitizers only the release build, with its unit tests
 #   toolchain/test.sh -L LABEL        only the release build's tests with that ctest label
 set -euo pipefail
@@ -63,9 +63,9 @@ fi
 stage_done "release build and tests"
 if [ "$all" = 1 ]; then
   stage_start=$SECONDS
-  echo "== benchmarks' smoke runs"
-  run_ctest --test-dir build -L benchmark
-  stage_done "benchmarks' smoke runs"
+  echo "== benchmarks' smoke runs and the long tests"
+  run_ctest --test-dir build -L 'benchmark|long'
+  stage_done "benchmarks' smoke runs and the long tests"
 fi
 
 if [ "$sanitizers" = 1 ]; then

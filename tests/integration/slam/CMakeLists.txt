@@ -54,17 +54,22 @@ add_test(NAME slam_render_house_loop COMMAND ${CMAKE_COMMAND} -DSIM=$<TARGET_FIL
          -P ${CMAKE_CURRENT_SOURCE_DIR}/check_ate.cmake)
 set_tests_properties(slam_render_house_loop PROPERTIES LABELS integration TIMEOUT 600 FIXTURES_SETUP house_loop
                      SKIP_REGULAR_EXPRESSION "no AWS worlds under")
+# A blank wall for 3 s on the way (the camera's frames replaced from 30 to 33 s): LOST, then
+# relocalised when the texture returns, the jump from the last tracked pose no faster than the
+# robot can drive (0.2 m/s, with margin: 0.3); and the loop still closed at the end. Steps between
+# tracked frames stay under 0.1 m (tracking's own jitter in the turns reaches 0.06 m per frame; a
+# robot at 0.2 m/s moves 0.007 m). One SLAM run for both (issue 22: the test command in 25
+# minutes); the loop without the blank wall is label "long" (toolchain/test.sh --all).
+add_test(NAME slam_house_blank_wall_relocalises_and_the_loop_closes COMMAND ${CMAKE_COMMAND} -DOFFLINE=${OFFLINE}
+         -DDIR=${LOOP_DIR} -DOUT=${CMAKE_CURRENT_BINARY_DIR}/house-blank.tum "-DOFFLINE_ARGS=--blank|30|33" -DMAX_LOST=100
+         -DMIN_RELOCALISATIONS=1 -DMAX_RELOCALISATION_SPEED=0.3 -DMAX_STEP=0.1 -DMAX_RMSE=0.15 -DMIN_LOOPS=1 -DMIN_DRIFT=0.3
+         -P ${CMAKE_CURRENT_SOURCE_DIR}/check_ate.cmake)
 add_test(NAME slam_house_loop_closes COMMAND ${CMAKE_COMMAND} -DOFFLINE=${OFFLINE} -DDIR=${LOOP_DIR}
          -DOUT=${CMAKE_CURRENT_BINARY_DIR}/house-loop.tum -DMAX_RMSE=0.15 -DMIN_LOOPS=1 -DMIN_DRIFT=0.3
          -DMAX_STEP=0.1 -P ${CMAKE_CURRENT_SOURCE_DIR}/check_ate.cmake)
-# A blank wall for 3 s (the camera's frames replaced on the way in): LOST, then relocalised when
-# the texture returns, the jump from the last tracked pose no faster than the robot can drive
-# (0.2 m/s, with margin: 0.3). Steps between tracked frames stay under 0.1 m (tracking's own
-# jitter in the turns reaches 0.06 m per frame; a robot at 0.2 m/s moves 0.007 m).
-add_test(NAME slam_house_blank_wall_relocalises COMMAND ${CMAKE_COMMAND} -DOFFLINE=${OFFLINE} -DDIR=${LOOP_DIR}
-         -DOUT=${CMAKE_CURRENT_BINARY_DIR}/house-blank.tum "-DOFFLINE_ARGS=--blank|30|33" -DMAX_LOST=100
-         -DMIN_RELOCALISATIONS=1 -DMAX_RELOCALISATION_SPEED=0.3 -DMAX_STEP=0.1 -DMAX_RMSE=0.15 -P ${CMAKE_CURRENT_SOURCE_DIR}/check_ate.cmake)
-set_tests_properties(slam_house_loop_closes slam_house_blank_wall_relocalises PROPERTIES LABELS integration TIMEOUT 600
+set_tests_properties(slam_house_blank_wall_relocalises_and_the_loop_closes PROPERTIES LABELS integration TIMEOUT 600
+                     FIXTURES_REQUIRED house_loop SKIP_REGULAR_EXPRESSION "no dataset at")
+set_tests_properties(slam_house_loop_closes PROPERTIES LABELS long TIMEOUT 600
                      FIXTURES_REQUIRED house_loop SKIP_REGULAR_EXPRESSION "no dataset at")
 
 # Loop-closing accuracy: the same loop counter-clockwise (tracking alone drifts only 5 cm there),
