@@ -462,6 +462,9 @@ TEST_F(SyntheticWorld, ColladaCountsAreCheckedBeforeAssimp) {
             path("dot.dae") + ": <triangles> has a <p> index that is not a number");
   EXPECT_EQ(import("word.dae", dae("12", "0 1 2 0!2 3")),
             path("word.dae") + ": <triangles> has a <p> index that is not a number");
+  // A form feed is no XML white space: Assimp read garbage past it and asked for 1.6 GB (fuzzing).
+  EXPECT_EQ(import("feed.dae", dae("12", "0 1\f2 0 2 3")),
+            path("feed.dae") + ": <triangles> has a <p> index that is not a number");
   // Counts right, an index past the 4 vertices: refused naming the file (issue 22, item 4).
   EXPECT_EQ(import("far.dae", dae("12", "0 1 2 0 2 9")).rfind(path("far.dae") + ": ", 0), 0U);
 }

@@ -83,17 +83,21 @@ std::string walk(const aiScene& scene, const aiNode& node, const aiMatrix4x4& pa
 
 enum class Token : std::uint8_t { Text, Number, Index };
 
-// The whitespace-separated tokens of `text`; `ok` false when one is not of `kind` (Number: what
+// XML's white space (its S production: space, tab, CR, LF), the only separators Assimp's readers
+// skip: a form feed between two indices once made it read garbage and ask for 1.6 GB (fuzzing).
+bool xmlSpace(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\n'; }
+
+// The tokens of `text` between XML white space; `ok` false when one is not of `kind` (Number: what
 // strtod reads whole; Index: decimal digits only, what Assimp's index reader expects).
 std::size_t tokens(const char* text, Token kind, bool& ok) {
   std::size_t n = 0;
   ok = true;
   for (const char* p = text == nullptr ? "" : text; *p != '\0';) {
-    while (*p != '\0' && std::isspace(static_cast<unsigned char>(*p)) != 0) ++p;
+    while (*p != '\0' && xmlSpace(*p)) ++p;
     if (*p == '\0') break;
     const char* start = p;
     bool digits = true;
-    for (; *p != '\0' && std::isspace(static_cast<unsigned char>(*p)) == 0; ++p) {
+    for (; *p != '\0' && !xmlSpace(*p); ++p) {
       digits = digits && std::isdigit(static_cast<unsigned char>(*p)) != 0;
     }
     if (kind == Token::Number) {
