@@ -38,6 +38,11 @@ explorb_unit_test(unit_rt_scheduler THREADS SOURCES SchedulerTest.cpp LIBS explo
 explorb_unit_test(unit_rt_pipeline THREADS SOURCES RtPipelineTest.cpp ${PROJECT_SOURCE_DIR}/tests/support/DemoPipeline.cpp
                   LIBS explorb_rt_sched explorb_rt_queues)
 
+# Real clocks with lateness asserted (a run computing 15 ms must not be counted as held off its
+# CPU): each alone under `ctest -j2`, as the live integration tests are.
+set_tests_properties(unit_rt_budget unit_rt_work_queue unit_rt_wake_event unit_rt_scheduler unit_rt_pipeline
+                     PROPERTIES PROCESSORS 2)
+
 # drivers/formats: the floor shared with the off-board tools
 explorb_unit_test(unit_formats SOURCES FormatsAtomicFileTest.cpp FormatsRouteFileTest.cpp FormatsTumAteTest.cpp FormatsG2oTest.cpp
                   FormatsCommandLineTest.cpp
@@ -57,6 +62,7 @@ explorb_unit_test(unit_sim_features SOURCES SimFeaturesTest.cpp LIBS explorb_sim
 # firmware_app/
 explorb_unit_test(unit_app_config SOURCES ConfigTest.cpp LIBS explorb_config explorb_app)
 explorb_unit_test(unit_app_deployment THREADS SOURCES DeploymentTest.cpp LIBS explorb_app)
+set_tests_properties(unit_app_deployment PROPERTIES PROCESSORS 2)  # real clock, as unit_rt_* above
 explorb_unit_test(unit_gs_mcap SOURCES McapTest.cpp LIBS explorb_mcap)
 explorb_unit_test(unit_gs_play SOURCES GsPlayTest.cpp LIBS explorb_gs)
 explorb_unit_test(unit_sim_world SOURCES WorldLoaderTest.cpp LIBS explorb_sim_world)
