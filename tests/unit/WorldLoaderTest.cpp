@@ -462,9 +462,12 @@ TEST_F(SyntheticWorld, ColladaCountsAreCheckedBeforeAssimp) {
             path("dot.dae") + ": <triangles> has a <p> index that is not a number");
   EXPECT_EQ(import("word.dae", dae("12", "0 1 2 0!2 3")),
             path("word.dae") + ": <triangles> has a <p> index that is not a number");
-  // A form feed is no XML white space: Assimp read garbage past it and asked for 1.6 GB (fuzzing).
+  // A form feed is no XML white space: Assimp read garbage past it and asked for 1.6 GB, and a
+  // count of "\f12" was 0 to it, a null array (fuzzing).
   EXPECT_EQ(import("feed.dae", dae("12", "0 1\f2 0 2 3")),
             path("feed.dae") + ": <triangles> has a <p> index that is not a number");
+  EXPECT_EQ(import("feed-count.dae", dae("\f12", "0 1 2 0 2 3")),
+            path("feed-count.dae") + ": <float_array> count is not a whole number");
   // Counts right, an index past the 4 vertices: refused naming the file (issue 22, item 4).
   EXPECT_EQ(import("far.dae", dae("12", "0 1 2 0 2 9")).rfind(path("far.dae") + ": ", 0), 0U);
 }

@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <cstring>
 #include <cstdlib>
 #include <map>
 #include <numbers>
@@ -137,6 +138,14 @@ std::string checkColladaCounts(const std::filesystem::path& file) {
     stack.pop_back();
     if (e == nullptr) continue;
     const std::string name = e->Name();
+    // The numbers Assimp sizes its arrays by: decimal digits only, as its reader takes them (tinyxml2
+    // would skip leading white space Assimp does not: a count of "\f12" was 12 here and 0 there).
+    for (const char* a : {"count", "stride", "offset"}) {
+      const char* v = e->Attribute(a);
+      if (v != nullptr && (*v == '\0' || std::strspn(v, "0123456789") != std::strlen(v))) {
+        return where + "<" + name + "> " + a + " is not a whole number";
+      }
+    }
     if (name.size() > 6 && name.ends_with("_array") && e->Attribute("count") != nullptr) {
       bool numeric = true;
       const bool text = name == "Name_array" || name == "IDREF_array";
