@@ -18,12 +18,8 @@ b=("$@")
 "${a[@]}" & apid=$!
 trap 'kill $apid 2>/dev/null; [ -n "$ready" ] && rm -f "$ready"' EXIT
 if [ -n "$ready" ]; then
-  waited=0
-  until [ -f "$ready" ]; do
-    kill -0 $apid 2>/dev/null || { wait $apid; echo "run_pair: A exited ($?) before it was ready"; exit 1; }
-    [ $waited -lt 12000 ] || { echo "run_pair: A not ready after 120 s"; exit 1; }
-    sleep 0.01; waited=$((waited + 1))
-  done
+  . "$(dirname "$0")/ready.sh"
+  wait_ready "$ready" $apid 120 || { echo "run_pair: A was not ready"; exit 1; }
 fi
 timeout 120 "${b[@]}"; brc=$?
 if kill -0 $apid 2>/dev/null; then kill $apid; wait $apid 2>/dev/null; arc=0; else wait $apid; arc=$?; fi

@@ -15,15 +15,12 @@ trap cleanup EXIT
 fail() { echo "FAIL: $*"; exit 1; }
 # Starts dds_probe in the background and returns once it is ready (its --ready file: endpoints up,
 # a sender's first samples out), instead of a guessed delay.
+. "$(dirname "$0")/../dds/ready.sh"
 probe_ready() {
-  local ready="$scratch/probe.$$.ready" waited=0
+  local ready="$scratch/probe.$$.ready"
   rm -f "$ready"
   "$probe" "$@" --ready "$ready" & pids+=($!)
-  until [ -f "$ready" ]; do
-    kill -0 "${pids[-1]}" 2>/dev/null || fail "dds_probe $1 exited before it was ready"
-    [ $waited -lt 3000 ] || fail "dds_probe $1 not ready after 30 s"
-    sleep 0.01; waited=$((waited + 1))
-  done
+  wait_ready "$ready" "${pids[-1]}" 30 || fail "dds_probe $1 was not ready"
   rm -f "$ready"
 }
 
